@@ -1,0 +1,1 @@
+//! The baselines of the paper (§4.1).

@@ -1,0 +1,1 @@
+//! The one encode/decode seam for variable-size messages (bincode 2).

@@ -1,0 +1,111 @@
+//! The seam between the PPL loop and whatever runs episodes.
+//!
+//! The loop ([`crate::ppl`]) proposes candidate policies θ and needs, for
+//! each, the robots' self-assessment ([`AgentScores`]) and what the expert
+//! would see ([`Outcome`]). A [`Demonstrator`] provides that: in one process
+//! over the physics world, over agent threads, or over one `robot-agent`
+//! process per robot. The loop never sees μ's of candidates, only of the
+//! policies it archives — as on a real robot, where the μ's stay on board.
+
+use crate::bvr::Mu;
+use crate::expert::Outcome;
+use crate::Result;
+use serde::{Deserialize, Serialize};
+
+/// Identifies one candidate run (one episode of one θ) within a run.
+pub type CandidateId = u64;
+
+/// What one robot's agent says of one candidate it ran.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AgentScores {
+    /// J_a = ⟨w_a, μ_a⟩ under the agent's current weight slice.
+    pub j: f64,
+    /// E_a = min over the agent's archive of Δ(μ_a, μ_u); +∞ when empty.
+    pub e_min: f64,
+    /// Mean Δ to the k nearest archived μ's (Novelty-Search); +∞ when empty.
+    pub e_knn: f64,
+    /// Information quantity J₀(μ_a) = −Σ μ log μ.
+    pub entropy: f64,
+    /// Size of the agent's state table after the episode.
+    pub states: u32,
+}
+
+/// One candidate's demonstration: every robot's scores and the outcome.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Demonstration {
+    /// The candidate's id, to archive it later.
+    pub id: CandidateId,
+    /// Index of the episode: with the run seed it fixes the start positions,
+    /// so the demonstration can be replayed (render, recovery).
+    pub episode: u64,
+    /// Per robot, in robot order.
+    pub scores: Vec<AgentScores>,
+    /// What the expert judges.
+    pub outcome: Outcome,
+}
+
+impl Demonstration {
+    /// J = Σ_a J_a (one RankSVM over the concatenated μ's, SPEC §10).
+    pub fn j(&self) -> f64 {
+        self.scores.iter().map(|s| s.j).sum()
+    }
+
+    /// E = mean_a E_a (SPEC §10).
+    pub fn e_min(&self) -> f64 {
+        mean(self.scores.iter().map(|s| s.e_min))
+    }
+
+    /// Mean over robots of the k-nearest novelty.
+    pub fn e_knn(&self) -> f64 {
+        mean(self.scores.iter().map(|s| s.e_knn))
+    }
+
+    /// Mean over robots of the entropy.
+    pub fn entropy(&self) -> f64 {
+        mean(self.scores.iter().map(|s| s.entropy))
+    }
+
+    /// Total states over robots.
+    pub fn states(&self) -> u64 {
+        self.scores.iter().map(|s| u64::from(s.states)).sum()
+    }
+}
+
+fn mean(it: impl ExactSizeIterator<Item = f64>) -> f64 {
+    let n = it.len();
+    if n == 0 {
+        return 0.0;
+    }
+    it.sum::<f64>() / n as f64
+}
+
+/// Runs candidate policies and keeps the robots' learner state.
+pub trait Demonstrator {
+    /// Robots per episode (agents whose μ's are concatenated).
+    fn robots(&self) -> usize;
+
+    /// Run one episode per candidate θ (all robots run the same θ) and
+    /// return their demonstrations, in order. The agents keep each
+    /// candidate's μ as *pending* until [`Demonstrator::archive`] or
+    /// [`Demonstrator::discard_pending`].
+    fn demonstrate(&mut self, candidates: &[Vec<f64>]) -> Result<Vec<Demonstration>>;
+
+    /// Add the pending candidate `id` to every agent's archive; returns the
+    /// robots' μ's of it, in robot order.
+    fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>>;
+
+    /// Forget all pending candidates (end of a self-training phase).
+    fn discard_pending(&mut self) -> Result<()>;
+
+    /// Install a new model: robot a gets the weight slice `slices[a]`.
+    fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()>;
+
+    /// A checkpoint after an expert call: agents snapshot their state so a
+    /// crashed agent can be restored to it. Default: nothing to do.
+    fn checkpoint(&mut self) -> Result<()> {
+        Ok(())
+    }
+
+    /// Robot-steps simulated so far (robots × steps over all episodes).
+    fn robot_steps(&self) -> u64;
+}

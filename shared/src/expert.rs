@@ -1,0 +1,209 @@
+//! Scripted, honest experts (SPEC §6, §7) and the true returns they judge by.
+//!
+//! An expert sees only the [`Outcome`] of a demonstration: what a person
+//! watching the robot would see (when it reached the goal, how close it came,
+//! which tiles the robots explored). It never sees θ, μ or the model.
+
+use serde::{Deserialize, Serialize};
+use std::cmp::Ordering;
+
+/// What the expert observes of one demonstration.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Outcome {
+    /// Reach a goal: first arrival step, else the minimum distance to it.
+    Reach {
+        /// Step (1-based, ≤ H) at which the goal was first reached.
+        arrival: Option<u32>,
+        /// Minimum distance to the goal over the trajectory (cm, or grid
+        /// cells for the RiverSwim); 0 when it arrived.
+        min_distance: f64,
+        /// The horizon H.
+        horizon: u32,
+    },
+    /// Explore together: distinct tiles counted under the proximity rule.
+    Tiles {
+        /// Number of distinct tiles.
+        tiles: u32,
+    },
+}
+
+impl Outcome {
+    /// The true return (SPEC §6): H − arrival if it arrives, else −min
+    /// distance; the tile count for exploration.
+    pub fn true_return(&self) -> f64 {
+        match *self {
+            Outcome::Reach {
+                arrival: Some(t),
+                horizon,
+                ..
+            } => f64::from(horizon) - f64::from(t),
+            Outcome::Reach {
+                arrival: None,
+                min_distance,
+                ..
+            } => -min_distance,
+            Outcome::Tiles { tiles } => f64::from(tiles),
+        }
+    }
+}
+
+/// Tie thresholds of an expert.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Expert {
+    /// Arrival times closer than this are a tie (maze: 50 steps).
+    pub tie_steps: f64,
+    /// Distances closer than this are a tie (maze: 50 cm).
+    pub tie_distance: f64,
+}
+
+/// The maze expert's tie thresholds: 50 time steps, 50 cm (paper §4.3).
+pub const MAZE_TIE: Expert = Expert {
+    tie_steps: 50.0,
+    tie_distance: 50.0,
+};
+
+/// An expert without tie tolerance: equal values tie, nothing else
+/// (2-D RiverSwim, tile counts).
+pub const EXACT: Expert = Expert {
+    tie_steps: 0.0,
+    tie_distance: 0.0,
+};
+
+impl Expert {
+    /// Compare `a` with `b`: `Greater` when the expert prefers `a`, `Equal`
+    /// for a tie.
+    ///
+    /// Reach: both arrived → earlier wins unless within `tie_steps`; else
+    /// the closer wins unless within `tie_distance` (an arrival is at
+    /// distance 0).
+    ///
+    /// ```
+    /// use swarm_ppl_shared::expert::{Outcome, MAZE_TIE};
+    /// use std::cmp::Ordering;
+    /// let near = Outcome::Reach { arrival: None, min_distance: 10.0, horizon: 2000 };
+    /// let far = Outcome::Reach { arrival: None, min_distance: 70.0, horizon: 2000 };
+    /// assert_eq!(MAZE_TIE.compare(&near, &far), Ordering::Greater);
+    /// let fairly_near = Outcome::Reach { arrival: None, min_distance: 40.0, horizon: 2000 };
+    /// assert_eq!(MAZE_TIE.compare(&near, &fairly_near), Ordering::Equal);
+    /// ```
+    pub fn compare(&self, a: &Outcome, b: &Outcome) -> Ordering {
+        match (*a, *b) {
+            (
+                Outcome::Reach {
+                    arrival: Some(ta), ..
+                },
+                Outcome::Reach {
+                    arrival: Some(tb), ..
+                },
+            ) => graded(f64::from(tb) - f64::from(ta), self.tie_steps),
+            (
+                Outcome::Reach {
+                    arrival: aa,
+                    min_distance: da,
+                    ..
+                },
+                Outcome::Reach {
+                    arrival: ab,
+                    min_distance: db,
+                    ..
+                },
+            ) => {
+                let da = if aa.is_some() { 0.0 } else { da };
+                let db = if ab.is_some() { 0.0 } else { db };
+                graded(db - da, self.tie_distance)
+            }
+            (Outcome::Tiles { tiles: x }, Outcome::Tiles { tiles: y }) => {
+                graded(f64::from(x) - f64::from(y), 0.0)
+            }
+            _ => panic!("the expert compared outcomes of different tasks: {a:?} vs {b:?}"),
+        }
+    }
+}
+
+/// `Greater` when `advantage` is positive, `Equal` when it is zero or its
+/// size is below `tie`.
+fn graded(advantage: f64, tie: f64) -> Ordering {
+    if advantage == 0.0 || advantage.abs() < tie {
+        Ordering::Equal
+    } else if advantage > 0.0 {
+        Ordering::Greater
+    } else {
+        Ordering::Less
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reach(arrival: Option<u32>, d: f64) -> Outcome {
+        Outcome::Reach {
+            arrival,
+            min_distance: d,
+            horizon: 2000,
+        }
+    }
+
+    #[test]
+    fn maze_ties_and_preferences() {
+        let e = MAZE_TIE;
+        assert_eq!(
+            e.compare(&reach(Some(900), 0.0), &reach(Some(949), 0.0)),
+            Ordering::Equal
+        );
+        assert_eq!(
+            e.compare(&reach(Some(900), 0.0), &reach(Some(950), 0.0)),
+            Ordering::Greater
+        );
+        assert_eq!(
+            e.compare(&reach(Some(1500), 0.0), &reach(None, 60.0)),
+            Ordering::Greater
+        );
+        assert_eq!(
+            e.compare(&reach(Some(1500), 0.0), &reach(None, 49.0)),
+            Ordering::Equal
+        );
+        assert_eq!(
+            e.compare(&reach(None, 200.0), &reach(None, 100.0)),
+            Ordering::Less
+        );
+    }
+
+    #[test]
+    fn exact_expert_ties_only_on_equal() {
+        let e = EXACT;
+        assert_eq!(
+            e.compare(&reach(Some(6), 0.0), &reach(Some(6), 0.0)),
+            Ordering::Equal
+        );
+        assert_eq!(
+            e.compare(&reach(Some(6), 0.0), &reach(Some(7), 0.0)),
+            Ordering::Greater
+        );
+        assert_eq!(
+            e.compare(&reach(None, 1.0), &reach(None, 2.0)),
+            Ordering::Greater
+        );
+        assert_eq!(
+            e.compare(&reach(None, 1.0), &reach(None, 1.0)),
+            Ordering::Equal
+        );
+        assert_eq!(
+            e.compare(&Outcome::Tiles { tiles: 3 }, &Outcome::Tiles { tiles: 2 }),
+            Ordering::Greater
+        );
+        assert_eq!(
+            e.compare(&Outcome::Tiles { tiles: 3 }, &Outcome::Tiles { tiles: 3 }),
+            Ordering::Equal
+        );
+    }
+
+    #[test]
+    fn true_returns() {
+        assert_eq!(reach(Some(1200), 0.0).true_return(), 800.0);
+        assert_eq!(reach(None, 33.0).true_return(), -33.0);
+        assert_eq!(Outcome::Tiles { tiles: 12 }.true_return(), 12.0);
+    }
+}

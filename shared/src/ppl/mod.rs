@@ -1,0 +1,1 @@
+//! The PPL loop.

@@ -1,0 +1,1 @@
+//! The RiverSwim problems (SPEC §7, §8).

@@ -1,0 +1,47 @@
+//! Seeded random streams (SPEC §11): all randomness comes from ChaCha
+//! streams derived from the run seed, one per (run, role, index), so the
+//! numbers do not depend on how work is spread over processes or threads.
+
+use rand::SeedableRng;
+pub use rand_chacha::ChaCha12Rng as Rng;
+
+/// What a random stream is used for. Each role gets its own stream so that
+/// adding draws in one place never shifts the numbers of another.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[repr(u64)]
+pub enum Role {
+    /// The ES's Gaussian perturbations.
+    Es = 1,
+    /// Random initial policies (PPL w/o init, Novelty's first call).
+    Init = 2,
+    /// Start positions and headings of the robots, per episode.
+    Starts = 3,
+    /// Tie breaking in argmaxes.
+    Ties = 4,
+    /// Seeds of the runs of a sweep.
+    Sweep = 5,
+}
+
+/// SplitMix64 finaliser: a bijective mix of 64 bits.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The seed of stream (`run_seed`, `role`, `index`).
+///
+/// ```
+/// use swarm_ppl_shared::rng::{derive_seed, Role};
+/// assert_eq!(derive_seed(7, Role::Es, 0), derive_seed(7, Role::Es, 0));
+/// assert_ne!(derive_seed(7, Role::Es, 0), derive_seed(7, Role::Es, 1));
+/// ```
+pub fn derive_seed(run_seed: u64, role: Role, index: u64) -> u64 {
+    mix(mix(mix(run_seed) ^ role as u64) ^ index)
+}
+
+/// The stream (`run_seed`, `role`, `index`).
+pub fn stream(run_seed: u64, role: Role, index: u64) -> Rng {
+    Rng::seed_from_u64(derive_seed(run_seed, role, index))
+}
