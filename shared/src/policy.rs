@@ -5,8 +5,6 @@
 //! breakdown; 112 is what the architecture it describes has (documented in
 //! docs/RESULTS.md).
 
-use rand::Rng as _;
-
 /// IR readings a robot has (SPEC §1).
 pub const SENSORS: usize = 8;
 /// Motor outputs: o₁ (translation) and o₂ (rotation), both in [−1, 1].

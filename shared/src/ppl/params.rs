@@ -1,0 +1,127 @@
+//! The learning parameters of a run (SPEC §4–§6 defaults), as they appear in
+//! a scenario's `[learning]` table.
+
+use crate::es::EsParams;
+use serde::{Deserialize, Serialize};
+
+/// Which algorithm a run uses (paper §4.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// PPL with the behavioural representation, entropy init, exploration term.
+    PplBvr,
+    /// PPL learning J on θ instead of μ.
+    PplParam,
+    /// The same ES, every candidate ranked by the expert.
+    ExpertOnly,
+    /// The ES on novelty (mean Δ to k nearest archived) only.
+    Novelty,
+    /// PPL_BvR with two uniformly random initial policies.
+    PplNoinit,
+}
+
+impl Algorithm {
+    /// Every algorithm, in the paper's order.
+    pub const ALL: [Algorithm; 5] = [
+        Algorithm::PplBvr,
+        Algorithm::PplParam,
+        Algorithm::ExpertOnly,
+        Algorithm::Novelty,
+        Algorithm::PplNoinit,
+    ];
+
+    /// The kebab-case name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::PplBvr => "ppl-bvr",
+            Algorithm::PplParam => "ppl-param",
+            Algorithm::ExpertOnly => "expert-only",
+            Algorithm::Novelty => "novelty",
+            Algorithm::PplNoinit => "ppl-noinit",
+        }
+    }
+
+    /// Parse a kebab-case name.
+    pub fn parse(s: &str) -> Option<Algorithm> {
+        Self::ALL.into_iter().find(|a| a.name() == s)
+    }
+}
+
+impl std::fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// How C of problem (P) is scaled (SPEC §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CConvention {
+    /// SVM^rank's `-c`: C divided by the number of rankings (qids).
+    Svmrank,
+    /// C exactly as written in (P).
+    Sum,
+    /// dlib's svm_rank_trainer: C divided by the number of pairs.
+    Dlib,
+}
+
+/// When α grows (SPEC §7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AlphaRule {
+    /// α ×c when the new policy beats every archived one (paper's text).
+    BeatsAll,
+    /// α ×c when the new policy beats the previous one (paper's formula).
+    BeatsPrevious,
+}
+
+/// Parameters of the learner. Every default cites SPEC; a scenario's
+/// `[learning]` table may override any of them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PplParams {
+    /// ε of the BvR clustering (SPEC §3: 0.45).
+    pub epsilon: f64,
+    /// C of problem (P) (SPEC §4: 1.0).
+    pub c: f64,
+    /// How C is scaled (SPEC §4: SVM^rank's).
+    pub c_convention: CConvention,
+    /// Initial α (SPEC §5: 1).
+    pub alpha0: f64,
+    /// α's factor c (SPEC §5: 1.5).
+    pub alpha_factor: f64,
+    /// α's p: p failures cancel one success (SPEC §5: 4).
+    pub alpha_p: f64,
+    /// When α grows (SPEC §7: beats every archived policy).
+    pub alpha_rule: AlphaRule,
+    /// ES iterations per self-training phase, n_g (SPEC §5: maze 10,
+    /// two-robot and swarm 5).
+    pub generations: usize,
+    /// ES iterations of each initial policy (SPEC §5: 20).
+    pub init_generations: usize,
+    /// k of Novelty-Search (SPEC §6: 5 for the robot tasks).
+    pub knn: u32,
+    /// The ES.
+    pub es: EsParams,
+}
+
+/// ε = 0.45 (SPEC §3).
+pub const DEFAULT_EPSILON: f64 = crate::bvr::DEFAULT_EPSILON;
+
+impl Default for PplParams {
+    fn default() -> Self {
+        PplParams {
+            epsilon: DEFAULT_EPSILON,
+            c: 1.0,
+            c_convention: CConvention::Svmrank,
+            alpha0: 1.0,
+            alpha_factor: 1.5,
+            alpha_p: 4.0,
+            alpha_rule: AlphaRule::BeatsAll,
+            generations: 10,
+            init_generations: 20,
+            knn: 5,
+            es: EsParams::default(),
+        }
+    }
+}
