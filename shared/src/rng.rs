@@ -45,3 +45,26 @@ pub fn derive_seed(run_seed: u64, role: Role, index: u64) -> u64 {
 pub fn stream(run_seed: u64, role: Role, index: u64) -> Rng {
     Rng::seed_from_u64(derive_seed(run_seed, role, index))
 }
+
+/// Index of the largest value, ties (within 1e-9·max(1,|max|), SPEC §7)
+/// broken uniformly at random from `rng`. `None` for an empty slice.
+///
+/// ```
+/// use swarm_ppl_shared::rng::{argmax_ties, stream, Role};
+/// let mut rng = stream(1, Role::Ties, 0);
+/// assert_eq!(argmax_ties(&[1.0, 3.0, 2.0], &mut rng), Some(1));
+/// ```
+pub fn argmax_ties(values: &[f64], rng: &mut impl rand::Rng) -> Option<usize> {
+    let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if values.is_empty() {
+        return None;
+    }
+    let tol = 1e-9 * max.abs().max(1.0);
+    let tied: Vec<usize> = (0..values.len())
+        .filter(|&i| values[i] >= max - tol)
+        .collect();
+    if tied.len() == 1 {
+        return Some(tied[0]);
+    }
+    Some(tied[rng.random_range(0..tied.len())])
+}

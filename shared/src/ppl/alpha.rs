@@ -1,0 +1,72 @@
+//! The weight α_t of the exploration term (paper §3.4, SPEC §5).
+
+use super::params::{AlphaRule, PplParams};
+use serde::{Deserialize, Serialize};
+
+/// α_t: ×c after a success, ×c^(−1/p) otherwise, so p failures cancel one
+/// success.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AlphaSchedule {
+    /// Current α.
+    pub alpha: f64,
+    /// The factor c > 1.
+    pub factor: f64,
+    /// p.
+    pub p: f64,
+    /// What counts as a success.
+    pub rule: AlphaRule,
+}
+
+impl AlphaSchedule {
+    /// α₀ and the rule from the learning parameters.
+    pub fn new(params: &PplParams) -> Self {
+        AlphaSchedule {
+            alpha: params.alpha0,
+            factor: params.alpha_factor,
+            p: params.alpha_p,
+            rule: params.alpha_rule,
+        }
+    }
+
+    /// Update after a new policy was shown: `beats_all` — the expert prefers
+    /// it to every archived policy; `beats_previous` — to the policy shown
+    /// just before it. Which one counts is [`AlphaRule`].
+    pub fn update(&mut self, beats_all: bool, beats_previous: bool) {
+        let success = match self.rule {
+            AlphaRule::BeatsAll => beats_all,
+            AlphaRule::BeatsPrevious => beats_previous,
+        };
+        if success {
+            self.alpha *= self.factor;
+        } else {
+            self.alpha *= self.factor.powf(-1.0 / self.p);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn p_failures_cancel_a_success() {
+        let mut a = AlphaSchedule::new(&PplParams::default());
+        a.update(true, false);
+        assert!((a.alpha - 1.5).abs() < 1e-12);
+        for _ in 0..4 {
+            a.update(false, true);
+        }
+        assert!((a.alpha - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn beats_previous_rule() {
+        let params = PplParams {
+            alpha_rule: AlphaRule::BeatsPrevious,
+            ..PplParams::default()
+        };
+        let mut a = AlphaSchedule::new(&params);
+        a.update(false, true);
+        assert!((a.alpha - 1.5).abs() < 1e-12);
+    }
+}
