@@ -300,7 +300,9 @@ pub fn delta(mu: &Mu, other: &Mu) -> f64 {
     }
     a += x.len() - i;
     b += y.len() - j;
-    let denom = ((a + c) as f64).sqrt() * ((b + c) as f64).sqrt();
+    // √((a+c)(b+c)) rather than √(a+c)·√(b+c): exact when a+c = b+c, so
+    // Δ(μ, μ) is exactly −1 (Prop. 1).
+    let denom = (((a + c) * (b + c)) as f64).sqrt();
     if denom == 0.0 {
         return 0.0;
     }
