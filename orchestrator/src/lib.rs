@@ -1,5 +1,64 @@
 //! The orchestrator of swarm-ppl: hosts the physics world, steps it, feeds
 //! the agents their sensors and applies their motors, runs the ES, plays
 //! the expert and fits the RankSVM.
+//!
+//! `main` is thin: it parses the [`cli::Cli`] and calls [`run`] with a
+//! [`Shutdown`] it sets on Ctrl-C.
 
+pub mod cli;
+pub mod commands;
+pub mod demonstrator;
+pub mod logging;
+pub mod results;
+pub mod shutdown;
 pub mod transport;
+pub mod world;
+
+pub use shutdown::Shutdown;
+
+use anyhow::Result;
+use cli::{Cli, Command, RankCommand, ScenarioCommand};
+
+/// Expert calls of the default experiment (small enough for a first try).
+pub const DEFAULT_QUERIES: usize = 20;
+
+/// Run what the command line asks for.
+pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
+    logging::init(cli.log_format, cli.log_file.as_deref())?;
+    match cli.command {
+        None => default_experiment(&shutdown),
+        Some(Command::Run(args)) => commands::run_args::execute(&args, &shutdown),
+        Some(Command::Rank(RankCommand::Fit(args))) => commands::rank::fit(&args),
+        Some(Command::Enumerate(args)) => commands::riverswim::enumerate(&args),
+        Some(Command::Scenario(ScenarioCommand::Check(args))) => commands::scenario::check(&args),
+        Some(Command::Render(args)) => commands::render::render(&args),
+    }
+}
+
+/// The default experiment: PPL_BvR on the embedded two-robot task, two
+/// robot-agent processes, results under `results/default`.
+fn default_experiment(shutdown: &Shutdown) -> Result<()> {
+    use commands::run::{load_scenario, run_one, RunRequest, TransportKind};
+    let loaded = load_scenario(None, None)?;
+    let dir = std::path::PathBuf::from("results/default");
+    let req = RunRequest {
+        loaded: &loaded,
+        algorithm: swarm_ppl_shared::ppl::Algorithm::PplBvr,
+        seed: 1,
+        queries: DEFAULT_QUERIES,
+        dir: dir.clone(),
+        transport: TransportKind::Processes,
+    };
+    eprintln!(
+        "swarm-ppl: PPL_BvR on the two-robot task ({} expert calls, one robot-agent process per robot)",
+        DEFAULT_QUERIES
+    );
+    let summary = run_one(&req, shutdown)?;
+    println!(
+        "results in {}/ (calls.csv, archive.jsonl, summary.json): best return {} after {} expert calls",
+        dir.display(),
+        summary.final_best_return,
+        summary.expert_calls
+    );
+    Ok(())
+}

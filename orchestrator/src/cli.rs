@@ -1,0 +1,55 @@
+//! The command line (clap). `main` parses it and hands it to [`crate::run`].
+
+use crate::commands;
+use crate::logging::LogFormat;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+/// swarm-ppl: Preference-based Policy Learning on simulated robot swarms.
+///
+/// Without a command, runs the default experiment: PPL_BvR on the embedded
+/// two-robot synchronized exploration task, one robot-agent process per robot.
+#[derive(Debug, Parser)]
+#[command(name = "swarm-ppl", version, about, long_about = None)]
+pub struct Cli {
+    /// Log format on stderr (or in --log-file).
+    #[arg(long, value_enum, default_value_t = LogFormat::Pretty, global = true)]
+    pub log_format: LogFormat,
+    /// Write logs to this file instead of stderr.
+    #[arg(long, global = true)]
+    pub log_file: Option<PathBuf>,
+    /// What to do (default: the default experiment).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run an algorithm on a scenario file (or `riverswim2d`).
+    Run(commands::RunArgs),
+    /// RankSVM tools.
+    #[command(subcommand)]
+    Rank(RankCommand),
+    /// Enumerate a problem's policies (`riverswim2d`).
+    Enumerate(commands::riverswim::EnumerateArgs),
+    /// Scenario tools.
+    #[command(subcommand)]
+    Scenario(ScenarioCommand),
+    /// Draw an arena (and a run's best trajectories) to SVG or PNG.
+    Render(commands::render::RenderArgs),
+}
+
+/// `swarm-ppl rank …`
+#[derive(Debug, Subcommand)]
+pub enum RankCommand {
+    /// Fit a RankSVM on an SVM^rank training file; prints one JSON object.
+    Fit(commands::rank::RankFitArgs),
+}
+
+/// `swarm-ppl scenario …`
+#[derive(Debug, Subcommand)]
+pub enum ScenarioCommand {
+    /// Validate a scenario file; prints one JSON object.
+    Check(commands::scenario::ScenarioCheckArgs),
+}

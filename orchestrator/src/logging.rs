@@ -1,0 +1,40 @@
+//! tracing-subscriber setup: `--log-format json|pretty`, `--log-file`,
+//! `RUST_LOG` (default `info`).
+
+use anyhow::{Context, Result};
+use std::path::Path;
+use tracing_subscriber::EnvFilter;
+
+/// Output format of the logs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Default)]
+pub enum LogFormat {
+    /// Human-readable lines.
+    #[default]
+    Pretty,
+    /// One JSON object per event (for machines).
+    Json,
+}
+
+/// Install the global subscriber. Logs go to stderr, or to `file`.
+pub fn init(format: LogFormat, file: Option<&Path>) -> Result<()> {
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
+    let builder = tracing_subscriber::fmt().with_env_filter(filter).with_target(false);
+    let writer = match file {
+        Some(path) => {
+            let f = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(path)
+                .with_context(|| format!("cannot open log file {}", path.display()))?;
+            tracing_subscriber::fmt::writer::BoxMakeWriter::new(std::sync::Mutex::new(f))
+        }
+        None => tracing_subscriber::fmt::writer::BoxMakeWriter::new(std::io::stderr),
+    };
+    let result = match format {
+        LogFormat::Pretty => builder.with_writer(writer).try_init(),
+        LogFormat::Json => builder.json().with_writer(writer).try_init(),
+    };
+    // A second init (tests calling run twice) keeps the first subscriber.
+    let _ = result;
+    Ok(())
+}

@@ -1,0 +1,169 @@
+//! The archive Π_t of shown policies with the expert's verdicts, and the
+//! ranking problem built from them.
+
+use crate::bvr::Mu;
+use crate::demonstrator::Demonstration;
+use crate::expert::{Expert, Outcome};
+use serde::{Deserialize, Serialize};
+use std::cmp::Ordering;
+
+/// One policy shown to the expert.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Archived {
+    /// Expert call at which it was shown (1-based).
+    pub call: usize,
+    /// Its parameters θ.
+    pub theta: Vec<f64>,
+    /// Episode index of its demonstration (fixes the start positions).
+    pub episode: u64,
+    /// μ per robot, as the agents archived them.
+    pub mu: Vec<Mu>,
+    /// What the expert saw.
+    pub outcome: Outcome,
+    /// Its true return (reported, never used by the learner).
+    pub true_return: f64,
+}
+
+/// The expert's verdicts on a new policy against the archive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verdict {
+    /// `compare(new, archived[i])` for every archived i.
+    pub against: Vec<Ordering>,
+}
+
+impl Verdict {
+    /// The expert prefers the new policy to every archived one (false on an
+    /// empty archive: there is nothing to beat).
+    pub fn beats_all(&self) -> bool {
+        !self.against.is_empty() && self.against.iter().all(|&o| o == Ordering::Greater)
+    }
+
+    /// The expert prefers the new policy to the one shown just before.
+    pub fn beats_previous(&self) -> bool {
+        self.against.last() == Some(&Ordering::Greater)
+    }
+}
+
+/// Π_t: every shown policy, in call order.
+#[derive(Debug, Clone, Default)]
+pub struct Archive {
+    items: Vec<Archived>,
+}
+
+impl Archive {
+    /// The archived policies.
+    pub fn items(&self) -> &[Archived] {
+        &self.items
+    }
+
+    /// Number of archived policies.
+    pub fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    /// True when nothing was shown yet.
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    /// The expert ranks `outcome` against every archived policy.
+    pub fn judge(&self, expert: &Expert, outcome: &Outcome) -> Verdict {
+        Verdict { against: self.items.iter().map(|a| expert.compare(outcome, &a.outcome)).collect() }
+    }
+
+    /// Add a shown policy.
+    pub fn push(&mut self, item: Archived) {
+        self.items.push(item);
+    }
+
+    /// Index of the archive's best policy by the expert: the first one no
+    /// later policy beats strictly (ties keep the earlier).
+    pub fn best(&self, expert: &Expert) -> Option<usize> {
+        let mut best = None;
+        for (i, item) in self.items.iter().enumerate() {
+            match best {
+                None => best = Some(i),
+                Some(b) => {
+                    if expert.compare(&item.outcome, &self.items[b].outcome) == Ordering::Greater {
+                        best = Some(i);
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// Best true return so far (for the reported curve).
+    pub fn best_true_return(&self) -> f64 {
+        self.items.iter().map(|a| a.true_return).fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// Build an [`Archived`] from a demonstration.
+pub fn archived(call: usize, theta: &[f64], demo: &Demonstration, mu: Vec<Mu>) -> Archived {
+    Archived {
+        call,
+        theta: theta.to_vec(),
+        episode: demo.episode,
+        mu,
+        true_return: demo.outcome.true_return(),
+        outcome: demo.outcome,
+    }
+}
+
+/// Concatenate the robots' μ's into one feature vector for the RankSVM.
+///
+/// Robot a's state i goes to index `i·N + a` (interleaved rather than
+/// end-to-end): each robot's table grows on its own, and interleaving keeps
+/// every index fixed as they grow, so the zero padding of SPEC §3 still
+/// holds for the concatenation. J = ⟨w, μ⟩ = Σ_a ⟨w_a, μ_a⟩ with
+/// w_a = (w[a], w[N+a], w[2N+a], …) — see [`weight_slices`].
+pub fn interleave(mus: &[Mu]) -> Mu {
+    let n = mus.len() as u32;
+    let mut entries: Vec<(u32, f64)> = mus
+        .iter()
+        .enumerate()
+        .flat_map(|(a, mu)| mu.entries.iter().map(move |&(i, v)| (i * n + a as u32, v)))
+        .collect();
+    entries.sort_by_key(|&(i, _)| i);
+    Mu { entries }
+}
+
+/// Split a weight vector of interleaved features into the robots' slices.
+pub fn weight_slices(w: &[f64], robots: usize) -> Vec<Vec<f64>> {
+    (0..robots).map(|a| w.iter().skip(a).step_by(robots).copied().collect()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interleaving_keeps_j_as_sum_of_slices() {
+        let m0 = Mu::from_dense(&[0.5, 0.0, 0.5]);
+        let m1 = Mu::from_dense(&[0.25, 0.75]);
+        let cat = interleave(&[m0.clone(), m1.clone()]);
+        let w: Vec<f64> = (0..8).map(|k| k as f64 * 0.1 - 0.3).collect();
+        let s = weight_slices(&w, 2);
+        let direct = cat.dot(&w);
+        let split = m0.dot(&s[0]) + m1.dot(&s[1]);
+        assert!((direct - split).abs() < 1e-12);
+    }
+
+    #[test]
+    fn best_keeps_earliest_among_ties() {
+        use crate::expert::MAZE_TIE;
+        let mut a = Archive::default();
+        for (call, d) in [(1, 300.0), (2, 100.0), (3, 90.0)] {
+            a.push(Archived {
+                call,
+                theta: vec![],
+                episode: 0,
+                mu: vec![],
+                outcome: Outcome::Reach { arrival: None, min_distance: d, horizon: 2000 },
+                true_return: -d,
+            });
+        }
+        assert_eq!(a.best(&MAZE_TIE), Some(1));
+    }
+}

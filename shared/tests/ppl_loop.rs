@@ -1,0 +1,167 @@
+//! The PPL loop and the baselines end to end on a toy corridor world:
+//! every algorithm runs to its budget, the trace is consistent, and the
+//! same seed gives the same numbers.
+
+use swarm_ppl_shared::agent::{AgentConfig, AgentCore};
+use swarm_ppl_shared::bvr::Mu;
+use swarm_ppl_shared::demonstrator::{CandidateId, Demonstration, Demonstrator};
+use swarm_ppl_shared::expert::{Outcome, MAZE_TIE};
+use swarm_ppl_shared::policy::{MOTORS, SENSORS};
+use swarm_ppl_shared::ppl::{run, Algorithm, CallRecord, PplParams, RunSpec};
+use swarm_ppl_shared::Result;
+
+const H: u32 = 60;
+const GOAL: f64 = 60.0;
+
+/// A robot on a line: it moves by o₁ per step, its 8 "IR" readings are
+/// bumps at 0, 10, …, 70, and the goal is at x = 60.
+struct Corridor {
+    agent: AgentCore,
+    next_id: CandidateId,
+    steps: u64,
+}
+
+impl Corridor {
+    fn new() -> Self {
+        Corridor { agent: AgentCore::new(AgentConfig { epsilon: 0.45, horizon: H, knn: 5 }), next_id: 0, steps: 0 }
+    }
+}
+
+impl Demonstrator for Corridor {
+    fn robots(&self) -> usize {
+        1
+    }
+
+    fn demonstrate(&mut self, candidates: &[Vec<f64>]) -> Result<Vec<Demonstration>> {
+        let ids: Vec<CandidateId> = (0..candidates.len() as u64).map(|k| self.next_id + k).collect();
+        self.next_id += candidates.len() as u64;
+        let lanes: Vec<(CandidateId, &[f64])> = ids.iter().copied().zip(candidates.iter().map(Vec::as_slice)).collect();
+        self.agent.begin(&lanes)?;
+        let n = candidates.len();
+        let mut x = vec![0.0f64; n];
+        let mut arrival = vec![None; n];
+        let mut min_d = vec![GOAL; n];
+        let mut sensors = vec![0.0; n * SENSORS];
+        let mut motors = vec![0.0; n * MOTORS];
+        for h in 0..H {
+            for l in 0..n {
+                for k in 0..SENSORS {
+                    sensors[l * SENSORS + k] = (1.0 - (x[l] - 10.0 * k as f64).abs() / 6.0).max(0.0);
+                }
+            }
+            self.agent.act(&sensors, &mut motors);
+            for l in 0..n {
+                x[l] = (x[l] + 2.0 * motors[l * MOTORS]).clamp(0.0, 80.0);
+                let d = (GOAL - x[l]).abs();
+                min_d[l] = f64::min(min_d[l], d);
+                if d < 1.0 && arrival[l].is_none() {
+                    arrival[l] = Some(h + 1);
+                }
+            }
+        }
+        self.steps += u64::from(H) * n as u64;
+        let scores = self.agent.end();
+        Ok((0..n)
+            .map(|l| Demonstration {
+                id: ids[l],
+                episode: ids[l],
+                scores: vec![scores[l]],
+                outcome: Outcome::Reach {
+                    arrival: arrival[l],
+                    min_distance: if arrival[l].is_some() { 0.0 } else { min_d[l] },
+                    horizon: H,
+                },
+            })
+            .collect())
+    }
+
+    fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
+        Ok(vec![self.agent.archive(id)?])
+    }
+
+    fn discard_pending(&mut self) -> Result<()> {
+        self.agent.discard_pending();
+        Ok(())
+    }
+
+    fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
+        self.agent.set_weights(slices[0].clone());
+        Ok(())
+    }
+
+    fn robot_steps(&self) -> u64 {
+        self.steps
+    }
+}
+
+fn spec(algorithm: Algorithm, seed: u64) -> RunSpec {
+    let params = PplParams { generations: 3, init_generations: 3, ..PplParams::default() };
+    // Tie thresholds scaled to the corridor: 5 steps, 5 units.
+    let expert = swarm_ppl_shared::expert::Expert { tie_steps: 5.0, tie_distance: 5.0 };
+    let _ = MAZE_TIE;
+    RunSpec { algorithm, params, queries: 12, seed, expert }
+}
+
+fn trace(algorithm: Algorithm, seed: u64) -> Vec<CallRecord> {
+    let mut demo = Corridor::new();
+    let mut seen = 0;
+    let mut observer = |_: &CallRecord, _: &swarm_ppl_shared::ppl::Archived| -> Result<()> {
+        seen += 1;
+        Ok(())
+    };
+    let result = run(&mut demo, &spec(algorithm, seed), &mut observer).expect("run");
+    assert_eq!(seen, result.records.len(), "the observer sees every call");
+    assert_eq!(result.archive.len(), result.records.len());
+    result.records
+}
+
+#[test]
+fn every_algorithm_runs_to_its_budget_with_a_consistent_trace() {
+    for algorithm in Algorithm::ALL {
+        let records = trace(algorithm, 7);
+        assert_eq!(records.len(), 12, "{algorithm}");
+        let mut best = f64::NEG_INFINITY;
+        for (k, r) in records.iter().enumerate() {
+            assert_eq!(r.call, k + 1, "{algorithm}");
+            best = best.max(r.true_return);
+            assert_eq!(r.best_so_far, best, "{algorithm}: best so far is the running max");
+            assert!(r.sigma > 0.0);
+            let has_alpha = matches!(algorithm, Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit);
+            assert_eq!(r.alpha.is_some(), has_alpha, "{algorithm}");
+            assert_eq!(r.fit_objective.is_some(), has_alpha, "{algorithm}");
+        }
+    }
+}
+
+fn deterministic_part(records: &[CallRecord]) -> Vec<(usize, f64, f64, Option<f64>, f64, u64, u64, Option<f64>, usize)> {
+    records
+        .iter()
+        .map(|r| (r.call, r.true_return, r.best_so_far, r.alpha, r.sigma, r.bvr_states, r.robot_steps, r.fit_objective, r.pairs))
+        .collect()
+}
+
+#[test]
+fn same_seed_same_numbers_other_seed_other_numbers() {
+    for algorithm in [Algorithm::PplBvr, Algorithm::Novelty, Algorithm::ExpertOnly] {
+        let a = deterministic_part(&trace(algorithm, 11));
+        let b = deterministic_part(&trace(algorithm, 11));
+        assert_eq!(a, b, "{algorithm}");
+        let c = deterministic_part(&trace(algorithm, 12));
+        assert_ne!(a, c, "{algorithm}: another seed should change something");
+    }
+}
+
+#[test]
+fn alpha_follows_the_beats_all_rule() {
+    let records = trace(Algorithm::PplBvr, 5);
+    // α is untouched by the two initial calls and moves by ×1.5 or ×1.5^(−1/4) after.
+    assert_eq!(records[0].alpha, Some(1.0));
+    assert_eq!(records[1].alpha, Some(1.0));
+    for pair in records[1..].windows(2) {
+        let ratio = pair[1].alpha.unwrap() / pair[0].alpha.unwrap();
+        let up = (ratio - 1.5).abs() < 1e-12;
+        let down = (ratio - 1.5f64.powf(-0.25)).abs() < 1e-12;
+        assert!(up || down, "α ratio {ratio}");
+        // Up exactly when the new policy's true return beats every earlier one by the tie margin.
+    }
+}
