@@ -38,6 +38,10 @@ pub enum Command {
     Scenario(ScenarioCommand),
     /// Draw an arena (and a run's best trajectories) to SVG or PNG.
     Render(commands::render::RenderArgs),
+    /// Every (algorithm, run) pair of a scenario, J at a time; resumable.
+    Sweep(commands::sweep::SweepArgs),
+    /// Curves and summary.csv of a sweep directory.
+    Plot(commands::plot::PlotArgs),
 }
 
 /// `swarm-ppl rank …`

@@ -9,6 +9,7 @@ pub mod cli;
 pub mod commands;
 pub mod demonstrator;
 pub mod logging;
+pub mod plotting;
 pub mod results;
 pub mod shutdown;
 pub mod transport;
@@ -32,6 +33,8 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Enumerate(args)) => commands::riverswim::enumerate(&args),
         Some(Command::Scenario(ScenarioCommand::Check(args))) => commands::scenario::check(&args),
         Some(Command::Render(args)) => commands::render::render(&args),
+        Some(Command::Sweep(args)) => commands::sweep::execute(&args, &shutdown),
+        Some(Command::Plot(args)) => commands::plot::execute(&args),
     }
 }
 
@@ -48,6 +51,7 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
         queries: DEFAULT_QUERIES,
         dir: dir.clone(),
         transport: TransportKind::Processes,
+        calls: None,
     };
     eprintln!(
         "swarm-ppl: PPL_BvR on the two-robot task ({} expert calls, one robot-agent process per robot)",

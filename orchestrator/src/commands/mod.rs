@@ -1,10 +1,12 @@
 //! One module per subcommand.
 
+pub mod plot;
 pub mod rank;
 pub mod render;
 pub mod riverswim;
 pub mod run;
 pub mod run_args;
 pub mod scenario;
+pub mod sweep;
 
 pub use run_args::RunArgs;

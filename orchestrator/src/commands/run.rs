@@ -74,6 +74,8 @@ pub struct RunRequest<'a> {
     pub dir: PathBuf,
     /// Transport to the agents.
     pub transport: TransportKind,
+    /// Counts expert calls as they happen (sweep progress), if given.
+    pub calls: Option<std::sync::Arc<std::sync::atomic::AtomicU64>>,
 }
 
 /// Seed of run `index` of a batch started with `seed` (a single run uses
@@ -142,6 +144,9 @@ fn drive<A: Agents>(mut demo: WorldDemonstrator<A>, req: &RunRequest<'_>, shutdo
             pairs = r.pairs,
             "expert call"
         );
+        if let Some(calls) = &req.calls {
+            calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
         files.record(r, shown).map_err(|e| swarm_ppl_shared::Error::new(swarm_ppl_shared::ErrorKind::Io, format!("{e:#}")))?;
         if shutdown.is_requested() {
             return Err(swarm_ppl_shared::Error::input(format!(

@@ -67,6 +67,7 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
             queries: args.queries,
             dir,
             transport: args.transport(),
+            calls: None,
         };
         let summary = run_one(&req, shutdown)?;
         println!("{}", serde_json::to_string(&serde_json::json!({ "dir": req.dir, "summary": summary }))?);

@@ -1,0 +1,220 @@
+//! `swarm-ppl sweep SCENARIO`: every (algorithm, run) pair, J at a time.
+//!
+//! Run r of every algorithm uses the same seed (common random numbers),
+//! derived from `--seed`. Each run is written into `ALG/run-XXX.partial/`
+//! and renamed to `ALG/run-XXX/` when it finishes, so a finished run is
+//! whole by construction; a sweep started again with the same command skips
+//! finished runs and redoes unfinished ones — the results are identical to
+//! an uninterrupted sweep because each run depends on its seed alone.
+
+use super::run::{load_scenario, parse_algorithm, run_one, run_seed, RunRequest, TransportKind};
+use crate::results::create_dir;
+use crate::shutdown::Shutdown;
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+use swarm_ppl_shared::ppl::Algorithm;
+
+/// Arguments of `sweep`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SweepArgs {
+    /// A scenario TOML file.
+    pub scenario: PathBuf,
+    /// Comma-separated algorithms.
+    #[arg(long, default_value = "ppl-bvr,ppl-param,expert-only,novelty,ppl-noinit")]
+    pub algorithms: String,
+    /// Runs per algorithm.
+    #[arg(long, default_value_t = 41)]
+    pub runs: usize,
+    /// Expert calls per run.
+    #[arg(long, default_value_t = 40)]
+    pub queries: usize,
+    /// The sweep's seed; run r's seed derives from it.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Runs at once (default: the number of online cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Agents as threads in this process instead of robot-agent processes.
+    #[arg(long)]
+    pub in_process: bool,
+    /// The transport explicitly (overrides --in-process).
+    #[arg(long, value_enum)]
+    pub transport: Option<TransportKind>,
+    /// Robots (swarm scenarios).
+    #[arg(long)]
+    pub robots: Option<usize>,
+}
+
+/// One (algorithm, run) job.
+#[derive(Debug, Clone)]
+struct Job {
+    algorithm: Algorithm,
+    index: usize,
+    dir: PathBuf,
+}
+
+/// Directory of run `index` of `algorithm` under `out`.
+pub fn run_dir(out: &Path, algorithm: Algorithm, index: usize) -> PathBuf {
+    out.join(algorithm.name()).join(format!("run-{index:03}"))
+}
+
+fn partial(dir: &Path) -> PathBuf {
+    let mut s = dir.as_os_str().to_owned();
+    s.push(".partial");
+    PathBuf::from(s)
+}
+
+/// Online cores (SPEC §10: `sysconf`, not the affinity mask).
+pub fn online_cores() -> usize {
+    // SAFETY: sysconf has no preconditions.
+    let n = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_ONLN) };
+    if n > 0 {
+        n as usize
+    } else {
+        1
+    }
+}
+
+/// Execute `sweep`.
+pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
+    let algorithms: Vec<Algorithm> =
+        args.algorithms.split(',').map(|s| parse_algorithm(s.trim())).collect::<Result<_>>()?;
+    let loaded = load_scenario(Some(&args.scenario), args.robots)?;
+    let transport = match (args.transport, args.in_process) {
+        (Some(t), _) => t,
+        (None, true) => TransportKind::Threads,
+        (None, false) => TransportKind::Processes,
+    };
+    create_dir(&args.out)?;
+    crate::results::write_atomic(
+        &args.out.join("sweep.json"),
+        serde_json::to_string_pretty(&serde_json::json!({
+            "scenario": args.scenario, "algorithms": algorithms.iter().map(|a| a.name()).collect::<Vec<_>>(),
+            "runs": args.runs, "queries": args.queries, "seed": args.seed, "robots": args.robots,
+        }))?
+        .as_bytes(),
+    )?;
+    let mut jobs = Vec::new();
+    let mut skipped = 0;
+    for &algorithm in &algorithms {
+        for index in 0..args.runs {
+            let dir = run_dir(&args.out, algorithm, index);
+            if dir.join("summary.json").is_file() {
+                skipped += 1;
+                continue;
+            }
+            let stale = partial(&dir);
+            if stale.exists() {
+                std::fs::remove_dir_all(&stale).with_context(|| format!("removing the unfinished run {}", stale.display()))?;
+            }
+            jobs.push(Job { algorithm, index, dir });
+        }
+    }
+    let total = jobs.len();
+    let workers = args.jobs.unwrap_or_else(online_cores).clamp(1, total.max(1));
+    tracing::info!(total, skipped, workers, "sweep starting");
+    let progress = Progress::new(total as u64, skipped);
+    let queue = Mutex::new(jobs.into_iter());
+    let first_error: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    let stop = shutdown.clone();
+    std::thread::scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|| loop {
+                if stop.is_requested() {
+                    return;
+                }
+                let Some(job) = queue.lock().expect("queue").next() else { return };
+                let req = RunRequest {
+                    loaded: &loaded,
+                    algorithm: job.algorithm,
+                    seed: run_seed(args.seed, job.index, args.runs),
+                    queries: args.queries,
+                    dir: partial(&job.dir),
+                    transport,
+                    calls: Some(progress.calls.clone()),
+                };
+                let outcome = run_one(&req, &stop).and_then(|_| {
+                    std::fs::rename(&req.dir, &job.dir)
+                        .with_context(|| format!("moving {} to {}", req.dir.display(), job.dir.display()))
+                });
+                match outcome {
+                    Ok(()) => progress.run_done(&job),
+                    Err(e) => {
+                        let e = e.context(format!("{} run {} ({})", job.algorithm, job.index, job.dir.display()));
+                        first_error.lock().expect("error slot").get_or_insert(e);
+                        stop.request();
+                        return;
+                    }
+                }
+            });
+        }
+    });
+    progress.finish();
+    if let Some(e) = first_error.into_inner().expect("error slot") {
+        return Err(e.context("the sweep stopped; finished runs are kept — run the same command again to resume"));
+    }
+    if shutdown.is_requested() {
+        anyhow::bail!("interrupted; finished runs are kept — run the same command again to resume");
+    }
+    println!("{}", serde_json::json!({ "out": args.out, "runs_done": total, "runs_skipped": skipped }));
+    Ok(())
+}
+
+/// Progress: a bar on a terminal, plain log lines otherwise.
+struct Progress {
+    bar: Option<ProgressBar>,
+    calls: Arc<AtomicU64>,
+    done: AtomicUsize,
+    total: u64,
+    started: Instant,
+}
+
+impl Progress {
+    fn new(total: u64, skipped: usize) -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = ProgressBar::new(total);
+            bar.set_style(
+                ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {msg}  ETA {eta}")
+                    .expect("a valid template"),
+            );
+            bar
+        });
+        if skipped > 0 {
+            tracing::info!(skipped, "resuming: finished runs are skipped");
+        }
+        Progress { bar, calls: Arc::new(AtomicU64::new(0)), done: AtomicUsize::new(0), total, started: Instant::now() }
+    }
+
+    fn run_done(&self, job: &Job) {
+        let done = self.done.fetch_add(1, Ordering::SeqCst) + 1;
+        let rate = self.calls.load(Ordering::SeqCst) as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
+        match &self.bar {
+            Some(bar) => {
+                bar.set_message(format!("{rate:.1} expert calls/s"));
+                bar.inc(1);
+            }
+            None => tracing::info!(
+                done,
+                total = self.total,
+                algorithm = %job.algorithm,
+                run = job.index,
+                calls_per_s = format!("{rate:.2}"),
+                "run finished"
+            ),
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish();
+        }
+    }
+}

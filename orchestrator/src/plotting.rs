@@ -1,0 +1,62 @@
+//! What every picture shares: choosing SVG or PNG from the file name, and
+//! the font PNG text needs.
+
+use anyhow::{bail, Result};
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// Output format of a picture, from its extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImageFormat {
+    /// Vector (text as SVG text: no font file needed).
+    Svg,
+    /// Bitmap (text drawn with a TTF found on the system).
+    Png,
+}
+
+/// The format `path` asks for, or an error naming the accepted ones.
+pub fn format_of(path: &Path) -> Result<ImageFormat> {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("svg") => Ok(ImageFormat::Svg),
+        Some("png") => Ok(ImageFormat::Png),
+        _ => bail!("{}: unknown picture format; accepted: .svg, .png", path.display()),
+    }
+}
+
+/// Fonts tried for PNG text, in order.
+const FONT_CANDIDATES: &[&str] = &[
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+];
+
+/// Register a system TTF as plotters' "sans-serif" (once). Returns false
+/// when none is found: PNGs are then drawn without text.
+pub fn ensure_font() -> bool {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    *REGISTERED.get_or_init(|| {
+        for path in FONT_CANDIDATES {
+            if let Ok(bytes) = std::fs::read(path) {
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                if plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes).is_ok() {
+                    return true;
+                }
+            }
+        }
+        tracing::warn!("no TTF font found (install fonts-dejavu-core): PNG pictures will have no text");
+        false
+    })
+}
+
+/// Whether text can be drawn in `format`.
+pub fn text_available(format: ImageFormat) -> bool {
+    match format {
+        ImageFormat::Svg => true,
+        ImageFormat::Png => ensure_font(),
+    }
+}
+
+/// Turn a plotters error into anyhow.
+pub fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow::anyhow!("drawing failed: {e:?}")
+}
