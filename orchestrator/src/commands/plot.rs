@@ -79,6 +79,16 @@ fn read_run(dir: &Path) -> Result<Trace> {
     Ok(trace)
 }
 
+/// Mean and sample standard deviation of `v` (NaN, NaN when empty).
+pub fn mean_and_sd(v: &[f64]) -> (f64, f64) {
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    let var = if v.len() > 1 { v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64 } else { 0.0 };
+    (m, var.sqrt())
+}
+
 /// Mean and standard deviation across runs, per call (runs shorter than
 /// the longest are left out of the later calls).
 pub fn mean_sd(series: &[&[f64]]) -> Vec<(f64, f64)> {
@@ -86,12 +96,7 @@ pub fn mean_sd(series: &[&[f64]]) -> Vec<(f64, f64)> {
     (0..len)
         .map(|k| {
             let v: Vec<f64> = series.iter().filter_map(|s| s.get(k).copied()).filter(|x| x.is_finite()).collect();
-            if v.is_empty() {
-                return (f64::NAN, f64::NAN);
-            }
-            let m = v.iter().sum::<f64>() / v.len() as f64;
-            let var = if v.len() > 1 { v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64 } else { 0.0 };
-            (m, var.sqrt())
+            mean_and_sd(&v)
         })
         .collect()
 }
@@ -138,8 +143,7 @@ pub fn summary_csv(sweep: &BTreeMap<String, Vec<Trace>>) -> String {
     let eo = curves.get("expert-only");
     for (name, runs) in sweep {
         let goals: Vec<f64> = runs.iter().filter_map(|t| t.calls_to_goal.map(|c| c as f64)).collect();
-        let (gm, gs) = mean_sd(&[goals.as_slice()]).first().copied().unwrap_or((f64::NAN, f64::NAN));
-        let (gm, gs) = if goals.is_empty() { (f64::NAN, f64::NAN) } else { stats(&goals).unwrap_or((gm, gs)) };
+        let (gm, gs) = mean_and_sd(&goals);
         out.push_str(&format!("{name},{},{},{},{}", runs.len(), goals.len(), fmt(gm), fmt(gs)));
         let curve = &curves[name.as_str()];
         for k in REPORT_CALLS {
@@ -159,14 +163,6 @@ pub fn summary_csv(sweep: &BTreeMap<String, Vec<Trace>>) -> String {
         out.push_str(&format!(",{},{}\n", fmt(level), fmt(speedup)));
     }
     out
-}
-
-fn stats(v: &[f64]) -> Option<(f64, f64)> {
-    mean_sd(&v.iter().map(std::slice::from_ref).collect::<Vec<_>>()).into_iter().next().map(|_| {
-        let m = v.iter().sum::<f64>() / v.len() as f64;
-        let sd = if v.len() > 1 { (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt() } else { 0.0 };
-        (m, sd)
-    })
 }
 
 fn fmt(x: f64) -> String {
