@@ -1,0 +1,95 @@
+//! A sweep killed at any moment and started again with the same command
+//! resumes, and ends with the same results as an uninterrupted sweep.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn swarm_ppl() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
+}
+
+fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+fn sweep_command(out: &Path) -> Command {
+    let mut cmd = swarm_ppl();
+    cmd.arg("sweep")
+        .arg(repo_root().join("scenarios/maze.toml"))
+        .args(["--algorithms", "expert-only,ppl-noinit", "--runs", "3", "--queries", "4", "--seed", "5"])
+        .args(["--jobs", "2", "--transport", "local", "--out"])
+        .arg(out)
+        .env("RUST_LOG", "warn")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+    cmd
+}
+
+/// Every deterministic file of a sweep, by relative path.
+fn deterministic_files(out: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files = Vec::new();
+    for alg in ["expert-only", "ppl-noinit"] {
+        for run in 0..3 {
+            for name in ["calls.csv", "archive.jsonl", "run.json"] {
+                let rel = format!("{alg}/run-{run:03}/{name}");
+                let bytes = std::fs::read(out.join(&rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+                files.push((rel, bytes));
+            }
+        }
+    }
+    files
+}
+
+fn finished_runs(out: &Path) -> usize {
+    ["expert-only", "ppl-noinit"]
+        .iter()
+        .flat_map(|alg| (0..3).map(move |r| out.join(format!("{alg}/run-{r:03}/summary.json"))))
+        .filter(|p| p.is_file())
+        .count()
+}
+
+#[test]
+fn killed_sweep_resumes_to_identical_results() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (whole, killed) = (tmp.path().join("whole"), tmp.path().join("killed"));
+    assert!(sweep_command(&whole).status().unwrap().success());
+    assert_eq!(finished_runs(&whole), 6);
+
+    // Kill the second sweep once some but not all runs have finished.
+    let mut child = sweep_command(&killed).spawn().unwrap();
+    let deadline = Instant::now() + Duration::from_secs(300);
+    while finished_runs(&killed) < 2 && Instant::now() < deadline {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    let after_kill = finished_runs(&killed);
+    assert!(after_kill < 6 || child.try_wait().is_ok(), "the sweep was interrupted or had finished");
+
+    assert!(sweep_command(&killed).status().unwrap().success(), "the resumed sweep succeeds");
+    assert_eq!(finished_runs(&killed), 6);
+    assert_eq!(deterministic_files(&whole), deterministic_files(&killed));
+    // No partial directories are left behind.
+    for alg in ["expert-only", "ppl-noinit"] {
+        for entry in std::fs::read_dir(killed.join(alg)).unwrap() {
+            let name = entry.unwrap().file_name().to_string_lossy().to_string();
+            assert!(!name.ends_with(".partial"), "{alg}/{name} left behind");
+        }
+    }
+}
+
+#[test]
+fn unwritable_out_is_a_clear_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("not-a-dir");
+    std::fs::write(&file, b"x").unwrap();
+    let out = sweep_command(&file.join("sub")).stderr(Stdio::piped()).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("not-a-dir"), "the error names the path: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
