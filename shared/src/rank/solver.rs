@@ -1,0 +1,303 @@
+//! Dual coordinate descent for problem (P) (Hsieh, Chang, Lin, Keerthi,
+//! Sundararajan, ICML 2008: the L1-loss linear SVM without bias, on the
+//! pair differences d_p = f[p] − f[o]).
+//!
+//! The dual is min ½ αᵀQα − Σα over 0 ≤ α ≤ C_eff with Q_pq = ⟨d_p, d_q⟩ and
+//! w = Σ α_p d_p. One coordinate step is exact: α_p ← clip(α_p − G_p/Q_pp)
+//! with G_p = ⟨w, d_p⟩ − 1, then w += Δα_p·d_p; d_p is never stored, its
+//! two (sparse) features are used instead, so memory stays O(items + pairs).
+//! Pairs whose α sits at a bound with a gradient pushing it outward are
+//! shrunk away (Hsieh's §3.2) until the rest converges.
+//!
+//! Stopping is not a heuristic: after every pass w is recomputed from α and
+//! the duality gap P(w) − D(α), an upper bound on P(w) − P*, is compared
+//! with `tolerance · P(w)`.
+
+use super::{effective_c, RankModel, RankParams, RankProblem};
+use crate::bvr::Mu;
+use crate::rng::Rng;
+use crate::{Error, ErrorKind, Result};
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+
+/// Passes over the pairs before [`fit`] gives up. DCD converges linearly;
+/// PPL-sized problems (SPEC §4: ≤ 1000 dims, ≤ ~50k pairs) need tens to
+/// hundreds of passes to reach the default tolerance.
+pub const MAX_EPOCHS: usize = 100_000;
+
+/// Seed of the stream that shuffles the pairs each pass (SPEC §11: all
+/// randomness from seeded ChaCha). The optimum does not depend on it; only
+/// the path to it does, so it is fixed rather than taken from a run seed.
+const PERMUTATION_SEED: u64 = 0x5241_4e4b_5356_4d31; // "RANKSVM1"
+
+/// Spread of the projected gradient over the active pairs below which the
+/// shrunk problem counts as converged and every pair is brought back. It
+/// is divided by 10 whenever the full problem reaches it without the gap
+/// being small enough.
+const INITIAL_PG_SPREAD: f64 = 1e-1;
+
+/// Solve problem (P) under `params`, starting from `warm`'s dual variables
+/// if given (new pairs start at 0).
+///
+/// A warm start is valid for any problem: dual variables are only a
+/// starting point, clipped into the new box [0, C_eff] (scaled by the ratio
+/// of the C_eff's first, so pairs at the bound stay there when C_eff
+/// changes, e.g. under `dlib`). It speeds things up when the new problem's
+/// pairs extend the old ones as a prefix — what
+/// [`RankProblem::push_ranked`] does; `dims` may grow.
+///
+/// Errors: [`ErrorKind::Input`] for an invalid problem or parameters,
+/// [`ErrorKind::Numeric`] if the gap is still too large after
+/// [`MAX_EPOCHS`] passes.
+pub fn fit(
+    problem: &RankProblem,
+    params: &RankParams,
+    warm: Option<&RankModel>,
+) -> Result<RankModel> {
+    params.validate()?;
+    problem.validate()?;
+    let c = effective_c(params, problem);
+    let mut dcd = Dcd::new(problem, c, warm);
+    let epochs = dcd.run(params.tolerance)?;
+    let cert = dcd.certificate;
+    Ok(RankModel {
+        w: dcd.w,
+        objective: cert.primal,
+        iterations: epochs,
+        alpha: dcd.alpha,
+        c_effective: c,
+        gap: cert.gap(),
+    })
+}
+
+/// Primal and dual objectives at the current α and w = w(α).
+#[derive(Debug, Clone, Copy)]
+struct Certificate {
+    primal: f64,
+    dual: f64,
+}
+
+impl Certificate {
+    /// P(w) − D(α) ≥ P(w) − P*; rounding may make it slightly negative.
+    fn gap(&self) -> f64 {
+        (self.primal - self.dual).max(0.0)
+    }
+
+    fn within(&self, tolerance: f64) -> bool {
+        self.gap() <= tolerance * self.primal
+    }
+}
+
+/// The solver's state.
+struct Dcd<'a> {
+    features: &'a [Mu],
+    pairs: &'a [(usize, usize)],
+    c: f64,
+    /// Q_pp = ‖d_p‖².
+    q_diag: Vec<f64>,
+    alpha: Vec<f64>,
+    /// w = Σ α_p d_p, updated step by step, recomputed after each pass.
+    w: Vec<f64>,
+    certificate: Certificate,
+}
+
+impl<'a> Dcd<'a> {
+    fn new(problem: &'a RankProblem, c: f64, warm: Option<&RankModel>) -> Self {
+        let pairs = &problem.pairs[..];
+        let mut alpha = vec![0.0; pairs.len()];
+        if let Some(warm) = warm {
+            let scale = if warm.c_effective.is_finite() && warm.c_effective > 0.0 {
+                c / warm.c_effective
+            } else {
+                1.0
+            };
+            for (a, &old) in alpha.iter_mut().zip(&warm.alpha) {
+                let scaled = old * scale;
+                // NaN fails both comparisons of clamp's input; keep it out.
+                *a = if scaled.is_nan() {
+                    0.0
+                } else {
+                    scaled.clamp(0.0, c)
+                };
+            }
+        }
+        let mut dcd = Dcd {
+            features: &problem.features,
+            pairs,
+            c,
+            q_diag: diagonal(&problem.features, pairs, problem.dims),
+            alpha,
+            w: vec![0.0; problem.dims],
+            certificate: Certificate {
+                primal: 0.0,
+                dual: 0.0,
+            },
+        };
+        dcd.certify();
+        dcd
+    }
+
+    /// Passes until the gap is within `tolerance`; returns their number.
+    fn run(&mut self, tolerance: f64) -> Result<usize> {
+        let m = self.pairs.len();
+        let mut active: Vec<usize> = (0..m).collect();
+        let mut rng = Rng::seed_from_u64(PERMUTATION_SEED);
+        // Shrinking thresholds from the previous pass (Hsieh's M̄, m̄).
+        let (mut upper, mut lower) = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut spread_goal = INITIAL_PG_SPREAD;
+        let mut epochs = 0;
+        while !self.certificate.within(tolerance) {
+            if epochs == MAX_EPOCHS {
+                return Err(self.not_converged(tolerance, epochs));
+            }
+            epochs += 1;
+            active.shuffle(&mut rng);
+            let (pg_max, pg_min) = self.pass(&mut active, upper, lower);
+            self.certify();
+            if self.certificate.within(tolerance) {
+                break;
+            }
+            if pg_max - pg_min < spread_goal || active.is_empty() {
+                if active.len() < m {
+                    active = (0..m).collect();
+                    (upper, lower) = (f64::INFINITY, f64::NEG_INFINITY);
+                    continue;
+                }
+                spread_goal *= 0.1;
+            }
+            upper = if pg_max > 0.0 { pg_max } else { f64::INFINITY };
+            lower = if pg_min < 0.0 {
+                pg_min
+            } else {
+                f64::NEG_INFINITY
+            };
+        }
+        Ok(epochs)
+    }
+
+    /// One pass of coordinate steps over `active`, dropping the pairs that
+    /// shrinking rules out; returns the max and min projected gradient.
+    fn pass(&mut self, active: &mut Vec<usize>, upper: f64, lower: f64) -> (f64, f64) {
+        let c = self.c;
+        let (mut pg_max, mut pg_min) = (f64::NEG_INFINITY, f64::INFINITY);
+        let mut s = 0;
+        while s < active.len() {
+            let i = active[s];
+            let (p, o) = self.pairs[i];
+            let g = self.features[p].dot(&self.w) - self.features[o].dot(&self.w) - 1.0;
+            let a = self.alpha[i];
+            let pg = if a <= 0.0 {
+                if g > upper {
+                    active.swap_remove(s);
+                    continue;
+                }
+                g.min(0.0)
+            } else if a >= c {
+                if g < lower {
+                    active.swap_remove(s);
+                    continue;
+                }
+                g.max(0.0)
+            } else {
+                g
+            };
+            pg_max = pg_max.max(pg);
+            pg_min = pg_min.min(pg);
+            if pg != 0.0 {
+                let q = self.q_diag[i];
+                // Q_pp = 0 (identical features): the dual term is −α, so α = C.
+                let new = if q > 0.0 {
+                    (a - g / q).clamp(0.0, c)
+                } else {
+                    c
+                };
+                self.step(i, new);
+            }
+            s += 1;
+        }
+        (pg_max, pg_min)
+    }
+
+    /// α_i ← new, w += (new − α_i)·d_i. α_i is set, not incremented, so
+    /// that a clipped value sits exactly on its bound.
+    fn step(&mut self, i: usize, new: f64) {
+        let delta = new - self.alpha[i];
+        self.alpha[i] = new;
+        let (p, o) = self.pairs[i];
+        for &(j, v) in &self.features[p].entries {
+            self.w[j as usize] += delta * v;
+        }
+        for &(j, v) in &self.features[o].entries {
+            self.w[j as usize] -= delta * v;
+        }
+    }
+
+    /// Recompute w from α exactly (no drift from the steps), then the
+    /// primal and dual objectives.
+    fn certify(&mut self) {
+        let mut beta = vec![0.0; self.features.len()];
+        for (&(p, o), &a) in self.pairs.iter().zip(&self.alpha) {
+            beta[p] += a;
+            beta[o] -= a;
+        }
+        self.w.iter_mut().for_each(|x| *x = 0.0);
+        for (f, &b) in self.features.iter().zip(&beta) {
+            if b != 0.0 {
+                for &(j, v) in &f.entries {
+                    self.w[j as usize] += b * v;
+                }
+            }
+        }
+        let scores: Vec<f64> = self.features.iter().map(|f| f.dot(&self.w)).collect();
+        let hinge: f64 = self
+            .pairs
+            .iter()
+            .map(|&(p, o)| (1.0 - (scores[p] - scores[o])).max(0.0))
+            .sum();
+        let half_norm = 0.5 * self.w.iter().map(|x| x * x).sum::<f64>();
+        self.certificate = Certificate {
+            primal: half_norm + self.c * hinge,
+            dual: self.alpha.iter().sum::<f64>() - half_norm,
+        };
+    }
+
+    fn not_converged(&self, tolerance: f64, epochs: usize) -> Error {
+        let cert = self.certificate;
+        Error::new(
+            ErrorKind::Numeric,
+            format!(
+                "RankSVM did not reach relative gap {tolerance:e} in {epochs} passes \
+                 ({} pairs, objective {}, gap {:e})",
+                self.pairs.len(),
+                cert.primal,
+                cert.gap()
+            ),
+        )
+        .with_hint(
+            "loosen the tolerance, or rescale features that differ by many orders of magnitude",
+        )
+    }
+}
+
+/// ‖f[p] − f[o]‖² for every pair, by scattering into a dense scratch
+/// (exact for duplicate or unsorted entries, no cancellation).
+fn diagonal(features: &[Mu], pairs: &[(usize, usize)], dims: usize) -> Vec<f64> {
+    let mut scratch = vec![0.0; dims];
+    pairs
+        .iter()
+        .map(|&(p, o)| {
+            for &(j, v) in &features[p].entries {
+                scratch[j as usize] += v;
+            }
+            for &(j, v) in &features[o].entries {
+                scratch[j as usize] -= v;
+            }
+            let mut sq = 0.0;
+            for &(j, _) in features[p].entries.iter().chain(&features[o].entries) {
+                let x = std::mem::take(&mut scratch[j as usize]);
+                sq += x * x;
+            }
+            sq
+        })
+        .collect()
+}

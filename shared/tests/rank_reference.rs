@@ -1,0 +1,373 @@
+//! The RankSVM solver against independent oracles (SPEC §4): objectives
+//! agree to 1e-6 relative under every C convention.
+//!
+//! Two references, both dense and slow, sharing no code with the solver:
+//! - `exact_optimum`: enumerate, for ≤ 7 pairs, every assignment of the dual
+//!   variables to {0, C, free}; for the free ones solve the KKT equations
+//!   Q_FF α_F = 1 − C·Q_FU·1 by SVD. Every assignment gives some w, so
+//!   P(w) ≥ P*; the true assignment gives w* (any solution of the equations
+//!   does, since w is unique), so the minimum of P over them is P*.
+//! - `projected_gradient`: full-gradient projected steps of size 1/λ_max(Q)
+//!   on the dual, until its own duality gap is below 1e-12 relative.
+
+use nalgebra::{DMatrix, DVector};
+use proptest::prelude::*;
+use std::cmp::Ordering;
+use swarm_ppl_shared::bvr::Mu;
+use swarm_ppl_shared::rank::{
+    effective_c, fit, objective, svmlight, CConvention, RankModel, RankParams, RankProblem,
+};
+use swarm_ppl_shared::ErrorKind;
+
+const CONVENTIONS: [CConvention; 3] = [CConvention::Sum, CConvention::Svmrank, CConvention::Dlib];
+
+/// The pair differences as dense rows, m × dims.
+fn differences(problem: &RankProblem) -> DMatrix<f64> {
+    let dense: Vec<Vec<f64>> = problem
+        .features
+        .iter()
+        .map(|f| f.to_dense(problem.dims))
+        .collect();
+    DMatrix::from_fn(problem.pairs.len(), problem.dims, |r, j| {
+        let (p, o) = problem.pairs[r];
+        dense[p][j] - dense[o][j]
+    })
+}
+
+/// (P)'s objective, written out densely.
+fn primal(d: &DMatrix<f64>, w: &DVector<f64>, c: f64) -> f64 {
+    let margins = d * w;
+    0.5 * w.norm_squared() + c * margins.iter().map(|&m| (1.0 - m).max(0.0)).sum::<f64>()
+}
+
+/// P* by enumerating the dual's active sets (≤ 7 pairs: 3^7 assignments).
+fn exact_optimum(problem: &RankProblem, c: f64) -> f64 {
+    let d = differences(problem);
+    let m = d.nrows();
+    assert!(m <= 7, "enumeration is for tiny problems");
+    let q = &d * d.transpose();
+    let mut best = f64::INFINITY;
+    for code in 0..3usize.pow(m as u32) {
+        // state[i]: 0 → α = 0, 1 → α = C, 2 → free
+        let state: Vec<usize> = (0..m).map(|i| code / 3usize.pow(i as u32) % 3).collect();
+        let free: Vec<usize> = (0..m).filter(|&i| state[i] == 2).collect();
+        let upper: Vec<usize> = (0..m).filter(|&i| state[i] == 1).collect();
+        let mut alpha = DVector::zeros(m);
+        for &i in &upper {
+            alpha[i] = c;
+        }
+        if !free.is_empty() {
+            let qff = DMatrix::from_fn(free.len(), free.len(), |a, b| q[(free[a], free[b])]);
+            let rhs = DVector::from_fn(free.len(), |a, _| {
+                1.0 - c * upper.iter().map(|&u| q[(free[a], u)]).sum::<f64>()
+            });
+            let svd = qff.svd(true, true);
+            let eps = 1e-11 * svd.singular_values.max().max(1e-300);
+            let x = svd.solve(&rhs, eps).expect("SVD with both factors");
+            for (a, &i) in free.iter().enumerate() {
+                alpha[i] = x[a];
+            }
+        }
+        let w = d.transpose() * alpha;
+        best = best.min(primal(&d, &w, c));
+    }
+    best
+}
+
+/// P* and w* by projected gradient on the dual.
+fn projected_gradient(problem: &RankProblem, c: f64) -> (f64, DVector<f64>) {
+    let d = differences(problem);
+    let m = d.nrows();
+    if m == 0 {
+        return (0.0, DVector::zeros(problem.dims));
+    }
+    let q = &d * d.transpose();
+    let lmax = q.clone().symmetric_eigenvalues().max();
+    let mut alpha = DVector::<f64>::zeros(m);
+    if lmax <= 0.0 {
+        // Every difference is zero: each α goes to C, w stays 0.
+        alpha.fill(c);
+    }
+    for _ in 0..2_000_000 {
+        let w = d.transpose() * &alpha;
+        let p = primal(&d, &w, c);
+        let dual = alpha.sum() - 0.5 * w.norm_squared();
+        if p - dual <= 1e-12 * p.max(1e-300) {
+            return (p, w);
+        }
+        let grad = &q * &alpha - DVector::from_element(m, 1.0);
+        alpha = (alpha - grad / lmax).map(|a| a.clamp(0.0, c));
+    }
+    panic!("the reference did not converge");
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs()).max(1e-300)
+}
+
+fn params(convention: CConvention, c: f64) -> RankParams {
+    RankParams {
+        c,
+        convention,
+        ..RankParams::default()
+    }
+}
+
+/// Random rankings: `queries` groups of items, integer targets (ties
+/// happen), features with zeros and occasional duplicates.
+fn problems(
+    max_queries: usize,
+    max_items: usize,
+    max_dims: usize,
+) -> impl Strategy<Value = RankProblem> {
+    (1..=max_dims).prop_flat_map(move |dims| {
+        let value = prop_oneof![3 => -2.0f64..2.0, 1 => Just(0.0)];
+        let item = (0u8..4, prop::collection::vec(value, dims), 0u8..6);
+        let query = prop::collection::vec(item, 1..=max_items);
+        prop::collection::vec(query, 1..=max_queries).prop_map(move |queries| {
+            let mut problem = RankProblem::new();
+            let mut previous: Option<Vec<f64>> = None;
+            for query in queries {
+                let items = query.into_iter().map(|(target, dense, dup)| {
+                    // Now and then repeat the previous vector: zero differences.
+                    let dense = match (&previous, dup) {
+                        (Some(prev), 0) => prev.clone(),
+                        _ => dense,
+                    };
+                    previous = Some(dense.clone());
+                    (Mu::from_dense(&dense), f64::from(target))
+                });
+                problem.push_query(items.collect::<Vec<_>>());
+            }
+            problem.dims = dims;
+            problem
+        })
+    })
+}
+
+fn c_values() -> impl Strategy<Value = f64> {
+    (-2.0f64..1.0).prop_map(|e| 10f64.powf(e))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn matches_exact_enumeration(problem in problems(2, 4, 3), c in c_values()) {
+        prop_assume!(problem.pairs.len() <= 7);
+        for convention in CONVENTIONS {
+            let params = params(convention, c);
+            let c_eff = effective_c(&params, &problem);
+            let model = fit(&problem, &params, None).unwrap();
+            let expect = exact_optimum(&problem, c_eff);
+            prop_assert!(rel(model.objective, expect) < 1e-6,
+                "{convention:?}: fit {} vs exact {expect}", model.objective);
+            prop_assert_eq!(model.w.len(), problem.dims);
+        }
+    }
+
+    #[test]
+    fn matches_projected_gradient(problem in problems(3, 6, 5), c in c_values()) {
+        for convention in CONVENTIONS {
+            let params = params(convention, c);
+            let c_eff = effective_c(&params, &problem);
+            let model = fit(&problem, &params, None).unwrap();
+            let (expect, w_ref) = projected_gradient(&problem, c_eff);
+            prop_assert!(rel(model.objective, expect) < 1e-6,
+                "{convention:?}: fit {} vs reference {expect}", model.objective);
+            // (P) is 1-strongly convex: ½‖w − w*‖² ≤ P(w) − P*.
+            let dist: f64 = model.w.iter().zip(w_ref.iter()).map(|(a, b)| (a - b).powi(2)).sum();
+            prop_assert!(dist.sqrt() <= 1e-3 * (1.0 + w_ref.norm()), "‖w − w_ref‖ = {}", dist.sqrt());
+        }
+    }
+
+    #[test]
+    fn reports_its_own_objective_and_gap(problem in problems(3, 8, 6), c in c_values()) {
+        let params = params(CConvention::Sum, c);
+        let model = fit(&problem, &params, None).unwrap();
+        let recomputed = objective(&problem, &model.w, model.c_effective);
+        prop_assert!(rel(model.objective, recomputed) < 1e-12);
+        prop_assert!(model.gap <= params.tolerance * model.objective);
+        prop_assert!(model.alpha.iter().all(|&a| (0.0..=model.c_effective).contains(&a)));
+    }
+
+    #[test]
+    fn warm_start_reaches_the_cold_optimum(
+        items in prop::collection::vec((prop::collection::vec(0.0f64..1.0, 6), 0u8..5), 2..14),
+        c in c_values(),
+        convention in prop::sample::select(CONVENTIONS.to_vec()),
+    ) {
+        // Archive-like growth: one item at a time, dims growing with it.
+        let params = params(convention, c);
+        let mut problem = RankProblem::new();
+        let mut targets = Vec::new();
+        let mut warm: Option<RankModel> = None;
+        for (k, (dense, target)) in items.iter().enumerate() {
+            let visible = (k + 1).min(dense.len());
+            problem.push_ranked(Mu::from_dense(&dense[..visible]), |j| target.cmp(&targets[j]));
+            targets.push(*target);
+            warm = Some(fit(&problem, &params, warm.as_ref()).unwrap());
+        }
+        let warm = warm.unwrap();
+        let cold = fit(&problem, &params, None).unwrap();
+        prop_assert!(rel(warm.objective, cold.objective) < 1e-8,
+            "warm {} cold {}", warm.objective, cold.objective);
+        let dist: f64 = warm.w.iter().zip(&cold.w).map(|(a, b)| (a - b).powi(2)).sum();
+        prop_assert!(dist.sqrt() <= 1e-3 * (1.0 + cold.w.iter().map(|x| x * x).sum::<f64>().sqrt()));
+    }
+}
+
+#[test]
+fn one_pair_in_one_dimension_has_the_textbook_solution() {
+    // P(w) = ½w² + C·max(0, 1 − a·w): w* = min(C·a, 1/a).
+    for (a, c) in [(2.0, 1.0), (0.5, 1.0), (0.1, 3.0), (1.0, 1.0)] {
+        let mut problem = RankProblem::new();
+        problem.push_ranked(Mu::from_dense(&[0.0]), |_| Ordering::Equal);
+        problem.push_ranked(Mu::from_dense(&[a]), |_| Ordering::Greater);
+        problem.dims = 1;
+        let model = fit(&problem, &params(CConvention::Sum, c), None).unwrap();
+        let w = f64::min(c * a, 1.0 / a);
+        let p = 0.5 * w * w + c * (1.0 - a * w).max(0.0);
+        assert!(
+            rel(model.w[0], w) < 1e-6,
+            "a={a} c={c}: w {} vs {w}",
+            model.w[0]
+        );
+        assert!(rel(model.objective, p) < 1e-9, "a={a} c={c}");
+    }
+}
+
+#[test]
+fn no_pairs_gives_zero_weights() {
+    let mut problem = RankProblem::new();
+    for x in [[1.0, 0.0], [0.0, 1.0]] {
+        problem.push_ranked(Mu::from_dense(&x), |_| Ordering::Equal);
+    }
+    let model = fit(&problem, &RankParams::default(), None).unwrap();
+    assert_eq!(model.w, vec![0.0, 0.0]);
+    assert_eq!((model.objective, model.iterations), (0.0, 0));
+    let empty = fit(&RankProblem::new(), &RankParams::default(), None).unwrap();
+    assert!(empty.w.is_empty() && empty.alpha.is_empty());
+}
+
+#[test]
+fn identical_features_cost_c_each_and_do_not_move_w() {
+    let mut problem = RankProblem::new();
+    let same = Mu::from_dense(&[0.3, 0.7]);
+    problem.push_ranked(same.clone(), |_| Ordering::Equal);
+    problem.push_ranked(same, |_| Ordering::Greater);
+    problem.push_ranked(Mu::from_dense(&[1.0, 0.0]), |_| Ordering::Greater);
+    let params = params(CConvention::Sum, 2.0);
+    let model = fit(&problem, &params, None).unwrap();
+    // Pair 0 has d = 0: hinge 1 whatever w, α = C.
+    assert_eq!(model.alpha[0], 2.0);
+    let without: RankProblem = RankProblem {
+        pairs: problem.pairs[1..].to_vec(),
+        ..problem.clone()
+    };
+    let rest = fit(&without, &params, None).unwrap();
+    assert!(rel(model.objective, rest.objective + 2.0) < 1e-9);
+}
+
+#[test]
+fn effective_c_follows_the_conventions() {
+    let mut problem = RankProblem::new();
+    problem.push_query([(Mu::from_dense(&[1.0]), 1.0), (Mu::from_dense(&[2.0]), 2.0)]);
+    problem.push_query([
+        (Mu::from_dense(&[1.0]), 1.0),
+        (Mu::from_dense(&[2.0]), 2.0),
+        (Mu::from_dense(&[3.0]), 3.0),
+    ]);
+    assert_eq!((problem.queries, problem.pairs.len()), (2, 4));
+    assert_eq!(effective_c(&params(CConvention::Sum, 3.0), &problem), 3.0);
+    assert_eq!(
+        effective_c(&params(CConvention::Svmrank, 3.0), &problem),
+        1.5
+    );
+    assert_eq!(effective_c(&params(CConvention::Dlib, 3.0), &problem), 0.75);
+    // PPL's archive is one ranking: svmrank equals sum there (SPEC §4).
+    let single = RankProblem::new();
+    assert_eq!(
+        effective_c(&params(CConvention::Svmrank, 3.0), &single),
+        3.0
+    );
+    assert_eq!(effective_c(&params(CConvention::Dlib, 3.0), &single), 3.0);
+}
+
+#[test]
+fn warm_start_from_an_unrelated_model_is_still_exact() {
+    let mut problem = RankProblem::new();
+    let scores: [f64; 4] = [0.2, 0.9, 0.5, 0.1];
+    for (i, s) in scores.iter().enumerate() {
+        let mut x = vec![0.1; 4];
+        x[i] = 1.0;
+        problem.push_ranked(Mu::from_dense(&x), |k| s.total_cmp(&scores[k]));
+    }
+    let cold = fit(&problem, &RankParams::default(), None).unwrap();
+    let junk = RankModel {
+        w: vec![5.0; 2],
+        objective: 0.0,
+        iterations: 0,
+        alpha: vec![f64::NAN, -3.0, 1e9, 0.5, 0.25, 7.0, 1.0, 1.0, 1.0],
+        c_effective: 0.01,
+        gap: 0.0,
+    };
+    let warm = fit(&problem, &RankParams::default(), Some(&junk)).unwrap();
+    assert!(rel(warm.objective, cold.objective) < 1e-8);
+}
+
+#[test]
+fn bad_parameters_and_problems_are_input_errors() {
+    let mut problem = RankProblem::new();
+    problem.push_ranked(Mu::from_dense(&[1.0]), |_| Ordering::Equal);
+    problem.push_ranked(Mu::from_dense(&[2.0]), |_| Ordering::Greater);
+    for (c, tolerance) in [
+        (0.0, 1e-9),
+        (-1.0, 1e-9),
+        (f64::NAN, 1e-9),
+        (1.0, 0.0),
+        (1.0, 2.0),
+    ] {
+        let params = RankParams {
+            c,
+            tolerance,
+            ..RankParams::default()
+        };
+        let e = fit(&problem, &params, None).unwrap_err();
+        assert_eq!(e.kind(), ErrorKind::Input, "c={c} tol={tolerance}");
+        assert!(e.hint().is_some());
+    }
+    let mut bad = problem.clone();
+    bad.pairs.push((1, 9));
+    assert_eq!(
+        fit(&bad, &RankParams::default(), None).unwrap_err().kind(),
+        ErrorKind::Input
+    );
+    let mut bad = problem.clone();
+    bad.features[0] = Mu {
+        entries: vec![(0, f64::INFINITY)],
+    };
+    assert_eq!(
+        fit(&bad, &RankParams::default(), None).unwrap_err().kind(),
+        ErrorKind::Input
+    );
+    let mut bad = problem;
+    bad.dims = 0;
+    assert_eq!(
+        fit(&bad, &RankParams::default(), None).unwrap_err().kind(),
+        ErrorKind::Input
+    );
+}
+
+#[test]
+fn the_example_file_fits_to_the_reference_optimum() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/rank_small.dat");
+    let problem = svmlight::read_problem(path).unwrap();
+    assert_eq!((problem.queries, problem.dims), (3, 5));
+    for convention in CONVENTIONS {
+        let params = params(convention, 3.0);
+        let model = fit(&problem, &params, None).unwrap();
+        let (expect, _) = projected_gradient(&problem, effective_c(&params, &problem));
+        assert!(rel(model.objective, expect) < 1e-6, "{convention:?}");
+    }
+}
