@@ -11,7 +11,7 @@
 //! use swarm_ppl_shared::bvr::Mu;
 //! use swarm_ppl_shared::rank::{fit, RankParams, RankProblem};
 //! let mut problem = RankProblem::new();
-//! let returns = [0.0, 2.0, 1.0];
+//! let returns: [f64; 3] = [0.0, 2.0, 1.0];
 //! for (i, r) in returns.iter().enumerate() {
 //!     let mut mu = vec![0.0; 3];
 //!     mu[i] = 1.0;

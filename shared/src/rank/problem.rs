@@ -52,7 +52,7 @@ impl RankProblem {
     /// use swarm_ppl_shared::bvr::Mu;
     /// use swarm_ppl_shared::rank::RankProblem;
     /// let mut p = RankProblem::new();
-    /// let returns = [1.0, 3.0, 1.0];
+    /// let returns: [f64; 3] = [1.0, 3.0, 1.0];
     /// for (i, r) in returns.iter().enumerate() {
     ///     p.push_ranked(Mu::from_dense(&[i as f64, 1.0]), |k| r.total_cmp(&returns[k]));
     /// }

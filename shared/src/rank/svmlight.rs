@@ -153,13 +153,6 @@ pub fn parse(text: &str, name: &str) -> Result<Ranking> {
             })?;
             tokens.next();
         }
-        if let Some(prev) = last_qid.filter(|&p| qid < p) {
-            return Err(at(
-                format!("qid {qid} after qid {prev}"),
-                "SVM^rank needs the lines sorted by qid, in increasing order",
-            ));
-        }
-        last_qid = Some(qid);
         let mut entries: Vec<(u32, f64)> = Vec::new();
         let mut last_index = 0u64;
         for token in tokens {
@@ -208,6 +201,13 @@ pub fn parse(text: &str, name: &str) -> Result<Ranking> {
                 entries.push(((index - 1) as u32, value));
             }
         }
+        if let Some(prev) = last_qid.filter(|&p| qid < p) {
+            return Err(at(
+                format!("qid {qid} after qid {prev}"),
+                "SVM^rank needs the lines sorted by qid, in increasing order",
+            ));
+        }
+        last_qid = Some(qid);
         items.push(Item {
             target,
             qid,
