@@ -10,14 +10,26 @@ fn swarm_ppl() -> Command {
 }
 
 fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 fn sweep_command(out: &Path) -> Command {
     let mut cmd = swarm_ppl();
     cmd.arg("sweep")
         .arg(repo_root().join("scenarios/maze.toml"))
-        .args(["--algorithms", "expert-only,ppl-noinit", "--runs", "3", "--queries", "4", "--seed", "5"])
+        .args([
+            "--algorithms",
+            "expert-only,ppl-noinit",
+            "--runs",
+            "3",
+            "--queries",
+            "4",
+            "--seed",
+            "5",
+        ])
         .args(["--jobs", "2", "--transport", "local", "--out"])
         .arg(out)
         .env("RUST_LOG", "warn")
@@ -68,9 +80,15 @@ fn killed_sweep_resumes_to_identical_results() {
     let _ = child.kill();
     let _ = child.wait();
     let after_kill = finished_runs(&killed);
-    assert!(after_kill < 6 || child.try_wait().is_ok(), "the sweep was interrupted or had finished");
+    assert!(
+        after_kill < 6 || child.try_wait().is_ok(),
+        "the sweep was interrupted or had finished"
+    );
 
-    assert!(sweep_command(&killed).status().unwrap().success(), "the resumed sweep succeeds");
+    assert!(
+        sweep_command(&killed).status().unwrap().success(),
+        "the resumed sweep succeeds"
+    );
     assert_eq!(finished_runs(&killed), 6);
     assert_eq!(deterministic_files(&whole), deterministic_files(&killed));
     // No partial directories are left behind.
@@ -87,7 +105,10 @@ fn unwritable_out_is_a_clear_error() {
     let tmp = tempfile::tempdir().unwrap();
     let file = tmp.path().join("not-a-dir");
     std::fs::write(&file, b"x").unwrap();
-    let out = sweep_command(&file.join("sub")).stderr(Stdio::piped()).output().unwrap();
+    let out = sweep_command(&file.join("sub"))
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("not-a-dir"), "the error names the path: {err}");

@@ -59,11 +59,21 @@ pub fn novelty_search<D: Demonstrator>(l: &mut Learner<'_, D>) -> Result<()> {
     l.demo.discard_pending()?;
     while l.calls() < queries {
         let last = l.archive.items().last().expect("one call shown").clone();
-        let held = Held { fitness: l.novelty_archived(&last), theta: last.theta, demo: None };
+        let held = Held {
+            fitness: l.novelty_archived(&last),
+            theta: last.theta,
+            demo: None,
+        };
         let mut es = l.es;
         let chosen = l.evolve(&mut es, held, l.spec.params.generations, Criterion::Novelty)?;
         l.es = es;
-        l.show(&chosen.theta, chosen.demo.as_ref().expect("evolve shows a demonstrated policy"))?;
+        l.show(
+            &chosen.theta,
+            chosen
+                .demo
+                .as_ref()
+                .expect("evolve shows a demonstrated policy"),
+        )?;
         l.demo.discard_pending()?;
     }
     Ok(())

@@ -23,7 +23,15 @@ struct Corridor {
 
 impl Corridor {
     fn new() -> Self {
-        Corridor { agent: AgentCore::new(AgentConfig { epsilon: 0.45, horizon: H, knn: 5 }), next_id: 0, steps: 0 }
+        Corridor {
+            agent: AgentCore::new(AgentConfig {
+                epsilon: 0.45,
+                horizon: H,
+                knn: 5,
+            }),
+            next_id: 0,
+            steps: 0,
+        }
     }
 }
 
@@ -33,9 +41,15 @@ impl Demonstrator for Corridor {
     }
 
     fn demonstrate(&mut self, candidates: &[Vec<f64>]) -> Result<Vec<Demonstration>> {
-        let ids: Vec<CandidateId> = (0..candidates.len() as u64).map(|k| self.next_id + k).collect();
+        let ids: Vec<CandidateId> = (0..candidates.len() as u64)
+            .map(|k| self.next_id + k)
+            .collect();
         self.next_id += candidates.len() as u64;
-        let lanes: Vec<(CandidateId, &[f64])> = ids.iter().copied().zip(candidates.iter().map(Vec::as_slice)).collect();
+        let lanes: Vec<(CandidateId, &[f64])> = ids
+            .iter()
+            .copied()
+            .zip(candidates.iter().map(Vec::as_slice))
+            .collect();
         self.agent.begin(&lanes)?;
         let n = candidates.len();
         let mut x = vec![0.0f64; n];
@@ -46,7 +60,8 @@ impl Demonstrator for Corridor {
         for h in 0..H {
             for l in 0..n {
                 for k in 0..SENSORS {
-                    sensors[l * SENSORS + k] = (1.0 - (x[l] - 10.0 * k as f64).abs() / 6.0).max(0.0);
+                    sensors[l * SENSORS + k] =
+                        (1.0 - (x[l] - 10.0 * k as f64).abs() / 6.0).max(0.0);
                 }
             }
             self.agent.act(&sensors, &mut motors);
@@ -95,11 +110,24 @@ impl Demonstrator for Corridor {
 }
 
 fn spec(algorithm: Algorithm, seed: u64) -> RunSpec {
-    let params = PplParams { generations: 3, init_generations: 3, ..PplParams::default() };
+    let params = PplParams {
+        generations: 3,
+        init_generations: 3,
+        ..PplParams::default()
+    };
     // Tie thresholds scaled to the corridor: 5 steps, 5 units.
-    let expert = swarm_ppl_shared::expert::Expert { tie_steps: 5.0, tie_distance: 5.0 };
+    let expert = swarm_ppl_shared::expert::Expert {
+        tie_steps: 5.0,
+        tie_distance: 5.0,
+    };
     let _ = MAZE_TIE;
-    RunSpec { algorithm, params, queries: 12, seed, expert }
+    RunSpec {
+        algorithm,
+        params,
+        queries: 12,
+        seed,
+        expert,
+    }
 }
 
 fn trace(algorithm: Algorithm, seed: u64) -> Vec<CallRecord> {
@@ -124,19 +152,49 @@ fn every_algorithm_runs_to_its_budget_with_a_consistent_trace() {
         for (k, r) in records.iter().enumerate() {
             assert_eq!(r.call, k + 1, "{algorithm}");
             best = best.max(r.true_return);
-            assert_eq!(r.best_so_far, best, "{algorithm}: best so far is the running max");
+            assert_eq!(
+                r.best_so_far, best,
+                "{algorithm}: best so far is the running max"
+            );
             assert!(r.sigma > 0.0);
-            let has_alpha = matches!(algorithm, Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit);
+            let has_alpha = matches!(
+                algorithm,
+                Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit
+            );
             assert_eq!(r.alpha.is_some(), has_alpha, "{algorithm}");
             assert_eq!(r.fit_objective.is_some(), has_alpha, "{algorithm}");
         }
     }
 }
 
-fn deterministic_part(records: &[CallRecord]) -> Vec<(usize, f64, f64, Option<f64>, f64, u64, u64, Option<f64>, usize)> {
+fn deterministic_part(
+    records: &[CallRecord],
+) -> Vec<(
+    usize,
+    f64,
+    f64,
+    Option<f64>,
+    f64,
+    u64,
+    u64,
+    Option<f64>,
+    usize,
+)> {
     records
         .iter()
-        .map(|r| (r.call, r.true_return, r.best_so_far, r.alpha, r.sigma, r.bvr_states, r.robot_steps, r.fit_objective, r.pairs))
+        .map(|r| {
+            (
+                r.call,
+                r.true_return,
+                r.best_so_far,
+                r.alpha,
+                r.sigma,
+                r.bvr_states,
+                r.robot_steps,
+                r.fit_objective,
+                r.pairs,
+            )
+        })
         .collect()
 }
 

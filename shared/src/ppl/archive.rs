@@ -68,7 +68,13 @@ impl Archive {
 
     /// The expert ranks `outcome` against every archived policy.
     pub fn judge(&self, expert: &Expert, outcome: &Outcome) -> Verdict {
-        Verdict { against: self.items.iter().map(|a| expert.compare(outcome, &a.outcome)).collect() }
+        Verdict {
+            against: self
+                .items
+                .iter()
+                .map(|a| expert.compare(outcome, &a.outcome))
+                .collect(),
+        }
     }
 
     /// Add a shown policy.
@@ -95,7 +101,10 @@ impl Archive {
 
     /// Best true return so far (for the reported curve).
     pub fn best_true_return(&self) -> f64 {
-        self.items.iter().map(|a| a.true_return).fold(f64::NEG_INFINITY, f64::max)
+        self.items
+            .iter()
+            .map(|a| a.true_return)
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 }
 
@@ -131,7 +140,9 @@ pub fn interleave(mus: &[Mu]) -> Mu {
 
 /// Split a weight vector of interleaved features into the robots' slices.
 pub fn weight_slices(w: &[f64], robots: usize) -> Vec<Vec<f64>> {
-    (0..robots).map(|a| w.iter().skip(a).step_by(robots).copied().collect()).collect()
+    (0..robots)
+        .map(|a| w.iter().skip(a).step_by(robots).copied().collect())
+        .collect()
 }
 
 #[cfg(test)]
@@ -160,7 +171,11 @@ mod tests {
                 theta: vec![],
                 episode: 0,
                 mu: vec![],
-                outcome: Outcome::Reach { arrival: None, min_distance: d, horizon: 2000 },
+                outcome: Outcome::Reach {
+                    arrival: None,
+                    min_distance: d,
+                    horizon: 2000,
+                },
                 true_return: -d,
             });
         }

@@ -6,7 +6,7 @@
 //! robot its weight slice, update α.
 
 use super::archive::{archived, interleave, weight_slices, Archive, Archived, Verdict};
-use super::{AlphaSchedule, Algorithm, PplParams};
+use super::{Algorithm, AlphaSchedule, PplParams};
 use crate::bvr::{novelty_knn, Mu};
 use crate::demonstrator::{Demonstration, Demonstrator};
 use crate::es::Es;
@@ -16,7 +16,6 @@ use crate::rank::{fit, RankModel, RankParams, RankProblem};
 use crate::rng::{argmax_ties, stream, Rng, Role};
 use crate::Result;
 use serde::{Deserialize, Serialize};
-use std::cmp::Ordering;
 use std::time::Instant;
 
 /// Everything that fixes a run's numbers.
@@ -123,7 +122,11 @@ pub struct Learner<'a, D: Demonstrator> {
 }
 
 /// Run `spec` on `demo`, reporting each call to `observer`.
-pub fn run<D: Demonstrator>(demo: &mut D, spec: &RunSpec, observer: &mut dyn RunObserver) -> Result<RunResult> {
+pub fn run<D: Demonstrator>(
+    demo: &mut D,
+    spec: &RunSpec,
+    observer: &mut dyn RunObserver,
+) -> Result<RunResult> {
     let mut learner = Learner::new(demo, spec.clone(), observer);
     match spec.algorithm {
         Algorithm::ExpertOnly => crate::baselines::expert_only(&mut learner)?,
@@ -135,7 +138,10 @@ pub fn run<D: Demonstrator>(demo: &mut D, spec: &RunSpec, observer: &mut dyn Run
             }
         }
     }
-    Ok(RunResult { records: learner.records, archive: learner.archive.items().to_vec() })
+    Ok(RunResult {
+        records: learner.records,
+        archive: learner.archive.items().to_vec(),
+    })
 }
 
 impl<'a, D: Demonstrator> Learner<'a, D> {
@@ -144,7 +150,7 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         Learner {
             demo,
             archive: Archive::default(),
-            problem: RankProblem { features: Vec::new(), pairs: Vec::new(), dims: 0, queries: 1 },
+            problem: RankProblem::new(),
             model: None,
             alpha: AlphaSchedule::new(&spec.params),
             es: Es::new(spec.params.es),
@@ -168,13 +174,19 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
     }
 
     fn uses_alpha(&self) -> bool {
-        matches!(self.spec.algorithm, Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit)
+        matches!(
+            self.spec.algorithm,
+            Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit
+        )
     }
 
     /// π₁ and π₂ (SPEC §5): entropy ES then diversity ES, or two random θ.
     fn initialise(&mut self) -> Result<()> {
         if self.spec.algorithm == Algorithm::PplNoinit {
-            let thetas = vec![random_theta(&mut self.rng_init), random_theta(&mut self.rng_init)];
+            let thetas = vec![
+                random_theta(&mut self.rng_init),
+                random_theta(&mut self.rng_init),
+            ];
             let demos = self.demo.demonstrate(&thetas)?;
             for (theta, d) in thetas.iter().zip(&demos) {
                 if self.calls() < self.spec.queries {
@@ -189,9 +201,17 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
             }
             let start = random_theta(&mut self.rng_init);
             let mut es = Es::new(self.spec.params.es);
-            let held = Held { theta: start, demo: None, fitness: f64::NEG_INFINITY };
-            let chosen = self.evolve(&mut es, held, self.spec.params.init_generations, criterion)?;
-            self.show(&chosen.theta, chosen.demo.as_ref().expect("an evolved policy has a demo"))?;
+            let held = Held {
+                theta: start,
+                demo: None,
+                fitness: f64::NEG_INFINITY,
+            };
+            let chosen =
+                self.evolve(&mut es, held, self.spec.params.init_generations, criterion)?;
+            self.show(
+                &chosen.theta,
+                chosen.demo.as_ref().expect("an evolved policy has a demo"),
+            )?;
             self.demo.discard_pending()?;
         }
         Ok(())
@@ -199,16 +219,24 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
 
     /// One PPL iteration: self-train from the archive's best, show, learn.
     fn ppl_iteration(&mut self) -> Result<()> {
-        let best = self.archive.best(&self.spec.expert).expect("PPL starts with two shown policies");
+        let best = self
+            .archive
+            .best(&self.spec.expert)
+            .expect("PPL starts with two shown policies");
         let parent = &self.archive.items()[best];
         let fitness = self.j_archived(parent) + self.alpha.alpha * -1.0;
-        let held = Held { theta: parent.theta.clone(), demo: None, fitness };
+        let held = Held {
+            theta: parent.theta.clone(),
+            demo: None,
+            fitness,
+        };
         let mut es = self.es;
         let chosen = self.evolve(&mut es, held, self.spec.params.generations, Criterion::Ppl)?;
         self.es = es;
         let d = chosen.demo.expect("evolve shows a demonstrated policy");
         let verdict = self.show(&chosen.theta, &d)?;
-        self.alpha.update(verdict.beats_all(), verdict.beats_previous());
+        self.alpha
+            .update(verdict.beats_all(), verdict.beats_previous());
         if let Some(last) = self.records.last_mut() {
             last.alpha = Some(self.alpha.alpha);
         }
@@ -231,7 +259,12 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         let robots = item.mu.len();
         let total: f64 = (0..robots)
             .map(|a| {
-                let others: Vec<Mu> = self.archive.items().iter().map(|x| x.mu[a].clone()).collect();
+                let others: Vec<Mu> = self
+                    .archive
+                    .items()
+                    .iter()
+                    .map(|x| x.mu[a].clone())
+                    .collect();
                 novelty_knn(&item.mu[a], &others, k)
             })
             .sum();
@@ -245,7 +278,9 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
             Criterion::Novelty => d.e_knn(),
             Criterion::Ppl => {
                 let j = if self.learns_on_theta() {
-                    self.model.as_ref().map_or(0.0, |m| Mu::from_dense(theta).dot(&m.w))
+                    self.model
+                        .as_ref()
+                        .map_or(0.0, |m| Mu::from_dense(theta).dot(&m.w))
                 } else {
                     d.j()
                 };
@@ -258,14 +293,28 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
     /// show: the final parent, or — if the parent never changed (it is
     /// archived already) — the best candidate of the last iteration, so
     /// every call shows a new policy (SPEC §5).
-    pub(crate) fn evolve(&mut self, es: &mut Es, mut parent: Held, generations: usize, criterion: Criterion) -> Result<Held> {
+    pub(crate) fn evolve(
+        &mut self,
+        es: &mut Es,
+        mut parent: Held,
+        generations: usize,
+        criterion: Criterion,
+    ) -> Result<Held> {
         let mut last_best: Option<Held> = None;
         for _ in 0..generations.max(1) {
             let thetas = es.offspring(&parent.theta, &mut self.rng_es);
             let demos = self.demo.demonstrate(&thetas)?;
-            let values: Vec<f64> = thetas.iter().zip(&demos).map(|(t, d)| self.fitness(criterion, t, d)).collect();
+            let values: Vec<f64> = thetas
+                .iter()
+                .zip(&demos)
+                .map(|(t, d)| self.fitness(criterion, t, d))
+                .collect();
             let k = argmax_ties(&values, &mut self.rng_ties).expect("λ ≥ 1");
-            let best = Held { theta: thetas[k].clone(), demo: Some(demos[k].clone()), fitness: values[k] };
+            let best = Held {
+                theta: thetas[k].clone(),
+                demo: Some(demos[k].clone()),
+                fitness: values[k],
+            };
             let success = best.fitness > parent.fitness;
             es.update(success);
             if success {
@@ -273,7 +322,11 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
             }
             last_best = Some(best);
         }
-        Ok(if parent.demo.is_some() { parent } else { last_best.expect("at least one generation") })
+        Ok(if parent.demo.is_some() {
+            parent
+        } else {
+            last_best.expect("at least one generation")
+        })
     }
 
     /// Show a policy to the expert: rank it against the archive, archive
@@ -285,13 +338,22 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         let (mut fit_objective, mut fit_seconds) = (None, 0.0);
         if self.uses_alpha() {
             let t0 = Instant::now();
-            let feature = if self.learns_on_theta() { Mu::from_dense(theta) } else { interleave(&item.mu) };
-            self.push_ranked(feature, &verdict);
-            let params = RankParams { c: self.spec.params.c, convention: self.spec.params.c_convention, ..RankParams::default() };
+            let feature = if self.learns_on_theta() {
+                Mu::from_dense(theta)
+            } else {
+                interleave(&item.mu)
+            };
+            self.problem.push_ranked(feature, |k| verdict.against[k]);
+            let params = RankParams {
+                c: self.spec.params.c,
+                convention: self.spec.params.c_convention,
+                ..RankParams::default()
+            };
             let model = fit(&self.problem, &params, self.model.as_ref())?;
             fit_objective = Some(model.objective);
             if !self.learns_on_theta() {
-                self.demo.set_weights(&weight_slices(&model.w, self.demo.robots()))?;
+                self.demo
+                    .set_weights(&weight_slices(&model.w, self.demo.robots()))?;
             }
             self.model = Some(model);
             fit_seconds = t0.elapsed().as_secs_f64();
@@ -315,19 +377,5 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         self.observer.on_call(&record, shown)?;
         self.records.push(record);
         Ok(verdict)
-    }
-
-    /// Add a feature vector and its pairs with every archived one.
-    fn push_ranked(&mut self, feature: Mu, verdict: &Verdict) {
-        let new = self.problem.features.len();
-        self.problem.dims = self.problem.dims.max(feature.support_end());
-        self.problem.features.push(feature);
-        for (old, o) in verdict.against.iter().enumerate() {
-            match o {
-                Ordering::Greater => self.problem.pairs.push((new, old)),
-                Ordering::Less => self.problem.pairs.push((old, new)),
-                Ordering::Equal => {}
-            }
-        }
     }
 }
