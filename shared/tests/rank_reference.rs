@@ -371,3 +371,89 @@ fn the_example_file_fits_to_the_reference_optimum() {
         assert!(rel(model.objective, expect) < 1e-6, "{convention:?}");
     }
 }
+
+/// Optimality to 1e-9 by weak duality, checked from scratch: α in the box,
+/// w = Σ α_p d_p, and P(w) − D(α) ≤ 1e-9·P(w) with D(α) = Σα − ½‖w‖².
+fn assert_certified(problem: &RankProblem, model: &RankModel, c: f64) {
+    let d = differences(problem);
+    assert_eq!(model.alpha.len(), problem.pairs.len());
+    assert!(model.alpha.iter().all(|&a| (0.0..=c).contains(&a)));
+    let alpha = DVector::from_column_slice(&model.alpha);
+    let w_alpha = d.transpose() * &alpha;
+    let w = DVector::from_column_slice(&model.w);
+    let scale = 1.0 + w.amax();
+    assert!((&w - &w_alpha).amax() <= 1e-9 * scale, "w is not Σ α d");
+    let p = primal(&d, &w, c);
+    let dual = alpha.sum() - 0.5 * w_alpha.norm_squared();
+    assert!(p - dual <= 1e-9 * p + 1e-12, "gap {} at P = {p}", p - dual);
+    assert!(rel(p, model.objective) < 1e-10);
+}
+
+/// A PPL-like archive: histograms over a growing state table, ranked by
+/// a hidden score rounded so that ties occur.
+fn archive(seed: u64, items: usize, dims: usize) -> Vec<(Mu, i64)> {
+    use rand::Rng as _;
+    let mut rng = swarm_ppl_shared::rng::stream(seed, swarm_ppl_shared::rng::Role::Sweep, 0);
+    let hidden: Vec<f64> = (0..dims).map(|_| rng.random_range(-1.0..1.0)).collect();
+    (0..items)
+        .map(|k| {
+            let known = ((k + 1) * dims / items).max(8);
+            let mut counts = vec![0u32; known];
+            let mut s = rng.random_range(0..known);
+            for _ in 0..200 {
+                counts[s] += 1;
+                if rng.random::<f64>() < 0.1 {
+                    s = (s + rng.random_range(1..5)) % known;
+                }
+            }
+            let mu = Mu::from_dense(
+                &counts
+                    .iter()
+                    .map(|&c| f64::from(c) / 200.0)
+                    .collect::<Vec<_>>(),
+            );
+            let score = mu.dot(&hidden);
+            (mu, (score * 10.0).round() as i64)
+        })
+        .collect()
+}
+
+#[test]
+fn archive_sized_fits_are_certified_cold_and_warm() {
+    for (seed, items, dims, c) in [(1, 40, 120, 1.0), (2, 60, 300, 0.1), (3, 30, 30, 10.0)] {
+        let data = archive(seed, items, dims);
+        let mut problem = RankProblem::new();
+        let mut warm: Option<RankModel> = None;
+        for (k, (mu, r)) in data.iter().enumerate() {
+            problem.push_ranked(mu.clone(), |j| r.cmp(&data[j].1));
+            let model = fit(&problem, &params(CConvention::Svmrank, c), warm.as_ref()).unwrap();
+            if k % 10 == 9 {
+                assert_certified(&problem, &model, c);
+                let cold = fit(&problem, &params(CConvention::Svmrank, c), None).unwrap();
+                assert_certified(&problem, &cold, c);
+                assert!(rel(cold.objective, model.objective) < 2e-9);
+            }
+            warm = Some(model);
+        }
+    }
+}
+
+#[test]
+fn heavily_tied_and_duplicated_archives_are_certified() {
+    // Few distinct returns and repeated μ's: many ties, zero differences,
+    // and a very redundant set of pairs.
+    let base = archive(9, 12, 20);
+    let mut problem = RankProblem::new();
+    let mut returns = Vec::new();
+    for k in 0..48 {
+        let (mu, r) = &base[k % base.len()];
+        let r = r.rem_euclid(3) + (k % 2) as i64;
+        problem.push_ranked(mu.clone(), |j| r.cmp(&returns[j]));
+        returns.push(r);
+    }
+    for convention in CONVENTIONS {
+        let params = params(convention, 2.0);
+        let model = fit(&problem, &params, None).unwrap();
+        assert_certified(&problem, &model, effective_c(&params, &problem));
+    }
+}

@@ -6,12 +6,20 @@
 //! w = Σ α_p d_p. One coordinate step is exact: α_p ← clip(α_p − G_p/Q_pp)
 //! with G_p = ⟨w, d_p⟩ − 1, then w += Δα_p·d_p; d_p is never stored, its
 //! two (sparse) features are used instead, so memory stays O(items + pairs).
-//! Pairs whose α sits at a bound with a gradient pushing it outward are
-//! shrunk away (Hsieh's §3.2) until the rest converges.
+//! Each pass visits only the pairs that can move: after every pass the
+//! exact gradient of every pair comes cheaply from the items' scores
+//! ⟨w, f_k⟩, so pairs at a bound with a gradient pushing outward are left
+//! out (Hsieh's shrinking, §3.2) and brought back as soon as they violate
+//! the optimality conditions.
 //!
-//! Stopping is not a heuristic: after every pass w is recomputed from α and
-//! the duality gap P(w) − D(α), an upper bound on P(w) − P*, is compared
-//! with `tolerance · P(w)`.
+//! Once the gap is small, the free pairs (0 < α < C) are polished by an
+//! exact solve ([`polish`]), which ends coordinate descent's slow tail.
+//!
+//! Stopping is not a heuristic: after every pass (and polish) w is
+//! recomputed from α and the duality gap P(w) − D(α), an upper bound on
+//! P(w) − P*, is compared with `tolerance · P(w)`.
+
+mod polish;
 
 use super::{effective_c, RankModel, RankParams, RankProblem};
 use crate::bvr::Mu;
@@ -29,12 +37,6 @@ pub const MAX_EPOCHS: usize = 100_000;
 /// randomness from seeded ChaCha). The optimum does not depend on it; only
 /// the path to it does, so it is fixed rather than taken from a run seed.
 const PERMUTATION_SEED: u64 = 0x5241_4e4b_5356_4d31; // "RANKSVM1"
-
-/// Spread of the projected gradient over the active pairs below which the
-/// shrunk problem counts as converged and every pair is brought back. It
-/// is divided by 10 whenever the full problem reaches it without the gap
-/// being small enough.
-const INITIAL_PG_SPREAD: f64 = 1e-1;
 
 /// Solve problem (P) under `params`, starting from `warm`'s dual variables
 /// if given (new pairs start at 0).
@@ -98,6 +100,8 @@ struct Dcd<'a> {
     alpha: Vec<f64>,
     /// w = Σ α_p d_p, updated step by step, recomputed after each pass.
     w: Vec<f64>,
+    /// ⟨w, f_k⟩ per item at the last [`Dcd::certify`].
+    scores: Vec<f64>,
     certificate: Certificate,
 }
 
@@ -128,6 +132,7 @@ impl<'a> Dcd<'a> {
             q_diag: diagonal(&problem.features, pairs, problem.dims),
             alpha,
             w: vec![0.0; problem.dims],
+            scores: vec![0.0; problem.features.len()],
             certificate: Certificate {
                 primal: 0.0,
                 dual: 0.0,
@@ -139,70 +144,65 @@ impl<'a> Dcd<'a> {
 
     /// Passes until the gap is within `tolerance`; returns their number.
     fn run(&mut self, tolerance: f64) -> Result<usize> {
-        let m = self.pairs.len();
-        let mut active: Vec<usize> = (0..m).collect();
         let mut rng = Rng::seed_from_u64(PERMUTATION_SEED);
-        // Shrinking thresholds from the previous pass (Hsieh's M̄, m̄).
-        let (mut upper, mut lower) = (f64::INFINITY, f64::NEG_INFINITY);
-        let mut spread_goal = INITIAL_PG_SPREAD;
         let mut epochs = 0;
+        let mut next_polish = polish::BELOW;
         while !self.certificate.within(tolerance) {
             if epochs == MAX_EPOCHS {
                 return Err(self.not_converged(tolerance, epochs));
             }
             epochs += 1;
+            let mut active = self.working_set();
             active.shuffle(&mut rng);
-            let (pg_max, pg_min) = self.pass(&mut active, upper, lower);
+            self.pass(&active);
             self.certify();
-            if self.certificate.within(tolerance) {
-                break;
+            let relative_gap = self.certificate.gap() / self.certificate.primal;
+            if relative_gap > tolerance && relative_gap <= next_polish {
+                self.polish();
+                next_polish = relative_gap * polish::STEP;
             }
-            if pg_max - pg_min < spread_goal || active.is_empty() {
-                if active.len() < m {
-                    active = (0..m).collect();
-                    (upper, lower) = (f64::INFINITY, f64::NEG_INFINITY);
-                    continue;
-                }
-                spread_goal *= 0.1;
-            }
-            upper = if pg_max > 0.0 { pg_max } else { f64::INFINITY };
-            lower = if pg_min < 0.0 {
-                pg_min
-            } else {
-                f64::NEG_INFINITY
-            };
         }
         Ok(epochs)
     }
 
-    /// One pass of coordinate steps over `active`, dropping the pairs that
-    /// shrinking rules out; returns the max and min projected gradient.
-    fn pass(&mut self, active: &mut Vec<usize>, upper: f64, lower: f64) -> (f64, f64) {
+    /// The pairs that can move, from the exact gradients of the last
+    /// [`Dcd::certify`]: the free ones and those at a bound whose gradient
+    /// points into the box (projected gradient ≠ 0). This is Hsieh's
+    /// shrinking without its guesswork: a pair left out is one that
+    /// satisfies the optimality conditions now, and it is back in the next
+    /// pass as soon as it violates them.
+    fn working_set(&self) -> Vec<usize> {
         let c = self.c;
-        let (mut pg_max, mut pg_min) = (f64::NEG_INFINITY, f64::INFINITY);
-        let mut s = 0;
-        while s < active.len() {
-            let i = active[s];
+        (0..self.alpha.len())
+            .filter(|&i| {
+                let (p, o) = self.pairs[i];
+                let g = self.scores[p] - self.scores[o] - 1.0;
+                let a = self.alpha[i];
+                if a <= 0.0 {
+                    g < 0.0
+                } else if a >= c {
+                    g > 0.0
+                } else {
+                    true
+                }
+            })
+            .collect()
+    }
+
+    /// One pass of coordinate steps over `active`.
+    fn pass(&mut self, active: &[usize]) {
+        let c = self.c;
+        for &i in active {
             let (p, o) = self.pairs[i];
             let g = self.features[p].dot(&self.w) - self.features[o].dot(&self.w) - 1.0;
             let a = self.alpha[i];
             let pg = if a <= 0.0 {
-                if g > upper {
-                    active.swap_remove(s);
-                    continue;
-                }
                 g.min(0.0)
             } else if a >= c {
-                if g < lower {
-                    active.swap_remove(s);
-                    continue;
-                }
                 g.max(0.0)
             } else {
                 g
             };
-            pg_max = pg_max.max(pg);
-            pg_min = pg_min.min(pg);
             if pg != 0.0 {
                 let q = self.q_diag[i];
                 // Q_pp = 0 (identical features): the dual term is −α, so α = C.
@@ -213,9 +213,7 @@ impl<'a> Dcd<'a> {
                 };
                 self.step(i, new);
             }
-            s += 1;
         }
-        (pg_max, pg_min)
     }
 
     /// α_i ← new, w += (new − α_i)·d_i. α_i is set, not incremented, so
@@ -248,7 +246,10 @@ impl<'a> Dcd<'a> {
                 }
             }
         }
-        let scores: Vec<f64> = self.features.iter().map(|f| f.dot(&self.w)).collect();
+        for (s, f) in self.scores.iter_mut().zip(self.features) {
+            *s = f.dot(&self.w);
+        }
+        let scores = &self.scores;
         let hinge: f64 = self
             .pairs
             .iter()
@@ -279,25 +280,62 @@ impl<'a> Dcd<'a> {
     }
 }
 
-/// ‖f[p] − f[o]‖² for every pair, by scattering into a dense scratch
-/// (exact for duplicate or unsorted entries, no cancellation).
+/// ‖f[p] − f[o]‖² for every pair, as ‖f_p‖² + ‖f_o‖² − 2⟨f_p, f_o⟩ (one
+/// sparse dot per pair against the preferred item scattered densely);
+/// where that cancels to below [`CANCELLATION`] of the norms it is
+/// recomputed from the difference itself, so identical features give
+/// exactly 0 and near-identical ones an accurate curvature.
 fn diagonal(features: &[Mu], pairs: &[(usize, usize)], dims: usize) -> Vec<f64> {
-    let mut scratch = vec![0.0; dims];
-    pairs
+    let norms: Vec<f64> = features
         .iter()
-        .map(|&(p, o)| {
+        .map(|f| f.entries.iter().map(|&(_, v)| v * v).sum())
+        .collect();
+    // Pairs by preferred item, so each item is scattered once.
+    let mut by_preferred: Vec<usize> = (0..pairs.len()).collect();
+    by_preferred.sort_unstable_by_key(|&i| pairs[i].0);
+    let mut q = vec![0.0; pairs.len()];
+    let mut scratch = vec![0.0; dims];
+    let mut scattered: Option<usize> = None;
+    for &i in &by_preferred {
+        let (p, o) = pairs[i];
+        if scattered != Some(p) {
+            if let Some(old) = scattered {
+                for &(j, _) in &features[old].entries {
+                    scratch[j as usize] = 0.0;
+                }
+            }
             for &(j, v) in &features[p].entries {
                 scratch[j as usize] += v;
             }
-            for &(j, v) in &features[o].entries {
-                scratch[j as usize] -= v;
-            }
-            let mut sq = 0.0;
-            for &(j, _) in features[p].entries.iter().chain(&features[o].entries) {
-                let x = std::mem::take(&mut scratch[j as usize]);
-                sq += x * x;
-            }
-            sq
-        })
-        .collect()
+            scattered = Some(p);
+        }
+        let cross = features[o].dot(&scratch);
+        let sum = norms[p] + norms[o];
+        let fast = sum - 2.0 * cross;
+        q[i] = if fast > CANCELLATION * sum {
+            fast
+        } else {
+            exact_difference_norm(&features[p], &features[o])
+        };
+    }
+    q
+}
+
+/// Below this fraction of ‖f_p‖² + ‖f_o‖², ‖f_p − f_o‖² from the
+/// expanded form has lost too many digits and is recomputed.
+const CANCELLATION: f64 = 1e-6;
+
+/// ‖f − g‖² summed from the difference, coordinate by coordinate.
+fn exact_difference_norm(f: &Mu, g: &Mu) -> f64 {
+    let mut terms: Vec<(u32, f64)> = f
+        .entries
+        .iter()
+        .copied()
+        .chain(g.entries.iter().map(|&(j, v)| (j, -v)))
+        .collect();
+    terms.sort_unstable_by_key(|t| t.0);
+    terms
+        .chunk_by(|a, b| a.0 == b.0)
+        .map(|run| run.iter().map(|t| t.1).sum::<f64>().powi(2))
+        .sum()
 }
