@@ -14,6 +14,8 @@
 //! creates, printed once per case). Quick settings: `cargo bench -p
 //! swarm-ppl-shared --bench bvr` takes about a minute.
 
+// The bench uses part of the test support only.
+#[allow(dead_code)]
 #[path = "../tests/bvr_support/naive.rs"]
 mod naive;
 #[path = "../tests/bvr_support/robot.rs"]
@@ -60,12 +62,6 @@ fn run_lengths(xs: &[X]) -> Vec<usize> {
     runs
 }
 
-fn dedup(xs: &[X]) -> Vec<X> {
-    let mut out: Vec<X> = xs.to_vec();
-    out.dedup();
-    out
-}
-
 /// Fast tables of each size in [`SIZES`]: the first states `warm` creates
 /// (one episode every `horizon` steps).
 fn tables(warm: impl Iterator<Item = X>, horizon: usize) -> Vec<StateTable> {
@@ -106,9 +102,18 @@ fn cases() -> Vec<Case> {
     // configurations fill the table (a run reaches 1000 states after
     // millions of steps of evolving policies).
     let robot_tables = tables(RobotStream::new(7, 20), 20);
-    let episodes: Vec<X> = RobotStream::new(8, BATCH).take(10 * BATCH).collect();
-    let typical = episodes[..BATCH].to_vec();
-    let miss = dedup(&episodes)[..BATCH].to_vec();
+    // Ten policies, 200 steps each: one policy's episode may be a single
+    // run (a robot spinning in open space), ten give the average mix.
+    let typical: Vec<X> = RobotStream::new(8, BATCH / 10).take(BATCH).collect();
+    let mut miss: Vec<X> = Vec::with_capacity(BATCH);
+    for x in RobotStream::new(8, BATCH) {
+        if miss.len() == BATCH {
+            break;
+        }
+        if miss.last() != Some(&x) {
+            miss.push(x);
+        }
+    }
 
     let mut rng = stream(7, Role::Sweep, 99);
     let uniform_tables = tables(std::iter::repeat_with(|| uniform_x(&mut rng)), BATCH);

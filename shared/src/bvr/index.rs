@@ -2,16 +2,16 @@
 //! can lie within ε of x in *every* coordinate (the L∞ ball is a box)?
 //!
 //! Each axis is cut into cells of width ε/[`CELLS_PER_EPSILON`]. For every
-//! block of 64 states and every cell c an axis keeps a *prefix bitset*: the
-//! states of the block whose cell is below c. The states whose cell lies in
-//! [lo, hi] are then `prefix[hi + 1] & !prefix[lo]`, two loads per axis,
-//! and ANDing the axes leaves the candidates; a block is dropped as soon as
-//! its word is zero. Candidates get the exact distance test, so the index
+//! cell c an axis keeps a *prefix bitset* over the states: those whose cell
+//! is below c. The states whose cell lies in [lo, hi] are then
+//! `prefix[hi + 1] & !prefix[lo]`, two words per axis per 64 states, and
+//! ANDing the axes leaves the candidates; the query stops early when no
+//! candidate is left. Candidates get the exact distance test, so the index
 //! only ever decides what *not* to look at.
 //!
 //! It never drops a state the exact test would accept: the cell map is
-//! monotone (floor of v·(1/width), clamped), and the query box is ε widened
-//! by a relative [`MARGIN`] far above the rounding of x ± ε. States with a
+//! monotone (v·(1/width), clamped, truncated), and the query box is ε
+//! widened by a relative [`MARGIN`] far above the rounding of x ± ε. States with a
 //! non-finite coordinate stay out of the bitsets and are always tested.
 //! Everything is a function of the states in creation order, so results
 //! depend on the input sequence only.
@@ -21,14 +21,16 @@ use std::fmt;
 /// Cells per ε along each axis. Finer cells make the candidates closer to
 /// the exact box at the cost of memory and insertion time; a query costs
 /// the same. Chosen by the `bvr` bench.
-const CELLS_PER_EPSILON: f64 = 4.0;
-/// Most cells one axis may span; past it the axis doubles its cell width
-/// (a wide-ranging coordinate prunes less but costs bounded memory).
+const CELLS_PER_EPSILON: f64 = 8.0;
+/// Most cells one axis may span: a wider-ranging coordinate gets wider
+/// cells (it prunes less but costs bounded memory).
 const MAX_CELLS: i64 = 1024;
-/// Cells added beyond the extremes when an axis is rebuilt, so that a range
-/// creeping outwards does not rebuild at every new state.
+/// Cells added beyond the extremes when an axis is refitted (at least; a
+/// quarter of the span when that is more), so that a range creeping
+/// outwards does not refit at every new state.
 const GROWTH_SLACK: i64 = 4;
-/// Cell numbers are clamped to ±this: still monotone, and no overflow.
+/// Cell positions v/width are clamped to ±this (still monotone, and no
+/// overflow), then shifted by it to be non-negative.
 const CELL_LIMIT: f64 = (1u64 << 40) as f64;
 /// Relative widening of the query box, ≫ the rounding error of x ± ε.
 const MARGIN: f64 = 1e-9;
@@ -60,6 +62,9 @@ pub(super) fn test_state(x: &[f64], s: &[f64], eps: f64) -> Option<bool> {
 /// axis is always empty: the states below its first cell).
 #[derive(Clone, Debug)]
 struct Axis {
+    /// Cells are counted from here (the middle of the values at the last
+    /// fit), so that coordinates far from 0 keep their resolution.
+    origin: f64,
     inv_width: f64,
     first: i64,
     cells: usize,
@@ -67,33 +72,40 @@ struct Axis {
 }
 
 impl Axis {
+    /// The cell of `v`: ⌊(v − origin)/width⌋ up to rounding, shifted to be
+    /// ≥ 0. Only monotonicity in `v` matters, so the shift by [`CELL_LIMIT`]
+    /// lets a plain truncating conversion stand in for `floor` (a libm call
+    /// on baseline x86-64).
     #[inline]
     fn cell(&self, v: f64) -> i64 {
-        (v * self.inv_width).floor().clamp(-CELL_LIMIT, CELL_LIMIT) as i64
+        (((v - self.origin) * self.inv_width).clamp(-CELL_LIMIT, CELL_LIMIT) + CELL_LIMIT) as i64
     }
 
-    /// Cells of `values`, with [`GROWTH_SLACK`] either side, widening the
-    /// cells while they would span more than [`MAX_CELLS`].
-    fn fit(&mut self, values: impl Iterator<Item = f64> + Clone) {
-        loop {
-            let (lo, hi) = values
-                .clone()
-                .map(|v| self.cell(v))
-                .fold((i64::MAX, i64::MIN), |(lo, hi), c| (lo.min(c), hi.max(c)));
-            if lo > hi {
-                // No values yet: an empty axis.
-                self.first = 0;
-                self.cells = 0;
-                return;
-            }
-            let (lo, hi) = (lo - GROWTH_SLACK, hi + GROWTH_SLACK);
-            if hi - lo < MAX_CELLS {
-                self.first = lo;
-                self.cells = (hi - lo + 1) as usize;
-                return;
-            }
-            self.inv_width *= 0.5;
+    /// Cells for `values` (finite), with slack either side so that a range
+    /// creeping outwards does not refit at every new state, and at most
+    /// [`MAX_CELLS`] of them: a wider range gets wider cells.
+    fn fit(&mut self, values: impl Iterator<Item = f64>) {
+        let (min, max) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+        if min > max {
+            // No values yet: an empty axis.
+            self.first = 0;
+            self.cells = 0;
+            return;
         }
+        // Halved, the extent cannot overflow.
+        let half_extent = max / 2.0 - min / 2.0;
+        self.origin = min / 2.0 + max / 2.0;
+        let most = (MAX_CELLS / 2) as f64;
+        if half_extent * self.inv_width > most / 2.0 {
+            self.inv_width = most / 2.0 / half_extent;
+        }
+        // The cell map is monotone, so the extremes' cells bound all cells.
+        let (lo, hi) = (self.cell(min), self.cell(max));
+        let slack = GROWTH_SLACK.max((hi - lo) / 4);
+        self.first = lo - slack;
+        self.cells = (hi - lo + 2 * slack + 1) as usize;
     }
 
     /// Column of `v` within a block, if the axis has a cell for it.
@@ -124,17 +136,21 @@ pub(super) struct BoxIndex {
     /// Axes in the order a query intersects them: the last components
     /// (the motors for robots, which vary most between policies) first.
     order: Vec<usize>,
-    /// Words per block of 64 states: Σ (cells + 1) over the axes.
-    stride: usize,
-    /// Block-major prefix bitsets: `prefix[block * stride + column]`.
-    prefix: Vec<u64>,
-    /// Blocks of 64 states.
+    /// Columns: Σ (cells + 1) over the axes.
+    columns: usize,
+    /// Blocks of 64 states in use, and room for this many per column.
     blocks: usize,
+    capacity: usize,
+    /// Column-major prefix bitsets: `prefix[column * capacity + block]`, so
+    /// a query ANDs contiguous runs of words (which vectorises).
+    prefix: Vec<u64>,
     /// States with a non-finite coordinate: outside the bitsets, always
     /// tested.
     irregular: Vec<u32>,
-    /// Scratch of `query`: the (lo, hi) columns of the axes that prune.
+    /// Scratch of `query`: the (lo, hi) columns of the axes that prune, and
+    /// the candidate words.
     ranges: Vec<(usize, usize)>,
+    candidates: Vec<u64>,
 }
 
 impl fmt::Debug for BoxIndex {
@@ -162,6 +178,7 @@ impl BoxIndex {
             return None;
         }
         let axis = Axis {
+            origin: 0.0,
             inv_width: CELLS_PER_EPSILON / epsilon,
             first: 0,
             cells: 0,
@@ -170,32 +187,36 @@ impl BoxIndex {
         let mut index = BoxIndex {
             axes: vec![axis; dim],
             order: (0..dim).rev().collect(),
-            stride: 0,
-            prefix: Vec::new(),
+            columns: 0,
             blocks: 0,
+            capacity: 0,
+            prefix: Vec::new(),
             irregular: Vec::new(),
             ranges: Vec::with_capacity(dim),
+            candidates: Vec::new(),
         };
         index.layout();
         Some(index)
     }
 
-    /// Place the axes in a block after their cells changed.
+    /// Place the axes' columns after their cells changed.
     fn layout(&mut self) {
         let mut offset = 0;
         for a in &mut self.axes {
             a.offset = offset;
             offset += a.cells + 1;
         }
-        self.stride = offset;
+        self.columns = offset;
     }
 
     /// Index state `i`, the last of `states` (row-major, `dim` per state).
     pub(super) fn insert(&mut self, states: &[f64], dim: usize, i: usize) {
         let row = &states[i * dim..(i + 1) * dim];
-        if i / 64 >= self.blocks {
-            self.blocks = i / 64 + 1;
-            self.prefix.resize(self.blocks * self.stride, 0);
+        self.blocks = self.blocks.max(i / 64 + 1);
+        if self.blocks > self.capacity {
+            // Room doubles, so re-laying the columns out is amortised.
+            self.capacity = (2 * self.capacity).max(self.blocks);
+            self.rebuild(&states[..i * dim], dim);
         }
         if !is_regular(row) {
             self.irregular.push(i as u32);
@@ -207,21 +228,20 @@ impl BoxIndex {
             .zip(row)
             .any(|(a, &v)| a.column(v).is_none())
         {
-            self.rebuild(states, dim);
+            self.rebuild(&states[..(i + 1) * dim], dim);
             return;
         }
-        let base = (i / 64) * self.stride;
-        let bit = 1u64 << (i % 64);
+        let (block, bit) = (i / 64, 1u64 << (i % 64));
         for (a, &v) in self.axes.iter().zip(row) {
             let first = a.column(v).expect("checked above");
-            let end = a.offset + a.cells + 1;
-            for w in &mut self.prefix[base + first..base + end] {
-                *w |= bit;
+            for c in first..=a.offset + a.cells {
+                self.prefix[c * self.capacity + block] |= bit;
             }
         }
     }
 
-    /// Refit every axis to all regular states and refill the bitsets.
+    /// Refit every axis to the regular ones of `states` and refill the
+    /// bitsets.
     fn rebuild(&mut self, states: &[f64], dim: usize) {
         let regular = || {
             states
@@ -233,19 +253,20 @@ impl BoxIndex {
             a.fit(regular().map(|(_, s)| s[k]));
         }
         self.layout();
+        let cap = self.capacity;
         self.prefix.clear();
-        self.prefix.resize(self.blocks * self.stride, 0);
+        self.prefix.resize(self.columns * cap, 0);
         for (i, s) in regular() {
-            let base = (i / 64) * self.stride;
             for (a, &v) in self.axes.iter().zip(s) {
                 let c = a.column(v).expect("axes fitted to these states");
-                self.prefix[base + c] |= 1u64 << (i % 64);
+                self.prefix[c * cap + i / 64] |= 1u64 << (i % 64);
             }
         }
-        for block in self.prefix.chunks_exact_mut(self.stride.max(1)) {
-            for a in &self.axes {
-                for c in a.offset + 1..=a.offset + a.cells {
-                    block[c] |= block[c - 1];
+        for a in &self.axes {
+            for c in a.offset + 1..=a.offset + a.cells {
+                let (below, from) = self.prefix.split_at_mut(c * cap);
+                for (w, &b) in from[..cap].iter_mut().zip(&below[(c - 1) * cap..]) {
+                    *w |= b;
                 }
             }
         }
@@ -296,14 +317,24 @@ impl BoxIndex {
                 let a = &self.axes[self.order[0]];
                 ranges.push((a.offset, a.offset + a.cells));
             }
-            for (b, block) in self.prefix.chunks_exact(self.stride).enumerate() {
-                let mut m = u64::MAX;
-                for &(lo, hi) in ranges.iter() {
-                    m &= block[hi] & !block[lo];
-                    if m == 0 {
-                        break;
-                    }
+            let (cap, blocks) = (self.capacity, self.blocks);
+            let cand = &mut self.candidates;
+            cand.clear();
+            cand.resize(blocks, u64::MAX);
+            for &(lo, hi) in ranges.iter() {
+                let below = &self.prefix[lo * cap..lo * cap + blocks];
+                let upto = &self.prefix[hi * cap..hi * cap + blocks];
+                let mut any = 0;
+                for ((m, &u), &b) in cand.iter_mut().zip(upto).zip(below) {
+                    *m &= u & !b;
+                    any |= *m;
                 }
+                if any == 0 {
+                    break;
+                }
+            }
+            for (b, &word) in cand.iter().enumerate() {
+                let mut m = word;
                 while m != 0 {
                     check(b * 64 + m.trailing_zeros() as usize, hits);
                     m &= m - 1;

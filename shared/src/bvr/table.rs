@@ -59,10 +59,10 @@ impl TryFrom<TableData> for StateTable {
         if data.dim == 0 {
             return Err(bad("dimension 0".into()));
         }
-        if !(data.epsilon > 0.0) {
+        if data.epsilon.is_nan() || data.epsilon <= 0.0 {
             return Err(bad(format!("ε = {} is not positive", data.epsilon)));
         }
-        if data.states.len() % data.dim != 0 {
+        if !data.states.len().is_multiple_of(data.dim) {
             return Err(bad(format!(
                 "{} numbers are not whole states of {}",
                 data.states.len(),
