@@ -3,3 +3,8 @@
 //! the expert and fits the RankSVM.
 
 pub mod transport;
+
+/// Subcommands of the `swarm-ppl` binary.
+pub mod commands {
+    pub mod riverswim;
+}

@@ -8,5 +8,6 @@
 //!   Novelty-Search as an argmax over all distinct BvRs.
 
 pub mod enumerate;
+pub mod experiment;
 pub mod grid;
 pub mod oned;
