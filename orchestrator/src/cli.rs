@@ -32,7 +32,7 @@ pub enum Command {
     #[command(subcommand)]
     Rank(RankCommand),
     /// Enumerate a problem's policies (`riverswim2d`).
-    Enumerate(commands::riverswim::EnumerateArgs),
+    Enumerate(EnumerateCommand),
     /// Scenario tools.
     #[command(subcommand)]
     Scenario(ScenarioCommand),
@@ -56,4 +56,22 @@ pub enum RankCommand {
 pub enum ScenarioCommand {
     /// Validate a scenario file; prints one JSON object.
     Check(commands::scenario::ScenarioCheckArgs),
+}
+
+/// Problems `enumerate` knows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum EnumerableProblem {
+    /// The 2-D RiverSwim (SPEC §7).
+    Riverswim2d,
+}
+
+/// `swarm-ppl enumerate PROBLEM …`
+#[derive(Debug, clap::Args)]
+pub struct EnumerateCommand {
+    /// The problem.
+    #[arg(value_enum)]
+    pub problem: EnumerableProblem,
+    /// Its options.
+    #[command(flatten)]
+    pub args: commands::riverswim::EnumerateArgs,
 }

@@ -1,5 +1,6 @@
 //! `swarm-ppl run TARGET …`: TARGET is a scenario file, or `riverswim2d`.
 
+use super::riverswim::{AlphaRuleArg, CConventionArg, RiverSwimAlgorithm, RiverSwimRunArgs};
 use super::run::{load_scenario, parse_algorithm, run_one, run_seed, RunRequest, TransportKind};
 use crate::shutdown::Shutdown;
 use anyhow::Result;
@@ -16,9 +17,9 @@ pub struct RunArgs {
     /// The seed: same seed, same numbers.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Expert calls per run.
-    #[arg(long, default_value_t = 40)]
-    pub queries: usize,
+    /// Expert calls per run (default: 40 on a scenario, 100 on riverswim2d).
+    #[arg(long)]
+    pub queries: Option<usize>,
     /// Independent runs (seeds derived from --seed).
     #[arg(long, default_value_t = 1)]
     pub runs: usize,
@@ -35,10 +36,25 @@ pub struct RunArgs {
     /// Robots (swarm scenarios).
     #[arg(long)]
     pub robots: Option<usize>,
-    /// RiverSwim only: the options of the 2-D RiverSwim experiment.
-    #[command(flatten)]
-    pub riverswim: super::riverswim::RiverSwimOptions,
+    /// riverswim2d only: no exploration term (α ≡ 0).
+    #[arg(long)]
+    pub no_exploration: bool,
+    /// riverswim2d only: when α grows.
+    #[arg(long, value_enum, default_value = "beats-all")]
+    pub alpha_rule: AlphaRuleArg,
+    /// riverswim2d only: how C is scaled.
+    #[arg(long, value_enum, default_value = "svmrank")]
+    pub c_convention: CConventionArg,
+    /// riverswim2d only: C of problem (P).
+    #[arg(long, default_value_t = swarm_ppl_shared::rank::DEFAULT_C)]
+    pub c: f64,
+    /// riverswim2d only: worker threads (the output does not depend on it).
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
 }
+
+/// Expert calls of a robot run when `--queries` is not given.
+pub const DEFAULT_ROBOT_QUERIES: usize = 40;
 
 impl RunArgs {
     /// The transport these flags ask for.
@@ -54,7 +70,7 @@ impl RunArgs {
 /// Execute `run`.
 pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
     if args.target == "riverswim2d" {
-        return super::riverswim::run(args);
+        return super::riverswim::run(riverswim_args(args)?);
     }
     let algorithm = parse_algorithm(&args.algorithm)?;
     let loaded = load_scenario(Some(std::path::Path::new(&args.target)), args.robots)?;
@@ -64,7 +80,7 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
             loaded: &loaded,
             algorithm,
             seed: run_seed(args.seed, index, args.runs),
-            queries: args.queries,
+            queries: args.queries.unwrap_or(DEFAULT_ROBOT_QUERIES),
             dir,
             transport: args.transport(),
             calls: None,
@@ -73,4 +89,25 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
         println!("{}", serde_json::to_string(&serde_json::json!({ "dir": req.dir, "summary": summary }))?);
     }
     Ok(())
+}
+
+/// The 2-D RiverSwim experiment's arguments from `run riverswim2d …`.
+fn riverswim_args(args: &RunArgs) -> Result<RiverSwimRunArgs> {
+    use clap::ValueEnum;
+    let algorithm = RiverSwimAlgorithm::from_str(&args.algorithm, true).map_err(|_| {
+        anyhow::anyhow!("riverswim2d has no algorithm {:?}; accepted: ppl-bvr, novelty, ppl-noinit", args.algorithm)
+    })?;
+    Ok(RiverSwimRunArgs {
+        algorithm,
+        no_exploration: args.no_exploration,
+        alpha_rule: args.alpha_rule,
+        c_convention: args.c_convention,
+        c: args.c,
+        rank_tolerance: swarm_ppl_shared::rank::DEFAULT_TOLERANCE,
+        runs: args.runs,
+        queries: args.queries.unwrap_or(swarm_ppl_shared::riverswim::experiment::DEFAULT_QUERIES),
+        seed: args.seed,
+        out: args.out.clone(),
+        threads: args.threads,
+    })
 }
