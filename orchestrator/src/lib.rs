@@ -3,3 +3,8 @@
 //! the expert and fits the RankSVM.
 
 pub mod transport;
+
+/// Subcommands' logic (wired into main.rs by the lead).
+pub mod commands {
+    pub mod rank;
+}
