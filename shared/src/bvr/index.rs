@@ -147,9 +147,7 @@ pub(super) struct BoxIndex {
     /// States with a non-finite coordinate: outside the bitsets, always
     /// tested.
     irregular: Vec<u32>,
-    /// Scratch of `query`: the (lo, hi) columns of the axes that prune, and
-    /// the candidate words.
-    ranges: Vec<(usize, usize)>,
+    /// Scratch of `query`: the candidate words.
     candidates: Vec<u64>,
 }
 
@@ -192,7 +190,6 @@ impl BoxIndex {
             capacity: 0,
             prefix: Vec::new(),
             irregular: Vec::new(),
-            ranges: Vec::with_capacity(dim),
             candidates: Vec::new(),
         };
         index.layout();
@@ -296,43 +293,39 @@ impl BoxIndex {
             Some(false) => blocked = true,
             None => {}
         };
-        let ranges = &mut self.ranges;
-        ranges.clear();
-        let mut empty = false;
+        let (cap, blocks) = (self.capacity, self.blocks);
+        let cand = &mut self.candidates;
+        cand.clear();
+        // Start from every indexed state (the last column of any axis), then
+        // AND in one axis at a time, computing each range only when needed:
+        // most lookups that create a state end after the motors.
+        let a0 = &self.axes[self.order[0]];
+        let all = (a0.offset + a0.cells) * cap;
+        cand.extend_from_slice(&self.prefix[all..all + blocks]);
+        let mut live = true;
         for &k in &self.order {
             let a = &self.axes[k];
-            match a.range(x[k], eps) {
-                None => {
-                    empty = true;
-                    break;
-                }
+            let Some((lo, hi)) = a.range(x[k], eps) else {
+                live = false;
+                break;
+            };
+            if lo == a.offset && hi == a.offset + a.cells {
                 // A range over all of an axis's cells prunes nothing.
-                Some((lo, hi)) if lo == a.offset && hi == a.offset + a.cells => {}
-                Some(r) => ranges.push(r),
+                continue;
+            }
+            let below = &self.prefix[lo * cap..lo * cap + blocks];
+            let upto = &self.prefix[hi * cap..hi * cap + blocks];
+            let mut any = 0;
+            for ((m, &u), &b) in cand.iter_mut().zip(upto).zip(below) {
+                *m &= u & !b;
+                any |= *m;
+            }
+            if any == 0 {
+                live = false;
+                break;
             }
         }
-        if !empty {
-            if ranges.is_empty() {
-                // Nothing prunes: every indexed state is a candidate.
-                let a = &self.axes[self.order[0]];
-                ranges.push((a.offset, a.offset + a.cells));
-            }
-            let (cap, blocks) = (self.capacity, self.blocks);
-            let cand = &mut self.candidates;
-            cand.clear();
-            cand.resize(blocks, u64::MAX);
-            for &(lo, hi) in ranges.iter() {
-                let below = &self.prefix[lo * cap..lo * cap + blocks];
-                let upto = &self.prefix[hi * cap..hi * cap + blocks];
-                let mut any = 0;
-                for ((m, &u), &b) in cand.iter_mut().zip(upto).zip(below) {
-                    *m &= u & !b;
-                    any |= *m;
-                }
-                if any == 0 {
-                    break;
-                }
-            }
+        if live {
             for (b, &word) in cand.iter().enumerate() {
                 let mut m = word;
                 while m != 0 {
