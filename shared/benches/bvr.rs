@@ -1,18 +1,21 @@
 //! Per-step cost of `StateTable::observe` (SPEC §3's ε-clustering), fast
 //! table against the naive reference, at tables of 10, 100 and 1000 states.
 //!
-//! Data: robot-like streams (maze, random policy nets: sensors mostly 0,
-//! motors saturated, long runs of identical x) and uniform random x
-//! (sensors in [0, 1], motors in [−1, 1]). Streams:
+//! Data: robot-like streams (a disc robot in the maze driven by random
+//! policy nets, `tests/bvr_support/robot.rs`: sensors mostly 0, motors often
+//! saturated, runs of identical x) and uniform random x (sensors in [0, 1],
+//! motors in [−1, 1]). Streams of 2000 steps:
 //! - `miss`: no x equals the one before, so every step is a full lookup;
-//! - `typical`: the robot stream as it comes (its runs of repeated x hit
-//!   the per-lane cache); for uniform data, uniform values with the robot
-//!   stream's run lengths.
+//! - `typical`: ten robot policies × 200 steps as they come (their runs of
+//!   repeated x hit the per-lane cache); for uniform data, uniform values
+//!   with the same run lengths.
 //!
-//! Each iteration replays one batch of steps on a fresh copy of the table,
-//! so the size stays what the name says (up to the states the batch itself
-//! creates, printed once per case). Quick settings: `cargo bench -p
-//! swarm-ppl-shared --bench bvr` takes about a minute.
+//! Each iteration replays the batch on a fresh copy of the table, so the
+//! size is what the name says plus the states the batch itself creates
+//! (printed once per case: uniform data keeps creating states at 10 and 100).
+//! Short measurement times: `cargo bench -p swarm-ppl-shared --bench bvr`
+//! takes 1–2 minutes, a few seconds of it growing a robot table to 1000
+//! states (≈ 3 M steps).
 
 // The bench uses part of the test support only.
 #[allow(dead_code)]
