@@ -31,13 +31,20 @@ const WALLS: [[f64; 4]; 11] = [
 ];
 /// Maze units → cm (SPEC §9: the 195-unit box onto 253 cm).
 const SCALE: f64 = 253.0 / 195.0;
+/// Start position in maze units (SPEC §9).
 const START: (f64, f64) = (36.0, 184.0);
+/// Robot radius, cm (SPEC §1).
 const RADIUS: f64 = 3.5;
+/// IR range from the body edge, cm (SPEC §1).
 const IR_RANGE: f64 = 6.0;
+/// v_max, cm/step (SPEC §9's prototype figure for the maze).
 const V_MAX: f64 = 0.55;
-const TURN_MAX: f64 = 0.1;
+/// ω_max, rad/step (SPEC §1).
+const TURN_MAX: f64 = 0.2;
+/// Largest scale of a policy's weights (not from SPEC: evolved policies
+/// drift beyond the initial U[−1, 1]; see `RobotStream`).
 const GAIN_MAX: f64 = 4.0;
-/// Sensor directions relative to the heading, in degrees (e-puck-like).
+/// Sensor headings relative to the robot's, degrees (SPEC §1).
 const IR_DEG: [f64; SENSORS] = [-150.0, -90.0, -45.0, -15.0, 15.0, 45.0, 90.0, 150.0];
 
 fn to_cm(v: f64) -> f64 {
