@@ -340,3 +340,55 @@ impl BoxIndex {
         Some(blocked)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{stream, Role};
+    use rand::Rng;
+
+    /// The farthest s on one side of v that the exact test still accepts:
+    /// |v − s| ≤ ε in floating point, while the next float beyond is not.
+    fn extreme(v: f64, eps: f64, up: bool) -> f64 {
+        let step = |s: f64| if up { s.next_up() } else { s.next_down() };
+        let back = |s: f64| if up { s.next_down() } else { s.next_up() };
+        let mut s = if up { v + eps } else { v - eps };
+        while (v - s).abs() <= eps {
+            s = step(s);
+        }
+        while (v - s).abs() > eps {
+            s = back(s);
+        }
+        s
+    }
+
+    #[test]
+    fn range_covers_every_coordinate_the_exact_test_accepts() {
+        let mut rng = stream(11, Role::Sweep, 0);
+        for _ in 0..20_000 {
+            let eps = [DEFAULT_EPS, 0.25, 1.0, 1e-6, 3.7e3][rng.random_range(0..5)];
+            let scale = 10f64.powi(rng.random_range(-3..12));
+            let v = rng.random_range(-1.0..1.0) * scale;
+            let mut axis = Axis {
+                origin: 0.0,
+                inv_width: CELLS_PER_EPSILON / eps,
+                first: 0,
+                cells: 0,
+                offset: 3,
+            };
+            // Fit the axis around some values near v, so that origin, width
+            // and window vary like in use.
+            let spread = rng.random_range(0.0..4.0) * eps * rng.random_range(1.0..1e3);
+            axis.fit([v - spread, v + spread, v - eps, v + eps].into_iter());
+            let (lo, hi) = axis.range(v, eps).expect("v is inside the window");
+            for up in [false, true] {
+                let s = extreme(v, eps, up);
+                let c = axis.column(s).expect("s is inside the window");
+                // Column c holds s; the range's columns are (lo, hi].
+                assert!(lo < c && c <= hi, "v {v} s {s} ε {eps}: {c} ∉ ({lo}, {hi}]");
+            }
+        }
+    }
+
+    const DEFAULT_EPS: f64 = crate::bvr::DEFAULT_EPSILON;
+}

@@ -5,6 +5,10 @@ use super::EpisodeCounts;
 use crate::Error;
 use serde::{Deserialize, Serialize, Serializer};
 
+/// Tables smaller than this are scanned: below it the index costs more
+/// than it saves (measured with the `bvr` bench).
+const SCAN_BELOW: usize = 64;
+
 /// The growing set of sensori-motor states of one robot.
 ///
 /// Serialised as its dimension, ε and states; the lookup index is rebuilt
@@ -149,6 +153,9 @@ impl StateTable {
 
     /// All states against x: the index when it can, else a scan.
     fn lookup(&mut self, x: &[f64], hits: &mut Vec<u32>) -> bool {
+        if self.len() < SCAN_BELOW {
+            return self.scan(x, 0, hits);
+        }
         if let Some(index) = &mut self.index {
             if let Some(blocked) = index.query(x, &self.states, self.dim, self.epsilon, hits) {
                 return blocked;
