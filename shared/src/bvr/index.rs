@@ -147,9 +147,7 @@ pub(super) struct BoxIndex {
     /// States with a non-finite coordinate: outside the bitsets, always
     /// tested.
     irregular: Vec<u32>,
-    /// Scratch of `query`: the (lo, hi) columns of the axes that prune, and
-    /// the candidate words.
-    ranges: Vec<(usize, usize)>,
+    /// Scratch of `query`: the candidate words.
     candidates: Vec<u64>,
 }
 
@@ -192,7 +190,6 @@ impl BoxIndex {
             capacity: 0,
             prefix: Vec::new(),
             irregular: Vec::new(),
-            ranges: Vec::with_capacity(dim),
             candidates: Vec::new(),
         };
         index.layout();
@@ -296,43 +293,39 @@ impl BoxIndex {
             Some(false) => blocked = true,
             None => {}
         };
-        let ranges = &mut self.ranges;
-        ranges.clear();
-        let mut empty = false;
+        let (cap, blocks) = (self.capacity, self.blocks);
+        let cand = &mut self.candidates;
+        cand.clear();
+        // Start from every indexed state (the last column of any axis), then
+        // AND in one axis at a time, computing each range only when needed:
+        // most lookups that create a state end after the motors.
+        let a0 = &self.axes[self.order[0]];
+        let all = (a0.offset + a0.cells) * cap;
+        cand.extend_from_slice(&self.prefix[all..all + blocks]);
+        let mut live = true;
         for &k in &self.order {
             let a = &self.axes[k];
-            match a.range(x[k], eps) {
-                None => {
-                    empty = true;
-                    break;
-                }
+            let Some((lo, hi)) = a.range(x[k], eps) else {
+                live = false;
+                break;
+            };
+            if lo == a.offset && hi == a.offset + a.cells {
                 // A range over all of an axis's cells prunes nothing.
-                Some((lo, hi)) if lo == a.offset && hi == a.offset + a.cells => {}
-                Some(r) => ranges.push(r),
+                continue;
+            }
+            let below = &self.prefix[lo * cap..lo * cap + blocks];
+            let upto = &self.prefix[hi * cap..hi * cap + blocks];
+            let mut any = 0;
+            for ((m, &u), &b) in cand.iter_mut().zip(upto).zip(below) {
+                *m &= u & !b;
+                any |= *m;
+            }
+            if any == 0 {
+                live = false;
+                break;
             }
         }
-        if !empty {
-            if ranges.is_empty() {
-                // Nothing prunes: every indexed state is a candidate.
-                let a = &self.axes[self.order[0]];
-                ranges.push((a.offset, a.offset + a.cells));
-            }
-            let (cap, blocks) = (self.capacity, self.blocks);
-            let cand = &mut self.candidates;
-            cand.clear();
-            cand.resize(blocks, u64::MAX);
-            for &(lo, hi) in ranges.iter() {
-                let below = &self.prefix[lo * cap..lo * cap + blocks];
-                let upto = &self.prefix[hi * cap..hi * cap + blocks];
-                let mut any = 0;
-                for ((m, &u), &b) in cand.iter_mut().zip(upto).zip(below) {
-                    *m &= u & !b;
-                    any |= *m;
-                }
-                if any == 0 {
-                    break;
-                }
-            }
+        if live {
             for (b, &word) in cand.iter().enumerate() {
                 let mut m = word;
                 while m != 0 {
@@ -346,4 +339,56 @@ impl BoxIndex {
         }
         Some(blocked)
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{stream, Role};
+    use rand::Rng;
+
+    /// The farthest s on one side of v that the exact test still accepts:
+    /// |v − s| ≤ ε in floating point, while the next float beyond is not.
+    fn extreme(v: f64, eps: f64, up: bool) -> f64 {
+        let step = |s: f64| if up { s.next_up() } else { s.next_down() };
+        let back = |s: f64| if up { s.next_down() } else { s.next_up() };
+        let mut s = if up { v + eps } else { v - eps };
+        while (v - s).abs() <= eps {
+            s = step(s);
+        }
+        while (v - s).abs() > eps {
+            s = back(s);
+        }
+        s
+    }
+
+    #[test]
+    fn range_covers_every_coordinate_the_exact_test_accepts() {
+        let mut rng = stream(11, Role::Sweep, 0);
+        for _ in 0..20_000 {
+            let eps = [DEFAULT_EPS, 0.25, 1.0, 1e-6, 3.7e3][rng.random_range(0..5)];
+            let scale = 10f64.powi(rng.random_range(-3..12));
+            let v = rng.random_range(-1.0..1.0) * scale;
+            let mut axis = Axis {
+                origin: 0.0,
+                inv_width: CELLS_PER_EPSILON / eps,
+                first: 0,
+                cells: 0,
+                offset: 3,
+            };
+            // Fit the axis around some values near v, so that origin, width
+            // and window vary like in use.
+            let spread = rng.random_range(0.0..4.0) * eps * rng.random_range(1.0..1e3);
+            axis.fit([v - spread, v + spread, v - eps, v + eps].into_iter());
+            let (lo, hi) = axis.range(v, eps).expect("v is inside the window");
+            for up in [false, true] {
+                let s = extreme(v, eps, up);
+                let c = axis.column(s).expect("s is inside the window");
+                // Column c holds s; the range's columns are (lo, hi].
+                assert!(lo < c && c <= hi, "v {v} s {s} ε {eps}: {c} ∉ ({lo}, {hi}]");
+            }
+        }
+    }
+
+    const DEFAULT_EPS: f64 = crate::bvr::DEFAULT_EPSILON;
 }
