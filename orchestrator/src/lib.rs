@@ -3,3 +3,10 @@
 //! the expert and fits the RankSVM.
 
 pub mod transport;
+pub mod world;
+
+/// The subcommands' implementations (the CLI in main.rs wires them).
+pub mod commands {
+    pub mod render;
+    pub mod scenario;
+}

@@ -388,14 +388,13 @@ impl RobotScenario {
         let mut s = self.clone();
         s.robots = robots;
         s.check().map_err(|e| {
-            to_error(
-                origin,
-                None,
-                FieldError {
-                    path: "--robots".to_string(),
-                    message: format!("{} (as robots = {robots})", e.message),
-                },
-            )
+            // The override is the likely culprit; name it when `robots` is.
+            let path = if e.path == "robots" {
+                "--robots".to_string()
+            } else {
+                e.path
+            };
+            to_error(origin, None, FieldError { path, ..e })
         })?;
         Ok(s)
     }

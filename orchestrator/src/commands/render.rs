@@ -1,0 +1,514 @@
+//! `swarm-ppl render FILE [--run DIR] -o arena.svg|png`: draw a scenario's
+//! arena (walls, tiles grid, goal, starts), and optionally trajectories: the
+//! best 3 archived policies of a run, replayed, the maze's oracle path, or
+//! the hand-written wall follower.
+//!
+//! Text needs a TrueType font for its metrics: DejaVu Sans is loaded at run
+//! time from the usual places (`fonts-dejavu-core`); without it the picture
+//! is drawn without text.
+
+use crate::commands::scenario::load_scenario;
+use crate::world::arena::{ArenaGeometry, P2};
+use crate::world::oracle::maze_oracle;
+use crate::world::replay::{replay_policy, run_episode, Replay};
+use crate::world::tiles::TileTracker;
+use crate::world::wall_follower::WallFollower;
+use anyhow::{anyhow, bail, Context};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use serde::Deserialize;
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use swarm_ppl_shared::expert::Outcome;
+use swarm_ppl_shared::rng::{derive_seed, Role};
+use swarm_ppl_shared::scenario::{parse, RobotScenario, StartMode, Task};
+
+/// Arguments of `render`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RenderArgs {
+    /// The scenario TOML file (with --run, the run's own scenario is used
+    /// when FILE is absent).
+    #[arg(required_unless_present = "run")]
+    pub file: Option<PathBuf>,
+    /// A run directory (run.json, archive.jsonl): replay its best 3
+    /// policies by true return and draw their paths.
+    #[arg(long)]
+    pub run: Option<PathBuf>,
+    /// Output picture; the extension picks the format: .svg or .png.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Override the number of robots (swarm).
+    #[arg(long)]
+    pub robots: Option<usize>,
+    /// Maze: draw the shortest collision-free path (the oracle).
+    #[arg(long)]
+    pub oracle: bool,
+    /// Maze: drive the hand-written IR wall follower and draw its path.
+    #[arg(long)]
+    pub wall_follower: bool,
+    /// Width of the picture in pixels.
+    #[arg(long, default_value_t = 800)]
+    pub width: u32,
+}
+
+/// One line of a run's archive.jsonl (extra fields are ignored).
+#[derive(Debug, Clone, Deserialize)]
+struct ArchivedPolicy {
+    call: u64,
+    theta: Vec<f64>,
+    episode: u64,
+    true_return: f64,
+}
+
+/// A run's run.json (extra fields are ignored).
+#[derive(Debug, Clone, Deserialize)]
+struct RunInfo {
+    seed: u64,
+    scenario: String,
+    /// Robots of the run when `--robots` overrode the scenario's.
+    #[serde(default)]
+    robots: Option<usize>,
+}
+
+/// A set of paths drawn in one colour, with its legend.
+#[derive(Debug, Clone)]
+struct Track {
+    label: String,
+    paths: Vec<Vec<P2>>,
+    /// Thin, dashed-looking reference (oracle) rather than a trajectory.
+    reference: bool,
+}
+
+/// Everything a picture shows.
+#[derive(Debug, Clone)]
+struct Scene {
+    scenario: RobotScenario,
+    title: String,
+    tracks: Vec<Track>,
+    /// Tiles counted in the best replay (exploration tasks).
+    counted: Vec<bool>,
+}
+
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(214, 39, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(23, 190, 207),
+    RGBColor(140, 86, 75),
+];
+
+/// `render`: draw the picture.
+pub fn render(args: RenderArgs) -> anyhow::Result<()> {
+    // A run's own scenario is what produced its archive: it wins over FILE.
+    let (scenario, origin) = match (&args.run, &args.file) {
+        (Some(dir), file) => {
+            let info = read_run(dir)?;
+            let origin = dir.join("run.json").display().to_string();
+            let mut s = parse(&info.scenario, &origin)?;
+            if let Some(n) = args.robots.or(info.robots) {
+                s = s.with_robots(n, &origin)?;
+            }
+            if let Some(file) = file {
+                if load_scenario(file, args.robots)? != s {
+                    eprintln!(
+                        "warning: {} differs from the run's scenario; drawing the run's",
+                        file.display()
+                    );
+                }
+            }
+            (s, origin)
+        }
+        (None, Some(file)) => (
+            load_scenario(file, args.robots)?,
+            file.display().to_string(),
+        ),
+        (None, None) => bail!("render needs a scenario FILE or --run DIR"),
+    };
+    let mut scene = Scene {
+        title: format!("{} ({})", scenario.name, scenario.task),
+        scenario,
+        tracks: Vec::new(),
+        counted: Vec::new(),
+    };
+    if let Some(dir) = &args.run {
+        add_run(&mut scene, dir)?;
+    }
+    if (args.oracle || args.wall_follower) && scene.scenario.task != Task::Maze {
+        bail!(
+            "{origin}: --oracle and --wall-follower draw maze paths; this is a {} scenario",
+            scene.scenario.task
+        );
+    }
+    if args.oracle {
+        let oracle = maze_oracle(&scene.scenario)?;
+        scene.tracks.push(Track {
+            label: format!(
+                "oracle: {:.0} cm, {} steps at v_max",
+                oracle.arrival_cm,
+                oracle.steps(scene.scenario.robot.v_max)
+            ),
+            paths: vec![oracle.points],
+            reference: true,
+        });
+    }
+    if args.wall_follower {
+        let follower = WallFollower::default();
+        let replay = run_episode(&scene.scenario, 0, |s, m| follower.control(s, m))?;
+        scene.tracks.push(Track {
+            label: format!("wall follower: {}", describe(&replay.outcome)),
+            paths: replay.paths,
+            reference: false,
+        });
+    }
+    draw_to(&args.output, args.width, &scene)
+}
+
+fn read_run(dir: &Path) -> anyhow::Result<RunInfo> {
+    let path = dir.join("run.json");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("{}: cannot read the run's description", path.display()))?;
+    serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{}: expected {{\"seed\": S, \"scenario\": \"<TOML text>\"}}",
+            path.display()
+        )
+    })
+}
+
+/// Replay the best 3 archived policies of run `dir` into `scene`.
+fn add_run(scene: &mut Scene, dir: &Path) -> anyhow::Result<()> {
+    let info = read_run(dir)?;
+    let path = dir.join("archive.jsonl");
+    let file = std::fs::File::open(&path)
+        .with_context(|| format!("{}: cannot read the archive", path.display()))?;
+    let mut archive = Vec::new();
+    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
+        let line = line.with_context(|| format!("{}: read failed", path.display()))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let p: ArchivedPolicy = serde_json::from_str(&line).with_context(|| {
+            format!(
+                "{}:{}: expected {{\"call\":k, \"theta\":[112 floats], \"episode\":e, \"true_return\":x}}",
+                path.display(),
+                i + 1
+            )
+        })?;
+        archive.push(p);
+    }
+    if archive.is_empty() {
+        bail!("{}: the archive is empty", path.display());
+    }
+    archive.sort_by(|a, b| {
+        b.true_return
+            .total_cmp(&a.true_return)
+            .then(a.call.cmp(&b.call))
+    });
+    for (rank, p) in archive.iter().take(3).enumerate() {
+        let seed = derive_seed(info.seed, Role::Starts, p.episode);
+        let replay: Replay = replay_policy(&scene.scenario, &p.theta, seed)
+            .with_context(|| format!("{}: call {}", path.display(), p.call))?;
+        let replayed = replay.outcome.true_return();
+        if (replayed - p.true_return).abs() > 1e-9 {
+            eprintln!(
+                "warning: call {} replays to a true return of {replayed}, the run recorded {}",
+                p.call, p.true_return
+            );
+        }
+        if rank == 0 && scene.scenario.task != Task::Maze {
+            scene.counted = counted_tiles(&scene.scenario, &replay.paths);
+        }
+        scene.tracks.push(Track {
+            label: format!(
+                "#{} call {}: return {} ({})",
+                rank + 1,
+                p.call,
+                p.true_return,
+                describe(&replay.outcome)
+            ),
+            paths: replay.paths,
+            reference: false,
+        });
+    }
+    scene.title = format!(
+        "{} — run seed {}, best 3 of {} archived",
+        scene.title,
+        info.seed,
+        archive.len()
+    );
+    Ok(())
+}
+
+/// The tiles the proximity rule counted along `paths`.
+fn counted_tiles(scenario: &RobotScenario, paths: &[Vec<P2>]) -> Vec<bool> {
+    let mut tracker = TileTracker::new(
+        &scenario.tiles,
+        scenario.arena.size,
+        paths.len(),
+        scenario.horizon,
+    );
+    let steps = paths.iter().map(Vec::len).min().unwrap_or(0);
+    let mut at: Vec<P2> = paths.iter().map(|p| p[0]).collect();
+    tracker.start(&at);
+    for h in 1..steps {
+        for (a, p) in at.iter_mut().zip(paths) {
+            *a = p[h];
+        }
+        tracker.observe(&at);
+    }
+    (0..tracker.tiling().count())
+        .map(|i| tracker.is_counted(i))
+        .collect()
+}
+
+fn describe(outcome: &Outcome) -> String {
+    match *outcome {
+        Outcome::Reach {
+            arrival: Some(t), ..
+        } => format!("arrives at step {t}"),
+        Outcome::Reach {
+            arrival: None,
+            min_distance,
+            ..
+        } => format!("misses by {min_distance:.1} cm"),
+        Outcome::Tiles { tiles } => format!("{tiles} tiles"),
+    }
+}
+
+/// Register DejaVu Sans once; false when no font file is found.
+fn font_available() -> bool {
+    static FONT: OnceLock<bool> = OnceLock::new();
+    *FONT.get_or_init(|| {
+        const CANDIDATES: [&str; 4] = [
+            "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+            "/usr/share/fonts/TTF/DejaVuSans.ttf",
+            "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+            "/usr/share/fonts/truetype/dejavu-core/DejaVuSans.ttf",
+        ];
+        for path in CANDIDATES {
+            if let Ok(bytes) = std::fs::read(path) {
+                // plotters keeps fonts for the whole process.
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
+                    return true;
+                }
+            }
+        }
+        false
+    })
+}
+
+fn draw_to(output: &Path, width: u32, scene: &Scene) -> anyhow::Result<()> {
+    let text = font_available();
+    let legend_lines = if text { 1 + scene.tracks.len() } else { 0 };
+    let band = (legend_lines as u32) * 20 + if text { 10 } else { 0 };
+    let size = (width.max(200), width.max(200) + band);
+    let ext = output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("svg") => {
+            let root = SVGBackend::new(output, size).into_drawing_area();
+            draw(&root, scene, band, text)?;
+            root.present()
+                .map_err(|e| anyhow!("{}: {e}", output.display()))
+        }
+        Some("png") => {
+            let root = BitMapBackend::new(output, size).into_drawing_area();
+            draw(&root, scene, band, text)?;
+            root.present()
+                .map_err(|e| anyhow!("{}: {e}", output.display()))
+        }
+        _ => bail!(
+            "{}: unknown picture format: accepted extensions .svg and .png",
+            output.display()
+        ),
+    }
+}
+
+fn circle_points(c: P2, r: f64) -> Vec<P2> {
+    (0..48)
+        .map(|i| {
+            let a = i as f64 * std::f64::consts::TAU / 48.0;
+            (c.0 + r * a.cos(), c.1 + r * a.sin())
+        })
+        .collect()
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    scene: &Scene,
+    band: u32,
+    text: bool,
+) -> anyhow::Result<()> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
+    root.fill(&WHITE).map_err(err)?;
+    let (legend, plot) = root.split_vertically(band);
+    let s = &scene.scenario;
+    let size = s.arena.size;
+    let pad = size * 0.02;
+    let mut chart = ChartBuilder::on(&plot)
+        .margin(8)
+        .build_cartesian_2d(-pad..size + pad, -pad..size + pad)
+        .map_err(err)?;
+    let arena = ArenaGeometry::new(s);
+
+    // Tiles: counted ones shaded, then the grid.
+    let tile = s.tiles.size;
+    let per_side = (size / tile).ceil() as usize;
+    for (i, counted) in scene.counted.iter().enumerate() {
+        if *counted {
+            let (col, row) = ((i % per_side) as f64, (i / per_side) as f64);
+            let (x0, y0) = (col * tile, row * tile);
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x0, y0), ((x0 + tile).min(size), (y0 + tile).min(size))],
+                    RGBColor(255, 236, 179).filled(),
+                )))
+                .map_err(err)?;
+        }
+    }
+    let grid = RGBColor(225, 225, 225);
+    for i in 1..per_side {
+        let c = i as f64 * tile;
+        chart
+            .draw_series([
+                PathElement::new(vec![(c, 0.0), (c, size)], grid),
+                PathElement::new(vec![(0.0, c), (size, c)], grid),
+            ])
+            .map_err(err)?;
+    }
+
+    // Goal.
+    if let Some(goal) = s.goal {
+        let c = (goal.center[0], goal.center[1]);
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                circle_points(c, goal.radius),
+                RGBColor(44, 160, 44).mix(0.35).filled(),
+            )))
+            .map_err(err)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                {
+                    let mut p = circle_points(c, goal.radius);
+                    p.push(p[0]);
+                    p
+                },
+                RGBColor(44, 160, 44).stroke_width(2),
+            )))
+            .map_err(err)?;
+    }
+
+    // Walls (the outer ones clipped to a frame).
+    for o in arena.obstacles.iter().filter(|o| !o.outer) {
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                o.corners().to_vec(),
+                RGBColor(60, 60, 60).filled(),
+            )))
+            .map_err(err)?;
+    }
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![
+                (0.0, 0.0),
+                (size, 0.0),
+                (size, size),
+                (0.0, size),
+                (0.0, 0.0),
+            ],
+            BLACK.stroke_width(3),
+        )))
+        .map_err(err)?;
+
+    // Fixed starts, with their heading.
+    if s.starts.mode == StartMode::Fixed {
+        for p in &s.starts.poses {
+            draw_robot(&mut chart, (p[0], p[1]), Some(p[2]), s.robot.radius, BLUE)?;
+        }
+    }
+
+    // Trajectories.
+    for (i, track) in scene.tracks.iter().enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let style = if track.reference {
+            RGBColor(44, 160, 44).stroke_width(2)
+        } else {
+            color.mix(0.85).stroke_width(2)
+        };
+        for path in &track.paths {
+            chart
+                .draw_series(std::iter::once(PathElement::new(path.clone(), style)))
+                .map_err(err)?;
+            if !track.reference {
+                if let (Some(&a), Some(&b)) = (path.first(), path.last()) {
+                    if s.starts.mode == StartMode::Random {
+                        draw_robot(&mut chart, a, None, s.robot.radius, color)?;
+                    }
+                    chart
+                        .draw_series(std::iter::once(Cross::new(b, 5, color.stroke_width(2))))
+                        .map_err(err)?;
+                }
+            }
+        }
+    }
+
+    if text {
+        let font = ("sans-serif", 16).into_font();
+        legend
+            .draw(&Text::new(scene.title.clone(), (10, 6), font.clone()))
+            .map_err(err)?;
+        for (i, track) in scene.tracks.iter().enumerate() {
+            let color = if track.reference {
+                RGBColor(44, 160, 44)
+            } else {
+                PALETTE[i % PALETTE.len()]
+            };
+            let y = 26 + 20 * i as i32;
+            legend
+                .draw(&Rectangle::new([(10, y + 3), (30, y + 13)], color.filled()))
+                .map_err(err)?;
+            legend
+                .draw(&Text::new(track.label.clone(), (38, y), font.clone()))
+                .map_err(err)?;
+        }
+    }
+    Ok(())
+}
+
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// A robot's disc at `c`, with a heading tick when known.
+fn draw_robot<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    c: P2,
+    heading: Option<f64>,
+    radius: f64,
+    color: RGBColor,
+) -> anyhow::Result<()> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
+    chart
+        .draw_series(std::iter::once(Polygon::new(
+            circle_points(c, radius),
+            color.mix(0.6).filled(),
+        )))
+        .map_err(err)?;
+    if let Some(h) = heading {
+        let tip = (c.0 + 2.5 * radius * h.cos(), c.1 + 2.5 * radius * h.sin());
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![c, tip],
+                color.stroke_width(2),
+            )))
+            .map_err(err)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,103 @@
+//! `swarm-ppl scenario check FILE`: parse and check a scenario, build its
+//! world, and print one JSON object describing it (with the oracle for a
+//! maze).
+
+use crate::world::arena::ArenaGeometry;
+use crate::world::oracle::maze_oracle;
+use crate::world::wall_follower::WallFollower;
+use crate::world::{run_episode, World};
+use anyhow::Context;
+use serde_json::{json, Value};
+use std::path::PathBuf;
+use swarm_ppl_shared::expert::Outcome;
+use swarm_ppl_shared::scenario::{load, RobotScenario, Task};
+use swarm_ppl_shared::Error;
+
+/// Arguments of `scenario check`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ScenarioCheckArgs {
+    /// The scenario TOML file.
+    pub file: PathBuf,
+    /// Override the number of robots (swarm: 2..=64).
+    #[arg(long)]
+    pub robots: Option<usize>,
+}
+
+/// Load `args.file`, apply `--robots`, and build its world: the scenario
+/// as it will run, or an error naming what is wrong.
+pub fn load_scenario(
+    file: &std::path::Path,
+    robots: Option<usize>,
+) -> Result<RobotScenario, Error> {
+    let scenario = load(file)?;
+    match robots {
+        Some(n) => scenario.with_robots(n, &file.display().to_string()),
+        None => Ok(scenario),
+    }
+}
+
+/// The JSON summary of `scenario` (what `scenario check` prints).
+pub fn summary(scenario: &RobotScenario) -> anyhow::Result<Value> {
+    // Building the world checks the start poses.
+    let world = World::new(scenario, scenario.lanes)?;
+    let arena = ArenaGeometry::new(scenario);
+    let mut out = json!({
+        "name": scenario.name,
+        "task": scenario.task.name(),
+        "robots": world.robots(),
+        "horizon": world.horizon(),
+        "lanes": world.lanes(),
+        "arena_cm": scenario.arena.size,
+        "walls": scenario.arena.walls.len(),
+        "boxes": scenario.arena.boxes.len(),
+        "narrowest_gap_cm": arena.narrowest_gap(),
+        "radius_cm": scenario.robot.radius,
+        "v_max": scenario.robot.v_max,
+        "omega_max": scenario.robot.omega_max,
+        "ir_range_cm": scenario.robot.ir.range,
+        "ir_headings_deg": scenario.robot.ir.headings_deg,
+        "starts": scenario.starts.mode,
+        "tile_cm": scenario.tiles.size,
+        "proximity_cm": scenario.tiles.proximity,
+        "generations": scenario.learning.generations,
+        "learning": scenario.learning,
+    });
+    if scenario.task == Task::Maze {
+        let oracle = maze_oracle(scenario)?;
+        let follower = WallFollower::default();
+        let replay = run_episode(scenario, 0, |s, m| follower.control(s, m))?;
+        let arrival = match replay.outcome {
+            Outcome::Reach { arrival, .. } => arrival,
+            Outcome::Tiles { .. } => None,
+        };
+        let fields = out.as_object_mut().context("summary is an object")?;
+        fields.insert(
+            "oracle_steps".into(),
+            json!(oracle.steps(scenario.robot.v_max)),
+        );
+        fields.insert("oracle_path_cm".into(), json!(round2(oracle.length_cm)));
+        fields.insert("oracle_arrival_cm".into(), json!(round2(oracle.arrival_cm)));
+        fields.insert("wall_follower_arrival".into(), json!(arrival));
+        fields.insert(
+            "wall_follower_min_distance_cm".into(),
+            json!(round2(match replay.outcome {
+                Outcome::Reach { min_distance, .. } => min_distance,
+                Outcome::Tiles { .. } => f64::NAN,
+            })),
+        );
+    }
+    Ok(out)
+}
+
+fn round2(x: f64) -> f64 {
+    (x * 100.0).round() / 100.0
+}
+
+/// `scenario check`: print the summary as one JSON line.
+pub fn check(args: ScenarioCheckArgs) -> anyhow::Result<()> {
+    let scenario = load_scenario(&args.file, args.robots)?;
+    let out = summary(&scenario)
+        .with_context(|| format!("{}: the scenario does not build", args.file.display()))?;
+    println!("{}", serde_json::to_string(&out)?);
+    Ok(())
+}

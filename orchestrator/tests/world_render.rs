@@ -1,0 +1,120 @@
+//! `render`: pictures of every scenario, of the oracle and wall follower,
+//! and of a run's best archived policies replayed.
+
+use orchestrator::commands::render::{render, RenderArgs};
+use orchestrator::world::replay::replay_policy;
+use std::path::{Path, PathBuf};
+use swarm_ppl_shared::policy::random_theta;
+use swarm_ppl_shared::rng::{derive_seed, stream, Role};
+use swarm_ppl_shared::scenario::{parse, TWO_ROBOT_TOML};
+
+fn args(file: Option<PathBuf>, run: Option<PathBuf>, output: PathBuf) -> RenderArgs {
+    RenderArgs {
+        file,
+        run,
+        output,
+        robots: None,
+        oracle: false,
+        wall_follower: false,
+        width: 400,
+    }
+}
+
+fn scenario_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios")
+        .join(name)
+}
+
+fn polylines(svg: &Path) -> usize {
+    std::fs::read_to_string(svg)
+        .unwrap()
+        .matches("<polyline")
+        .count()
+}
+
+#[test]
+fn every_scenario_renders_to_svg_and_png() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["maze.toml", "two-robot.toml", "swarm.toml"] {
+        for ext in ["svg", "png"] {
+            let out = dir.path().join(format!("{name}.{ext}"));
+            render(args(Some(scenario_path(name)), None, out.clone())).unwrap();
+            let bytes = std::fs::read(&out).unwrap();
+            match ext {
+                "svg" => assert!(String::from_utf8_lossy(&bytes).contains("<svg")),
+                _ => assert_eq!(&bytes[1..4], b"PNG"),
+            }
+        }
+    }
+}
+
+#[test]
+fn maze_paths_are_drawn() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain = dir.path().join("plain.svg");
+    render(args(Some(scenario_path("maze.toml")), None, plain.clone())).unwrap();
+    let with = dir.path().join("paths.svg");
+    let mut a = args(Some(scenario_path("maze.toml")), None, with.clone());
+    a.oracle = true;
+    a.wall_follower = true;
+    render(a).unwrap();
+    assert_eq!(polylines(&with), polylines(&plain) + 2);
+}
+
+#[test]
+fn a_run_replays_its_best_three_policies() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    std::fs::create_dir(&run).unwrap();
+    let seed = 31;
+    std::fs::write(
+        run.join("run.json"),
+        serde_json::json!({"seed": seed, "scenario": TWO_ROBOT_TOML}).to_string(),
+    )
+    .unwrap();
+    let s = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();
+    let mut lines = String::new();
+    for call in 0..5u64 {
+        let theta = random_theta(&mut stream(call, Role::Init, 0));
+        let episode = 100 + call;
+        let replayed = replay_policy(&s, &theta, derive_seed(seed, Role::Starts, episode)).unwrap();
+        let line = serde_json::json!({
+            "call": call, "theta": theta, "episode": episode,
+            "true_return": replayed.outcome.true_return(), "extra": "ignored"
+        });
+        lines.push_str(&format!("{line}\n"));
+    }
+    std::fs::write(run.join("archive.jsonl"), lines).unwrap();
+    let plain = dir.path().join("plain.svg");
+    render(args(
+        Some(scenario_path("two-robot.toml")),
+        None,
+        plain.clone(),
+    ))
+    .unwrap();
+    let out = dir.path().join("run.svg");
+    render(args(None, Some(run.clone()), out.clone())).unwrap();
+    // 3 policies × 2 robots.
+    assert_eq!(polylines(&out), polylines(&plain) + 6);
+    // A malformed archive line is an error naming the file and line.
+    std::fs::write(run.join("archive.jsonl"), "{\"call\": 1}\n").unwrap();
+    let e = render(args(None, Some(run), out)).unwrap_err();
+    let m = format!("{e:#}");
+    assert!(m.contains("archive.jsonl:1:"), "{m}");
+}
+
+#[test]
+fn unknown_format_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let e = render(args(
+        Some(scenario_path("maze.toml")),
+        None,
+        dir.path().join("x.jpg"),
+    ))
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("accepted extensions .svg and .png"),
+        "{e}"
+    );
+}
