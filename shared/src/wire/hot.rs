@@ -1,0 +1,137 @@
+//! Hot-path messages: one per agent per world step (per lane group), fixed
+//! layout, written straight into shared memory (SPEC §10).
+//!
+//! The type names carry the protocol version, so iceoryx2 itself refuses to
+//! connect ports of two different layouts.
+
+use super::MAX_LANES;
+use crate::policy::{MOTORS, SENSORS};
+use crate::{Error, Result};
+use iceoryx2::prelude::ZeroCopySend;
+
+/// Sensors of every lane of one agent for one step (orchestrator → agent).
+#[derive(Debug, Clone, Copy, ZeroCopySend)]
+#[repr(C)]
+#[type_name("swarm_ppl::wire::SensorBatch/v1")]
+pub struct SensorBatch {
+    /// Request sequence number (shared with control requests).
+    pub seq: u64,
+    /// Agent index it is meant for.
+    pub agent: u32,
+    /// Incarnation of that agent.
+    pub incarnation: u32,
+    /// World step.
+    pub step: u32,
+    /// Lane group (pipelining); 0 when all lanes form one group.
+    pub group: u32,
+    /// Lanes carried; lane l's readings at `sensors[l*8..(l+1)*8]`.
+    pub lanes: u32,
+    /// Keeps `sensors` 8-aligned with an explicit field.
+    pub reserved: u32,
+    /// The IR readings, lane-major.
+    pub sensors: [f64; MAX_LANES * SENSORS],
+}
+
+/// Motors of every lane of one agent for one step (agent → orchestrator).
+#[derive(Debug, Clone, Copy, ZeroCopySend)]
+#[repr(C)]
+#[type_name("swarm_ppl::wire::MotorBatch/v1")]
+pub struct MotorBatch {
+    /// Sequence number of the sensor batch answered.
+    pub seq: u64,
+    /// Agent index it comes from.
+    pub agent: u32,
+    /// Incarnation of that agent.
+    pub incarnation: u32,
+    /// World step (echoed).
+    pub step: u32,
+    /// Lane group (echoed).
+    pub group: u32,
+    /// Lanes carried; lane l's outputs at `motors[l*2..(l+1)*2]`.
+    pub lanes: u32,
+    /// Keeps `motors` 8-aligned with an explicit field.
+    pub reserved: u32,
+    /// The two outputs per lane, lane-major.
+    pub motors: [f64; MAX_LANES * MOTORS],
+}
+
+impl SensorBatch {
+    /// An empty batch (all zeros).
+    pub const fn zeroed() -> Self {
+        SensorBatch {
+            seq: 0,
+            agent: 0,
+            incarnation: 0,
+            step: 0,
+            group: 0,
+            lanes: 0,
+            reserved: 0,
+            sensors: [0.0; MAX_LANES * SENSORS],
+        }
+    }
+
+    /// The readings of the lanes carried, after checking `lanes`.
+    pub fn readings(&self) -> Result<&[f64]> {
+        Ok(&self.sensors[..checked_lanes(self.lanes, "sensor batch")? * SENSORS])
+    }
+}
+
+impl MotorBatch {
+    /// An empty batch (all zeros).
+    pub const fn zeroed() -> Self {
+        MotorBatch {
+            seq: 0,
+            agent: 0,
+            incarnation: 0,
+            step: 0,
+            group: 0,
+            lanes: 0,
+            reserved: 0,
+            motors: [0.0; MAX_LANES * MOTORS],
+        }
+    }
+
+    /// The outputs of the lanes carried, after checking `lanes`.
+    pub fn outputs(&self) -> Result<&[f64]> {
+        Ok(&self.motors[..checked_lanes(self.lanes, "motor batch")? * MOTORS])
+    }
+}
+
+fn checked_lanes(lanes: u32, what: &str) -> Result<usize> {
+    let lanes = lanes as usize;
+    if lanes > MAX_LANES {
+        return Err(Error::protocol(format!(
+            "malformed {what}: {lanes} lanes, at most {MAX_LANES} fit"
+        )));
+    }
+    Ok(lanes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layouts_have_no_hidden_padding() {
+        assert_eq!(
+            std::mem::size_of::<SensorBatch>(),
+            32 + 8 * MAX_LANES * SENSORS
+        );
+        assert_eq!(
+            std::mem::size_of::<MotorBatch>(),
+            32 + 8 * MAX_LANES * MOTORS
+        );
+    }
+
+    #[test]
+    fn lane_counts_are_checked() {
+        let mut b = SensorBatch::zeroed();
+        b.lanes = 3;
+        assert_eq!(b.readings().unwrap().len(), 24);
+        b.lanes = MAX_LANES as u32 + 1;
+        assert!(b.readings().is_err());
+        let mut m = MotorBatch::zeroed();
+        m.lanes = u32::MAX;
+        assert!(m.outputs().is_err());
+    }
+}

@@ -1,0 +1,190 @@
+//! The agent's side of the protocol: apply one request to an
+//! [`AgentCore`] and produce its reply. The `robot-agent` process and the
+//! in-process agent threads both serve through this, so they share every
+//! check and give the numbers of the single-thread loop.
+
+use super::hot::{MotorBatch, SensorBatch};
+use super::to_agent::ToAgent;
+use super::to_orchestrator::ToOrchestrator;
+use super::MAX_LANES;
+use crate::agent::{AgentConfig, AgentCore};
+use crate::demonstrator::CandidateId;
+use crate::policy::MOTORS;
+use crate::{Error, Result};
+
+/// One agent's learner behind the protocol.
+#[derive(Debug, Clone)]
+pub struct AgentServer {
+    core: AgentCore,
+}
+
+impl AgentServer {
+    /// A fresh agent.
+    pub fn new(config: AgentConfig) -> Self {
+        AgentServer {
+            core: AgentCore::new(config),
+        }
+    }
+
+    /// The learner, for inspection.
+    pub fn core(&self) -> &AgentCore {
+        &self.core
+    }
+
+    /// Apply a control request; its reply.
+    pub fn handle(&mut self, request: ToAgent) -> Result<ToOrchestrator> {
+        match request {
+            ToAgent::Configure { .. } => Err(Error::protocol(
+                "configure sent twice: an agent is configured once, right after it registers",
+            )),
+            ToAgent::Begin { lanes } => {
+                if lanes.len() > MAX_LANES {
+                    return Err(Error::input(format!(
+                        "an episode batch of {} lanes; the wire carries at most {MAX_LANES}",
+                        lanes.len()
+                    )));
+                }
+                let refs: Vec<(CandidateId, &[f64])> =
+                    lanes.iter().map(|l| (l.id, l.theta.as_slice())).collect();
+                self.core.begin(&refs)?;
+                Ok(ToOrchestrator::Ack)
+            }
+            ToAgent::End => Ok(ToOrchestrator::Scores {
+                scores: self.core.end(),
+            }),
+            ToAgent::Archive { id } => Ok(ToOrchestrator::Archived {
+                mu: self.core.archive(id)?,
+            }),
+            ToAgent::DiscardPending => {
+                self.core.discard_pending();
+                Ok(ToOrchestrator::Ack)
+            }
+            ToAgent::SetWeights { weights } => {
+                self.core.set_weights(weights);
+                Ok(ToOrchestrator::Ack)
+            }
+            ToAgent::Checkpoint => Ok(ToOrchestrator::Snapshot {
+                snapshot: self.core.snapshot(),
+            }),
+            ToAgent::Restore { snapshot } => {
+                self.core.restore(snapshot);
+                Ok(ToOrchestrator::Ack)
+            }
+            ToAgent::Stop => Ok(ToOrchestrator::Ack),
+        }
+    }
+
+    /// One world step: read `batch`, write the motors and the echoed
+    /// header into `out`.
+    pub fn act(&mut self, batch: &SensorBatch, out: &mut MotorBatch) -> Result<()> {
+        let readings = batch.readings()?;
+        let lanes = batch.lanes as usize;
+        if lanes != self.core.active_lanes() {
+            return Err(Error::protocol(format!(
+                "sensor batch of step {} carries {lanes} lanes, the episode batch has {}",
+                batch.step,
+                self.core.active_lanes()
+            )));
+        }
+        if batch.group != 0 {
+            return Err(Error::protocol(format!(
+                "sensor batch of lane group {}; this agent runs all lanes as group 0",
+                batch.group
+            )));
+        }
+        self.core.act(readings, &mut out.motors[..lanes * MOTORS]);
+        out.seq = batch.seq;
+        out.agent = batch.agent;
+        out.incarnation = batch.incarnation;
+        out.step = batch.step;
+        out.group = batch.group;
+        out.lanes = batch.lanes;
+        out.reserved = 0;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::to_agent::LaneStart;
+    use super::*;
+    use crate::policy::{SENSORS, THETA_LEN};
+    use crate::ErrorKind;
+
+    fn config() -> AgentConfig {
+        AgentConfig {
+            epsilon: 0.45,
+            horizon: 4,
+            knn: 1,
+        }
+    }
+
+    fn begin(lanes: usize) -> ToAgent {
+        ToAgent::Begin {
+            lanes: (0..lanes)
+                .map(|l| LaneStart {
+                    id: l as u64,
+                    theta: vec![0.1 * l as f64; THETA_LEN],
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn serves_like_the_core() {
+        let mut server = AgentServer::new(config());
+        let mut core = AgentCore::new(config());
+        assert_eq!(server.handle(begin(2)).unwrap(), ToOrchestrator::Ack);
+        let theta: Vec<Vec<f64>> = (0..2).map(|l| vec![0.1 * l as f64; THETA_LEN]).collect();
+        core.begin(&[(0, &theta[0]), (1, &theta[1])]).unwrap();
+        let mut batch = SensorBatch::zeroed();
+        batch.lanes = 2;
+        batch.seq = 7;
+        let mut out = MotorBatch::zeroed();
+        let mut expect = [0.0; 4];
+        for step in 0..4u32 {
+            for (i, s) in batch.sensors[..2 * SENSORS].iter_mut().enumerate() {
+                *s = ((step as usize * 16 + i) % 5) as f64 / 5.0;
+            }
+            batch.step = step;
+            server.act(&batch, &mut out).unwrap();
+            core.act(&batch.sensors[..2 * SENSORS], &mut expect);
+            assert_eq!(&out.motors[..4], &expect);
+            assert_eq!((out.seq, out.step, out.lanes), (7, step, 2));
+        }
+        let scores = core.end();
+        assert_eq!(
+            server.handle(ToAgent::End).unwrap(),
+            ToOrchestrator::Scores { scores }
+        );
+        let mu = core.archive(1).unwrap();
+        assert_eq!(
+            server.handle(ToAgent::Archive { id: 1 }).unwrap(),
+            ToOrchestrator::Archived { mu }
+        );
+    }
+
+    #[test]
+    fn refuses_what_does_not_fit() {
+        let mut server = AgentServer::new(config());
+        let err = server.handle(begin(MAX_LANES + 1)).unwrap_err();
+        assert_eq!(err.kind(), ErrorKind::Input);
+        server.handle(begin(2)).unwrap();
+        let mut batch = SensorBatch::zeroed();
+        batch.lanes = 3;
+        let mut out = MotorBatch::zeroed();
+        assert_eq!(
+            server.act(&batch, &mut out).unwrap_err().kind(),
+            ErrorKind::Protocol
+        );
+        batch.lanes = 2;
+        batch.group = 1;
+        assert!(server.act(&batch, &mut out).is_err());
+        assert!(server.handle(ToAgent::Archive { id: 99 }).is_err());
+        let again = ToAgent::Configure {
+            config: config(),
+            wait: super::super::wait::WaitPolicy::adaptive(1, 1),
+        };
+        assert!(server.handle(again).is_err());
+    }
+}

@@ -1,0 +1,75 @@
+//! Control messages from the orchestrator to one agent. The per-step sensor
+//! batch is a hot-path type ([`super::hot::SensorBatch`]), not one of these.
+
+use super::wait::WaitPolicy;
+use crate::agent::{AgentConfig, AgentSnapshot};
+use crate::demonstrator::CandidateId;
+use serde::{Deserialize, Serialize};
+
+/// One lane of an episode batch: which candidate runs there, and its θ.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LaneStart {
+    /// The candidate's id (to archive it later).
+    pub id: CandidateId,
+    /// Its policy weights θ.
+    pub theta: Vec<f64>,
+}
+
+/// A request to an agent. Every request gets exactly one reply
+/// ([`super::to_orchestrator::ToOrchestrator`]), except [`ToAgent::Stop`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum ToAgent {
+    /// First request after registration: the run's agent settings and how
+    /// to wait. Reply: `Ready` once every port is open.
+    Configure {
+        /// ε, H and k of the run.
+        config: AgentConfig,
+        /// Spin or yield, budgets before parking.
+        wait: WaitPolicy,
+    },
+    /// Start an episode batch: lane l runs `lanes[l]`. Reply: `Ack`.
+    Begin {
+        /// One entry per lane.
+        lanes: Vec<LaneStart>,
+    },
+    /// End the batch. Reply: `Scores`, one per lane.
+    End,
+    /// Archive pending candidate `id`. Reply: `Archived` with its μ.
+    Archive {
+        /// The candidate.
+        id: CandidateId,
+    },
+    /// Forget every pending candidate. Reply: `Ack`.
+    DiscardPending,
+    /// Install this agent's weight slice w_a. Reply: `Ack`.
+    SetWeights {
+        /// w_a.
+        weights: Vec<f64>,
+    },
+    /// Snapshot the agent's state. Reply: `Snapshot`.
+    Checkpoint,
+    /// Restore a snapshot (after a respawn). Reply: `Ack`.
+    Restore {
+        /// What [`ToAgent::Checkpoint`] returned before the crash.
+        snapshot: AgentSnapshot,
+    },
+    /// Exit cleanly. No reply.
+    Stop,
+}
+
+impl ToAgent {
+    /// Short name for logs and errors.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ToAgent::Configure { .. } => "configure",
+            ToAgent::Begin { .. } => "begin",
+            ToAgent::End => "end",
+            ToAgent::Archive { .. } => "archive",
+            ToAgent::DiscardPending => "discard_pending",
+            ToAgent::SetWeights { .. } => "set_weights",
+            ToAgent::Checkpoint => "checkpoint",
+            ToAgent::Restore { .. } => "restore",
+            ToAgent::Stop => "stop",
+        }
+    }
+}
