@@ -1,8 +1,18 @@
 //! How the orchestrator reaches the robots' agents: the [`Agents`] seam.
 //!
 //! Three implementations give the same numbers for the same seed:
-//! [`LocalAgents`] (the single-thread loop, agents called directly), agent
-//! threads, and one `robot-agent` process per robot over iceoryx2.
+//! [`LocalAgents`] (the single-thread loop, agents called directly),
+//! [`ThreadAgents`] (agent threads), and [`ProcessAgents`] (one
+//! `robot-agent` process per robot over iceoryx2). docs/TRANSPORT.md
+//! describes the protocol and what each costs.
+
+pub mod process;
+mod replies;
+pub mod synthetic;
+pub mod threads;
+
+pub use process::{ProcessAgents, ProcessOptions};
+pub use threads::ThreadAgents;
 
 use swarm_ppl_shared::agent::{AgentConfig, AgentCore};
 use swarm_ppl_shared::bvr::Mu;

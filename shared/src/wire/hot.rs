@@ -97,6 +97,18 @@ impl MotorBatch {
     }
 }
 
+impl Default for SensorBatch {
+    fn default() -> Self {
+        Self::zeroed()
+    }
+}
+
+impl Default for MotorBatch {
+    fn default() -> Self {
+        Self::zeroed()
+    }
+}
+
 fn checked_lanes(lanes: u32, what: &str) -> Result<usize> {
     let lanes = lanes as usize;
     if lanes > MAX_LANES {

@@ -1,0 +1,229 @@
+//! A run's own iceoryx2 domain (SPEC §10 isolation): a unique prefix and a
+//! root directory under the runs' directory, removed with the run; and the
+//! cleanup of domains left behind by runs that crashed.
+//!
+//! A domain's name says whose it is: `sp<pid>t<start time>n<counter>`. The
+//! start time (from `/proc/<pid>/stat`) tells a live owner from an unrelated
+//! process that got the same pid later.
+
+use iceoryx2::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use swarm_ppl_shared::wire::ipc as names;
+use swarm_ppl_shared::{Error, Result};
+
+/// Where POSIX shared memory lives on Linux; iceoryx2 names its segments
+/// there with the domain's prefix.
+const SHM_DIR: &str = "/dev/shm";
+
+static DOMAINS: AtomicU64 = AtomicU64::new(0);
+
+/// One run's domain. Dropping it removes every file the domain left.
+#[derive(Debug)]
+pub struct RunDomain {
+    name: String,
+    prefix: String,
+    root: PathBuf,
+    config: Config,
+}
+
+impl RunDomain {
+    /// A new domain under `dir`, after cleaning up domains of dead runs.
+    pub fn create(dir: &Path) -> Result<Self> {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let cleaned = clean_stale_domains(dir);
+        if cleaned > 0 {
+            tracing::info!(cleaned, dir = %dir.display(), "removed iceoryx2 domains of dead runs");
+        }
+        let pid = std::process::id();
+        let name = format!(
+            "sp{pid}t{}n{}",
+            start_time(pid).unwrap_or(0),
+            DOMAINS.fetch_add(1, Ordering::Relaxed)
+        );
+        let root = dir.join(&name);
+        std::fs::create_dir(&root).map_err(|e| Error::io(&root, e))?;
+        let prefix = format!("{name}_");
+        let config = names::config(&prefix, &root)?;
+        Ok(RunDomain {
+            name,
+            prefix,
+            root,
+            config,
+        })
+    }
+
+    /// The iceoryx2 configuration of the domain.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// Its prefix (agents get it on their command line).
+    pub fn prefix(&self) -> &str {
+        &self.prefix
+    }
+
+    /// Its root directory.
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// Its name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Remove the resources of dead nodes of this domain (a killed agent).
+    pub fn remove_dead_nodes(&self) -> usize {
+        remove_dead_nodes(&self.config)
+    }
+}
+
+impl Drop for RunDomain {
+    fn drop(&mut self) {
+        remove_domain_files(&self.prefix, &self.root);
+    }
+}
+
+/// Remove the stale resources of every dead node of `config`'s domain;
+/// the number removed. Returns early if a node is alive and `stop_if_alive`.
+fn scan_nodes(config: &Config, stop_if_alive: bool) -> (usize, bool) {
+    let (mut removed, mut alive) = (0, false);
+    let listed = Node::<ipc::Service>::list(config, |state| match state {
+        NodeState::Dead(view) => {
+            if view.try_remove_stale_resources().is_ok() {
+                removed += 1;
+            }
+            CallbackProgression::Continue
+        }
+        NodeState::Alive(_) => {
+            alive = true;
+            if stop_if_alive {
+                CallbackProgression::Stop
+            } else {
+                CallbackProgression::Continue
+            }
+        }
+        _ => CallbackProgression::Continue,
+    });
+    if let Err(e) = listed {
+        tracing::debug!(?e, "cannot list iceoryx2 nodes");
+    }
+    (removed, alive)
+}
+
+fn remove_dead_nodes(config: &Config) -> usize {
+    scan_nodes(config, false).0
+}
+
+/// Remove the domains under `dir` whose owner process is gone and that no
+/// live node uses any more; the number removed. Never fails: what cannot
+/// be removed now is tried again by the next run.
+pub fn clean_stale_domains(dir: &Path) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut cleaned = 0;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some((pid, start)) = parse_name(&name) else {
+            continue;
+        };
+        if owner_alive(pid, start) {
+            continue;
+        }
+        let prefix = format!("{name}_");
+        let root = entry.path();
+        if let Ok(config) = names::config(&prefix, &root) {
+            let (_, alive) = scan_nodes(&config, true);
+            if alive {
+                continue;
+            }
+        }
+        remove_domain_files(&prefix, &root);
+        cleaned += 1;
+    }
+    cleaned
+}
+
+fn remove_domain_files(prefix: &str, root: &Path) {
+    if let Ok(entries) = std::fs::read_dir(SHM_DIR) {
+        for entry in entries.flatten() {
+            if entry.file_name().to_string_lossy().starts_with(prefix) {
+                let _ = std::fs::remove_file(entry.path());
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(root);
+}
+
+/// Shared-memory segments of the domain with `prefix` (for tests and logs).
+pub fn shm_segments(prefix: &str) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(SHM_DIR) else {
+        return Vec::new();
+    };
+    entries
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with(prefix))
+        .map(|e| e.path())
+        .collect()
+}
+
+fn parse_name(name: &str) -> Option<(u32, u64)> {
+    let rest = name.strip_prefix("sp")?;
+    let (pid, rest) = rest.split_once('t')?;
+    let (start, counter) = rest.split_once('n')?;
+    counter.parse::<u64>().ok()?;
+    Some((pid.parse().ok()?, start.parse().ok()?))
+}
+
+/// Start time of process `pid` in clock ticks since boot (field 22 of
+/// `/proc/<pid>/stat`), if it exists.
+fn start_time(pid: u32) -> Option<u64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // The command name (field 2) may hold spaces: fields after its ')'.
+    let after = &stat[stat.rfind(')')? + 1..];
+    after.split_whitespace().nth(19)?.parse().ok()
+}
+
+fn owner_alive(pid: u32, start: u64) -> bool {
+    match start_time(pid) {
+        Some(t) => start == 0 || t == start,
+        // No /proc entry: gone, unless there is no /proc here at all.
+        None if Path::new("/proc/self/stat").exists() => false,
+        // SAFETY: kill with signal 0 only checks that the process exists.
+        None => unsafe { libc::kill(pid as libc::pid_t, 0) == 0 },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_parse_and_owners_are_recognised() {
+        let me = std::process::id();
+        let t = start_time(me).unwrap();
+        assert!(owner_alive(me, t));
+        assert!(!owner_alive(me, t + 1));
+        assert_eq!(parse_name(&format!("sp{me}t{t}n3")), Some((me, t)));
+        assert_eq!(parse_name("sp12t3"), None);
+        assert_eq!(parse_name("other"), None);
+    }
+
+    #[test]
+    fn a_dead_owners_domain_is_removed_and_a_live_one_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let live = RunDomain::create(dir.path()).unwrap();
+        // A domain of an owner with our pid but another start time: dead.
+        let me = std::process::id();
+        let dead = dir.path().join(format!("sp{me}t1n0"));
+        std::fs::create_dir_all(dead.join("nodes")).unwrap();
+        assert_eq!(clean_stale_domains(dir.path()), 1);
+        assert!(!dead.exists());
+        assert!(live.root().exists());
+        let root = live.root().to_path_buf();
+        drop(live);
+        assert!(!root.exists());
+    }
+}

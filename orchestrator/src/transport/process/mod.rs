@@ -1,0 +1,349 @@
+//! One `robot-agent` process per robot, over iceoryx2 shared memory.
+//!
+//! - **Spawning** ([`ProcessAgents::spawn`]): a fresh iceoryx2 domain per
+//!   run ([`domain`]), every service created here with limits from N
+//!   ([`services`]), one process per agent, each registering with its
+//!   protocol version before it is configured.
+//! - **Lockstep**: one sensor batch per agent per step down, one motor batch
+//!   up, waited for by SPEC §10's policy (spin while busy processes ≤ cores,
+//!   `sched_yield()` otherwise, park only after a long budget).
+//! - **Faults**: a dead or hung agent is respawned, restored to the last
+//!   checkpoint and replayed ([`journal`]), so a run with a crash gives the
+//!   numbers of a run without.
+//! - **Teardown**: on drop (also after an error or a Ctrl-C routed through
+//!   [`signals`]) agents are stopped, then killed, and the domain's files
+//!   and shared memory removed.
+//!
+//! `ProcessAgents` holds single-threaded iceoryx2 ports, so it stays on the
+//! thread that created it — which also makes the agents' parent-death
+//! signal (tied to the spawning thread) safe.
+
+pub mod domain;
+mod exchange;
+pub mod journal;
+pub mod options;
+mod peer;
+mod services;
+pub mod signals;
+mod spawn;
+mod supervisor;
+
+pub use options::{find_agent_binary, LogFormat, ProcessOptions, AGENT_BIN_ENV, IPC_DIR_ENV};
+pub use supervisor::Restart;
+
+use super::{replies, Agents};
+use domain::RunDomain;
+use exchange::Scope;
+use journal::Journal;
+use peer::{Fault, Peer};
+use services::Link;
+use std::path::{Path, PathBuf};
+use swarm_ppl_shared::agent::{AgentConfig, AgentSnapshot};
+use swarm_ppl_shared::bvr::Mu;
+use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
+use swarm_ppl_shared::policy::{MOTORS, SENSORS};
+use swarm_ppl_shared::wire::hot::SensorBatch;
+use swarm_ppl_shared::wire::to_agent::ToAgent;
+use swarm_ppl_shared::wire::wait::{Phase, WaitPolicy};
+use swarm_ppl_shared::wire::MAX_LANES;
+use swarm_ppl_shared::{Error, Result};
+
+/// Cores online (SPEC §10: `sysconf(_SC_NPROCESSORS_ONLN)`, since
+/// `available_parallelism()` honours the affinity mask).
+pub fn online_cores() -> usize {
+    // SAFETY: sysconf has no preconditions.
+    let n = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_ONLN) };
+    if n > 0 {
+        n as usize
+    } else {
+        1
+    }
+}
+
+/// The agents as processes.
+#[derive(Debug)]
+pub struct ProcessAgents {
+    peers: Vec<Peer>,
+    lanes: usize,
+    max_lanes: usize,
+    config: AgentConfig,
+    policy: WaitPolicy,
+    options: ProcessOptions,
+    bin: PathBuf,
+    journal: Journal,
+    snapshots: Vec<Option<AgentSnapshot>>,
+    pending: bool,
+    restarts: Vec<Restart>,
+    batch: Box<SensorBatch>,
+    link: Link,
+    domain: RunDomain,
+}
+
+impl ProcessAgents {
+    /// Spawn `count` agents for episode batches of up to `lanes` lanes, and
+    /// wait until each registered (right protocol version) and connected.
+    pub fn spawn(
+        count: usize,
+        agent_config: AgentConfig,
+        lanes: usize,
+        options: ProcessOptions,
+    ) -> Result<Self> {
+        if count == 0 {
+            return Err(Error::input("a run needs at least one agent"));
+        }
+        if lanes == 0 || lanes > MAX_LANES {
+            return Err(Error::input(format!(
+                "{lanes} lanes per agent; the wire carries 1 to {MAX_LANES}"
+            )));
+        }
+        let bin = find_agent_binary(options.agent_bin.as_deref())?;
+        let domain = RunDomain::create(&options.ipc_dir())?;
+        let link = Link::create(domain.config(), count)?;
+        let policy = options
+            .wait
+            .unwrap_or_else(|| WaitPolicy::adaptive(count + 1, online_cores()));
+        tracing::info!(
+            agents = count,
+            domain = domain.name(),
+            poll = ?policy.poll,
+            bin = %bin.display(),
+            "starting agent processes"
+        );
+        let mut agents = ProcessAgents {
+            peers: (0..count).map(|_| Peer::new()).collect(),
+            lanes: 0,
+            max_lanes: lanes,
+            config: agent_config,
+            policy,
+            journal: Journal::new(options.journal_limit()),
+            options,
+            bin,
+            snapshots: vec![None; count],
+            pending: false,
+            restarts: Vec::new(),
+            batch: Box::new(SensorBatch::zeroed()),
+            link,
+            domain,
+        };
+        agents.start_all()?;
+        Ok(agents)
+    }
+
+    /// Process ids of the agents, in agent order.
+    pub fn pids(&self) -> Vec<u32> {
+        self.peers.iter().map(|p| p.pid).collect()
+    }
+
+    /// Every recovery so far.
+    pub fn restarts(&self) -> &[Restart] {
+        &self.restarts
+    }
+
+    /// The wait policy of the run.
+    pub fn policy(&self) -> &WaitPolicy {
+        &self.policy
+    }
+
+    /// The run's iceoryx2 prefix (its shared-memory segments start so).
+    pub fn prefix(&self) -> &str {
+        self.domain.prefix()
+    }
+
+    /// The run's iceoryx2 root directory.
+    pub fn root(&self) -> &Path {
+        self.domain.root()
+    }
+
+    /// Set an environment variable of agents started from now on (tests
+    /// use it to make respawns fail).
+    pub fn set_agent_env(&mut self, key: &str, value: &str) {
+        self.options.env.retain(|(k, _)| k != key);
+        self.options.env.push((key.into(), value.into()));
+    }
+
+    /// Entries in the replay journal (work since the last checkpoint).
+    pub fn journal_len(&self) -> usize {
+        self.journal.len()
+    }
+
+    fn expect_slices(&self, slices: &[Vec<f64>]) -> Result<()> {
+        if slices.len() != self.peers.len() {
+            return Err(Error::input(format!(
+                "set_weights: {} slices for {} agents",
+                slices.len(),
+                self.peers.len()
+            )));
+        }
+        Ok(())
+    }
+
+    fn shutdown(&mut self) {
+        for agent in 0..self.peers.len() {
+            let alive = self.peers[agent]
+                .child
+                .as_mut()
+                .is_some_and(|c| c.exited().is_none());
+            if alive {
+                if let Err(e) = self.send_control(agent, ToAgent::Stop) {
+                    tracing::debug!(agent, ?e, "cannot send stop");
+                }
+            }
+        }
+        for p in &mut self.peers {
+            if let Some(mut child) = p.child.take() {
+                if !child.wait_for_exit(spawn::STOP_GRACE) {
+                    tracing::warn!(pid = child.pid(), "agent did not stop: killing it");
+                    child.kill();
+                }
+            }
+        }
+        self.domain.remove_dead_nodes();
+    }
+}
+
+impl Agents for ProcessAgents {
+    fn count(&self) -> usize {
+        self.peers.len()
+    }
+
+    fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()> {
+        if lanes.len() > self.max_lanes {
+            return Err(Error::input(format!(
+                "an episode batch of {} lanes; these agents were spawned for {}",
+                lanes.len(),
+                self.max_lanes
+            )));
+        }
+        let starts = replies::lane_starts(lanes)?;
+        let replies = self.control_round(&|_| ToAgent::Begin {
+            lanes: starts.clone(),
+        })?;
+        for (agent, r) in replies.into_iter().enumerate() {
+            replies::ack(agent, "begin", r)?;
+        }
+        self.lanes = lanes.len();
+        self.journal.begin(&starts);
+        Ok(())
+    }
+
+    fn act(&mut self, step: u32, sensors: &[f64], motors: &mut [f64]) -> Result<()> {
+        let n = self.peers.len();
+        let (s, m) = (self.lanes * SENSORS, self.lanes * MOTORS);
+        if sensors.len() != n * s || motors.len() != n * m {
+            return Err(Error::input(format!(
+                "act: {} sensor and {} motor values for {n} agents × {} lanes",
+                sensors.len(),
+                motors.len(),
+                self.lanes
+            )));
+        }
+        let mut unsent: Vec<usize> = (0..n).collect();
+        loop {
+            for agent in unsent.drain(..) {
+                self.send_sensors(agent, step, &sensors[agent * s..(agent + 1) * s])
+                    .map_err(fatal)?;
+            }
+            match self.wait(Phase::Busy, Scope::All, |peers| {
+                peers.iter().all(Peer::answered)
+            }) {
+                Ok(()) => break,
+                Err(Fault::Died(a)) => {
+                    self.recover(a)?;
+                    unsent.push(a);
+                }
+                Err(Fault::Fatal(e)) => return Err(e),
+            }
+        }
+        for (agent, (p, out)) in self
+            .peers
+            .iter_mut()
+            .zip(motors.chunks_exact_mut(m.max(1)))
+            .enumerate()
+        {
+            p.awaiting = None;
+            if let Some(reply) = p.reply.take() {
+                return Err(replies::agent_failure(agent, "act", reply));
+            }
+            out.copy_from_slice(&p.motors[..m]);
+        }
+        self.journal.act(step, self.lanes, sensors);
+        Ok(())
+    }
+
+    fn end(&mut self) -> Result<Vec<Vec<AgentScores>>> {
+        let lanes = self.lanes;
+        let replies = self.control_round(&|_| ToAgent::End)?;
+        let scores = replies
+            .into_iter()
+            .enumerate()
+            .map(|(agent, r)| replies::scores(agent, lanes, r))
+            .collect::<Result<Vec<_>>>()?;
+        self.journal.end();
+        self.pending |= lanes > 0;
+        self.lanes = 0;
+        Ok(scores)
+    }
+
+    fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
+        let replies = self.control_round(&|_| ToAgent::Archive { id })?;
+        let mus = replies
+            .into_iter()
+            .enumerate()
+            .map(|(agent, r)| replies::archived(agent, r))
+            .collect::<Result<Vec<_>>>()?;
+        self.journal.archive(id);
+        Ok(mus)
+    }
+
+    fn discard_pending(&mut self) -> Result<()> {
+        let replies = self.control_round(&|_| ToAgent::DiscardPending)?;
+        for (agent, r) in replies.into_iter().enumerate() {
+            replies::ack(agent, "discard_pending", r)?;
+        }
+        self.journal.discard();
+        self.pending = false;
+        Ok(())
+    }
+
+    fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
+        self.expect_slices(slices)?;
+        let replies = self.control_round(&|agent| ToAgent::SetWeights {
+            weights: slices[agent].clone(),
+        })?;
+        for (agent, r) in replies.into_iter().enumerate() {
+            replies::ack(agent, "set_weights", r)?;
+        }
+        self.journal.set_weights(slices);
+        Ok(())
+    }
+
+    /// Snapshot every agent and restart the journal. Deferred while
+    /// candidates are pending: a snapshot does not hold them
+    /// (`AgentCore::restore` drops them), so the journal must keep the
+    /// work that made them until they are discarded.
+    fn checkpoint(&mut self) -> Result<()> {
+        if self.pending {
+            tracing::debug!("checkpoint deferred: candidates are pending");
+            return Ok(());
+        }
+        let replies = self.control_round(&|_| ToAgent::Checkpoint)?;
+        for (agent, r) in replies.into_iter().enumerate() {
+            self.snapshots[agent] = Some(replies::snapshot(agent, r)?);
+        }
+        self.journal.clear();
+        Ok(())
+    }
+}
+
+impl Drop for ProcessAgents {
+    fn drop(&mut self) {
+        self.shutdown();
+    }
+}
+
+fn fatal(f: Fault) -> Error {
+    match f {
+        Fault::Fatal(e) => e,
+        Fault::Died(a) => Error::agent(format!("agent {a} died")),
+    }
+}

@@ -1,0 +1,179 @@
+//! Settings of the agent processes and where their binary is.
+
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+use swarm_ppl_shared::wire::wait::WaitPolicy;
+use swarm_ppl_shared::{Error, Result};
+
+/// Environment variable naming the `robot-agent` binary.
+pub const AGENT_BIN_ENV: &str = "SWARM_PPL_AGENT_BIN";
+
+/// Environment variable naming the directory under which every run keeps
+/// its iceoryx2 root (default: `<temp dir>/swarm-ppl-iox2`).
+pub const IPC_DIR_ENV: &str = "SWARM_PPL_IPC_DIR";
+
+/// File name of the agent binary.
+pub const AGENT_BIN_NAME: &str = "robot-agent";
+
+/// How often an agent may fail to come back before the run gives up
+/// (the issue: "an agent that cannot be restarted three times → error").
+pub const MAX_RESTART_ATTEMPTS: u32 = 3;
+
+/// Default time an agent has to start, register and open its ports.
+/// Generous: 64 processes starting at once on a loaded 2-core machine.
+pub const DEFAULT_START_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// Default time an agent has to answer one request before it is deemed
+/// hung, killed and respawned.
+pub const DEFAULT_REQUEST_TIMEOUT: Duration = Duration::from_secs(60);
+
+/// Default bound of the replay journal (inputs since the last checkpoint).
+pub const DEFAULT_JOURNAL_LIMIT_BYTES: usize = 1 << 30;
+
+/// Output format of the agents' logs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LogFormat {
+    /// Human-readable lines.
+    #[default]
+    Pretty,
+    /// One JSON object per line.
+    Json,
+}
+
+impl LogFormat {
+    /// The value of `robot-agent --log-format`.
+    pub fn as_arg(self) -> &'static str {
+        match self {
+            LogFormat::Pretty => "pretty",
+            LogFormat::Json => "json",
+        }
+    }
+}
+
+/// Options of [`ProcessAgents::spawn`](super::ProcessAgents::spawn).
+#[derive(Debug, Clone, Default)]
+pub struct ProcessOptions {
+    /// The agent binary; default: [`AGENT_BIN_ENV`], else next to the
+    /// current executable, else in its parent directory.
+    pub agent_bin: Option<PathBuf>,
+    /// Directory holding the runs' iceoryx2 roots; default:
+    /// [`IPC_DIR_ENV`], else `<temp dir>/swarm-ppl-iox2`.
+    pub ipc_dir: Option<PathBuf>,
+    /// Agents log to `<dir>/agent-<index>.log` (appending across
+    /// respawns); default: stderr.
+    pub log_dir: Option<PathBuf>,
+    /// Format of the agents' logs.
+    pub log_format: LogFormat,
+    /// Wait policy; default: SPEC §10's adaptive policy for N + 1 busy
+    /// processes on this machine's cores.
+    pub wait: Option<WaitPolicy>,
+    /// Time to start and register; default [`DEFAULT_START_TIMEOUT`].
+    pub start_timeout: Option<Duration>,
+    /// Time to answer one request; default [`DEFAULT_REQUEST_TIMEOUT`].
+    pub request_timeout: Option<Duration>,
+    /// Bound of the replay journal in bytes; default
+    /// [`DEFAULT_JOURNAL_LIMIT_BYTES`]. Past it, the work since the last
+    /// checkpoint cannot be replayed and an agent crash is fatal.
+    pub journal_limit_bytes: Option<usize>,
+    /// Extra environment of the agent processes (e.g. `RUST_LOG`).
+    pub env: Vec<(OsString, OsString)>,
+    /// Set by a signal handler (see [`super::signals`]): every wait
+    /// returns an error once it is true, and the agents are torn down.
+    pub shutdown: Option<&'static AtomicBool>,
+}
+
+impl ProcessOptions {
+    pub(super) fn start_timeout(&self) -> Duration {
+        self.start_timeout.unwrap_or(DEFAULT_START_TIMEOUT)
+    }
+
+    pub(super) fn request_timeout(&self) -> Duration {
+        self.request_timeout.unwrap_or(DEFAULT_REQUEST_TIMEOUT)
+    }
+
+    pub(super) fn journal_limit(&self) -> usize {
+        self.journal_limit_bytes
+            .unwrap_or(DEFAULT_JOURNAL_LIMIT_BYTES)
+    }
+
+    pub(super) fn ipc_dir(&self) -> PathBuf {
+        self.ipc_dir
+            .clone()
+            .or_else(|| std::env::var_os(IPC_DIR_ENV).map(PathBuf::from))
+            .unwrap_or_else(|| std::env::temp_dir().join("swarm-ppl-iox2"))
+    }
+}
+
+/// Find the agent binary: `explicit`, else [`AGENT_BIN_ENV`], else next to
+/// the current executable, else in its parent directory (tests run from
+/// `target/release/deps/`).
+pub fn find_agent_binary(explicit: Option<&Path>) -> Result<PathBuf> {
+    let from_env = std::env::var_os(AGENT_BIN_ENV).map(PathBuf::from);
+    let exe = std::env::current_exe().ok();
+    locate(explicit, from_env.as_deref(), exe.as_deref())
+}
+
+fn locate(explicit: Option<&Path>, from_env: Option<&Path>, exe: Option<&Path>) -> Result<PathBuf> {
+    let named = |p: &Path, by: &str| {
+        if p.is_file() {
+            Ok(p.to_path_buf())
+        } else {
+            Err(Error::input(format!(
+                "the agent binary {} (from {by}) does not exist",
+                p.display()
+            ))
+            .with_hint("build it with `cargo build --release -p robot-agent`"))
+        }
+    };
+    if let Some(p) = explicit {
+        return named(p, "the options");
+    }
+    if let Some(p) = from_env {
+        return named(p, AGENT_BIN_ENV);
+    }
+    let dir = exe.and_then(Path::parent);
+    let candidates = [dir, dir.and_then(Path::parent)];
+    for d in candidates.into_iter().flatten() {
+        let p = d.join(AGENT_BIN_NAME);
+        if p.is_file() {
+            return Ok(p);
+        }
+    }
+    Err(Error::input(format!(
+        "cannot find the agent binary `{AGENT_BIN_NAME}` next to {}",
+        exe.map_or("the current executable".into(), |e| e.display().to_string())
+    ))
+    .with_hint(format!(
+        "build it with `cargo build --release -p robot-agent`, or set {AGENT_BIN_ENV}"
+    )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_binary_is_found_in_order() {
+        let dir = tempfile::tempdir().unwrap();
+        let deps = dir.path().join("deps");
+        std::fs::create_dir(&deps).unwrap();
+        let exe = deps.join("some-test");
+        let agent = dir.path().join(AGENT_BIN_NAME);
+        // Nothing there yet.
+        assert!(locate(None, None, Some(&exe)).is_err());
+        // In the parent directory of the executable (target/release/deps).
+        std::fs::write(&agent, b"").unwrap();
+        assert_eq!(locate(None, None, Some(&exe)).unwrap(), agent);
+        // Next to the executable wins over the parent directory.
+        let beside = deps.join(AGENT_BIN_NAME);
+        std::fs::write(&beside, b"").unwrap();
+        assert_eq!(locate(None, None, Some(&exe)).unwrap(), beside);
+        // The environment wins over both, the options over the environment.
+        assert_eq!(locate(None, Some(&agent), Some(&exe)).unwrap(), agent);
+        let missing = dir.path().join("missing");
+        assert!(locate(Some(&missing), Some(&agent), Some(&exe)).is_err());
+        assert!(locate(None, Some(&missing), Some(&exe)).is_err());
+    }
+}

@@ -1,0 +1,74 @@
+//! The command line the orchestrator gives an agent.
+
+use crate::fault::Fault;
+use clap::{Parser, ValueEnum};
+use std::path::PathBuf;
+
+/// One robot's agent: runs its policy net, its own BvR clustering and its
+/// own self-assessment, in lockstep with the orchestrator over iceoryx2.
+/// Started by `swarm-ppl`; not meant to be run by hand.
+#[derive(Debug, Clone, Parser)]
+#[command(name = "robot-agent", version)]
+pub struct Args {
+    /// Agent index (the robot).
+    #[arg(long)]
+    pub agent: u32,
+    /// Incarnation: 0 for the first process of this agent, +1 per respawn.
+    #[arg(long, default_value_t = 0)]
+    pub incarnation: u32,
+    /// The run's iceoryx2 prefix.
+    #[arg(long)]
+    pub prefix: String,
+    /// The run's iceoryx2 root directory.
+    #[arg(long)]
+    pub root: PathBuf,
+    /// Pid of the orchestrator; the agent exits when it is gone.
+    #[arg(long)]
+    pub parent_pid: u32,
+    /// Log to this file (appending) instead of stderr.
+    #[arg(long)]
+    pub log_file: Option<PathBuf>,
+    /// Log format.
+    #[arg(long, value_enum, default_value_t = LogFormat::Pretty)]
+    pub log_format: LogFormat,
+}
+
+/// Output format of the log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LogFormat {
+    /// Human-readable lines.
+    Pretty,
+    /// One JSON object per line.
+    Json,
+}
+
+/// What [`crate::run`] needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunConfig {
+    /// Agent index.
+    pub agent: u32,
+    /// Incarnation.
+    pub incarnation: u32,
+    /// iceoryx2 prefix of the run.
+    pub prefix: String,
+    /// iceoryx2 root of the run.
+    pub root: PathBuf,
+    /// The orchestrator's pid.
+    pub parent_pid: u32,
+    /// A fault to inject (tests only).
+    pub fault: Option<Fault>,
+}
+
+impl Args {
+    /// The run configuration, with the fault named by the environment.
+    pub fn run_config(&self) -> anyhow::Result<RunConfig> {
+        Ok(RunConfig {
+            agent: self.agent,
+            incarnation: self.incarnation,
+            prefix: self.prefix.clone(),
+            root: self.root.clone(),
+            parent_pid: self.parent_pid,
+            fault: Fault::from_env()?,
+        })
+    }
+}

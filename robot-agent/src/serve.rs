@@ -1,0 +1,340 @@
+//! The agent's loop: register, get configured, then serve requests in
+//! lockstep until told to stop or until the orchestrator is gone.
+
+use crate::args::RunConfig;
+use crate::fault::Fault;
+use crate::ports::{ControlPorts, HotPorts};
+use anyhow::{anyhow, bail, Result};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+use swarm_ppl_shared::wire::hot::SensorBatch;
+use swarm_ppl_shared::wire::serve::AgentServer;
+use swarm_ppl_shared::wire::to_agent::ToAgent;
+use swarm_ppl_shared::wire::to_orchestrator::{FailureKind, ToOrchestrator};
+use swarm_ppl_shared::wire::wait::{Phase, Poller, WaitPolicy};
+use swarm_ppl_shared::wire::{decode_frame, encode_frame, Envelope, PROTOCOL_VERSION};
+
+/// Polls between two checks of the parent and of the shutdown flag.
+const LIVENESS_EVERY_POLLS: u32 = 1024;
+
+/// Interval of heartbeats while parked.
+pub const HEARTBEAT_INTERVAL: Duration = Duration::from_secs(1);
+
+/// How the agent waits before it is configured: yield, and park soon.
+fn startup_policy() -> WaitPolicy {
+    WaitPolicy::adaptive(usize::MAX, 1)
+}
+
+/// What to do after handling a message.
+enum Flow {
+    Continue,
+    Stop,
+}
+
+/// One agent's connection and state.
+struct Agent<'a> {
+    config: &'a RunConfig,
+    node: iceoryx2::node::Node<crate::ports::Ipc>,
+    control: ControlPorts,
+    hot: Option<HotPorts>,
+    server: Option<AgentServer>,
+    policy: WaitPolicy,
+    expected: u64,
+    phase: Phase,
+    scratch: Vec<u8>,
+    shutdown: &'a AtomicBool,
+}
+
+/// Run one agent until the orchestrator stops it (Ok) or it cannot go on.
+pub fn run(config: &RunConfig, shutdown: &AtomicBool) -> Result<()> {
+    // Error level: the span must be on whatever the filter, so every event
+    // carries `agent{id=…}`.
+    let _span = tracing::error_span!("agent", id = config.agent).entered();
+    if config.fault == Some(Fault::FailAtStart) {
+        bail!("fault injection: failing at start");
+    }
+    if !parent_alive(config.parent_pid) {
+        bail!("the orchestrator (pid {}) is gone", config.parent_pid);
+    }
+    let iox = swarm_ppl_shared::wire::ipc::config(&config.prefix, &config.root)
+        .map_err(|e| anyhow!("{e}"))?;
+    let node = crate::ports::node(&iox, config.agent)?;
+    let control = ControlPorts::open(&node, config.agent as usize)?;
+    let mut agent = Agent {
+        config,
+        node,
+        control,
+        hot: None,
+        server: None,
+        policy: startup_policy(),
+        expected: 0,
+        phase: Phase::Idle,
+        scratch: Vec::new(),
+        shutdown,
+    };
+    agent.register()?;
+    if config.fault == Some(Fault::Hang) {
+        return agent.hang();
+    }
+    tracing::debug!(incarnation = config.incarnation, "registered");
+    let result = agent.serve();
+    tracing::debug!(node = ?agent.node.id(), "leaving");
+    result
+}
+
+impl Agent<'_> {
+    fn send(&mut self, seq: u64, body: ToOrchestrator) -> Result<()> {
+        let envelope = Envelope {
+            agent: self.config.agent,
+            incarnation: self.config.incarnation,
+            seq,
+            body,
+        };
+        encode_frame(&envelope, &mut self.scratch).map_err(|e| anyhow!("{e}"))?;
+        self.control.send(&self.scratch)
+    }
+
+    fn register(&mut self) -> Result<()> {
+        let body = ToOrchestrator::Register {
+            version: PROTOCOL_VERSION,
+            agent: self.config.agent,
+            pid: std::process::id(),
+        };
+        match self.config.fault {
+            Some(Fault::Garbage) => self.control.send(b"this is not a swarm-ppl frame"),
+            Some(Fault::WrongVersion) => {
+                let wrong = PROTOCOL_VERSION + 1;
+                let envelope = Envelope {
+                    agent: self.config.agent,
+                    incarnation: self.config.incarnation,
+                    seq: 0,
+                    body: ToOrchestrator::Register {
+                        version: wrong,
+                        agent: self.config.agent,
+                        pid: std::process::id(),
+                    },
+                };
+                encode_frame(&envelope, &mut self.scratch).map_err(|e| anyhow!("{e}"))?;
+                self.scratch[4..8].copy_from_slice(&wrong.to_le_bytes());
+                self.control.send(&self.scratch)
+            }
+            _ => self.send(0, body),
+        }
+    }
+
+    /// Fault injection: registered, but never answers; still leaves when
+    /// the orchestrator is gone.
+    fn hang(&mut self) -> Result<()> {
+        while self.alive() {
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        Ok(())
+    }
+
+    fn alive(&self) -> bool {
+        !self.shutdown.load(Ordering::SeqCst) && parent_alive(self.config.parent_pid)
+    }
+
+    fn serve(&mut self) -> Result<()> {
+        loop {
+            let mut poller = Poller::new(&self.policy, self.phase);
+            let flow = loop {
+                if let Some(flow) = self.poll_once()? {
+                    break flow;
+                }
+                if poller.polls() % LIVENESS_EVERY_POLLS == 0 && !self.alive() {
+                    tracing::warn!("the orchestrator is gone: leaving");
+                    return Ok(());
+                }
+                if !poller.pause() {
+                    if !self.park()? {
+                        tracing::warn!("the orchestrator is gone: leaving");
+                        return Ok(());
+                    }
+                    poller = Poller::new(&self.policy, self.phase);
+                }
+            };
+            if let Flow::Stop = flow {
+                return Ok(());
+            }
+        }
+    }
+
+    /// Handle one waiting message, if any.
+    fn poll_once(&mut self) -> Result<Option<Flow>> {
+        if let Some(hot) = &self.hot {
+            if let Some(sample) = hot
+                .sensors
+                .receive()
+                .map_err(|e| anyhow!("cannot receive sensors: {e:?}"))?
+            {
+                self.act(sample.payload())?;
+                return Ok(Some(Flow::Continue));
+            }
+        }
+        let Some(sample) = self
+            .control
+            .requests
+            .receive()
+            .map_err(|e| anyhow!("cannot receive requests: {e:?}"))?
+        else {
+            return Ok(None);
+        };
+        let flow = self.request(sample.payload())?;
+        Ok(Some(flow))
+    }
+
+    fn act(&mut self, batch: &SensorBatch) -> Result<()> {
+        let seq = batch.seq;
+        let checked = self.check(batch.agent, batch.incarnation, seq);
+        let (Some(hot), Some(server)) = (&self.hot, self.server.as_mut()) else {
+            return Ok(());
+        };
+        let mut sample = hot
+            .motors
+            .loan()
+            .map_err(|e| anyhow!("cannot loan a motor batch: {e:?}"))?;
+        match checked.and_then(|()| {
+            server
+                .act(batch, sample.payload_mut())
+                .map_err(|e| e.to_string())
+        }) {
+            Ok(()) => {
+                sample
+                    .send()
+                    .map_err(|e| anyhow!("cannot send motors: {e:?}"))?;
+                if self.policy.always_notify {
+                    self.control.notify()?;
+                }
+                Ok(())
+            }
+            Err(message) => {
+                drop(sample);
+                self.fail(seq, FailureKind::Protocol, message)
+            }
+        }
+    }
+
+    /// Check the routing of a message; advance the expected sequence.
+    fn check(&mut self, agent: u32, incarnation: u32, seq: u64) -> Result<(), String> {
+        let expected = self.expected;
+        self.expected = seq + 1;
+        if agent != self.config.agent || incarnation != self.config.incarnation {
+            return Err(format!(
+                "a message for agent {agent} incarnation {incarnation} reached agent {} incarnation {}",
+                self.config.agent, self.config.incarnation
+            ));
+        }
+        if seq != expected {
+            return Err(format!(
+                "request {seq} arrived, request {expected} was expected"
+            ));
+        }
+        Ok(())
+    }
+
+    fn fail(&mut self, seq: u64, kind: FailureKind, message: String) -> Result<()> {
+        tracing::warn!(seq, %message, "request failed");
+        self.send(seq, ToOrchestrator::Failed { kind, message })?;
+        self.control.notify()
+    }
+
+    fn request(&mut self, bytes: &[u8]) -> Result<Flow> {
+        let envelope: Envelope<ToAgent> = match decode_frame(bytes, "request") {
+            Ok(e) => e,
+            Err(e) => {
+                let seq = self.expected;
+                self.fail(seq, FailureKind::Protocol, e.to_string())?;
+                return Ok(Flow::Continue);
+            }
+        };
+        let seq = envelope.seq;
+        if let Err(message) = self.check(envelope.agent, envelope.incarnation, seq) {
+            self.fail(seq, FailureKind::Protocol, message)?;
+            return Ok(Flow::Continue);
+        }
+        tracing::trace!(seq, request = envelope.body.name(), "request");
+        let reply = match envelope.body {
+            ToAgent::Stop => return Ok(Flow::Stop),
+            ToAgent::Configure { config, wait } if self.server.is_none() => {
+                self.hot = Some(HotPorts::open(&self.node, self.config.agent as usize)?);
+                self.server = Some(AgentServer::new(config));
+                self.policy = wait;
+                tracing::debug!(poll = ?wait.poll, "configured");
+                ToOrchestrator::Ready
+            }
+            body => {
+                self.phase = match body {
+                    ToAgent::Begin { .. } => Phase::Busy,
+                    _ => Phase::Idle,
+                };
+                match self.server.as_mut() {
+                    None => ToOrchestrator::Failed {
+                        kind: FailureKind::Protocol,
+                        message: format!("{} before configure", body.name()),
+                    },
+                    Some(server) => {
+                        server
+                            .handle(body)
+                            .unwrap_or_else(|e| ToOrchestrator::Failed {
+                                kind: e.kind().into(),
+                                message: e.message().to_string(),
+                            })
+                    }
+                }
+            }
+        };
+        self.send(seq, reply)?;
+        self.control.notify()?;
+        Ok(Flow::Continue)
+    }
+
+    /// Block on the wake-up event until a message arrives; false if the
+    /// orchestrator is gone meanwhile.
+    fn park(&mut self) -> Result<bool> {
+        let last = self.expected.saturating_sub(1);
+        self.send(last, ToOrchestrator::Parked)?;
+        let mut beat = Instant::now();
+        loop {
+            // Re-check after announcing: a message published before the
+            // orchestrator saw the note is already here.
+            if self.has_messages()? {
+                return Ok(true);
+            }
+            if !self.alive() {
+                return Ok(false);
+            }
+            if beat.elapsed() >= HEARTBEAT_INTERVAL {
+                self.send(last, ToOrchestrator::Heartbeat)?;
+                beat = Instant::now();
+            }
+            self.control
+                .wake
+                .timed_wait(|_| {}, self.policy.park_slice)
+                .map_err(|e| anyhow!("cannot wait on the wake-up event: {e:?}"))?;
+        }
+    }
+
+    fn has_messages(&self) -> Result<bool> {
+        let hot = match &self.hot {
+            Some(h) => h
+                .sensors
+                .has_samples()
+                .map_err(|e| anyhow!("cannot poll sensors: {e:?}"))?,
+            None => false,
+        };
+        Ok(hot
+            || self
+                .control
+                .requests
+                .has_samples()
+                .map_err(|e| anyhow!("cannot poll requests: {e:?}"))?)
+    }
+}
+
+/// Whether the orchestrator (our parent) still runs.
+fn parent_alive(parent_pid: u32) -> bool {
+    // SAFETY: getppid has no preconditions.
+    let ppid = unsafe { libc::getppid() };
+    ppid as u32 == parent_pid
+}

@@ -1,0 +1,10 @@
+//! robot-agent, built as a binary of the test crate (same code).
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args = robot_agent::Args::parse();
+    let shutdown = robot_agent::signals::install_shutdown_flag();
+    robot_agent::main_with(args, shutdown)
+}

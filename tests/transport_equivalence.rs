@@ -1,0 +1,95 @@
+//! Same inputs → same outputs: the single-thread loop, agent threads and
+//! agent processes give bit-identical motors, scores and μ's on a
+//! synthetic lockstep workload with feedback.
+
+use orchestrator::transport::synthetic::{run_workload, Trace, Workload};
+use orchestrator::transport::{LocalAgents, ProcessAgents, ThreadAgents};
+use swarm_ppl_shared::wire::wait::{WaitPolicy, SPIN_THEN_BLOCK_BUDGET};
+use swarm_ppl_tests::{assert_nothing_left, process_options};
+
+const AGENT: &str = env!("CARGO_BIN_EXE_swarm-ppl-test-agent");
+
+fn local(w: &Workload) -> Trace {
+    let mut agents = LocalAgents::new(w.robots, w.agent_config());
+    run_workload(&mut agents, w, &mut |_, _| {}).unwrap()
+}
+
+fn assert_same(got: &Trace, expected: &Trace, what: &str) {
+    assert_eq!(
+        got.first_motor_difference(expected),
+        None,
+        "{what}: motors differ"
+    );
+    assert_eq!(got.scores, expected.scores, "{what}: scores differ");
+    assert_eq!(got.archived, expected.archived, "{what}: μ's differ");
+    assert_eq!(got, expected);
+}
+
+fn check(w: Workload, policy: Option<WaitPolicy>) {
+    let expected = local(&w);
+    let mut threads = match policy {
+        Some(p) => ThreadAgents::with_policy(w.robots, w.agent_config(), p),
+        None => ThreadAgents::new(w.robots, w.agent_config()),
+    }
+    .unwrap();
+    let got = run_workload(&mut threads, &w, &mut |_, _| {}).unwrap();
+    assert_same(&got, &expected, "threads");
+    drop(threads);
+
+    let dir = tempfile::tempdir().unwrap();
+    let mut options = process_options(AGENT, dir.path());
+    options.wait = policy;
+    let mut procs = ProcessAgents::spawn(w.robots, w.agent_config(), w.lanes, options).unwrap();
+    let got = run_workload(&mut procs, &w, &mut |_, _| {}).unwrap();
+    assert_same(&got, &expected, "processes");
+    assert!(procs.restarts().is_empty());
+    let (pids, prefix, root) = (
+        procs.pids(),
+        procs.prefix().to_string(),
+        procs.root().to_path_buf(),
+    );
+    drop(procs);
+    assert_nothing_left(&pids, &prefix, &root);
+}
+
+#[test]
+fn two_synchronized_agent_processes() {
+    check(
+        Workload {
+            robots: 2,
+            lanes: 7,
+            steps: 60,
+            batches: 3,
+            seed: 1,
+        },
+        None,
+    );
+}
+
+#[test]
+fn eight_agent_processes() {
+    check(
+        Workload {
+            robots: 8,
+            lanes: 3,
+            steps: 25,
+            batches: 2,
+            seed: 2,
+        },
+        None,
+    );
+}
+
+#[test]
+fn spin_then_block_gives_the_same_numbers() {
+    check(
+        Workload {
+            robots: 1,
+            lanes: 4,
+            steps: 30,
+            batches: 2,
+            seed: 3,
+        },
+        Some(WaitPolicy::spin_then_block(SPIN_THEN_BLOCK_BUDGET)),
+    );
+}
