@@ -5,7 +5,7 @@
 //! new state when it is farther than ε from every state. States are never
 //! moved or merged; the [`StateTable`] grows for the whole run and belongs to
 //! one robot. A policy's BvR is the histogram
-//! μ[i] = #{h : ‖x_h − s_i‖∞ < ε} / H ([`Mu`]); a step may count for several
+//! μ\[i\] = #{h : ‖x_h − s_i‖∞ < ε} / H ([`Mu`]); a step may count for several
 //! states. Vectors computed before the table grew are implicitly
 //! zero-padded, which is why [`Mu`] is sparse.
 //!

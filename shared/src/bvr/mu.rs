@@ -58,7 +58,7 @@ impl Mu {
             .sum()
     }
 
-    /// Information quantity J₀(μ) = −Σ μ[i] log μ[i], 0 log 0 = 0 (paper §3.5).
+    /// Information quantity J₀(μ) = −Σ μ\[i\] log μ\[i\], 0 log 0 = 0 (paper §3.5).
     pub fn entropy(&self) -> f64 {
         -self
             .entries
