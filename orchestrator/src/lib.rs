@@ -31,8 +31,8 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Run(args)) => commands::run_args::execute(&args, &shutdown),
         Some(Command::Rank(RankCommand::Fit(args))) => commands::rank::fit(&args),
         Some(Command::Enumerate(cmd)) => commands::riverswim::enumerate(cmd.args),
-        Some(Command::Scenario(ScenarioCommand::Check(args))) => commands::scenario::check(&args),
-        Some(Command::Render(args)) => commands::render::render(&args),
+        Some(Command::Scenario(ScenarioCommand::Check(args))) => commands::scenario::check(args),
+        Some(Command::Render(args)) => commands::render::render(args),
         Some(Command::Sweep(args)) => commands::sweep::execute(&args, &shutdown),
         Some(Command::Plot(args)) => commands::plot::execute(&args),
     }

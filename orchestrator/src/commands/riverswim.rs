@@ -16,7 +16,7 @@ use anyhow::Context as _;
 use clap::{Args, ValueEnum};
 use serde_json::json;
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 use crate::results::write_atomic;
 use swarm_ppl_shared::ppl::{Algorithm, AlphaRule, CConvention};

@@ -6,7 +6,7 @@ use crate::results::{RunFiles, RunSummary};
 use crate::shutdown::Shutdown;
 use crate::transport::{Agents, LocalAgents};
 use crate::world::World;
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::agent::AgentConfig;
 use swarm_ppl_shared::expert::{Expert, Outcome, EXACT, MAZE_TIE};
@@ -46,7 +46,7 @@ pub fn load_scenario(path: Option<&Path>, robots: Option<usize>) -> Result<Loade
     };
     let mut scenario = swarm_ppl_shared::scenario::parse(&text, &origin)?;
     if let Some(n) = robots {
-        scenario.set_robots(n).with_context(|| format!("--robots {n} for {origin}"))?;
+        scenario = scenario.with_robots(n, &origin)?;
     }
     Ok(LoadedScenario { scenario, text })
 }
@@ -103,11 +103,14 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
     match req.transport {
         TransportKind::Local => drive(WorldDemonstrator::new(world, LocalAgents::new(robots, config), req.seed), req, shutdown),
         TransportKind::Threads => {
-            let agents = crate::transport::ThreadAgents::spawn(robots, config)?;
+            let agents = crate::transport::ThreadAgents::new(robots, config)?;
             drive(WorldDemonstrator::new(world, agents, req.seed), req, shutdown)
         }
         TransportKind::Processes => {
-            let agents = crate::transport::ProcessAgents::spawn(robots, config, scenario.lanes)?;
+            let log_dir = req.dir.join("agent-logs");
+            crate::results::create_dir(&log_dir)?;
+            let options = crate::transport::ProcessOptions { log_dir: Some(log_dir), ..Default::default() };
+            let agents = crate::transport::ProcessAgents::spawn(robots, config, scenario.lanes, options)?;
             drive(WorldDemonstrator::new(world, agents, req.seed), req, shutdown)
         }
     }
