@@ -5,12 +5,20 @@
 //!   rule so the robots move, touch walls and each other. Throughput is in
 //!   robot-steps (robots × lanes per iteration); resets every H steps are
 //!   included.
+//! - `world/ir/*`: the 8 IR rays of every robot alone, cast analytically
+//!   (`World::sense`) or through rapier's query pipeline (the cross-check,
+//!   `World::sense_with_rapier`), on the same poses.
 //! - `world/episode/*`: whole episode batches as the learning loop runs
 //!   them: one random policy per lane (`AgentCore`: policy net + BvR
 //!   clustering per robot) for H steps, 7 lanes.
 //!
+//! Time is the benchmark thread's **CPU time** (`CLOCK_THREAD_CPUTIME_ID`),
+//! not wall time: the 2-core machine is shared, and the budget is per core.
+//! Set `WORLD_BENCH_WALL=1` to measure wall time instead.
+//!
 //! Run: `cargo bench -p orchestrator --bench world`.
 
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use orchestrator::world::World;
 use std::time::{Duration, Instant};
@@ -18,6 +26,53 @@ use swarm_ppl_shared::agent::{AgentConfig, AgentCore};
 use swarm_ppl_shared::policy::{random_theta, MOTORS, SENSORS};
 use swarm_ppl_shared::rng::{stream, Role};
 use swarm_ppl_shared::scenario::{parse, RobotScenario, MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};
+
+/// CPU time of the calling thread.
+fn thread_cpu() -> Duration {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec into `ts`, which outlives the call.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+}
+
+/// Criterion measurement: the thread's CPU time, or wall time when
+/// `WORLD_BENCH_WALL` is set.
+struct CpuTime {
+    wall: bool,
+}
+
+impl Measurement for CpuTime {
+    type Intermediate = (Duration, Instant);
+    type Value = Duration;
+
+    fn start(&self) -> Self::Intermediate {
+        (thread_cpu(), Instant::now())
+    }
+    fn end(&self, (cpu, wall): Self::Intermediate) -> Duration {
+        if self.wall {
+            wall.elapsed()
+        } else {
+            thread_cpu() - cpu
+        }
+    }
+    fn add(&self, a: &Duration, b: &Duration) -> Duration {
+        *a + *b
+    }
+    fn zero(&self) -> Duration {
+        Duration::ZERO
+    }
+    fn to_f64(&self, value: &Duration) -> f64 {
+        value.as_nanos() as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        // Values are nanoseconds, as for wall time: reuse its formatting.
+        WallTime.formatter()
+    }
+}
 
 /// A cheap reactive rule: forward, turn away from the nearer side.
 fn braitenberg(ir: &[f64], m: &mut [f64]) {
@@ -39,7 +94,7 @@ fn cases() -> Vec<(&'static str, RobotScenario, usize)> {
     ]
 }
 
-fn sense_step(c: &mut Criterion) {
+fn sense_step(c: &mut Criterion<CpuTime>) {
     let mut group = c.benchmark_group("world/sense+step");
     group
         .warm_up_time(Duration::from_secs(1))
@@ -53,7 +108,7 @@ fn sense_step(c: &mut Criterion) {
         group.throughput(Throughput::Elements(n as u64));
         group.bench_function(BenchmarkId::from_parameter(name), |b| {
             b.iter_custom(|iters| {
-                let start = Instant::now();
+                let start = CpuTime { wall: wall_clock() }.start();
                 for i in 0..iters {
                     if i % horizon == 0 {
                         world.reset(&seeds);
@@ -67,14 +122,54 @@ fn sense_step(c: &mut Criterion) {
                     }
                     world.step(&motors);
                 }
-                start.elapsed()
+                CpuTime { wall: wall_clock() }.end(start)
             })
         });
     }
     group.finish();
 }
 
-fn episodes(c: &mut Criterion) {
+fn rays(c: &mut Criterion<CpuTime>) {
+    let mut group = c.benchmark_group("world/ir");
+    group
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    for (name, scenario, lanes) in cases().into_iter().skip(1) {
+        let mut world = World::new(&scenario, lanes).unwrap();
+        let seeds: Vec<u64> = (0..lanes as u64).collect();
+        world.reset(&seeds);
+        let n = scenario.robots * lanes;
+        let (mut ir, mut motors) = (vec![0.0; n * SENSORS], vec![0.0; n * MOTORS]);
+        // Move away from the start so rays see walls and robots.
+        for _ in 0..300 {
+            world.sense(&mut ir);
+            for (x, m) in ir
+                .chunks_exact(SENSORS)
+                .zip(motors.chunks_exact_mut(MOTORS))
+            {
+                braitenberg(x, m);
+            }
+            world.step(&motors);
+        }
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_function(BenchmarkId::new("analytic", name), |b| {
+            b.iter(|| world.sense(&mut ir))
+        });
+        group.bench_function(BenchmarkId::new("rapier", name), |b| {
+            b.iter(|| {
+                for lane in 0..lanes {
+                    for r in 0..scenario.robots {
+                        let at = (r * lanes + lane) * SENSORS;
+                        world.sense_with_rapier(lane, r, &mut ir[at..at + SENSORS]);
+                    }
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
+fn episodes(c: &mut Criterion<CpuTime>) {
     let mut group = c.benchmark_group("world/episode");
     group
         .sample_size(10)
@@ -129,5 +224,13 @@ fn episodes(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, sense_step, episodes);
+fn wall_clock() -> bool {
+    std::env::var_os("WORLD_BENCH_WALL").is_some()
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().with_measurement(CpuTime { wall: wall_clock() });
+    targets = sense_step, rays, episodes
+}
 criterion_main!(benches);

@@ -165,3 +165,21 @@ fn a_lane_runs_the_same_alone_or_in_a_batch() {
     let swarm = parse(SWARM_TOML, "swarm.toml").unwrap();
     check_lanes_independent(&swarm.with_robots(24, "swarm.toml").unwrap());
 }
+
+#[test]
+fn lane_capacity_is_checked() {
+    let s = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();
+    assert!(World::new(&s, 0).is_err());
+    let e = World::new(&s, 33).unwrap_err();
+    assert!(e.message().contains("accepted 1..=32"), "{}", e.message());
+    let mut world = World::new(&s, 32).unwrap();
+    let seeds: Vec<u64> = (0..32).collect();
+    world.reset(&seeds);
+    assert_eq!((world.active(), world.lanes(), world.robots()), (32, 32, 2));
+    // Fewer episodes than lanes: only those lanes hold robots.
+    world.reset(&seeds[..3]);
+    let mut ir = vec![0.0; 2 * 3 * 8];
+    world.sense(&mut ir);
+    world.step(&[0.5; 2 * 3 * 2]);
+    assert_eq!(world.steps(), 1);
+}

@@ -50,7 +50,7 @@ pub fn summary(scenario: &RobotScenario) -> anyhow::Result<Value> {
         "arena_cm": scenario.arena.size,
         "walls": scenario.arena.walls.len(),
         "boxes": scenario.arena.boxes.len(),
-        "narrowest_gap_cm": arena.narrowest_gap(),
+        "narrowest_gap_cm": arena.narrowest_gap().map(round2),
         "radius_cm": scenario.robot.radius,
         "v_max": scenario.robot.v_max,
         "omega_max": scenario.robot.omega_max,

@@ -2,7 +2,9 @@
 //! collision-group bit l. Walls belong to every group, so every lane sees
 //! them; a robot of lane l belongs to and filters on bit l only, so robots
 //! of one lane collide with each other and the walls, never with another
-//! lane's robots — and an IR ray cast with its lane's groups sees the same.
+//! lane's robots. The IR rays ([`super::ir`]) look at their own lane's
+//! robots only; cast through rapier with the lane's groups (the cross-check)
+//! they see the same.
 
 use rapier2d::prelude::{Group, InteractionGroups, InteractionTestMode};
 use swarm_ppl_shared::scenario::MAX_LANES;

@@ -2,9 +2,10 @@
 //!
 //! One rapier2d world holds L independent episodes ("lanes"): lane l's
 //! robots collide with each other and with the walls, never with another
-//! lane's robots, and their IR rays see only walls and their own lane's
-//! robots (see [`lanes`]). Robots are dynamic discs driven each step by
-//! `set_linvel` / `set_angvel`; walls are static cuboids.
+//! lane's robots (collision groups, see [`lanes`]), and their IR rays see
+//! only walls and their own lane's robots (see [`ir`]). Robots are dynamic
+//! discs driven each step by `set_linvel` / `set_angvel`; walls are static
+//! cuboids.
 //!
 //! **Units.** Rapier works directly in the scenario's units: lengths in cm,
 //! time in control steps. Its time step is `dt = 1`, so a velocity is in
@@ -13,19 +14,22 @@
 //! metre) scales rapier's metre-tuned tolerances to centimetres; its contact
 //! prediction distance is then 2 cm, above the largest accepted v_max
 //! ([`swarm_ppl_shared::scenario::MAX_V_MAX`]), so a robot never moves past
-//! a wall between two contact updates. Gravity is zero (a top view).
+//! a wall between two contact updates. Gravity is zero (a top view). Rapier
+//! computes in f32: positions are exact to ~2·10⁻⁵ cm over the arena.
 //!
 //! **Material.** Rapier's default, fixed for every scenario (SPEC §9):
-//! friction 0.5, restitution 0, density 1 (a robot's mass is π·3.5² ≈ 38.5).
+//! friction 0.5, restitution 0, density 1 (a robot's mass is π·3.5² ≈ 38.5),
+//! 4 solver iterations, CCD as rapier sets it by default.
 //!
 //! **Determinism.** [`World::reset`] rebuilds the rapier state from the start
 //! poses (only the pipeline's scratch buffers survive), so an episode depends
-//! only on its seed, the motors applied and the other lanes of its batch — not
-//! on earlier episodes. Lanes never touch, and a test checks that a lane's
-//! trajectory is bit-identical whether it runs alone or beside others.
+//! only on its seed and the motors applied, not on earlier episodes; tests
+//! check that a lane's trajectory is bit-identical whether it runs alone or
+//! beside other lanes.
 //!
-//! **Hot path.** [`World::sense`] and [`World::step`] allocate nothing
-//! themselves; rapier may grow its internal buffers when new contacts appear.
+//! **Hot path.** [`World::sense`] never allocates. [`World::step`] allocates
+//! nothing of its own; rapier makes a few small allocations per step (its
+//! list of modified bodies is handed to each step and regrown).
 
 pub mod arena;
 pub mod ir;
