@@ -218,6 +218,8 @@ fn summary_counts_runs_without_an_optimum() {
             ],
         },
     ];
+    let s = summarize(&cfg, 0, &space, &records[..2]);
+    assert_eq!(s.optimal_a.first_optimum.all_runs_by_call, Some(2));
     let s = summarize(&cfg, 0, &space, &records);
     let a = &s.optimal_a;
     assert_eq!(
@@ -226,6 +228,7 @@ fn summary_counts_runs_without_an_optimum() {
     );
     let m = a.first_optimum.call.unwrap();
     assert_eq!(m.mean, 1.5);
+    assert_eq!(a.first_optimum.all_runs_by_call, None);
     assert!((m.sd - 0.5f64.sqrt()).abs() < 1e-12);
     assert_eq!(a.distinct_optima.mean, 1.0);
     let b = &s.optimal_b;

@@ -387,6 +387,11 @@ pub struct FirstOptimum {
     pub found_runs: usize,
     /// Runs that never did (excluded from `call`).
     pub never_found_runs: usize,
+    /// The call by which every run had shown one (the latest first call),
+    /// `None` if some run never did. Under A this is where the mean
+    /// best-so-far curve reaches the optimum R = 10, which is how one reads
+    /// a "discovered at call t" off the paper's Fig. 2.
+    pub all_runs_by_call: Option<usize>,
 }
 
 /// Results under one optimality definition.
@@ -438,11 +443,8 @@ pub struct Summary {
 }
 
 fn definition(records: &[RunRecord], b: bool) -> DefinitionSummary {
-    let firsts: Vec<f64> = records
-        .iter()
-        .filter_map(|r| r.first_optimum(b))
-        .map(|c| c as f64)
-        .collect();
+    let first_calls: Vec<usize> = records.iter().filter_map(|r| r.first_optimum(b)).collect();
+    let firsts: Vec<f64> = first_calls.iter().map(|&c| c as f64).collect();
     let optima: Vec<f64> = records
         .iter()
         .map(|r| r.distinct_optima(b) as f64)
@@ -457,6 +459,11 @@ fn definition(records: &[RunRecord], b: bool) -> DefinitionSummary {
             call: MeanSd::of(&firsts),
             found_runs: firsts.len(),
             never_found_runs: records.len() - firsts.len(),
+            all_runs_by_call: if first_calls.len() == records.len() {
+                first_calls.iter().copied().max()
+            } else {
+                None
+            },
         },
         distinct_optima: MeanSd::of(&optima).unwrap_or(MeanSd { mean: 0.0, sd: 0.0 }),
     }
