@@ -18,6 +18,7 @@ use serde_json::json;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use crate::results::write_atomic;
 use swarm_ppl_shared::ppl::{Algorithm, AlphaRule, CConvention};
 use swarm_ppl_shared::rank::{DEFAULT_C, DEFAULT_TOLERANCE};
 use swarm_ppl_shared::riverswim::enumerate::{self as bvr_enum, BvrSpace};
@@ -239,22 +240,6 @@ fn csv_bytes(record: &RunRecord) -> Vec<u8> {
 
 /// Write `bytes` to `path` through a temporary file in the same directory
 /// and a rename, so a reader never sees a half-written file.
-fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let name = path
-        .file_name()
-        .with_context(|| format!("{} has no file name", path.display()))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("renaming {} to {}", tmp.display(), path.display())
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
