@@ -12,13 +12,13 @@
 //! renamed. The files hold no timing, so the same `--seed` gives the same
 //! bytes; the wall time goes to stdout.
 
+use crate::results::write_atomic;
 use anyhow::Context as _;
 use clap::{Args, ValueEnum};
 use serde_json::json;
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
-use crate::results::write_atomic;
 use swarm_ppl_shared::ppl::{Algorithm, AlphaRule, CConvention};
 use swarm_ppl_shared::rank::{DEFAULT_C, DEFAULT_TOLERANCE};
 use swarm_ppl_shared::riverswim::enumerate::{self as bvr_enum, BvrSpace};
@@ -238,11 +238,10 @@ fn csv_bytes(record: &RunRecord) -> Vec<u8> {
     out
 }
 
-/// Write `bytes` to `path` through a temporary file in the same directory
-/// and a rename, so a reader never sees a half-written file.
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::Path;
     use clap::Parser;
 
     #[derive(Parser)]

@@ -48,6 +48,9 @@ pub struct RunArgs {
     /// riverswim2d only: C of problem (P).
     #[arg(long, default_value_t = swarm_ppl_shared::rank::DEFAULT_C)]
     pub c: f64,
+    /// riverswim2d only: relative duality gap at which each RankSVM fit stops.
+    #[arg(long, default_value_t = swarm_ppl_shared::rank::DEFAULT_TOLERANCE)]
+    pub rank_tolerance: f64,
     /// riverswim2d only: worker threads (the output does not depend on it).
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
@@ -103,7 +106,7 @@ fn riverswim_args(args: &RunArgs) -> Result<RiverSwimRunArgs> {
         alpha_rule: args.alpha_rule,
         c_convention: args.c_convention,
         c: args.c,
-        rank_tolerance: swarm_ppl_shared::rank::DEFAULT_TOLERANCE,
+        rank_tolerance: args.rank_tolerance,
         runs: args.runs,
         queries: args.queries.unwrap_or(swarm_ppl_shared::riverswim::experiment::DEFAULT_QUERIES),
         seed: args.seed,
