@@ -27,11 +27,14 @@ pub fn format_of(path: &Path) -> Result<ImageFormat> {
 const FONT_CANDIDATES: &[&str] = &[
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
     "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/dejavu-core/DejaVuSans.ttf",
     "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
 ];
 
 /// Register a system TTF as plotters' "sans-serif" (once). Returns false
-/// when none is found: PNGs are then drawn without text.
+/// when none is found: pictures are then drawn without text. Both backends
+/// need it: plotters measures text with the font even when SVG writes it.
 pub fn ensure_font() -> bool {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     *REGISTERED.get_or_init(|| {
@@ -46,14 +49,6 @@ pub fn ensure_font() -> bool {
         tracing::warn!("no TTF font found (install fonts-dejavu-core): PNG pictures will have no text");
         false
     })
-}
-
-/// Whether text can be drawn in `format`.
-pub fn text_available(format: ImageFormat) -> bool {
-    match format {
-        ImageFormat::Svg => true,
-        ImageFormat::Png => ensure_font(),
-    }
 }
 
 /// Turn a plotters error into anyhow.

@@ -57,11 +57,13 @@ fn a_run_leaves_its_files() {
 }
 
 #[test]
-fn same_seed_same_bytes_local_and_threads() {
+fn same_seed_same_bytes_in_every_transport() {
     let tmp = tempfile::tempdir().unwrap();
     let scenario = short_scenario(tmp.path(), "two-robot.toml", 200);
     let mut outputs = Vec::new();
-    for transport in ["local", "threads", "local"] {
+    // Two synchronized robot-agent processes on the two-robot task against
+    // the same run in-process.
+    for transport in ["local", "threads", "local", "processes"] {
         let out = tmp.path().join(format!("out-{}", outputs.len()));
         let o = run(&scenario, "ppl-noinit", transport, &out, &[]);
         assert!(o.status.success(), "{transport}: {}", String::from_utf8_lossy(&o.stderr));
@@ -69,6 +71,7 @@ fn same_seed_same_bytes_local_and_threads() {
     }
     assert_eq!(outputs[0], outputs[2], "same seed, same bytes");
     assert_eq!(outputs[0], outputs[1], "threads give the same bytes as the single-thread loop");
+    assert_eq!(outputs[0], outputs[3], "two agent processes give the same bytes as the single-thread loop");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! return so far vs expert calls, one line per algorithm, and α_t; plus
 //! `DIR/summary.csv`.
 
-use crate::plotting::{format_of, plot_err, text_available, ImageFormat};
+use crate::plotting::{ensure_font, format_of, plot_err, ImageFormat};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 use std::collections::BTreeMap;
@@ -111,12 +111,10 @@ pub fn execute(args: &PlotArgs) -> Result<()> {
     let sweep = read_sweep(&args.dir)?;
     let summary = summary_csv(&sweep);
     crate::results::write_atomic(&args.dir.join("summary.csv"), summary.as_bytes())?;
+    let text = ensure_font();
     match format_of(&args.output)? {
-        ImageFormat::Svg => draw(SVGBackend::new(&args.output, (1000, 800)).into_drawing_area(), &sweep, true)?,
-        ImageFormat::Png => {
-            let text = text_available(ImageFormat::Png);
-            draw(BitMapBackend::new(&args.output, (1000, 800)).into_drawing_area(), &sweep, text)?
-        }
+        ImageFormat::Svg => draw(SVGBackend::new(&args.output, (1000, 800)).into_drawing_area(), &sweep, text)?,
+        ImageFormat::Png => draw(BitMapBackend::new(&args.output, (1000, 800)).into_drawing_area(), &sweep, text)?,
     }
     println!("{}", serde_json::json!({ "plot": args.output, "summary_csv": args.dir.join("summary.csv") }));
     Ok(())

@@ -19,7 +19,6 @@ use plotters::prelude::*;
 use serde::Deserialize;
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::rng::{derive_seed, Role};
 use swarm_ppl_shared::scenario::{parse, RobotScenario, StartMode, Task};
@@ -277,31 +276,8 @@ fn describe(outcome: &Outcome) -> String {
     }
 }
 
-/// Register DejaVu Sans once; false when no font file is found.
-fn font_available() -> bool {
-    static FONT: OnceLock<bool> = OnceLock::new();
-    *FONT.get_or_init(|| {
-        const CANDIDATES: [&str; 4] = [
-            "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-            "/usr/share/fonts/TTF/DejaVuSans.ttf",
-            "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-            "/usr/share/fonts/truetype/dejavu-core/DejaVuSans.ttf",
-        ];
-        for path in CANDIDATES {
-            if let Ok(bytes) = std::fs::read(path) {
-                // plotters keeps fonts for the whole process.
-                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
-                    return true;
-                }
-            }
-        }
-        false
-    })
-}
-
 fn draw_to(output: &Path, width: u32, scene: &Scene) -> anyhow::Result<()> {
-    let text = font_available();
+    let text = crate::plotting::ensure_font();
     let legend_lines = if text { 1 + scene.tracks.len() } else { 0 };
     let band = (legend_lines as u32) * 20 + if text { 10 } else { 0 };
     let size = (width.max(200), width.max(200) + band);
