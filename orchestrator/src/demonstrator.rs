@@ -58,13 +58,18 @@ impl<A: Agents> WorldDemonstrator<A> {
         let active = thetas.len();
         let robots = self.world.robots();
         let first_episode = self.next_episode;
-        let seeds: Vec<u64> =
-            (0..active as u64).map(|l| derive_seed(self.seed, Role::Starts, first_episode + l)).collect();
+        let seeds: Vec<u64> = (0..active as u64)
+            .map(|l| derive_seed(self.seed, Role::Starts, first_episode + l))
+            .collect();
         let ids: Vec<CandidateId> = (0..active as u64).map(|l| self.next_id + l).collect();
         self.next_episode += active as u64;
         self.next_id += active as u64;
         self.world.reset(&seeds);
-        let lanes: Vec<(CandidateId, &[f64])> = ids.iter().copied().zip(thetas.iter().map(Vec::as_slice)).collect();
+        let lanes: Vec<(CandidateId, &[f64])> = ids
+            .iter()
+            .copied()
+            .zip(thetas.iter().map(Vec::as_slice))
+            .collect();
         self.agents.begin(&lanes)?;
         self.sensors.resize(robots * active * SENSORS, 0.0);
         self.motors.resize(robots * active * MOTORS, 0.0);

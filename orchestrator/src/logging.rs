@@ -18,7 +18,9 @@ pub enum LogFormat {
 /// Install the global subscriber. Logs go to stderr, or to `file`.
 pub fn init(format: LogFormat, file: Option<&Path>) -> Result<()> {
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
-    let builder = tracing_subscriber::fmt().with_env_filter(filter).with_target(false);
+    let builder = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_target(false);
     let writer = match file {
         Some(path) => {
             let f = std::fs::OpenOptions::new()

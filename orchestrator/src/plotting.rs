@@ -16,10 +16,18 @@ pub enum ImageFormat {
 
 /// The format `path` asks for, or an error naming the accepted ones.
 pub fn format_of(path: &Path) -> Result<ImageFormat> {
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
         Some("svg") => Ok(ImageFormat::Svg),
         Some("png") => Ok(ImageFormat::Png),
-        _ => bail!("{}: unknown picture format; accepted: .svg, .png", path.display()),
+        _ => bail!(
+            "{}: unknown picture format; accepted: .svg, .png",
+            path.display()
+        ),
     }
 }
 
@@ -41,12 +49,20 @@ pub fn ensure_font() -> bool {
         for path in FONT_CANDIDATES {
             if let Ok(bytes) = std::fs::read(path) {
                 let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                if plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes).is_ok() {
+                if plotters::style::register_font(
+                    "sans-serif",
+                    plotters::style::FontStyle::Normal,
+                    bytes,
+                )
+                .is_ok()
+                {
                     return true;
                 }
             }
         }
-        tracing::warn!("no TTF font found (install fonts-dejavu-core): PNG pictures will have no text");
+        tracing::warn!(
+            "no TTF font found (install fonts-dejavu-core): PNG pictures will have no text"
+        );
         false
     })
 }

@@ -28,21 +28,27 @@ impl Shutdown {
     /// running a small tokio runtime (tokio stays off the step loop).
     pub fn install_signal_handlers(&self) -> std::io::Result<()> {
         let flag = self.clone();
-        let rt = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
-        std::thread::Builder::new().name("signals".into()).spawn(move || {
-            rt.block_on(async move {
-                let mut term = match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
-                    Ok(s) => s,
-                    Err(_) => return,
-                };
-                tokio::select! {
-                    _ = tokio::signal::ctrl_c() => {}
-                    _ = term.recv() => {}
-                }
-                tracing::warn!("shutdown requested: finishing the current expert call");
-                flag.request();
-            })
-        })?;
+        let rt = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()?;
+        std::thread::Builder::new()
+            .name("signals".into())
+            .spawn(move || {
+                rt.block_on(async move {
+                    let mut term = match tokio::signal::unix::signal(
+                        tokio::signal::unix::SignalKind::terminate(),
+                    ) {
+                        Ok(s) => s,
+                        Err(_) => return,
+                    };
+                    tokio::select! {
+                        _ = tokio::signal::ctrl_c() => {}
+                        _ = term.recv() => {}
+                    }
+                    tracing::warn!("shutdown requested: finishing the current expert call");
+                    flag.request();
+                })
+            })?;
         Ok(())
     }
 }

@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// A scenario file like `name` but with a shorter horizon, so tests are quick.
@@ -13,7 +16,11 @@ fn short_scenario(dir: &Path, name: &str, horizon: u32) -> PathBuf {
     let text = std::fs::read_to_string(repo_root().join("scenarios").join(name)).unwrap();
     assert!(text.contains("horizon = 2000"), "{name} states its horizon");
     let path = dir.join(name);
-    std::fs::write(&path, text.replace("horizon = 2000", &format!("horizon = {horizon}"))).unwrap();
+    std::fs::write(
+        &path,
+        text.replace("horizon = 2000", &format!("horizon = {horizon}")),
+    )
+    .unwrap();
     path
 }
 
@@ -21,7 +28,17 @@ fn run(scenario: &Path, algorithm: &str, transport: &str, out: &Path, extra: &[&
     Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
         .arg("run")
         .arg(scenario)
-        .args(["--algorithm", algorithm, "--seed", "3", "--queries", "4", "--transport", transport, "--out"])
+        .args([
+            "--algorithm",
+            algorithm,
+            "--seed",
+            "3",
+            "--queries",
+            "4",
+            "--transport",
+            transport,
+            "--out",
+        ])
         .arg(out)
         .args(extra)
         .env("RUST_LOG", "warn")
@@ -42,14 +59,24 @@ fn a_run_leaves_its_files() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let calls = String::from_utf8(read(&out.join("calls.csv"))).unwrap();
     let mut lines = calls.lines();
-    assert_eq!(lines.next().unwrap(), "call,true_return,best_so_far,alpha,sigma,bvr_states,robot_steps,fit_objective,pairs");
+    assert_eq!(
+        lines.next().unwrap(),
+        "call,true_return,best_so_far,alpha,sigma,bvr_states,robot_steps,fit_objective,pairs"
+    );
     assert_eq!(lines.count(), 4, "one row per expert call");
     let archive = String::from_utf8(read(&out.join("archive.jsonl"))).unwrap();
     assert_eq!(archive.lines().count(), 4);
     let first: serde_json::Value = serde_json::from_str(archive.lines().next().unwrap()).unwrap();
     assert_eq!(first["theta"].as_array().unwrap().len(), 112);
-    let summary: serde_json::Value = serde_json::from_slice(&read(&out.join("summary.json"))).unwrap();
-    for key in ["expert_calls_to_goal", "final_best_return", "bvr_states", "robot_steps", "robot_steps_per_second"] {
+    let summary: serde_json::Value =
+        serde_json::from_slice(&read(&out.join("summary.json"))).unwrap();
+    for key in [
+        "expert_calls_to_goal",
+        "final_best_return",
+        "bvr_states",
+        "robot_steps",
+        "robot_steps_per_second",
+    ] {
         assert!(summary.get(key).is_some(), "summary.json has {key}");
     }
     // 2 init phases of 20 ES iterations and 2 phases of 10, λ = 7 episodes of 300 steps.
@@ -66,12 +93,25 @@ fn same_seed_same_bytes_in_every_transport() {
     for transport in ["local", "threads", "local", "processes"] {
         let out = tmp.path().join(format!("out-{}", outputs.len()));
         let o = run(&scenario, "ppl-noinit", transport, &out, &[]);
-        assert!(o.status.success(), "{transport}: {}", String::from_utf8_lossy(&o.stderr));
-        outputs.push((read(&out.join("calls.csv")), read(&out.join("archive.jsonl"))));
+        assert!(
+            o.status.success(),
+            "{transport}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        outputs.push((
+            read(&out.join("calls.csv")),
+            read(&out.join("archive.jsonl")),
+        ));
     }
     assert_eq!(outputs[0], outputs[2], "same seed, same bytes");
-    assert_eq!(outputs[0], outputs[1], "threads give the same bytes as the single-thread loop");
-    assert_eq!(outputs[0], outputs[3], "two agent processes give the same bytes as the single-thread loop");
+    assert_eq!(
+        outputs[0], outputs[1],
+        "threads give the same bytes as the single-thread loop"
+    );
+    assert_eq!(
+        outputs[0], outputs[3],
+        "two agent processes give the same bytes as the single-thread loop"
+    );
 }
 
 #[test]
@@ -81,10 +121,19 @@ fn bad_inputs_are_clear_errors() {
     let o = run(&scenario, "ppl-magic", "local", &tmp.path().join("x"), &[]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("ppl-magic") && err.contains("expert-only"), "{err}");
+    assert!(
+        err.contains("ppl-magic") && err.contains("expert-only"),
+        "{err}"
+    );
 
     let bad = tmp.path().join("bad.toml");
-    std::fs::write(&bad, std::fs::read_to_string(&scenario).unwrap().replace("lanes = 7", "lanes = 7\nlanez = 3")).unwrap();
+    std::fs::write(
+        &bad,
+        std::fs::read_to_string(&scenario)
+            .unwrap()
+            .replace("lanes = 7", "lanes = 7\nlanez = 3"),
+    )
+    .unwrap();
     let o = run(&bad, "ppl-bvr", "local", &tmp.path().join("y"), &[]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);

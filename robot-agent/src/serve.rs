@@ -142,7 +142,7 @@ impl Agent<'_> {
                 if let Some(flow) = self.poll_once()? {
                     break flow;
                 }
-                if poller.polls() % LIVENESS_EVERY_POLLS == 0 && !self.alive() {
+                if poller.polls().is_multiple_of(LIVENESS_EVERY_POLLS) && !self.alive() {
                     tracing::warn!("the orchestrator is gone: leaving");
                     return Ok(());
                 }

@@ -167,33 +167,14 @@ fn every_algorithm_runs_to_its_budget_with_a_consistent_trace() {
     }
 }
 
-fn deterministic_part(
-    records: &[CallRecord],
-) -> Vec<(
-    usize,
-    f64,
-    f64,
-    Option<f64>,
-    f64,
-    u64,
-    u64,
-    Option<f64>,
-    usize,
-)> {
+/// The records without their timing fields, which no seed fixes.
+fn deterministic_part(records: &[CallRecord]) -> Vec<CallRecord> {
     records
         .iter()
-        .map(|r| {
-            (
-                r.call,
-                r.true_return,
-                r.best_so_far,
-                r.alpha,
-                r.sigma,
-                r.bvr_states,
-                r.robot_steps,
-                r.fit_objective,
-                r.pairs,
-            )
+        .map(|r| CallRecord {
+            wall_seconds: 0.0,
+            fit_seconds: 0.0,
+            ..r.clone()
         })
         .collect()
 }

@@ -50,16 +50,25 @@ pub fn read_sweep(dir: &Path) -> Result<BTreeMap<String, Vec<Trace>>> {
         }
     }
     if out.is_empty() {
-        anyhow::bail!("{}: no finished runs (ALG/run-XXX/summary.json) found", dir.display());
+        anyhow::bail!(
+            "{}: no finished runs (ALG/run-XXX/summary.json) found",
+            dir.display()
+        );
     }
     Ok(out)
 }
 
 fn read_run(dir: &Path) -> Result<Trace> {
     let path = dir.join("calls.csv");
-    let mut reader = csv::Reader::from_path(&path).with_context(|| format!("reading {}", path.display()))?;
+    let mut reader =
+        csv::Reader::from_path(&path).with_context(|| format!("reading {}", path.display()))?;
     let headers = reader.headers()?.clone();
-    let col = |name: &str| headers.iter().position(|h| h == name).with_context(|| format!("{}: no column {name}", path.display()));
+    let col = |name: &str| {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .with_context(|| format!("{}: no column {name}", path.display()))
+    };
     let (best_col, alpha_col) = (col("best_so_far")?, col("alpha")?);
     let mut trace = Trace::default();
     for (line, row) in reader.records().enumerate() {
@@ -69,12 +78,14 @@ fn read_run(dir: &Path) -> Result<Trace> {
             if s.is_empty() {
                 return Ok(f64::NAN);
             }
-            s.parse().with_context(|| format!("{}:{}: {s:?} is not a number", path.display(), line + 2))
+            s.parse()
+                .with_context(|| format!("{}:{}: {s:?} is not a number", path.display(), line + 2))
         };
         trace.best.push(num(best_col)?);
         trace.alpha.push(num(alpha_col)?);
     }
-    let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("summary.json"))?)?;
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json"))?)?;
     trace.calls_to_goal = summary["expert_calls_to_goal"].as_u64().map(|c| c as usize);
     Ok(trace)
 }
@@ -85,7 +96,11 @@ pub fn mean_and_sd(v: &[f64]) -> (f64, f64) {
         return (f64::NAN, f64::NAN);
     }
     let m = v.iter().sum::<f64>() / v.len() as f64;
-    let var = if v.len() > 1 { v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64 } else { 0.0 };
+    let var = if v.len() > 1 {
+        v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64
+    } else {
+        0.0
+    };
     (m, var.sqrt())
 }
 
@@ -95,7 +110,11 @@ pub fn mean_sd(series: &[&[f64]]) -> Vec<(f64, f64)> {
     let len = series.iter().map(|s| s.len()).max().unwrap_or(0);
     (0..len)
         .map(|k| {
-            let v: Vec<f64> = series.iter().filter_map(|s| s.get(k).copied()).filter(|x| x.is_finite()).collect();
+            let v: Vec<f64> = series
+                .iter()
+                .filter_map(|s| s.get(k).copied())
+                .filter(|x| x.is_finite())
+                .collect();
             mean_and_sd(&v)
         })
         .collect()
@@ -113,10 +132,21 @@ pub fn execute(args: &PlotArgs) -> Result<()> {
     crate::results::write_atomic(&args.dir.join("summary.csv"), summary.as_bytes())?;
     let text = ensure_font();
     match format_of(&args.output)? {
-        ImageFormat::Svg => draw(SVGBackend::new(&args.output, (1000, 800)).into_drawing_area(), &sweep, text)?,
-        ImageFormat::Png => draw(BitMapBackend::new(&args.output, (1000, 800)).into_drawing_area(), &sweep, text)?,
+        ImageFormat::Svg => draw(
+            SVGBackend::new(&args.output, (1000, 800)).into_drawing_area(),
+            &sweep,
+            text,
+        )?,
+        ImageFormat::Png => draw(
+            BitMapBackend::new(&args.output, (1000, 800)).into_drawing_area(),
+            &sweep,
+            text,
+        )?,
     }
-    println!("{}", serde_json::json!({ "plot": args.output, "summary_csv": args.dir.join("summary.csv") }));
+    println!(
+        "{}",
+        serde_json::json!({ "plot": args.output, "summary_csv": args.dir.join("summary.csv") })
+    );
     Ok(())
 }
 
@@ -131,7 +161,12 @@ const REPORT_CALLS: [usize; 4] = [10, 20, 40, 100];
 pub fn summary_csv(sweep: &BTreeMap<String, Vec<Trace>>) -> String {
     let curves: BTreeMap<&str, Vec<(f64, f64)>> = sweep
         .iter()
-        .map(|(name, runs)| (name.as_str(), mean_sd(&runs.iter().map(|t| t.best.as_slice()).collect::<Vec<_>>())))
+        .map(|(name, runs)| {
+            (
+                name.as_str(),
+                mean_sd(&runs.iter().map(|t| t.best.as_slice()).collect::<Vec<_>>()),
+            )
+        })
         .collect();
     let mut out = String::from("algorithm,runs,reached_goal,calls_to_goal_mean,calls_to_goal_sd");
     for k in REPORT_CALLS {
@@ -140,9 +175,18 @@ pub fn summary_csv(sweep: &BTreeMap<String, Vec<Trace>>) -> String {
     out.push_str(",speedup_level,speedup_vs_expert_only\n");
     let eo = curves.get("expert-only");
     for (name, runs) in sweep {
-        let goals: Vec<f64> = runs.iter().filter_map(|t| t.calls_to_goal.map(|c| c as f64)).collect();
+        let goals: Vec<f64> = runs
+            .iter()
+            .filter_map(|t| t.calls_to_goal.map(|c| c as f64))
+            .collect();
         let (gm, gs) = mean_and_sd(&goals);
-        out.push_str(&format!("{name},{},{},{},{}", runs.len(), goals.len(), fmt(gm), fmt(gs)));
+        out.push_str(&format!(
+            "{name},{},{},{},{}",
+            runs.len(),
+            goals.len(),
+            fmt(gm),
+            fmt(gs)
+        ));
         let curve = &curves[name.as_str()];
         for k in REPORT_CALLS {
             let (m, s) = curve.get(k - 1).copied().unwrap_or((f64::NAN, f64::NAN));
@@ -150,7 +194,11 @@ pub fn summary_csv(sweep: &BTreeMap<String, Vec<Trace>>) -> String {
         }
         let (level, speedup) = match eo {
             Some(eo) if name != "expert-only" => {
-                let level = eo.last().map(|p| p.0).unwrap_or(f64::NAN).min(curve.last().map(|p| p.0).unwrap_or(f64::NAN));
+                let level = eo
+                    .last()
+                    .map(|p| p.0)
+                    .unwrap_or(f64::NAN)
+                    .min(curve.last().map(|p| p.0).unwrap_or(f64::NAN));
                 match (calls_to_level(eo, level), calls_to_level(curve, level)) {
                     (Some(a), Some(b)) => (level, a as f64 / b as f64),
                     _ => (level, f64::NAN),
@@ -171,12 +219,26 @@ fn fmt(x: f64) -> String {
     }
 }
 
-const PALETTE: [RGBColor; 6] = [RGBColor(0, 114, 178), RGBColor(213, 94, 0), RGBColor(0, 158, 115), RGBColor(204, 121, 167), RGBColor(86, 180, 233), RGBColor(230, 159, 0)];
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(230, 159, 0),
+];
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, sweep: &BTreeMap<String, Vec<Trace>>, text: bool) -> Result<()> {
+/// One algorithm's name, best-so-far curve and α curve (mean, sd per call).
+type Curves<'a> = (&'a str, Vec<(f64, f64)>, Vec<(f64, f64)>);
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    sweep: &BTreeMap<String, Vec<Trace>>,
+    text: bool,
+) -> Result<()> {
     root.fill(&WHITE).map_err(plot_err)?;
     let (top, bottom) = root.split_vertically(520);
-    let curves: Vec<(&str, Vec<(f64, f64)>, Vec<(f64, f64)>)> = sweep
+    let curves: Vec<Curves<'_>> = sweep
         .iter()
         .map(|(n, runs)| {
             (
@@ -191,15 +253,29 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, sweep
         .iter()
         .flat_map(|c| c.1.iter())
         .filter(|p| p.0.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(m, s)| (lo.min(m - s), hi.max(m + s)));
-    let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (lo.min(0.0), lo.max(0.0) + 1.0) };
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(m, s)| {
+            (lo.min(m - s), hi.max(m + s))
+        });
+    let (lo, hi) = if lo.is_finite() && hi > lo {
+        (lo, hi)
+    } else {
+        (lo.min(0.0), lo.max(0.0) + 1.0)
+    };
     let pad = 0.05 * (hi - lo);
     let mut builder = ChartBuilder::on(&top);
     builder.margin(15);
     if text {
-        builder.caption("best true return so far (mean ± sd over runs)", ("sans-serif", 20)).x_label_area_size(35).y_label_area_size(60);
+        builder
+            .caption(
+                "best true return so far (mean ± sd over runs)",
+                ("sans-serif", 20),
+            )
+            .x_label_area_size(35)
+            .y_label_area_size(60);
     }
-    let mut chart = builder.build_cartesian_2d(1f64..calls, (lo - pad)..(hi + pad)).map_err(plot_err)?;
+    let mut chart = builder
+        .build_cartesian_2d(1f64..calls, (lo - pad)..(hi + pad))
+        .map_err(plot_err)?;
     let mut mesh = chart.configure_mesh();
     if text {
         mesh.x_desc("expert calls").y_desc("best true return");
@@ -213,27 +289,58 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, sweep
             .iter()
             .enumerate()
             .map(|(k, &(m, s))| ((k + 1) as f64, m + s))
-            .chain(best.iter().enumerate().rev().map(|(k, &(m, s))| ((k + 1) as f64, m - s)))
+            .chain(
+                best.iter()
+                    .enumerate()
+                    .rev()
+                    .map(|(k, &(m, s))| ((k + 1) as f64, m - s)),
+            )
             .filter(|p| p.1.is_finite())
             .collect();
-        chart.draw_series(std::iter::once(Polygon::new(band, color.mix(0.15)))).map_err(plot_err)?;
+        chart
+            .draw_series(std::iter::once(Polygon::new(band, color.mix(0.15))))
+            .map_err(plot_err)?;
         let series = chart
-            .draw_series(LineSeries::new(best.iter().enumerate().map(|(k, &(m, _))| ((k + 1) as f64, m)), color.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                best.iter()
+                    .enumerate()
+                    .map(|(k, &(m, _))| ((k + 1) as f64, m)),
+                color.stroke_width(2),
+            ))
             .map_err(plot_err)?;
         if text {
-            series.label(*name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            series.label(*name).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
         }
     }
     if text {
-        chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(plot_err)?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(plot_err)?;
     }
-    let amax = curves.iter().flat_map(|c| c.2.iter()).filter(|p| p.0.is_finite()).map(|p| p.0).fold(0.0f64, f64::max).max(1.0);
+    let amax = curves
+        .iter()
+        .flat_map(|c| c.2.iter())
+        .filter(|p| p.0.is_finite())
+        .map(|p| p.0)
+        .fold(0.0f64, f64::max)
+        .max(1.0);
     let mut builder = ChartBuilder::on(&bottom);
     builder.margin(15);
     if text {
-        builder.caption("α_t (mean over runs)", ("sans-serif", 18)).x_label_area_size(35).y_label_area_size(60);
+        builder
+            .caption("α_t (mean over runs)", ("sans-serif", 18))
+            .x_label_area_size(35)
+            .y_label_area_size(60);
     }
-    let mut chart = builder.build_cartesian_2d(1f64..calls, 0f64..amax * 1.05).map_err(plot_err)?;
+    let mut chart = builder
+        .build_cartesian_2d(1f64..calls, 0f64..amax * 1.05)
+        .map_err(plot_err)?;
     let mut mesh = chart.configure_mesh();
     if text {
         mesh.x_desc("expert calls").y_desc("α");
@@ -243,9 +350,16 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, sweep
     mesh.draw().map_err(plot_err)?;
     for (i, (_, _, alpha)) in curves.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
-        let pts: Vec<(f64, f64)> = alpha.iter().enumerate().filter(|(_, p)| p.0.is_finite()).map(|(k, p)| ((k + 1) as f64, p.0)).collect();
+        let pts: Vec<(f64, f64)> = alpha
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.0.is_finite())
+            .map(|(k, p)| ((k + 1) as f64, p.0))
+            .collect();
         if !pts.is_empty() {
-            chart.draw_series(LineSeries::new(pts, color.stroke_width(2))).map_err(plot_err)?;
+            chart
+                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                .map_err(plot_err)?;
         }
     }
     root.present().map_err(plot_err)?;
@@ -270,9 +384,19 @@ mod tests {
     #[test]
     fn speedup_is_ratio_of_calls_to_the_same_level() {
         let mut sweep = BTreeMap::new();
-        let t = |best: Vec<f64>| Trace { alpha: vec![f64::NAN; best.len()], best, calls_to_goal: None };
-        sweep.insert("expert-only".to_string(), vec![t(vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0])]);
-        sweep.insert("ppl-bvr".to_string(), vec![t(vec![0.0, 5.0, 6.0, 6.0, 6.0, 6.0])]);
+        let t = |best: Vec<f64>| Trace {
+            alpha: vec![f64::NAN; best.len()],
+            best,
+            calls_to_goal: None,
+        };
+        sweep.insert(
+            "expert-only".to_string(),
+            vec![t(vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0])],
+        );
+        sweep.insert(
+            "ppl-bvr".to_string(),
+            vec![t(vec![0.0, 5.0, 6.0, 6.0, 6.0, 6.0])],
+        );
         let csv = summary_csv(&sweep);
         let row = csv.lines().find(|l| l.starts_with("ppl-bvr")).unwrap();
         // level = min(5, 6) = 5: Expert-Only needs 6 calls, PPL 2 → speed-up 3.

@@ -42,7 +42,10 @@ pub fn load_scenario(path: Option<&Path>, robots: Option<usize>) -> Result<Loade
             std::fs::read_to_string(p).map_err(|e| swarm_ppl_shared::Error::io(p, e))?,
             p.display().to_string(),
         ),
-        None => (swarm_ppl_shared::scenario::TWO_ROBOT_TOML.to_string(), "<embedded two-robot.toml>".to_string()),
+        None => (
+            swarm_ppl_shared::scenario::TWO_ROBOT_TOML.to_string(),
+            "<embedded two-robot.toml>".to_string(),
+        ),
     };
     let mut scenario = swarm_ppl_shared::scenario::parse(&text, &origin)?;
     if let Some(n) = robots {
@@ -101,22 +104,42 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
     };
     let robots = world.robots();
     match req.transport {
-        TransportKind::Local => drive(WorldDemonstrator::new(world, LocalAgents::new(robots, config), req.seed), req, shutdown),
+        TransportKind::Local => drive(
+            WorldDemonstrator::new(world, LocalAgents::new(robots, config), req.seed),
+            req,
+            shutdown,
+        ),
         TransportKind::Threads => {
             let agents = crate::transport::ThreadAgents::new(robots, config)?;
-            drive(WorldDemonstrator::new(world, agents, req.seed), req, shutdown)
+            drive(
+                WorldDemonstrator::new(world, agents, req.seed),
+                req,
+                shutdown,
+            )
         }
         TransportKind::Processes => {
             let log_dir = req.dir.join("agent-logs");
             crate::results::create_dir(&log_dir)?;
-            let options = crate::transport::ProcessOptions { log_dir: Some(log_dir), ..Default::default() };
-            let agents = crate::transport::ProcessAgents::spawn(robots, config, scenario.lanes, options)?;
-            drive(WorldDemonstrator::new(world, agents, req.seed), req, shutdown)
+            let options = crate::transport::ProcessOptions {
+                log_dir: Some(log_dir),
+                ..Default::default()
+            };
+            let agents =
+                crate::transport::ProcessAgents::spawn(robots, config, scenario.lanes, options)?;
+            drive(
+                WorldDemonstrator::new(world, agents, req.seed),
+                req,
+                shutdown,
+            )
         }
     }
 }
 
-fn drive<A: Agents>(mut demo: WorldDemonstrator<A>, req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> {
+fn drive<A: Agents>(
+    mut demo: WorldDemonstrator<A>,
+    req: &RunRequest<'_>,
+    shutdown: &Shutdown,
+) -> Result<RunSummary> {
     let scenario = &req.loaded.scenario;
     let spec = RunSpec {
         algorithm: req.algorithm,
@@ -136,30 +159,33 @@ fn drive<A: Agents>(mut demo: WorldDemonstrator<A>, req: &RunRequest<'_>, shutdo
     });
     let mut files = RunFiles::create(&req.dir, &run_json)?;
     let started = std::time::Instant::now();
-    let mut observer = |r: &ppl::CallRecord, shown: &ppl::Archived| -> swarm_ppl_shared::Result<()> {
-        tracing::info!(
-            call = r.call,
-            true_return = r.true_return,
-            best = r.best_so_far,
-            alpha = r.alpha,
-            objective = r.fit_objective,
-            fit_ms = r.fit_seconds * 1e3,
-            pairs = r.pairs,
-            "expert call"
-        );
-        if let Some(calls) = &req.calls {
-            calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        }
-        files.record(r, shown).map_err(|e| swarm_ppl_shared::Error::new(swarm_ppl_shared::ErrorKind::Io, format!("{e:#}")))?;
-        if shutdown.is_requested() {
-            return Err(swarm_ppl_shared::Error::input(format!(
-                "interrupted after expert call {}; results so far are in {}",
-                r.call,
-                req.dir.display()
-            )));
-        }
-        Ok(())
-    };
+    let mut observer =
+        |r: &ppl::CallRecord, shown: &ppl::Archived| -> swarm_ppl_shared::Result<()> {
+            tracing::info!(
+                call = r.call,
+                true_return = r.true_return,
+                best = r.best_so_far,
+                alpha = r.alpha,
+                objective = r.fit_objective,
+                fit_ms = r.fit_seconds * 1e3,
+                pairs = r.pairs,
+                "expert call"
+            );
+            if let Some(calls) = &req.calls {
+                calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+            files.record(r, shown).map_err(|e| {
+                swarm_ppl_shared::Error::new(swarm_ppl_shared::ErrorKind::Io, format!("{e:#}"))
+            })?;
+            if shutdown.is_requested() {
+                return Err(swarm_ppl_shared::Error::input(format!(
+                    "interrupted after expert call {}; results so far are in {}",
+                    r.call,
+                    req.dir.display()
+                )));
+            }
+            Ok(())
+        };
     let result = ppl::run(&mut demo, &spec, &mut observer)?;
     let wall = started.elapsed().as_secs_f64();
     let last = result.records.last();
@@ -170,7 +196,15 @@ fn drive<A: Agents>(mut demo: WorldDemonstrator<A>, req: &RunRequest<'_>, shutdo
         expert_calls_to_goal: result
             .archive
             .iter()
-            .find(|a| matches!(a.outcome, Outcome::Reach { arrival: Some(_), .. }))
+            .find(|a| {
+                matches!(
+                    a.outcome,
+                    Outcome::Reach {
+                        arrival: Some(_),
+                        ..
+                    }
+                )
+            })
             .map(|a| a.call),
         final_best_return: last.map_or(f64::NAN, |r| r.best_so_far),
         bvr_states: last.map_or(0, |r| r.bvr_states),
@@ -179,7 +213,11 @@ fn drive<A: Agents>(mut demo: WorldDemonstrator<A>, req: &RunRequest<'_>, shutdo
         wall_seconds: wall,
     };
     files.finish(&summary)?;
-    tracing::info!(best = summary.final_best_return, wall_s = wall, "run finished");
+    tracing::info!(
+        best = summary.final_best_return,
+        wall_s = wall,
+        "run finished"
+    );
     Ok(summary)
 }
 
@@ -189,7 +227,11 @@ pub fn parse_algorithm(s: &str) -> Result<Algorithm> {
         Some(a) => Ok(a),
         None => bail!(
             "unknown algorithm {s:?}; accepted: {}",
-            Algorithm::ALL.iter().map(|a| a.name()).collect::<Vec<_>>().join(", ")
+            Algorithm::ALL
+                .iter()
+                .map(|a| a.name())
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     }
 }

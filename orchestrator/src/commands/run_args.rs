@@ -78,7 +78,11 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
     let algorithm = parse_algorithm(&args.algorithm)?;
     let loaded = load_scenario(Some(std::path::Path::new(&args.target)), args.robots)?;
     for index in 0..args.runs {
-        let dir = if args.runs == 1 { args.out.clone() } else { args.out.join(format!("run-{index:03}")) };
+        let dir = if args.runs == 1 {
+            args.out.clone()
+        } else {
+            args.out.join(format!("run-{index:03}"))
+        };
         let req = RunRequest {
             loaded: &loaded,
             algorithm,
@@ -89,7 +93,10 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
             calls: None,
         };
         let summary = run_one(&req, shutdown)?;
-        println!("{}", serde_json::to_string(&serde_json::json!({ "dir": req.dir, "summary": summary }))?);
+        println!(
+            "{}",
+            serde_json::to_string(&serde_json::json!({ "dir": req.dir, "summary": summary }))?
+        );
     }
     Ok(())
 }
@@ -98,7 +105,10 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
 fn riverswim_args(args: &RunArgs) -> Result<RiverSwimRunArgs> {
     use clap::ValueEnum;
     let algorithm = RiverSwimAlgorithm::from_str(&args.algorithm, true).map_err(|_| {
-        anyhow::anyhow!("riverswim2d has no algorithm {:?}; accepted: ppl-bvr, novelty, ppl-noinit", args.algorithm)
+        anyhow::anyhow!(
+            "riverswim2d has no algorithm {:?}; accepted: ppl-bvr, novelty, ppl-noinit",
+            args.algorithm
+        )
     })?;
     Ok(RiverSwimRunArgs {
         algorithm,
@@ -108,7 +118,9 @@ fn riverswim_args(args: &RunArgs) -> Result<RiverSwimRunArgs> {
         c: args.c,
         rank_tolerance: args.rank_tolerance,
         runs: args.runs,
-        queries: args.queries.unwrap_or(swarm_ppl_shared::riverswim::experiment::DEFAULT_QUERIES),
+        queries: args
+            .queries
+            .unwrap_or(swarm_ppl_shared::riverswim::experiment::DEFAULT_QUERIES),
         seed: args.seed,
         out: args.out.clone(),
         threads: args.threads,

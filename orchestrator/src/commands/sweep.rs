@@ -25,7 +25,10 @@ pub struct SweepArgs {
     /// A scenario TOML file.
     pub scenario: PathBuf,
     /// Comma-separated algorithms.
-    #[arg(long, default_value = "ppl-bvr,ppl-param,expert-only,novelty,ppl-noinit")]
+    #[arg(
+        long,
+        default_value = "ppl-bvr,ppl-param,expert-only,novelty,ppl-noinit"
+    )]
     pub algorithms: String,
     /// Runs per algorithm.
     #[arg(long, default_value_t = 41)]
@@ -85,8 +88,11 @@ pub fn online_cores() -> usize {
 
 /// Execute `sweep`.
 pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
-    let algorithms: Vec<Algorithm> =
-        args.algorithms.split(',').map(|s| parse_algorithm(s.trim())).collect::<Result<_>>()?;
+    let algorithms: Vec<Algorithm> = args
+        .algorithms
+        .split(',')
+        .map(|s| parse_algorithm(s.trim()))
+        .collect::<Result<_>>()?;
     let loaded = load_scenario(Some(&args.scenario), args.robots)?;
     let transport = match (args.transport, args.in_process) {
         (Some(t), _) => t,
@@ -113,13 +119,21 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
             }
             let stale = partial(&dir);
             if stale.exists() {
-                std::fs::remove_dir_all(&stale).with_context(|| format!("removing the unfinished run {}", stale.display()))?;
+                std::fs::remove_dir_all(&stale)
+                    .with_context(|| format!("removing the unfinished run {}", stale.display()))?;
             }
-            jobs.push(Job { algorithm, index, dir });
+            jobs.push(Job {
+                algorithm,
+                index,
+                dir,
+            });
         }
     }
     let total = jobs.len();
-    let workers = args.jobs.unwrap_or_else(online_cores).clamp(1, total.max(1));
+    let workers = args
+        .jobs
+        .unwrap_or_else(online_cores)
+        .clamp(1, total.max(1));
     tracing::info!(total, skipped, workers, "sweep starting");
     let progress = Progress::new(total as u64, skipped);
     let queue = Mutex::new(jobs.into_iter());
@@ -131,7 +145,9 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                 if stop.is_requested() {
                     return;
                 }
-                let Some(job) = queue.lock().expect("queue").next() else { return };
+                let Some(job) = queue.lock().expect("queue").next() else {
+                    return;
+                };
                 let req = RunRequest {
                     loaded: &loaded,
                     algorithm: job.algorithm,
@@ -142,13 +158,19 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                     calls: Some(progress.calls.clone()),
                 };
                 let outcome = run_one(&req, &stop).and_then(|_| {
-                    std::fs::rename(&req.dir, &job.dir)
-                        .with_context(|| format!("moving {} to {}", req.dir.display(), job.dir.display()))
+                    std::fs::rename(&req.dir, &job.dir).with_context(|| {
+                        format!("moving {} to {}", req.dir.display(), job.dir.display())
+                    })
                 });
                 match outcome {
                     Ok(()) => progress.run_done(&job),
                     Err(e) => {
-                        let e = e.context(format!("{} run {} ({})", job.algorithm, job.index, job.dir.display()));
+                        let e = e.context(format!(
+                            "{} run {} ({})",
+                            job.algorithm,
+                            job.index,
+                            job.dir.display()
+                        ));
                         first_error.lock().expect("error slot").get_or_insert(e);
                         stop.request();
                         return;
@@ -159,12 +181,17 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     });
     progress.finish();
     if let Some(e) = first_error.into_inner().expect("error slot") {
-        return Err(e.context("the sweep stopped; finished runs are kept — run the same command again to resume"));
+        return Err(e.context(
+            "the sweep stopped; finished runs are kept — run the same command again to resume",
+        ));
     }
     if shutdown.is_requested() {
         anyhow::bail!("interrupted; finished runs are kept — run the same command again to resume");
     }
-    println!("{}", serde_json::json!({ "out": args.out, "runs_done": total, "runs_skipped": skipped }));
+    println!(
+        "{}",
+        serde_json::json!({ "out": args.out, "runs_done": total, "runs_skipped": skipped })
+    );
     Ok(())
 }
 
@@ -190,12 +217,19 @@ impl Progress {
         if skipped > 0 {
             tracing::info!(skipped, "resuming: finished runs are skipped");
         }
-        Progress { bar, calls: Arc::new(AtomicU64::new(0)), done: AtomicUsize::new(0), total, started: Instant::now() }
+        Progress {
+            bar,
+            calls: Arc::new(AtomicU64::new(0)),
+            done: AtomicUsize::new(0),
+            total,
+            started: Instant::now(),
+        }
     }
 
     fn run_done(&self, job: &Job) {
         let done = self.done.fetch_add(1, Ordering::SeqCst) + 1;
-        let rate = self.calls.load(Ordering::SeqCst) as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
+        let rate = self.calls.load(Ordering::SeqCst) as f64
+            / self.started.elapsed().as_secs_f64().max(1e-9);
         match &self.bar {
             Some(bar) => {
                 bar.set_message(format!("{rate:.1} expert calls/s"));

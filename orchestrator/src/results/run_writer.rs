@@ -39,10 +39,13 @@ pub struct RunFiles {
     archive: BufWriter<File>,
 }
 
-const CALLS_HEADER: &str = "call,true_return,best_so_far,alpha,sigma,bvr_states,robot_steps,fit_objective,pairs";
+const CALLS_HEADER: &str =
+    "call,true_return,best_so_far,alpha,sigma,bvr_states,robot_steps,fit_objective,pairs";
 
 fn open(path: &Path) -> Result<BufWriter<File>> {
-    Ok(BufWriter::new(File::create(path).map_err(|e| swarm_ppl_shared::Error::io(path, e))?))
+    Ok(BufWriter::new(
+        File::create(path).map_err(|e| swarm_ppl_shared::Error::io(path, e))?,
+    ))
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -55,13 +58,21 @@ impl RunFiles {
         create_dir(dir)?;
         // A rerun replaces an unfinished run: remove its end marker first.
         let _ = std::fs::remove_file(dir.join("summary.json"));
-        write_atomic(&dir.join("run.json"), serde_json::to_string_pretty(run_json)?.as_bytes())?;
+        write_atomic(
+            &dir.join("run.json"),
+            serde_json::to_string_pretty(run_json)?.as_bytes(),
+        )?;
         let mut calls = open(&dir.join("calls.csv"))?;
         writeln!(calls, "{CALLS_HEADER}")?;
         let mut timing = open(&dir.join("timing.csv"))?;
         writeln!(timing, "call,wall_seconds,fit_seconds")?;
         let archive = open(&dir.join("archive.jsonl"))?;
-        Ok(RunFiles { dir: dir.to_path_buf(), calls, timing, archive })
+        Ok(RunFiles {
+            dir: dir.to_path_buf(),
+            calls,
+            timing,
+            archive,
+        })
     }
 
     /// Append one expert call; flushed at once so a crash loses nothing done.
@@ -81,7 +92,12 @@ impl RunFiles {
             r.pairs
         )
         .map_err(io)?;
-        writeln!(self.timing, "{},{},{}", r.call, r.wall_seconds, r.fit_seconds).map_err(io)?;
+        writeln!(
+            self.timing,
+            "{},{},{}",
+            r.call, r.wall_seconds, r.fit_seconds
+        )
+        .map_err(io)?;
         serde_json::to_writer(&mut self.archive, shown)?;
         writeln!(self.archive).map_err(io)?;
         for w in [&mut self.calls, &mut self.timing, &mut self.archive] {
@@ -92,6 +108,9 @@ impl RunFiles {
 
     /// Write `summary.json` (atomically): the run is complete.
     pub fn finish(self, summary: &RunSummary) -> Result<()> {
-        write_atomic(&self.dir.join("summary.json"), serde_json::to_string_pretty(summary)?.as_bytes())
+        write_atomic(
+            &self.dir.join("summary.json"),
+            serde_json::to_string_pretty(summary)?.as_bytes(),
+        )
     }
 }

@@ -62,6 +62,9 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 }
 
 #[derive(Debug)]
+// Requests are reused in place, never moved around: size differences
+// between variants cost nothing.
+#[allow(clippy::large_enum_variant)]
 enum RequestKind {
     Empty,
     Act,
@@ -186,7 +189,7 @@ impl ThreadAgents {
             if first == self.mailboxes.len() {
                 return Ok(());
             }
-            if poller.polls() % LIVENESS_EVERY_POLLS == 0 {
+            if poller.polls().is_multiple_of(LIVENESS_EVERY_POLLS) {
                 self.check_alive()?;
             }
             if !poller.pause() {

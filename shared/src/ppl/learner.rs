@@ -224,7 +224,8 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
             .best(&self.spec.expert)
             .expect("PPL starts with two shown policies");
         let parent = &self.archive.items()[best];
-        let fitness = self.j_archived(parent) + self.alpha.alpha * -1.0;
+        // An archived μ has E_t = −1 (Prop. 1: Δ(μ, μ) = −1).
+        let fitness = self.j_archived(parent) - self.alpha.alpha;
         let held = Held {
             theta: parent.theta.clone(),
             demo: None,

@@ -155,7 +155,7 @@ impl Poller {
             PollMode::Spin => std::hint::spin_loop(),
             PollMode::Yield => std::thread::yield_now(),
         }
-        if self.polls % self.per_clock != 0 {
+        if !self.polls.is_multiple_of(self.per_clock) {
             return true;
         }
         let start = *self.start.get_or_insert_with(Instant::now);

@@ -38,6 +38,8 @@ pub enum Entry {
 
 /// What to send one agent to replay one entry.
 #[derive(Debug, Clone, PartialEq)]
+// Replays are produced one at a time while recovering an agent.
+#[allow(clippy::large_enum_variant)]
 pub enum Replay<'a> {
     /// A control request.
     Control(ToAgent),
