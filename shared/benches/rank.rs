@@ -1,7 +1,8 @@
 //! RankSVM on PPL-sized problems (SPEC §4): an archive of 100 policies,
 //! ~1000 sparse BvR dimensions, ~5000 pairs; a cold fit against a fit warm-
 //! started from the 99-policy model, and a whole run of refits (one after
-//! every expert call) cold against warm.
+//! every expert call) cold against warm. Then SPEC §4's upper end: 316
+//! policies, ~50k pairs.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::Rng as _;
@@ -12,6 +13,8 @@ use swarm_ppl_shared::rng::{stream, Role};
 
 /// Archived policies.
 const ITEMS: usize = 100;
+/// Archived policies at SPEC §4's upper end (316·315/2 ≈ 50k pairs).
+const LARGE_ITEMS: usize = 316;
 /// States discovered by the end of the run.
 const DIMS: usize = 1000;
 /// Steps per episode (μ's counts are divided by it).
@@ -22,13 +25,13 @@ const VISITED: usize = 60;
 /// A PPL-like archive: the state table grows with the run, each μ is an
 /// episode's histogram over a few dozen states, the expert's return is a
 /// hidden linear score plus a nonlinear term, rounded so that ties occur.
-fn archive() -> (Vec<Mu>, Vec<i64>) {
+fn archive(items: usize) -> (Vec<Mu>, Vec<i64>) {
     let mut rng = stream(2011, Role::Sweep, 0);
     let hidden: Vec<f64> = (0..DIMS).map(|_| rng.random_range(-1.0..1.0)).collect();
     let mut mus = Vec::new();
     let mut returns = Vec::new();
-    for k in 0..ITEMS {
-        let known = ((k + 1) * DIMS / ITEMS).max(VISITED);
+    for k in 0..items {
+        let known = ((k + 1) * DIMS / items).max(VISITED);
         let mut counts = vec![0u32; known];
         // Episodes stay near a few states: a random walk over state indices.
         let mut s = rng.random_range(0..known);
@@ -61,7 +64,7 @@ fn problem_of(mus: &[Mu], returns: &[i64], n: usize) -> RankProblem {
 }
 
 fn bench(c: &mut Criterion) {
-    let (mus, returns) = archive();
+    let (mus, returns) = archive(ITEMS);
     let params = RankParams::default();
     let before = problem_of(&mus, &returns, ITEMS - 1);
     let full = problem_of(&mus, &returns, ITEMS);
@@ -109,6 +112,33 @@ fn bench(c: &mut Criterion) {
             }
             black_box(model)
         })
+    });
+    group.finish();
+
+    let (mus, returns) = archive(LARGE_ITEMS);
+    let before = problem_of(&mus, &returns, LARGE_ITEMS - 1);
+    let full = problem_of(&mus, &returns, LARGE_ITEMS);
+    let previous = fit(&before, &params, None).expect("fit 315");
+    let cold = fit(&full, &params, None).expect("cold fit");
+    let warm = fit(&full, &params, Some(&previous)).expect("warm fit");
+    eprintln!(
+        "rank bench: {} items, {} dims, {} pairs; cold {} passes, warm {} passes, \
+         objective {:.12} / {:.12}",
+        full.features.len(),
+        full.dims,
+        full.pairs.len(),
+        cold.iterations,
+        warm.iterations,
+        cold.objective,
+        warm.objective
+    );
+    let mut group = c.benchmark_group("rank_fit_316_items");
+    group.sample_size(10);
+    group.bench_function("cold", |b| {
+        b.iter(|| fit(black_box(&full), &params, None).expect("fit"))
+    });
+    group.bench_function("warm_from_315", |b| {
+        b.iter(|| fit(black_box(&full), &params, Some(&previous)).expect("fit"))
     });
     group.finish();
 }

@@ -8,7 +8,10 @@
 //!   P(w) ≥ P*; the true assignment gives w* (any solution of the equations
 //!   does, since w is unique), so the minimum of P over them is P*.
 //! - `projected_gradient`: full-gradient projected steps of size 1/λ_max(Q)
-//!   on the dual, until its own duality gap is below 1e-12 relative.
+//!   on the dual, until its own duality gap is below 1e-12 relative. On an
+//!   ill-conditioned dual (nearly parallel pairs) it runs out of iterations;
+//!   then its dual value is a lower bound on P*, and the fit is checked by
+//!   weak duality from scratch (`assert_certified`).
 
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
@@ -74,12 +77,20 @@ fn exact_optimum(problem: &RankProblem, c: f64) -> f64 {
     best
 }
 
-/// P* and w* by projected gradient on the dual.
-fn projected_gradient(problem: &RankProblem, c: f64) -> (f64, DVector<f64>) {
+/// What projected gradient on the dual reached.
+enum Reference {
+    /// P* (to 1e-12 relative) and w*.
+    Converged(f64, DVector<f64>),
+    /// Out of iterations (an ill-conditioned dual): a lower bound on P*.
+    LowerBound(f64),
+}
+
+/// P* and w* by projected gradient on the dual, with its own duality gap.
+fn projected_gradient(problem: &RankProblem, c: f64) -> Reference {
     let d = differences(problem);
     let m = d.nrows();
     if m == 0 {
-        return (0.0, DVector::zeros(problem.dims));
+        return Reference::Converged(0.0, DVector::zeros(problem.dims));
     }
     let q = &d * d.transpose();
     let lmax = q.clone().symmetric_eigenvalues().max();
@@ -88,17 +99,18 @@ fn projected_gradient(problem: &RankProblem, c: f64) -> (f64, DVector<f64>) {
         // Every difference is zero: each α goes to C, w stays 0.
         alpha.fill(c);
     }
-    for _ in 0..2_000_000 {
+    let mut dual = 0.0;
+    for _ in 0..200_000 {
         let w = d.transpose() * &alpha;
         let p = primal(&d, &w, c);
-        let dual = alpha.sum() - 0.5 * w.norm_squared();
+        dual = alpha.sum() - 0.5 * w.norm_squared();
         if p - dual <= 1e-12 * p.max(1e-300) {
-            return (p, w);
+            return Reference::Converged(p, w);
         }
         let grad = &q * &alpha - DVector::from_element(m, 1.0);
         alpha = (alpha - grad / lmax).map(|a| a.clamp(0.0, c));
     }
-    panic!("the reference did not converge");
+    Reference::LowerBound(dual)
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -172,12 +184,23 @@ proptest! {
             let params = params(convention, c);
             let c_eff = effective_c(&params, &problem);
             let model = fit(&problem, &params, None).unwrap();
-            let (expect, w_ref) = projected_gradient(&problem, c_eff);
-            prop_assert!(rel(model.objective, expect) < 1e-6,
-                "{convention:?}: fit {} vs reference {expect}", model.objective);
-            // (P) is 1-strongly convex: ½‖w − w*‖² ≤ P(w) − P*.
-            let dist: f64 = model.w.iter().zip(w_ref.iter()).map(|(a, b)| (a - b).powi(2)).sum();
-            prop_assert!(dist.sqrt() <= 1e-3 * (1.0 + w_ref.norm()), "‖w − w_ref‖ = {}", dist.sqrt());
+            match projected_gradient(&problem, c_eff) {
+                Reference::Converged(expect, w_ref) => {
+                    prop_assert!(rel(model.objective, expect) < 1e-6,
+                        "{convention:?}: fit {} vs reference {expect}", model.objective);
+                    // (P) is 1-strongly convex: ½‖w − w*‖² ≤ P(w) − P*.
+                    let dist: f64 =
+                        model.w.iter().zip(w_ref.iter()).map(|(a, b)| (a - b).powi(2)).sum();
+                    prop_assert!(dist.sqrt() <= 1e-3 * (1.0 + w_ref.norm()),
+                        "‖w − w_ref‖ = {}", dist.sqrt());
+                }
+                Reference::LowerBound(dual) => {
+                    // Too ill-conditioned for the reference: check weak
+                    // duality both ways instead.
+                    prop_assert!(dual <= model.objective * (1.0 + 1e-12));
+                    assert_certified(&problem, &model, c_eff);
+                }
+            }
         }
     }
 
@@ -367,7 +390,11 @@ fn the_example_file_fits_to_the_reference_optimum() {
     for convention in CONVENTIONS {
         let params = params(convention, 3.0);
         let model = fit(&problem, &params, None).unwrap();
-        let (expect, _) = projected_gradient(&problem, effective_c(&params, &problem));
+        let Reference::Converged(expect, _) =
+            projected_gradient(&problem, effective_c(&params, &problem))
+        else {
+            panic!("the reference did not converge on the example file");
+        };
         assert!(rel(model.objective, expect) < 1e-6, "{convention:?}");
     }
 }
@@ -455,5 +482,58 @@ fn heavily_tied_and_duplicated_archives_are_certified() {
         let params = params(convention, 2.0);
         let model = fit(&problem, &params, None).unwrap();
         assert_certified(&problem, &model, effective_c(&params, &problem));
+    }
+}
+
+/// Two nearly identical items both preferred to the same ones give nearly
+/// parallel differences, where coordinate descent zigzags (a proptest
+/// found this one: 1-D, d = 1.501795 and 1.501805).
+#[test]
+fn nearly_parallel_differences_converge() {
+    let f = |v: f64| Mu::from_dense(&[v]);
+    let problem = RankProblem {
+        features: vec![
+            f(0.0),
+            f(0.0),
+            f(-1.6546427979141582),
+            f(1.501795285678917),
+            f(-0.1528373204596628),
+        ],
+        pairs: vec![(3, 1), (3, 2), (4, 1), (4, 2)],
+        dims: 1,
+        queries: 2,
+    };
+    for convention in CONVENTIONS {
+        let params = params(convention, 2.886495588750891);
+        let c_eff = effective_c(&params, &problem);
+        let model = fit(&problem, &params, None).unwrap();
+        assert_certified(&problem, &model, c_eff);
+        assert!(rel(model.objective, exact_optimum(&problem, c_eff)) < 1e-9);
+    }
+}
+
+#[test]
+fn near_duplicate_policies_in_an_archive_converge() {
+    // Every policy shown twice, the copy perturbed by 1e-7 and ranked
+    // apart from the original: many nearly parallel pairs.
+    let base = archive(4, 20, 40);
+    let mut problem = RankProblem::new();
+    let mut returns = Vec::new();
+    for (k, (mu, r)) in base.iter().enumerate() {
+        let twin = Mu::from_entries(
+            mu.entries
+                .iter()
+                .map(|&(i, v)| (i, v * (1.0 + 1e-7 * ((i as f64) + k as f64).sin())))
+                .collect(),
+        );
+        for (m, ret) in [(mu.clone(), 2 * r), (twin, 2 * r + 1)] {
+            problem.push_ranked(m, |j| ret.cmp(&returns[j]));
+            returns.push(ret);
+        }
+    }
+    for c in [0.1, 1.0, 10.0] {
+        let params = params(CConvention::Sum, c);
+        let model = fit(&problem, &params, None).unwrap();
+        assert_certified(&problem, &model, c);
     }
 }

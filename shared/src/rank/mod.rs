@@ -22,6 +22,7 @@
 //! # Ok::<(), swarm_ppl_shared::Error>(())
 //! ```
 
+mod boxqp;
 mod dense;
 mod problem;
 mod solver;

@@ -6,17 +6,17 @@
 //! w = Σ α_p d_p. One coordinate step is exact: α_p ← clip(α_p − G_p/Q_pp)
 //! with G_p = ⟨w, d_p⟩ − 1, then w += Δα_p·d_p; d_p is never stored, its
 //! two (sparse) features are used instead, so memory stays O(items + pairs).
-//! Each pass visits only the pairs that can move: after every pass the
+//! Passes visit only the pairs that can move: at every certificate the
 //! exact gradient of every pair comes cheaply from the items' scores
 //! ⟨w, f_k⟩, so pairs at a bound with a gradient pushing outward are left
-//! out (Hsieh's shrinking, §3.2) and brought back as soon as they violate
-//! the optimality conditions.
+//! out (Hsieh's shrinking, §3.2) until the next certificate, and brought
+//! back as soon as they violate the optimality conditions.
 //!
 //! Once the gap is small, the free pairs (0 < α < C) are polished by an
 //! exact solve ([`polish`]), which ends coordinate descent's slow tail.
 //!
-//! Stopping is not a heuristic: after every pass (and polish) w is
-//! recomputed from α and the duality gap P(w) − D(α), an upper bound on
+//! Stopping is not a heuristic: at every certificate (after a few passes,
+//! and after a polish) w is recomputed from α and the duality gap P(w) − D(α), an upper bound on
 //! P(w) − P*, is compared with `tolerance · P(w)`.
 
 mod polish;
@@ -37,6 +37,15 @@ pub const MAX_EPOCHS: usize = 100_000;
 /// randomness from seeded ChaCha). The optimum does not depend on it; only
 /// the path to it does, so it is fixed rather than taken from a run seed.
 const PERMUTATION_SEED: u64 = 0x5241_4e4b_5356_4d31; // "RANKSVM1"
+
+/// Passes over one working set before the next certificate: this many
+/// times pairs / |working set|, so that the O(pairs) certificate costs
+/// about as much as the passes between two of them (tuned on the bench's
+/// 100- and 316-policy archives).
+const INNER_RATIO: f64 = 0.05;
+
+/// Most passes over one working set before the next certificate.
+const MAX_INNER_PASSES: usize = 16;
 
 /// Solve problem (P) under `params`, starting from `warm`'s dual variables
 /// if given (new pairs start at 0).
@@ -147,19 +156,37 @@ impl<'a> Dcd<'a> {
         let mut rng = Rng::seed_from_u64(PERMUTATION_SEED);
         let mut epochs = 0;
         let mut next_polish = polish::BELOW;
+        // The gap when it last dropped tenfold, and certificates since.
+        let (mut stall_reference, mut stalled_for) = (f64::INFINITY, 0);
         while !self.certificate.within(tolerance) {
             if epochs == MAX_EPOCHS {
                 return Err(self.not_converged(tolerance, epochs));
             }
-            epochs += 1;
             let mut active = self.working_set();
-            active.shuffle(&mut rng);
-            self.pass(&active);
+            // A certificate costs O(pairs), a pass O(|active|·nnz): balance them.
+            let inner = ((self.pairs.len() as f64 * INNER_RATIO) / active.len().max(1) as f64)
+                .clamp(1.0, MAX_INNER_PASSES as f64) as usize;
+            for _ in 0..inner.min(MAX_EPOCHS - epochs) {
+                epochs += 1;
+                active.shuffle(&mut rng);
+                self.pass(&active);
+            }
             self.certify();
             let relative_gap = self.certificate.gap() / self.certificate.primal;
-            if relative_gap > tolerance && relative_gap <= next_polish {
-                self.polish();
+            if relative_gap <= tolerance {
+                break;
+            }
+            if relative_gap <= stall_reference * polish::STEP {
+                (stall_reference, stalled_for) = (relative_gap, 0);
+            } else {
+                stalled_for += 1;
+            }
+            if relative_gap <= next_polish {
+                self.polish(polish::MAX_FREE);
                 next_polish = relative_gap * polish::STEP;
+            } else if stalled_for >= polish::STALL {
+                self.polish(polish::MAX_FREE_STALLED);
+                (stall_reference, stalled_for) = (relative_gap, 0);
             }
         }
         Ok(epochs)
@@ -169,8 +196,8 @@ impl<'a> Dcd<'a> {
     /// [`Dcd::certify`]: the free ones and those at a bound whose gradient
     /// points into the box (projected gradient ≠ 0). This is Hsieh's
     /// shrinking without its guesswork: a pair left out is one that
-    /// satisfies the optimality conditions now, and it is back in the next
-    /// pass as soon as it violates them.
+    /// satisfies the optimality conditions now, and it is back after the
+    /// next certificate if it violates them then.
     fn working_set(&self) -> Vec<usize> {
         let c = self.c;
         (0..self.alpha.len())

@@ -1,49 +1,55 @@
-//! Polishing: once coordinate descent has found the optimum's free set
-//! (the pairs with 0 < α < C), one dense solve puts their margins at
-//! exactly 1, where coordinate descent would take many passes to converge
-//! on it. Redundant pairs (d_q a combination of other free pairs', common
-//! in a ranking: rank(D) ≤ items − 1) make Q_FF singular, hence the
-//! pivoted factorisation; pairs whose solution leaves the box are fixed at
-//! the bound and the rest solved again. The caller's certificate decides:
+//! Polishing: once coordinate descent has (nearly) found the optimum's free
+//! set — the pairs with 0 < α < C — the dual restricted to those pairs, a
+//! small dense box QP, is solved outright ([`crate::rank::boxqp`]). It ends
+//! coordinate descent's slow tail, and the zigzag it falls into when two
+//! pair differences are nearly parallel. The caller's certificate decides:
 //! a polish that does not improve the dual is undone.
 
 use super::Dcd;
-use crate::rank::dense;
+use crate::rank::boxqp::{self, BoxQp};
 
-/// Relative gap below which the free pairs (0 < α < C) are taken to be
-/// the optimum's and polished by an exact solve; coordinate descent finds
-/// that set in a few passes, then converges slowly on it.
+/// Relative gap below which the free pairs are taken to be the optimum's
+/// and polished; coordinate descent finds that set in a few passes, then
+/// converges slowly on it.
 pub(super) const BELOW: f64 = 1e-4;
 
 /// Factor by which the gap must shrink before the next polishing attempt,
 /// so that failed attempts cost a bounded share of the passes.
 pub(super) const STEP: f64 = 0.1;
 
-/// Most free pairs polished: the dense solve costs |F|³/3.
-const MAX_FREE: usize = 400;
+/// Certificates without a tenfold drop of the gap that count as a stall,
+/// which is polished whatever the gap (up to [`MAX_FREE_STALLED`] pairs).
+pub(super) const STALL: usize = 50;
 
-/// Rounds of fixing the pairs that left the box in one polishing attempt.
-const ROUNDS: usize = 8;
+/// Most free pairs polished on schedule: the dense solve costs |F|³/3 per
+/// round, more than coordinate descent's tail beyond this (measured on the
+/// bench's archives: 100 policies have ~100 free pairs, 316 have ~400).
+pub(super) const MAX_FREE: usize = 200;
 
-/// Pivots below this fraction of the largest diagonal count as zero in
-/// the polishing solve (redundant pairs make Q_FF singular).
-const RANK_TOLERANCE: f64 = 1e-11;
+/// Most free pairs polished when coordinate descent has stalled.
+pub(super) const MAX_FREE_STALLED: usize = 2000;
+
+/// The box QP's settings.
+const SETTINGS: BoxQp = BoxQp {
+    // Rounds: each factorises the open block once.
+    rounds: 40,
+    // Redundant pairs make Q_FF singular.
+    rank_tolerance: 1e-11,
+    // Gradients are margins − 1: dimensionless.
+    gradient_tolerance: 1e-10,
+};
 
 impl Dcd<'_> {
-    /// Take the pairs with 0 < α < C as the optimum's free set and solve
-    /// for their α with the others fixed, so that their margins are
-    /// exactly 1 (zero gradient): Q_FF Δ = −G_F. Redundant free pairs
-    /// (d_q a combination of other free pairs', which makes Q_FF singular)
-    /// keep their α: the pivoted factorisation solves on an independent
-    /// subset. Kept only if α stays in the box and the dual does not get
-    /// worse; the certificate is up to date either way.
-    pub(super) fn polish(&mut self) {
+    /// Solve the dual over the pairs with 0 < α < C, the others fixed, if
+    /// there are at most `max_free` of them; keep the result if the dual
+    /// does not get worse. The certificate is up to date either way.
+    pub(super) fn polish(&mut self, max_free: usize) {
         let c = self.c;
         let free: Vec<usize> = (0..self.alpha.len())
             .filter(|&i| self.alpha[i] > 0.0 && self.alpha[i] < c)
             .collect();
         let n = free.len();
-        if n == 0 || n > MAX_FREE {
+        if n == 0 || n > max_free {
             return;
         }
         let mut q = vec![0.0; n * n];
@@ -57,19 +63,18 @@ impl Dcd<'_> {
             }
             self.scatter(i, -1.0, &mut scratch);
         }
-        // Zero-gradient right-hand side at the current α: 1 − margin.
-        let rhs: Vec<f64> = free
+        // The dual's gradient at the current α: margin − 1.
+        let g0: Vec<f64> = free
             .iter()
             .map(|&i| {
                 let (p, o) = self.pairs[i];
-                1.0 - (self.scores[p] - self.scores[o])
+                self.scores[p] - self.scores[o] - 1.0
             })
             .collect();
-        let Some(candidate) = self.free_solution(&free, &q, &rhs) else {
-            return;
-        };
+        let x0: Vec<f64> = free.iter().map(|&i| self.alpha[i]).collect();
+        let (x, _settled) = boxqp::solve(&SETTINGS, &q, &x0, &g0, c);
         let before = (self.certificate, self.alpha.clone());
-        for (&i, &v) in free.iter().zip(&candidate) {
+        for (&i, &v) in free.iter().zip(&x) {
             self.alpha[i] = v;
         }
         self.certify();
@@ -77,62 +82,6 @@ impl Dcd<'_> {
             self.alpha = before.1;
             self.certify();
         }
-    }
-
-    /// New α for the pairs `free` (Q_FF = `q`, residual `rhs`): solve
-    /// Q_FF Δ = rhs; pairs that leave the box [0, C] are fixed at the bound
-    /// they crossed and the rest solved again, for at most
-    /// [`ROUNDS`] rounds (a primal active-set method). None if it
-    /// does not settle.
-    fn free_solution(&self, free: &[usize], q: &[f64], rhs: &[f64]) -> Option<Vec<f64>> {
-        let (n, c) = (free.len(), self.c);
-        // Rounding of a solve that lands on a bound.
-        let slack = 1e-12 * c;
-        let start: Vec<f64> = free.iter().map(|&i| self.alpha[i]).collect();
-        let mut value = start.clone();
-        let mut open: Vec<usize> = (0..n).collect();
-        for _ in 0..ROUNDS {
-            // Residual with the fixed pairs at their bounds.
-            let m = open.len();
-            let sub_rhs: Vec<f64> = open
-                .iter()
-                .map(|&a| {
-                    let moved: f64 = (0..n)
-                        .filter(|&b| value[b] != start[b])
-                        .map(|b| q[a * n + b] * (value[b] - start[b]))
-                        .sum();
-                    rhs[a] - moved
-                })
-                .collect();
-            let sub_q: Vec<f64> = open
-                .iter()
-                .flat_map(|&a| open.iter().map(move |&b| q[a * n + b]))
-                .collect();
-            let (chosen, delta) =
-                dense::pivoted_cholesky_solve(&sub_q, m, &sub_rhs, RANK_TOLERANCE);
-            let mut trial = value.clone();
-            for (&k, d) in chosen.iter().zip(&delta) {
-                trial[open[k]] = start[open[k]] + d;
-            }
-            let mut crossed = false;
-            open.retain(|&a| {
-                let v = trial[a];
-                if v < -slack || v > c + slack {
-                    value[a] = if v < 0.0 { 0.0 } else { c };
-                    crossed = true;
-                    false
-                } else {
-                    true
-                }
-            });
-            if !crossed {
-                for &a in &open {
-                    value[a] = trial[a].clamp(0.0, c);
-                }
-                return Some(value);
-            }
-        }
-        None
     }
 
     /// scratch += sign·d_i.
