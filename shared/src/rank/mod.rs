@@ -7,6 +7,10 @@
 //! ([`RankParams::tolerance`]) and can warm-start from the previous model
 //! when the archive grows. [`svmlight`] reads and writes SVM^rank's files.
 //!
+//! The solver is dual coordinate descent (Hsieh et al. 2008) with exact
+//! working sets, finished by an active-set solve of the dual on the free
+//! pairs; see the `solver` source for why each piece is there.
+//!
 //! ```
 //! use swarm_ppl_shared::bvr::Mu;
 //! use swarm_ppl_shared::rank::{fit, RankParams, RankProblem};
@@ -99,7 +103,7 @@ pub struct RankModel {
     pub w: Vec<f64>,
     /// (P)'s objective at `w`, with C = `c_effective`.
     pub objective: f64,
-    /// Passes (epochs) of coordinate descent over the pairs.
+    /// Passes of coordinate descent, each over the pairs that could move.
     pub iterations: usize,
     /// Dual variables, one per pair, in [0, C_eff]; w = Σ α_p (f[p] − f[o]).
     pub alpha: Vec<f64>,

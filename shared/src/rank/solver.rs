@@ -28,9 +28,9 @@ use crate::{Error, ErrorKind, Result};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 
-/// Passes over the pairs before [`fit`] gives up. DCD converges linearly;
-/// PPL-sized problems (SPEC §4: ≤ 1000 dims, ≤ ~50k pairs) need tens to
-/// hundreds of passes to reach the default tolerance.
+/// Passes before [`fit`] gives up. PPL-sized problems (SPEC §4: ≤ 1000
+/// dims, ≤ ~50k pairs) take 5–150 passes to the default tolerance (the
+/// bench's archives of 100 and 316 policies).
 pub const MAX_EPOCHS: usize = 100_000;
 
 /// Seed of the stream that shuffles the pairs each pass (SPEC §11: all
