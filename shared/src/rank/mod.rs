@@ -1,7 +1,7 @@
 //! RankSVM (SPEC §4): learns J(μ) = ⟨w, μ⟩ from pairwise preferences.
 //!
 //! Problem (P): min ½‖w‖² + C_eff·Σ_p ξ_p subject to
-//! ⟨w, f[preferred] − f[other]⟩ ≥ 1 − ξ_p, ξ_p ≥ 0, one constraint per pair
+//! ⟨w, f\[preferred\] − f\[other\]⟩ ≥ 1 − ξ_p, ξ_p ≥ 0, one constraint per pair
 //! of [`RankProblem`]; C_eff is C under one of the [`CConvention`]s
 //! ([`effective_c`]). [`fit`] solves it to a certified relative duality gap
 //! ([`RankParams::tolerance`]) and can warm-start from the previous model
@@ -99,13 +99,13 @@ impl RankParams {
 /// A solution of problem (P), with what a warm start needs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RankModel {
-    /// The weights, length `dims`: J(μ) = ⟨w, μ⟩, w[0] is feature 1's.
+    /// The weights, length `dims`: J(μ) = ⟨w, μ⟩, w\[0\] is feature 1's.
     pub w: Vec<f64>,
     /// (P)'s objective at `w`, with C = `c_effective`.
     pub objective: f64,
     /// Passes of coordinate descent, each over the pairs that could move.
     pub iterations: usize,
-    /// Dual variables, one per pair, in [0, C_eff]; w = Σ α_p (f[p] − f[o]).
+    /// Dual variables, one per pair, in \[0, C_eff\]; w = Σ α_p (f\[p\] − f\[o\]).
     pub alpha: Vec<f64>,
     /// C_eff the model was fitted with.
     pub c_effective: f64,
@@ -132,7 +132,7 @@ pub fn effective_c(params: &RankParams, problem: &RankProblem) -> f64 {
     }
 }
 
-/// (P)'s objective ½‖w‖² + c_eff·Σ_p max(0, 1 − ⟨w, f[p] − f[o]⟩).
+/// (P)'s objective ½‖w‖² + c_eff·Σ_p max(0, 1 − ⟨w, f\[p\] − f\[o\]⟩).
 /// Coordinates of a feature past `w` weigh 0.
 ///
 /// # Panics
