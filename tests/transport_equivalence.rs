@@ -2,8 +2,10 @@
 //! agent processes give bit-identical motors, scores and μ's on a
 //! synthetic lockstep workload with feedback.
 
-use orchestrator::transport::synthetic::{run_workload, Trace, Workload};
+use orchestrator::transport::synthetic::{run_workload, run_workload_in, Trace, Workload};
 use orchestrator::transport::{LocalAgents, ProcessAgents, ThreadAgents};
+use orchestrator::world::World;
+use swarm_ppl_shared::scenario::{parse, TWO_ROBOT_TOML};
 use swarm_ppl_shared::wire::wait::{WaitPolicy, SPIN_THEN_BLOCK_BUDGET};
 use swarm_ppl_tests::{assert_nothing_left, process_options};
 
@@ -91,5 +93,35 @@ fn spin_then_block_gives_the_same_numbers() {
             seed: 3,
         },
         Some(WaitPolicy::spin_then_block(SPIN_THEN_BLOCK_BUDGET)),
+    );
+}
+
+#[test]
+fn the_physics_world_gives_the_same_numbers_through_processes() {
+    let scenario = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();
+    let w = Workload {
+        robots: scenario.robots,
+        lanes: 3,
+        steps: 120,
+        batches: 2,
+        seed: 4,
+    };
+    let run = |agents: &mut dyn orchestrator::transport::Agents| {
+        let mut world = World::new(&scenario, w.lanes).unwrap();
+        run_workload_in(agents, &mut world, &w, &mut |_, _| {}).unwrap()
+    };
+    let expected = run(&mut LocalAgents::new(w.robots, w.agent_config()));
+    let dir = tempfile::tempdir().unwrap();
+    let mut procs = ProcessAgents::spawn(
+        w.robots,
+        w.agent_config(),
+        w.lanes,
+        process_options(AGENT, dir.path()),
+    )
+    .unwrap();
+    assert_same(
+        &run(&mut procs),
+        &expected,
+        "processes in the physics world",
     );
 }

@@ -56,6 +56,7 @@ pub fn run(config: &RunConfig, shutdown: &AtomicBool) -> Result<()> {
     if !parent_alive(config.parent_pid) {
         bail!("the orchestrator (pid {}) is gone", config.parent_pid);
     }
+    swarm_ppl_shared::wire::ipc::quiet_iceoryx_logs();
     let iox = swarm_ppl_shared::wire::ipc::config(&config.prefix, &config.root)
         .map_err(|e| anyhow!("{e}"))?;
     let node = crate::ports::node(&iox, config.agent)?;
@@ -142,7 +143,7 @@ impl Agent<'_> {
                 if let Some(flow) = self.poll_once()? {
                     break flow;
                 }
-                if poller.polls() % LIVENESS_EVERY_POLLS == 0 && !self.alive() {
+                if poller.polls().is_multiple_of(LIVENESS_EVERY_POLLS) && !self.alive() {
                     tracing::warn!("the orchestrator is gone: leaving");
                     return Ok(());
                 }

@@ -6,7 +6,7 @@
 //! SIGTERM and tears everything down.
 
 use orchestrator::transport::process::{signals, ProcessOptions};
-use orchestrator::transport::synthetic::run_episode;
+use orchestrator::transport::synthetic::{run_episode, FakeWorld};
 use orchestrator::transport::ProcessAgents;
 use std::io::Write;
 use std::path::PathBuf;
@@ -42,7 +42,7 @@ fn main() -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    if let Err(e) = run_episode(&mut run, agents, 2, 20, 5) {
+    if let Err(e) = run_episode(&mut run, &mut FakeWorld::new(agents, 2), 2, 20, 5) {
         eprintln!("episode failed: {e}");
         return ExitCode::from(1);
     }

@@ -243,6 +243,7 @@ fn csv_bytes(record: &RunRecord) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::Path;
     use clap::Parser;
 
     #[derive(Parser)]

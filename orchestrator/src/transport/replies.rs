@@ -74,7 +74,7 @@ pub fn archived(agent: usize, reply: ToOrchestrator) -> Result<Mu> {
 /// The snapshot of a `Checkpoint`.
 pub fn snapshot(agent: usize, reply: ToOrchestrator) -> Result<AgentSnapshot> {
     match reply {
-        ToOrchestrator::Snapshot { snapshot } => Ok(snapshot),
+        ToOrchestrator::Snapshot { snapshot } => Ok(*snapshot),
         other => Err(agent_failure(agent, "checkpoint", other)),
     }
 }

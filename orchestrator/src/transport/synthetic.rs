@@ -9,7 +9,7 @@ use swarm_ppl_shared::agent::AgentConfig;
 use swarm_ppl_shared::bvr::{Mu, DEFAULT_EPSILON};
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
 use swarm_ppl_shared::policy::{random_theta, MOTORS, SENSORS};
-use swarm_ppl_shared::rng::{stream, Role};
+use swarm_ppl_shared::rng::{derive_seed, stream, Role};
 use swarm_ppl_shared::Result;
 
 /// Per robot and lane: position x, y and heading.
@@ -91,6 +91,51 @@ impl FakeWorld {
     }
 }
 
+/// A world the lockstep loop can drive: the fake world here, or the
+/// physics world ([`crate::world::World`]). Layouts are robot-major, as
+/// [`Agents::act`] takes them.
+pub trait LockstepWorld {
+    /// Robots per lane.
+    fn robots(&self) -> usize;
+    /// Start one episode per seed (the active lanes).
+    fn reset(&mut self, seeds: &[u64]) -> Result<()>;
+    /// Sensors of step `step`, 8 per robot and active lane.
+    fn sense(&mut self, step: u32, out: &mut [f64]);
+    /// Apply motors, 2 per robot and active lane, and advance.
+    fn step(&mut self, motors: &[f64]);
+}
+
+impl LockstepWorld for FakeWorld {
+    fn robots(&self) -> usize {
+        self.robots
+    }
+    fn reset(&mut self, seeds: &[u64]) -> Result<()> {
+        FakeWorld::reset(self, seeds);
+        Ok(())
+    }
+    fn sense(&mut self, step: u32, out: &mut [f64]) {
+        FakeWorld::sense(self, step, out);
+    }
+    fn step(&mut self, motors: &[f64]) {
+        FakeWorld::step(self, motors);
+    }
+}
+
+impl LockstepWorld for crate::world::World {
+    fn robots(&self) -> usize {
+        crate::world::World::robots(self)
+    }
+    fn reset(&mut self, seeds: &[u64]) -> Result<()> {
+        self.try_reset(seeds)
+    }
+    fn sense(&mut self, _step: u32, out: &mut [f64]) {
+        crate::world::World::sense(self, out);
+    }
+    fn step(&mut self, motors: &[f64]) {
+        crate::world::World::step(self, motors);
+    }
+}
+
 /// One run of the workload.
 #[derive(Debug, Clone, Copy)]
 pub struct Workload {
@@ -142,14 +187,23 @@ impl Trace {
 
 /// Run `w` on `agents`: each batch begins `lanes` random candidates, steps
 /// the fake world `steps` times, ends, archives one candidate, installs new
-/// weights, discards the rest and checkpoints. `hook(batch, step)` runs
+/// weights, checkpoints and discards the rest. `hook(batch, step)` runs
 /// before every step (tests kill agents there).
 pub fn run_workload<A: Agents + ?Sized>(
     agents: &mut A,
     w: &Workload,
     hook: &mut dyn FnMut(usize, u32),
 ) -> Result<Trace> {
-    let mut world = FakeWorld::new(w.robots, w.lanes);
+    run_workload_in(agents, &mut FakeWorld::new(w.robots, w.lanes), w, hook)
+}
+
+/// [`run_workload`] in another world (`w.robots` must be its robots).
+pub fn run_workload_in<A: Agents + ?Sized>(
+    agents: &mut A,
+    world: &mut dyn LockstepWorld,
+    w: &Workload,
+    hook: &mut dyn FnMut(usize, u32),
+) -> Result<Trace> {
     let mut sensors = vec![0.0; w.robots * w.lanes * SENSORS];
     let mut motors = vec![0.0; w.robots * w.lanes * MOTORS];
     let mut trace = Trace::default();
@@ -165,8 +219,11 @@ pub fn run_workload<A: Agents + ?Sized>(
             .map(|(&id, t)| (id, t.as_slice()))
             .collect();
         agents.begin(&lanes)?;
-        let seeds: Vec<u64> = ids.iter().map(|&id| w.seed ^ (id + 1)).collect();
-        world.reset(&seeds);
+        let seeds: Vec<u64> = ids
+            .iter()
+            .map(|&id| derive_seed(w.seed, Role::Starts, id))
+            .collect();
+        world.reset(&seeds)?;
         for step in 0..w.steps {
             hook(batch, step);
             world.sense(step, &mut sensors);
@@ -187,23 +244,25 @@ pub fn run_workload<A: Agents + ?Sized>(
             })
             .collect();
         trace.archived.push(mus);
+        // The PPL loop's order after an expert call: archive, refit,
+        // checkpoint, and only then discard the phase's candidates.
         agents.set_weights(&slices)?;
-        agents.discard_pending()?;
         agents.checkpoint()?;
+        agents.discard_pending()?;
     }
     Ok(trace)
 }
 
-/// Run `steps` steps of one batch of `lanes` candidates on `agents` (the
-/// bench's unit of work); robot-steps done.
+/// Run `steps` steps of one batch of `lanes` random candidates on
+/// `agents` in `world` (the bench's unit of work); robot-steps done.
 pub fn run_episode<A: Agents + ?Sized>(
     agents: &mut A,
-    robots: usize,
+    world: &mut dyn LockstepWorld,
     lanes: usize,
     steps: u32,
     seed: u64,
 ) -> Result<u64> {
-    let mut world = FakeWorld::new(robots, lanes);
+    let robots = world.robots();
     let mut sensors = vec![0.0; robots * lanes * SENSORS];
     let mut motors = vec![0.0; robots * lanes * MOTORS];
     let mut rng = stream(seed, Role::Es, 0);
@@ -214,7 +273,10 @@ pub fn run_episode<A: Agents + ?Sized>(
         .map(|(l, t)| (l as CandidateId, t.as_slice()))
         .collect();
     agents.begin(&lanes_in)?;
-    world.reset(&(0..lanes as u64).map(|l| seed ^ l).collect::<Vec<_>>());
+    let seeds: Vec<u64> = (0..lanes as u64)
+        .map(|l| derive_seed(seed, Role::Starts, l))
+        .collect();
+    world.reset(&seeds)?;
     for step in 0..steps {
         world.sense(step, &mut sensors);
         agents.act(step, &sensors, &mut motors)?;

@@ -128,9 +128,9 @@ pub struct ThreadAgents {
 
 impl ThreadAgents {
     /// `count` agent threads with SPEC §10's adaptive wait policy for
-    /// `count + 1` busy threads on this machine's cores.
+    /// `count + 1` busy threads (plus what else runs) on this machine.
     pub fn new(count: usize, config: AgentConfig) -> Result<Self> {
-        let policy = WaitPolicy::adaptive(count + 1, super::process::online_cores());
+        let policy = super::process::default_policy(count + 1);
         Self::with_policy(count, config, policy)
     }
 
@@ -186,7 +186,7 @@ impl ThreadAgents {
             if first == self.mailboxes.len() {
                 return Ok(());
             }
-            if poller.polls() % LIVENESS_EVERY_POLLS == 0 {
+            if poller.polls().is_multiple_of(LIVENESS_EVERY_POLLS) {
                 self.check_alive()?;
             }
             if !poller.pause() {

@@ -37,6 +37,13 @@ pub const REPLIES_SERVICE: &str = "swarm-ppl/replies";
 /// Event that wakes the orchestrator when it parked.
 pub const ORCHESTRATOR_WAKE_SERVICE: &str = "swarm-ppl/wake";
 
+/// Keep iceoryx2's own log to errors unless `IOX2_LOG_LEVEL` says
+/// otherwise: its warnings (e.g. while removing a dead node's resources)
+/// are expected events here and reported through `tracing` instead.
+pub fn quiet_iceoryx_logs() {
+    iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
+}
+
 /// The iceoryx2 service name `name`.
 pub fn service_name(name: &str) -> Result<ServiceName> {
     ServiceName::new(name)

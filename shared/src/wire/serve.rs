@@ -64,10 +64,10 @@ impl AgentServer {
                 Ok(ToOrchestrator::Ack)
             }
             ToAgent::Checkpoint => Ok(ToOrchestrator::Snapshot {
-                snapshot: self.core.snapshot(),
+                snapshot: Box::new(self.core.snapshot()),
             }),
             ToAgent::Restore { snapshot } => {
-                self.core.restore(snapshot);
+                self.core.restore(*snapshot);
                 Ok(ToOrchestrator::Ack)
             }
             ToAgent::Stop => Ok(ToOrchestrator::Ack),

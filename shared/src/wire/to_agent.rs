@@ -50,8 +50,9 @@ pub enum ToAgent {
     Checkpoint,
     /// Restore a snapshot (after a respawn). Reply: `Ack`.
     Restore {
-        /// What [`ToAgent::Checkpoint`] returned before the crash.
-        snapshot: AgentSnapshot,
+        /// What [`ToAgent::Checkpoint`] returned before the crash (boxed:
+        /// it dwarfs the other requests).
+        snapshot: Box<AgentSnapshot>,
     },
     /// Exit cleanly. No reply.
     Stop,

@@ -68,8 +68,8 @@ pub enum ToOrchestrator {
     },
     /// Reply to `Checkpoint`.
     Snapshot {
-        /// The agent's state.
-        snapshot: AgentSnapshot,
+        /// The agent's state (boxed: it dwarfs the other replies).
+        snapshot: Box<AgentSnapshot>,
     },
     /// The agent is about to block on its wake-up event: the next message
     /// to it must be followed by a notification.

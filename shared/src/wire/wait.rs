@@ -117,13 +117,20 @@ impl WaitPolicy {
 
 /// Polls between two clock reads while spinning (a `spin_loop` is a few ns).
 const SPIN_POLLS_PER_CLOCK: u32 = 64;
+
+/// How long a spinning waiter spins before it starts yielding: a peer on
+/// another free core answers within a few µs (SPEC §10: the busy-poll
+/// round trip is ~1–1.5 µs plus compute). Past that, the core the peer
+/// needs is taken — by another process of the machine — and spinning on
+/// would only keep it from running ("pure spinning collapses").
+pub const SPIN_BEFORE_YIELD: Duration = Duration::from_micros(50);
 /// Polls between two clock reads while yielding (a yield is ≥ 0.3 µs).
 const YIELD_POLLS_PER_CLOCK: u32 = 4;
 
 /// One wait: pause between polls until the budget is spent.
 #[derive(Debug, Clone)]
 pub struct Poller {
-    poll: PollMode,
+    spinning: bool,
     budget: Duration,
     start: Option<Instant>,
     polls: u32,
@@ -138,7 +145,7 @@ impl Poller {
             PollMode::Yield => YIELD_POLLS_PER_CLOCK,
         };
         Poller {
-            poll: policy.poll,
+            spinning: policy.poll == PollMode::Spin,
             budget: policy.budget(phase),
             start: None,
             polls: 0,
@@ -146,20 +153,27 @@ impl Poller {
         }
     }
 
-    /// Pause once between two polls. Returns false once the budget is
+    /// Pause once between two polls: spin (for at most
+    /// [`SPIN_BEFORE_YIELD`]) or yield. Returns false once the budget is
     /// spent: time to park.
     #[inline]
     pub fn pause(&mut self) -> bool {
         self.polls = self.polls.wrapping_add(1);
-        match self.poll {
-            PollMode::Spin => std::hint::spin_loop(),
-            PollMode::Yield => std::thread::yield_now(),
+        if self.spinning {
+            std::hint::spin_loop();
+        } else {
+            std::thread::yield_now();
         }
-        if self.polls % self.per_clock != 0 {
+        if !self.polls.is_multiple_of(self.per_clock) {
             return true;
         }
         let start = *self.start.get_or_insert_with(Instant::now);
-        start.elapsed() < self.budget
+        let elapsed = start.elapsed();
+        if self.spinning && elapsed >= SPIN_BEFORE_YIELD {
+            self.spinning = false;
+            self.per_clock = YIELD_POLLS_PER_CLOCK;
+        }
+        elapsed < self.budget
     }
 
     /// Polls so far (for callers that check something every n polls).

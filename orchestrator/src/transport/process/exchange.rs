@@ -153,7 +153,7 @@ impl ProcessAgents {
         let mut checked = Instant::now();
         let mut parking = false;
         loop {
-            let replies = parking || poller.polls() % REPLIES_EVERY_POLLS == 0;
+            let replies = parking || poller.polls().is_multiple_of(REPLIES_EVERY_POLLS);
             self.pump(replies)?;
             if done(&self.peers) {
                 return Ok(());
@@ -166,7 +166,9 @@ impl ProcessAgents {
                 )?;
                 continue;
             }
-            if poller.polls() % CLOCK_EVERY_POLLS == 0 && checked.elapsed() >= LIVENESS_INTERVAL {
+            if poller.polls().is_multiple_of(CLOCK_EVERY_POLLS)
+                && checked.elapsed() >= LIVENESS_INTERVAL
+            {
                 self.check_liveness(scope)?;
                 checked = Instant::now();
             }
@@ -181,7 +183,7 @@ impl ProcessAgents {
 
     /// Fail on a shutdown request; detect dead or hung agents of `scope`.
     pub(super) fn check_liveness(&mut self, scope: Scope) -> Exchange<()> {
-        if let Some(flag) = self.options.shutdown {
+        if let Some(flag) = &self.options.shutdown {
             if flag.load(std::sync::atomic::Ordering::SeqCst) {
                 return Err(Fault::Fatal(Error::agent(
                     "interrupted by a signal: stopping the agents",

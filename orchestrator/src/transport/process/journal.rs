@@ -16,8 +16,8 @@ use swarm_ppl_shared::wire::to_agent::{LaneStart, ToAgent};
 pub enum Entry {
     /// `begin` with these lanes.
     Begin(Vec<LaneStart>),
-    /// `act` at `step`: the sensors of all agents at `offset` in the
-    /// journal's sensor store, `lanes` per agent.
+    /// `act` at `step`: the sensors of all agents, `len` values at
+    /// `offset` in the journal's sensor store, `lanes` per agent.
     Act {
         /// World step.
         step: u32,
@@ -25,6 +25,8 @@ pub enum Entry {
         lanes: usize,
         /// Where the step's sensors start in the store.
         offset: usize,
+        /// How many values (agents × lanes × 8).
+        len: usize,
     },
     /// `end`.
     End,
@@ -115,6 +117,48 @@ impl Journal {
         self.entries.push(entry);
     }
 
+    /// Whether the entries from index `at` on can be replayed onto a
+    /// snapshot taken at `at` while candidates were pending: the snapshot
+    /// holds no pending candidate, so every `archive` from `at` on must be
+    /// of a candidate begun from `at` on.
+    pub fn replayable_from(&self, at: usize) -> bool {
+        if self.overflowed || at > self.entries.len() {
+            return false;
+        }
+        let mut begun = std::collections::HashSet::new();
+        self.entries[at..].iter().all(|e| match e {
+            Entry::Begin(lanes) => {
+                begun.extend(lanes.iter().map(|l| l.id));
+                true
+            }
+            Entry::Archive(id) => begun.contains(id),
+            _ => true,
+        })
+    }
+
+    /// Keep only the entries from index `at` on (a later snapshot became
+    /// the base of the replay).
+    pub fn keep_from(&mut self, at: usize) {
+        let kept: Vec<Entry> = self.entries.drain(..).skip(at).collect();
+        let sensors = std::mem::take(&mut self.sensors);
+        self.clear();
+        for e in kept {
+            match e {
+                Entry::Begin(lanes) => self.begin(&lanes),
+                Entry::Act {
+                    step,
+                    lanes,
+                    offset,
+                    len,
+                } => self.act(step, lanes, &sensors[offset..offset + len]),
+                Entry::End => self.end(),
+                Entry::Archive(id) => self.archive(id),
+                Entry::Discard => self.discard(),
+                Entry::SetWeights(w) => self.set_weights(&w),
+            }
+        }
+    }
+
     /// Journal a `begin`.
     pub fn begin(&mut self, lanes: &[LaneStart]) {
         let bytes = lanes.iter().map(|l| 16 + 8 * l.theta.len()).sum();
@@ -132,6 +176,7 @@ impl Journal {
                 step,
                 lanes,
                 offset,
+                len: sensors.len(),
             },
             8 * sensors.len() + 32,
         );
@@ -171,6 +216,7 @@ impl Journal {
                 step,
                 lanes,
                 offset,
+                ..
             } => {
                 let n = lanes * SENSORS;
                 let start = offset + agent * n;
@@ -225,6 +271,46 @@ mod tests {
         );
         j.clear();
         assert!(j.is_empty());
+    }
+
+    #[test]
+    fn a_later_base_keeps_only_what_follows_it() {
+        let mut j = Journal::new(1 << 20);
+        let lanes = |id| {
+            vec![LaneStart {
+                id,
+                theta: vec![0.0; 2],
+            }]
+        };
+        j.begin(&lanes(1));
+        j.act(0, 1, &[1.0; 8]);
+        j.end();
+        j.archive(1);
+        let at = j.len();
+        // Only a discard after the checkpoint: replayable from there.
+        j.discard();
+        assert!(j.replayable_from(at));
+        // A candidate begun and archived after it: still replayable.
+        j.begin(&lanes(2));
+        j.act(0, 1, &[2.0; 8]);
+        j.end();
+        j.archive(2);
+        assert!(j.replayable_from(at));
+        // An archive of a candidate pending before it: not replayable.
+        j.archive(1);
+        assert!(!j.replayable_from(at));
+        let mut k = j.clone();
+        k.keep_from(at);
+        assert_eq!(k.len(), j.len() - at);
+        let replayed: Vec<Replay> = k.replay(0).collect();
+        assert_eq!(replayed[0], Replay::Control(ToAgent::DiscardPending));
+        assert_eq!(
+            replayed[2],
+            Replay::Act {
+                step: 0,
+                sensors: &[2.0; 8]
+            }
+        );
     }
 
     #[test]

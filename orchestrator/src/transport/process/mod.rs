@@ -60,6 +60,36 @@ pub fn online_cores() -> usize {
     }
 }
 
+/// Tasks running on the machine right now besides the caller: the
+/// running count of `/proc/loadavg` (which includes the reader), 0 where
+/// it cannot be read.
+pub fn other_running_tasks() -> usize {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| {
+            let running = s.split_whitespace().nth(3)?.split('/').next()?;
+            running.parse::<usize>().ok()
+        })
+        .map_or(0, |n| n.saturating_sub(1))
+}
+
+/// SPEC §10's wait policy for `ours` busy processes (agents + the
+/// orchestrator), counting as busy also whatever else runs on the machine
+/// now: on a shared machine, spinning on a core another process needs is
+/// what "collapses" (measured in docs/TRANSPORT.md).
+pub fn default_policy(ours: usize) -> WaitPolicy {
+    WaitPolicy::adaptive(ours + other_running_tasks(), online_cores())
+}
+
+/// Snapshots taken while candidates were pending: they become the base
+/// of the replay once the candidates are discarded (see
+/// [`ProcessAgents::checkpoint`]).
+#[derive(Debug)]
+struct CandidateBase {
+    snapshots: Vec<AgentSnapshot>,
+    at: usize,
+}
+
 /// The agents as processes.
 #[derive(Debug)]
 pub struct ProcessAgents {
@@ -72,6 +102,8 @@ pub struct ProcessAgents {
     bin: PathBuf,
     journal: Journal,
     snapshots: Vec<Option<AgentSnapshot>>,
+    candidate_base: Option<CandidateBase>,
+    base_lost: bool,
     pending: bool,
     restarts: Vec<Restart>,
     batch: Box<SensorBatch>,
@@ -99,9 +131,8 @@ impl ProcessAgents {
         let bin = find_agent_binary(options.agent_bin.as_deref())?;
         let domain = RunDomain::create(&options.ipc_dir())?;
         let link = Link::create(domain.config(), count)?;
-        let policy = options
-            .wait
-            .unwrap_or_else(|| WaitPolicy::adaptive(count + 1, online_cores()));
+        swarm_ppl_shared::wire::ipc::quiet_iceoryx_logs();
+        let policy = options.wait.unwrap_or_else(|| default_policy(count + 1));
         tracing::info!(
             agents = count,
             domain = domain.name(),
@@ -119,6 +150,8 @@ impl ProcessAgents {
             options,
             bin,
             snapshots: vec![None; count],
+            candidate_base: None,
+            base_lost: false,
             pending: false,
             restarts: Vec::new(),
             batch: Box::new(SensorBatch::zeroed()),
@@ -302,6 +335,13 @@ impl Agents for ProcessAgents {
         }
         self.journal.discard();
         self.pending = false;
+        if let Some(base) = self.candidate_base.take() {
+            if self.journal.replayable_from(base.at) {
+                self.journal.keep_from(base.at);
+                self.snapshots = base.snapshots.into_iter().map(Some).collect();
+                self.base_lost = false;
+            }
+        }
         Ok(())
     }
 
@@ -317,20 +357,39 @@ impl Agents for ProcessAgents {
         Ok(())
     }
 
-    /// Snapshot every agent and restart the journal. Deferred while
-    /// candidates are pending: a snapshot does not hold them
-    /// (`AgentCore::restore` drops them), so the journal must keep the
-    /// work that made them until they are discarded.
+    /// Snapshot every agent; the snapshots become the base of the replay
+    /// and the journal restarts.
+    ///
+    /// A snapshot holds no pending candidate (`AgentCore::restore` drops
+    /// them), and the PPL loop checkpoints right after showing a policy,
+    /// before it discards the phase's candidates. Then the snapshots are
+    /// kept aside with the journal position, and become the base at the
+    /// next `discard_pending` if nothing journaled since refers to a
+    /// candidate pending before (until then the old base and the whole
+    /// journal replay the agents).
     fn checkpoint(&mut self) -> Result<()> {
-        if self.pending {
-            tracing::debug!("checkpoint deferred: candidates are pending");
+        let replies = self.control_round(&|_| ToAgent::Checkpoint)?;
+        let snapshots = replies
+            .into_iter()
+            .enumerate()
+            .map(|(agent, r)| replies::snapshot(agent, r))
+            .collect::<Result<Vec<_>>>()?;
+        if !self.pending {
+            self.snapshots = snapshots.into_iter().map(Some).collect();
+            self.journal.clear();
+            self.candidate_base = None;
+            self.base_lost = false;
             return Ok(());
         }
-        let replies = self.control_round(&|_| ToAgent::Checkpoint)?;
-        for (agent, r) in replies.into_iter().enumerate() {
-            self.snapshots[agent] = Some(replies::snapshot(agent, r)?);
+        if self.journal.overflowed() {
+            // The old base cannot be replayed any more; record from here.
+            self.journal.clear();
+            self.base_lost = true;
         }
-        self.journal.clear();
+        self.candidate_base = Some(CandidateBase {
+            snapshots,
+            at: self.journal.len(),
+        });
         Ok(())
     }
 }

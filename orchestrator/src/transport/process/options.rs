@@ -3,6 +3,7 @@
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 use std::time::Duration;
 use swarm_ppl_shared::wire::wait::WaitPolicy;
 use swarm_ppl_shared::{Error, Result};
@@ -79,9 +80,11 @@ pub struct ProcessOptions {
     pub journal_limit_bytes: Option<usize>,
     /// Extra environment of the agent processes (e.g. `RUST_LOG`).
     pub env: Vec<(OsString, OsString)>,
-    /// Set by a signal handler (see [`super::signals`]): every wait
-    /// returns an error once it is true, and the agents are torn down.
-    pub shutdown: Option<&'static AtomicBool>,
+    /// A shutdown request (e.g. set by [`super::signals`] on Ctrl-C):
+    /// every wait returns an error once it is true, and dropping the
+    /// agents then tears them down. `None`: waits ignore signals, and the
+    /// caller stops between operations.
+    pub shutdown: Option<Arc<AtomicBool>>,
 }
 
 impl ProcessOptions {

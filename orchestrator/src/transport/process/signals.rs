@@ -1,5 +1,7 @@
-//! Ctrl-C and SIGTERM for the orchestrator: a flag that waits check, so
-//! the agents are stopped and the shared memory removed before exiting.
+//! Ctrl-C and SIGTERM for an orchestrator that wants agent waits to stop
+//! at once: a flag the waits check, so the agents are stopped and the
+//! shared memory removed before exiting. (Agents run in process groups of
+//! their own, so a terminal's Ctrl-C reaches only the orchestrator.)
 //!
 //! ```no_run
 //! use orchestrator::transport::process::{signals, ProcessOptions};
@@ -10,19 +12,27 @@
 //! ```
 
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 
-static SHUTDOWN: AtomicBool = AtomicBool::new(false);
+static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
 
 extern "C" fn on_signal(_: libc::c_int) {
-    SHUTDOWN.store(true, Ordering::SeqCst);
+    // OnceLock::get is an atomic load: async-signal-safe.
+    if let Some(flag) = FLAG.get() {
+        flag.store(true, Ordering::SeqCst);
+    }
 }
 
 /// Route SIGINT and SIGTERM to a flag (instead of killing the process) and
 /// return it. Idempotent.
-pub fn install_shutdown_flag() -> &'static AtomicBool {
+pub fn install_shutdown_flag() -> Arc<AtomicBool> {
+    let flag = FLAG
+        .get_or_init(|| Arc::new(AtomicBool::new(false)))
+        .clone();
     for sig in [libc::SIGINT, libc::SIGTERM] {
-        // SAFETY: the handler only stores to an atomic, which is
-        // async-signal-safe; sigaction is given a zeroed, filled struct.
+        // SAFETY: the handler only loads a OnceLock and stores to an
+        // atomic, both async-signal-safe; sigaction gets a zeroed, filled
+        // struct.
         unsafe {
             let mut action: libc::sigaction = std::mem::zeroed();
             action.sa_sigaction = on_signal as extern "C" fn(libc::c_int) as usize;
@@ -30,10 +40,10 @@ pub fn install_shutdown_flag() -> &'static AtomicBool {
             libc::sigaction(sig, &action, std::ptr::null_mut());
         }
     }
-    &SHUTDOWN
+    flag
 }
 
 /// Whether a shutdown was requested through [`install_shutdown_flag`].
 pub fn shutdown_requested() -> bool {
-    SHUTDOWN.load(Ordering::SeqCst)
+    FLAG.get().is_some_and(|f| f.load(Ordering::SeqCst))
 }

@@ -142,7 +142,7 @@ impl ProcessAgents {
         let old_pid = p.pid;
         let reason = p.death.take().unwrap_or_else(|| "stopped".to_string());
         tracing::warn!(agent, pid = old_pid, %reason, "agent died: respawning it");
-        if self.journal.overflowed() {
+        if self.journal.overflowed() || self.base_lost {
             return Err(Error::agent(format!(
                 "agent {agent} (pid {old_pid}) {reason}, and its work since the last checkpoint \
                  exceeded the replay journal ({} bytes): it cannot be restored",
@@ -200,6 +200,7 @@ impl ProcessAgents {
         self.launch(agent)?;
         self.finish_start(agent)?;
         if let Some(snapshot) = self.snapshots[agent].clone() {
+            let snapshot = Box::new(snapshot);
             let r = self.request_one(agent, ToAgent::Restore { snapshot })?;
             replies::ack(agent, "restore", r)?;
         }
