@@ -56,6 +56,7 @@ pub fn run(config: &RunConfig, shutdown: &AtomicBool) -> Result<()> {
     if !parent_alive(config.parent_pid) {
         bail!("the orchestrator (pid {}) is gone", config.parent_pid);
     }
+    swarm_ppl_shared::wire::ipc::quiet_iceoryx_logs();
     let iox = swarm_ppl_shared::wire::ipc::config(&config.prefix, &config.root)
         .map_err(|e| anyhow!("{e}"))?;
     let node = crate::ports::node(&iox, config.agent)?;

@@ -131,9 +131,9 @@ pub struct ThreadAgents {
 
 impl ThreadAgents {
     /// `count` agent threads with SPEC §10's adaptive wait policy for
-    /// `count + 1` busy threads on this machine's cores.
+    /// `count + 1` busy threads (plus what else runs) on this machine.
     pub fn new(count: usize, config: AgentConfig) -> Result<Self> {
-        let policy = WaitPolicy::adaptive(count + 1, super::process::online_cores());
+        let policy = super::process::default_policy(count + 1);
         Self::with_policy(count, config, policy)
     }
 

@@ -183,7 +183,7 @@ impl ProcessAgents {
 
     /// Fail on a shutdown request; detect dead or hung agents of `scope`.
     pub(super) fn check_liveness(&mut self, scope: Scope) -> Exchange<()> {
-        if let Some(flag) = self.options.shutdown {
+        if let Some(flag) = &self.options.shutdown {
             if flag.load(std::sync::atomic::Ordering::SeqCst) {
                 return Err(Fault::Fatal(Error::agent(
                     "interrupted by a signal: stopping the agents",
