@@ -42,6 +42,8 @@ pub enum Command {
     Sweep(commands::sweep::SweepArgs),
     /// Curves and summary.csv of a sweep directory.
     Plot(commands::plot::PlotArgs),
+    /// Robot-steps/s in-process vs multi-process on the same workload.
+    Bench(commands::bench::BenchArgs),
 }
 
 /// `swarm-ppl rank …`

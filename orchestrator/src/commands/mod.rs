@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod bench;
 pub mod plot;
 pub mod rank;
 pub mod render;
