@@ -21,7 +21,10 @@ pub struct BenchArgs {
 /// Execute `bench`.
 pub fn execute(args: &BenchArgs) -> Result<()> {
     ensure!(!args.robots.is_empty(), "--robots needs at least one count");
-    ensure!(args.robots.iter().all(|&n| (1..=64).contains(&n)), "--robots: each count must be in 1..=64");
+    ensure!(
+        args.robots.iter().all(|&n| (1..=64).contains(&n)),
+        "--robots: each count must be in 1..=64"
+    );
     ensure!((1..=16).contains(&args.lanes), "--lanes must be in 1..=16");
     let report = crate::transport::bench::bench_transports(&args.robots, args.lanes, args.steps);
     println!("{report}");

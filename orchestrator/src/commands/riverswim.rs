@@ -241,8 +241,8 @@ fn csv_bytes(record: &RunRecord) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::Path;
     use clap::Parser;
+    use std::path::Path;
     use std::path::Path;
 
     #[derive(Parser)]

@@ -26,6 +26,19 @@ pub enum TransportKind {
     Processes,
 }
 
+impl TransportKind {
+    /// What `--transport` and `--in-process` ask for together: an explicit
+    /// transport wins; `--in-process` means agent threads; the default is
+    /// one process per robot.
+    pub fn from_flags(transport: Option<TransportKind>, in_process: bool) -> TransportKind {
+        match (transport, in_process) {
+            (Some(t), _) => t,
+            (None, true) => TransportKind::Threads,
+            (None, false) => TransportKind::Processes,
+        }
+    }
+}
+
 /// A scenario to run: where it came from and what it says.
 #[derive(Debug, Clone)]
 pub struct LoadedScenario {

@@ -62,11 +62,7 @@ pub const DEFAULT_ROBOT_QUERIES: usize = 40;
 impl RunArgs {
     /// The transport these flags ask for.
     pub fn transport(&self) -> TransportKind {
-        match (self.transport, self.in_process) {
-            (Some(t), _) => t,
-            (None, true) => TransportKind::Threads,
-            (None, false) => TransportKind::Processes,
-        }
+        TransportKind::from_flags(self.transport, self.in_process)
     }
 }
 

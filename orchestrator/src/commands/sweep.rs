@@ -94,11 +94,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         .map(|s| parse_algorithm(s.trim()))
         .collect::<Result<_>>()?;
     let loaded = load_scenario(Some(&args.scenario), args.robots)?;
-    let transport = match (args.transport, args.in_process) {
-        (Some(t), _) => t,
-        (None, true) => TransportKind::Threads,
-        (None, false) => TransportKind::Processes,
-    };
+    let transport = TransportKind::from_flags(args.transport, args.in_process);
     create_dir(&args.out)?;
     crate::results::write_atomic(
         &args.out.join("sweep.json"),
