@@ -125,3 +125,36 @@ fn the_physics_world_gives_the_same_numbers_through_processes() {
         "processes in the physics world",
     );
 }
+
+/// Agents that park inside an episode (a budget far below the gaps the
+/// hook makes) are woken by the orchestrator after its next message; their
+/// park slice is longer than the request deadline, so a lost wake-up would
+/// show as a hung agent being restarted.
+#[test]
+fn agents_parked_mid_episode_are_woken() {
+    let w = Workload {
+        robots: 2,
+        lanes: 2,
+        steps: 30,
+        batches: 2,
+        seed: 5,
+    };
+    let expected = local(&w);
+    let mut policy = WaitPolicy::adaptive(usize::MAX, 1);
+    policy.busy_budget = swarm_ppl_shared::wire::wait::MIN_PARK_BUDGET;
+    policy.idle_budget = swarm_ppl_shared::wire::wait::MIN_PARK_BUDGET;
+    policy.park_slice = std::time::Duration::from_secs(30);
+    let dir = tempfile::tempdir().unwrap();
+    let mut options = process_options(AGENT, dir.path());
+    options.wait = Some(policy);
+    options.request_timeout = Some(std::time::Duration::from_secs(10));
+    let mut procs = ProcessAgents::spawn(w.robots, w.agent_config(), w.lanes, options).unwrap();
+    let mut hook = |_: usize, step: u32| {
+        if step % 5 == 0 {
+            std::thread::sleep(std::time::Duration::from_millis(3));
+        }
+    };
+    let got = run_workload(&mut procs, &w, &mut hook).unwrap();
+    assert_same(&got, &expected, "parked agents");
+    assert!(procs.restarts().is_empty(), "{:?}", procs.restarts());
+}

@@ -294,6 +294,7 @@ impl Agent<'_> {
     /// orchestrator is gone meanwhile.
     fn park(&mut self) -> Result<bool> {
         let last = self.expected.saturating_sub(1);
+        tracing::trace!(phase = ?self.phase, "parking");
         self.send(last, ToOrchestrator::Parked)?;
         let mut beat = Instant::now();
         loop {
