@@ -16,10 +16,18 @@ pub enum ImageFormat {
 
 /// The format `path` asks for, or an error naming the accepted ones.
 pub fn format_of(path: &Path) -> Result<ImageFormat> {
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
         Some("svg") => Ok(ImageFormat::Svg),
         Some("png") => Ok(ImageFormat::Png),
-        _ => bail!("{}: unknown picture format; accepted: .svg, .png", path.display()),
+        _ => bail!(
+            "{}: unknown picture format; accepted: .svg, .png",
+            path.display()
+        ),
     }
 }
 
@@ -27,33 +35,36 @@ pub fn format_of(path: &Path) -> Result<ImageFormat> {
 const FONT_CANDIDATES: &[&str] = &[
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
     "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/dejavu-core/DejaVuSans.ttf",
     "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
 ];
 
 /// Register a system TTF as plotters' "sans-serif" (once). Returns false
-/// when none is found: PNGs are then drawn without text.
+/// when none is found: pictures are then drawn without text. Both backends
+/// need it: plotters measures text with the font even when SVG writes it.
 pub fn ensure_font() -> bool {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     *REGISTERED.get_or_init(|| {
         for path in FONT_CANDIDATES {
             if let Ok(bytes) = std::fs::read(path) {
                 let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                if plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes).is_ok() {
+                if plotters::style::register_font(
+                    "sans-serif",
+                    plotters::style::FontStyle::Normal,
+                    bytes,
+                )
+                .is_ok()
+                {
                     return true;
                 }
             }
         }
-        tracing::warn!("no TTF font found (install fonts-dejavu-core): PNG pictures will have no text");
+        tracing::warn!(
+            "no TTF font found (install fonts-dejavu-core): PNG pictures will have no text"
+        );
         false
     })
-}
-
-/// Whether text can be drawn in `format`.
-pub fn text_available(format: ImageFormat) -> bool {
-    match format {
-        ImageFormat::Svg => true,
-        ImageFormat::Png => ensure_font(),
-    }
 }
 
 /// Turn a plotters error into anyhow.

@@ -48,6 +48,9 @@ pub struct RunArgs {
     /// riverswim2d only: C of problem (P).
     #[arg(long, default_value_t = swarm_ppl_shared::rank::DEFAULT_C)]
     pub c: f64,
+    /// riverswim2d only: relative duality gap at which each RankSVM fit stops.
+    #[arg(long, default_value_t = swarm_ppl_shared::rank::DEFAULT_TOLERANCE)]
+    pub rank_tolerance: f64,
     /// riverswim2d only: worker threads (the output does not depend on it).
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
@@ -75,7 +78,11 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
     let algorithm = parse_algorithm(&args.algorithm)?;
     let loaded = load_scenario(Some(std::path::Path::new(&args.target)), args.robots)?;
     for index in 0..args.runs {
-        let dir = if args.runs == 1 { args.out.clone() } else { args.out.join(format!("run-{index:03}")) };
+        let dir = if args.runs == 1 {
+            args.out.clone()
+        } else {
+            args.out.join(format!("run-{index:03}"))
+        };
         let req = RunRequest {
             loaded: &loaded,
             algorithm,
@@ -86,7 +93,10 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
             calls: None,
         };
         let summary = run_one(&req, shutdown)?;
-        println!("{}", serde_json::to_string(&serde_json::json!({ "dir": req.dir, "summary": summary }))?);
+        println!(
+            "{}",
+            serde_json::to_string(&serde_json::json!({ "dir": req.dir, "summary": summary }))?
+        );
     }
     Ok(())
 }
@@ -95,7 +105,10 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
 fn riverswim_args(args: &RunArgs) -> Result<RiverSwimRunArgs> {
     use clap::ValueEnum;
     let algorithm = RiverSwimAlgorithm::from_str(&args.algorithm, true).map_err(|_| {
-        anyhow::anyhow!("riverswim2d has no algorithm {:?}; accepted: ppl-bvr, novelty, ppl-noinit", args.algorithm)
+        anyhow::anyhow!(
+            "riverswim2d has no algorithm {:?}; accepted: ppl-bvr, novelty, ppl-noinit",
+            args.algorithm
+        )
     })?;
     Ok(RiverSwimRunArgs {
         algorithm,
@@ -103,9 +116,11 @@ fn riverswim_args(args: &RunArgs) -> Result<RiverSwimRunArgs> {
         alpha_rule: args.alpha_rule,
         c_convention: args.c_convention,
         c: args.c,
-        rank_tolerance: swarm_ppl_shared::rank::DEFAULT_TOLERANCE,
+        rank_tolerance: args.rank_tolerance,
         runs: args.runs,
-        queries: args.queries.unwrap_or(swarm_ppl_shared::riverswim::experiment::DEFAULT_QUERIES),
+        queries: args
+            .queries
+            .unwrap_or(swarm_ppl_shared::riverswim::experiment::DEFAULT_QUERIES),
         seed: args.seed,
         out: args.out.clone(),
         threads: args.threads,

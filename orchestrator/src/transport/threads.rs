@@ -62,6 +62,9 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 }
 
 #[derive(Debug)]
+// Requests are reused in place, never moved around: size differences
+// between variants cost nothing.
+#[allow(clippy::large_enum_variant)]
 enum RequestKind {
     Empty,
     Act,

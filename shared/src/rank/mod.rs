@@ -1,11 +1,15 @@
 //! RankSVM (SPEC §4): learns J(μ) = ⟨w, μ⟩ from pairwise preferences.
 //!
 //! Problem (P): min ½‖w‖² + C_eff·Σ_p ξ_p subject to
-//! ⟨w, f[preferred] − f[other]⟩ ≥ 1 − ξ_p, ξ_p ≥ 0, one constraint per pair
+//! ⟨w, f\[preferred\] − f\[other\]⟩ ≥ 1 − ξ_p, ξ_p ≥ 0, one constraint per pair
 //! of [`RankProblem`]; C_eff is C under one of the [`CConvention`]s
 //! ([`effective_c`]). [`fit`] solves it to a certified relative duality gap
 //! ([`RankParams::tolerance`]) and can warm-start from the previous model
 //! when the archive grows. [`svmlight`] reads and writes SVM^rank's files.
+//!
+//! The solver is dual coordinate descent (Hsieh et al. 2008) with exact
+//! working sets, finished by an active-set solve of the dual on the free
+//! pairs; see the `solver` source for why each piece is there.
 //!
 //! ```
 //! use swarm_ppl_shared::bvr::Mu;
@@ -22,6 +26,7 @@
 //! # Ok::<(), swarm_ppl_shared::Error>(())
 //! ```
 
+mod boxqp;
 mod dense;
 mod problem;
 mod solver;
@@ -94,13 +99,13 @@ impl RankParams {
 /// A solution of problem (P), with what a warm start needs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RankModel {
-    /// The weights, length `dims`: J(μ) = ⟨w, μ⟩, w[0] is feature 1's.
+    /// The weights, length `dims`: J(μ) = ⟨w, μ⟩, w\[0\] is feature 1's.
     pub w: Vec<f64>,
     /// (P)'s objective at `w`, with C = `c_effective`.
     pub objective: f64,
-    /// Passes (epochs) of coordinate descent over the pairs.
+    /// Passes of coordinate descent, each over the pairs that could move.
     pub iterations: usize,
-    /// Dual variables, one per pair, in [0, C_eff]; w = Σ α_p (f[p] − f[o]).
+    /// Dual variables, one per pair, in \[0, C_eff\]; w = Σ α_p (f\[p\] − f\[o\]).
     pub alpha: Vec<f64>,
     /// C_eff the model was fitted with.
     pub c_effective: f64,
@@ -127,7 +132,7 @@ pub fn effective_c(params: &RankParams, problem: &RankProblem) -> f64 {
     }
 }
 
-/// (P)'s objective ½‖w‖² + c_eff·Σ_p max(0, 1 − ⟨w, f[p] − f[o]⟩).
+/// (P)'s objective ½‖w‖² + c_eff·Σ_p max(0, 1 − ⟨w, f\[p\] − f\[o\]⟩).
 /// Coordinates of a feature past `w` weigh 0.
 ///
 /// # Panics
