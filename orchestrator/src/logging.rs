@@ -18,9 +18,12 @@ pub enum LogFormat {
 /// Install the global subscriber. Logs go to stderr, or to `file`.
 pub fn init(format: LogFormat, file: Option<&Path>) -> Result<()> {
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
+    // Colours only for a person at a terminal, never in a file or a pipe.
+    let ansi = file.is_none() && std::io::IsTerminal::is_terminal(&std::io::stderr());
     let builder = tracing_subscriber::fmt()
         .with_env_filter(filter)
-        .with_target(false);
+        .with_target(false)
+        .with_ansi(ansi);
     let writer = match file {
         Some(path) => {
             let f = std::fs::OpenOptions::new()

@@ -133,10 +133,7 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
         TransportKind::Processes => {
             let log_dir = req.dir.join("agent-logs");
             crate::results::create_dir(&log_dir)?;
-            let options = crate::transport::ProcessOptions {
-                log_dir: Some(log_dir),
-                ..Default::default()
-            };
+            let options = process_options(log_dir)?;
             let agents =
                 crate::transport::ProcessAgents::spawn(robots, config, scenario.lanes, options)?;
             drive(
@@ -232,6 +229,27 @@ fn drive<A: Agents>(
         "run finished"
     );
     Ok(summary)
+}
+
+/// Set in an agent process's environment when the orchestrator's own
+/// executable stands in for a missing `robot-agent` binary.
+pub const AS_AGENT_ENV: &str = "SWARM_PPL_AS_AGENT";
+
+/// Options of the agent processes: the `robot-agent` binary when there is
+/// one; otherwise this executable in agent mode ([`AS_AGENT_ENV`]), so
+/// `cargo run -p orchestrator` works without building robot-agent first.
+/// Either way every robot is its own OS process.
+pub fn process_options(log_dir: PathBuf) -> Result<crate::transport::ProcessOptions> {
+    let mut options = crate::transport::ProcessOptions {
+        log_dir: Some(log_dir),
+        ..Default::default()
+    };
+    if crate::transport::process::find_agent_binary(None).is_err() {
+        options.agent_bin = Some(std::env::current_exe()?);
+        options.env.push((AS_AGENT_ENV.into(), "1".into()));
+        tracing::info!("no robot-agent binary found: the agents run this executable in agent mode");
+    }
+    Ok(options)
 }
 
 /// Parse an algorithm name with the accepted values in the error.
