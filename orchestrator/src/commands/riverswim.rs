@@ -243,7 +243,6 @@ mod tests {
     use super::*;
     use clap::Parser;
     use std::path::Path;
-    use std::path::Path;
 
     #[derive(Parser)]
     struct Cli {
