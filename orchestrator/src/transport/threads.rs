@@ -14,7 +14,6 @@ use std::thread::{self, JoinHandle, Thread};
 use swarm_ppl_shared::agent::AgentConfig;
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
-use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
 use swarm_ppl_shared::wire::serve::AgentServer;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
@@ -253,15 +252,7 @@ impl Agents for ThreadAgents {
 
     fn act(&mut self, step: u32, sensors: &[f64], motors: &mut [f64]) -> Result<()> {
         let n = self.mailboxes.len();
-        let (s, m) = (self.lanes * SENSORS, self.lanes * MOTORS);
-        if sensors.len() != n * s || motors.len() != n * m {
-            return Err(Error::input(format!(
-                "act: {} sensor and {} motor values for {n} agents × {} lanes",
-                sensors.len(),
-                motors.len(),
-                self.lanes
-            )));
-        }
+        let (s, m) = replies::act_shape(n, self.lanes, sensors, motors)?;
         self.seq += 1;
         let (seq, lanes) = (self.seq, self.lanes as u32);
         for agent in 0..n {

@@ -41,7 +41,6 @@ use std::path::{Path, PathBuf};
 use swarm_ppl_shared::agent::{AgentConfig, AgentSnapshot};
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
-use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::wire::hot::SensorBatch;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::wait::{Phase, WaitPolicy};
@@ -261,15 +260,7 @@ impl Agents for ProcessAgents {
 
     fn act(&mut self, step: u32, sensors: &[f64], motors: &mut [f64]) -> Result<()> {
         let n = self.peers.len();
-        let (s, m) = (self.lanes * SENSORS, self.lanes * MOTORS);
-        if sensors.len() != n * s || motors.len() != n * m {
-            return Err(Error::input(format!(
-                "act: {} sensor and {} motor values for {n} agents × {} lanes",
-                sensors.len(),
-                motors.len(),
-                self.lanes
-            )));
-        }
+        let (s, m) = replies::act_shape(n, self.lanes, sensors, motors)?;
         let mut unsent: Vec<usize> = (0..n).collect();
         loop {
             for agent in unsent.drain(..) {
