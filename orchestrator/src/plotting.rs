@@ -71,3 +71,19 @@ pub fn ensure_font() -> bool {
 pub fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow::anyhow!("drawing failed: {e:?}")
 }
+
+/// Okabe–Ito colours, safe for colour-blind readers. The bluish green comes
+/// last because `render` draws its reference track in green.
+const PALETTE: [plotters::style::RGBColor; 6] = [
+    plotters::style::RGBColor(0, 114, 178),
+    plotters::style::RGBColor(213, 94, 0),
+    plotters::style::RGBColor(204, 121, 167),
+    plotters::style::RGBColor(86, 180, 233),
+    plotters::style::RGBColor(230, 159, 0),
+    plotters::style::RGBColor(0, 158, 115),
+];
+
+/// The colour of series `i` (lines of `plot`, tracks of `render`).
+pub fn series_color(i: usize) -> plotters::style::RGBColor {
+    PALETTE[i % PALETTE.len()]
+}

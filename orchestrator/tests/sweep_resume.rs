@@ -17,16 +17,20 @@ fn repo_root() -> PathBuf {
 }
 
 fn sweep_command(out: &Path) -> Command {
+    sweep_with(out, "expert-only,ppl-noinit", "3", "4")
+}
+
+fn sweep_with(out: &Path, algorithms: &str, runs: &str, queries: &str) -> Command {
     let mut cmd = swarm_ppl();
     cmd.arg("sweep")
         .arg(repo_root().join("scenarios/maze.toml"))
         .args([
             "--algorithms",
-            "expert-only,ppl-noinit",
+            algorithms,
             "--runs",
-            "3",
+            runs,
             "--queries",
-            "4",
+            queries,
             "--seed",
             "5",
         ])
@@ -113,4 +117,29 @@ fn unwritable_out_is_a_clear_error() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("not-a-dir"), "the error names the path: {err}");
     assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn resuming_with_other_parameters_is_refused_and_algorithms_may_differ() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("sweep");
+    let sweep = |algorithms: &str, queries: &str| {
+        sweep_with(&out, algorithms, "1", queries)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap()
+    };
+    assert!(sweep("expert-only", "3").status.success());
+    // Another algorithm with another budget shares the directory.
+    assert!(sweep("ppl-noinit", "2").status.success());
+    // The same algorithm with another budget is refused, naming the field.
+    let refused = sweep("expert-only", "5");
+    assert!(!refused.status.success());
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        err.contains("expert-only") && err.contains("--queries 3") && err.contains("gives 5"),
+        "{err}"
+    );
+    let rows = std::fs::read_to_string(out.join("expert-only/run-000/calls.csv")).unwrap();
+    assert_eq!(rows.lines().count(), 1 + 3, "the finished run is untouched");
 }

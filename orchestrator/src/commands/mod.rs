@@ -9,5 +9,6 @@ pub mod run;
 pub mod run_args;
 pub mod scenario;
 pub mod sweep;
+pub mod sweep_manifest;
 
 pub use run_args::RunArgs;

@@ -2,7 +2,7 @@
 //! return so far vs expert calls, one line per algorithm, and α_t; plus
 //! `DIR/summary.csv`.
 
-use crate::plotting::{ensure_font, format_of, plot_err, ImageFormat};
+use crate::plotting::{ensure_font, format_of, plot_err, series_color, ImageFormat};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 use std::collections::BTreeMap;
@@ -219,15 +219,6 @@ fn fmt(x: f64) -> String {
     }
 }
 
-const PALETTE: [RGBColor; 6] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(86, 180, 233),
-    RGBColor(230, 159, 0),
-];
-
 /// One algorithm's name, best-so-far curve and α curve (mean, sd per call).
 type Curves<'a> = (&'a str, Vec<(f64, f64)>, Vec<(f64, f64)>);
 
@@ -284,7 +275,7 @@ fn draw<DB: DrawingBackend>(
     }
     mesh.draw().map_err(plot_err)?;
     for (i, (name, best, _)) in curves.iter().enumerate() {
-        let color = PALETTE[i % PALETTE.len()];
+        let color = series_color(i);
         let band: Vec<(f64, f64)> = best
             .iter()
             .enumerate()
@@ -349,7 +340,7 @@ fn draw<DB: DrawingBackend>(
     }
     mesh.draw().map_err(plot_err)?;
     for (i, (_, _, alpha)) in curves.iter().enumerate() {
-        let color = PALETTE[i % PALETTE.len()];
+        let color = series_color(i);
         let pts: Vec<(f64, f64)> = alpha
             .iter()
             .enumerate()

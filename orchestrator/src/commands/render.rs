@@ -8,6 +8,7 @@
 //! is drawn without text.
 
 use crate::commands::scenario::load_scenario;
+use crate::plotting::series_color;
 use crate::world::arena::{ArenaGeometry, P2};
 use crate::world::oracle::maze_oracle;
 use crate::world::replay::{replay_policy, run_episode, Replay};
@@ -88,15 +89,6 @@ struct Scene {
     /// Tiles counted in the best replay (exploration tasks).
     counted: Vec<bool>,
 }
-
-const PALETTE: [RGBColor; 6] = [
-    RGBColor(214, 39, 40),
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(23, 190, 207),
-    RGBColor(140, 86, 75),
-];
 
 /// `render`: draw the picture.
 pub fn render(args: RenderArgs) -> anyhow::Result<()> {
@@ -410,7 +402,7 @@ fn draw<DB: DrawingBackend>(
 
     // Trajectories.
     for (i, track) in scene.tracks.iter().enumerate() {
-        let color = PALETTE[i % PALETTE.len()];
+        let color = series_color(i);
         let style = if track.reference {
             RGBColor(44, 160, 44).stroke_width(2)
         } else {
@@ -442,7 +434,7 @@ fn draw<DB: DrawingBackend>(
             let color = if track.reference {
                 RGBColor(44, 160, 44)
             } else {
-                PALETTE[i % PALETTE.len()]
+                series_color(i)
             };
             let y = 26 + 20 * i as i32;
             legend

@@ -82,6 +82,27 @@ pub struct RiverSwimRunArgs {
     /// Which algorithm.
     #[arg(long, value_enum)]
     pub algorithm: RiverSwimAlgorithm,
+    /// The learner's settings.
+    #[command(flatten)]
+    pub options: RiverSwimOptions,
+    /// Independent runs (the paper: 41).
+    #[arg(long, default_value_t = DEFAULT_RUNS)]
+    pub runs: usize,
+    /// Expert calls per run, the initial ones included.
+    #[arg(long, default_value_t = DEFAULT_QUERIES)]
+    pub queries: usize,
+    /// Seed of the experiment; run k's is derived from it.
+    #[arg(long)]
+    pub seed: u64,
+    /// Output directory; files go to DIR/<algorithm>/.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// The 2-D RiverSwim learner's flags, shared by `riverswim run` and
+/// `run riverswim2d`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RiverSwimOptions {
     /// PPL with α ≡ 0: F = J only.
     #[arg(long)]
     pub no_exploration: bool,
@@ -97,18 +118,6 @@ pub struct RiverSwimRunArgs {
     /// Relative duality gap at which each RankSVM fit stops.
     #[arg(long, default_value_t = DEFAULT_TOLERANCE)]
     pub rank_tolerance: f64,
-    /// Independent runs (the paper: 41).
-    #[arg(long, default_value_t = DEFAULT_RUNS)]
-    pub runs: usize,
-    /// Expert calls per run, the initial ones included.
-    #[arg(long, default_value_t = DEFAULT_QUERIES)]
-    pub queries: usize,
-    /// Seed of the experiment; run k's is derived from it.
-    #[arg(long)]
-    pub seed: u64,
-    /// Output directory; files go to DIR/<algorithm>/.
-    #[arg(long)]
-    pub out: PathBuf,
     /// Worker threads (runs are independent: the output does not depend on it).
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
@@ -117,16 +126,17 @@ pub struct RiverSwimRunArgs {
 impl RiverSwimRunArgs {
     /// The experiment's settings.
     pub fn config(&self) -> RunConfig {
+        let o = &self.options;
         let mut c = RunConfig::new(self.algorithm.into());
-        c.exploration = !self.no_exploration;
+        c.exploration = !o.no_exploration;
         c.queries = self.queries;
-        c.learning.alpha_rule = match self.alpha_rule {
+        c.learning.alpha_rule = match o.alpha_rule {
             AlphaRuleArg::BeatsAll => AlphaRule::BeatsAll,
             AlphaRuleArg::BeatsPrevious => AlphaRule::BeatsPrevious,
         };
-        c.rank.c = self.c;
-        c.rank.tolerance = self.rank_tolerance;
-        c.rank.convention = match self.c_convention {
+        c.rank.c = o.c;
+        c.rank.tolerance = o.rank_tolerance;
+        c.rank.convention = match o.c_convention {
             CConventionArg::Svmrank => CConvention::Svmrank,
             CConventionArg::Sum => CConvention::Sum,
             CConventionArg::Dlib => CConvention::Dlib,
@@ -150,11 +160,11 @@ pub fn enumerate(args: EnumerateArgs) -> anyhow::Result<()> {
 pub fn run(args: RiverSwimRunArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     anyhow::ensure!(args.runs >= 1, "--runs must be at least 1");
-    anyhow::ensure!(args.threads >= 1, "--threads must be at least 1");
+    anyhow::ensure!(args.options.threads >= 1, "--threads must be at least 1");
     let config = args.config();
     let (space, _) = bvr_enum::enumerate(HORIZON)?;
     config.validate(&space)?;
-    let records = run_parallel(&space, &config, args.seed, args.runs, args.threads)?;
+    let records = run_parallel(&space, &config, args.seed, args.runs, args.options.threads)?;
     let dir = args.out.join(config.algorithm.name());
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     for (k, r) in records.iter().enumerate() {
@@ -330,9 +340,9 @@ mod tests {
         a.queries = 1;
         assert!(run(a.clone()).is_err());
         a.queries = 10;
-        a.c = -1.0;
+        a.options.c = -1.0;
         assert!(run(a.clone()).is_err());
-        a.c = 1.0;
+        a.options.c = 1.0;
         a.runs = 0;
         assert!(run(a).is_err());
         assert!(enumerate(EnumerateArgs { horizon: 0 }).is_err());

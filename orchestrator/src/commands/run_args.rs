@@ -1,6 +1,6 @@
 //! `swarm-ppl run TARGET …`: TARGET is a scenario file, or `riverswim2d`.
 
-use super::riverswim::{AlphaRuleArg, CConventionArg, RiverSwimAlgorithm, RiverSwimRunArgs};
+use super::riverswim::{RiverSwimAlgorithm, RiverSwimOptions, RiverSwimRunArgs};
 use super::run::{load_scenario, parse_algorithm, run_one, run_seed, RunRequest, TransportKind};
 use crate::shutdown::Shutdown;
 use anyhow::Result;
@@ -36,24 +36,9 @@ pub struct RunArgs {
     /// Robots (swarm scenarios).
     #[arg(long)]
     pub robots: Option<usize>,
-    /// riverswim2d only: no exploration term (α ≡ 0).
-    #[arg(long)]
-    pub no_exploration: bool,
-    /// riverswim2d only: when α grows.
-    #[arg(long, value_enum, default_value = "beats-all")]
-    pub alpha_rule: AlphaRuleArg,
-    /// riverswim2d only: how C is scaled.
-    #[arg(long, value_enum, default_value = "svmrank")]
-    pub c_convention: CConventionArg,
-    /// riverswim2d only: C of problem (P).
-    #[arg(long, default_value_t = swarm_ppl_shared::rank::DEFAULT_C)]
-    pub c: f64,
-    /// riverswim2d only: relative duality gap at which each RankSVM fit stops.
-    #[arg(long, default_value_t = swarm_ppl_shared::rank::DEFAULT_TOLERANCE)]
-    pub rank_tolerance: f64,
-    /// riverswim2d only: worker threads (the output does not depend on it).
-    #[arg(long, default_value_t = 1)]
-    pub threads: usize,
+    /// riverswim2d only: the learner's settings.
+    #[command(flatten, next_help_heading = "riverswim2d only")]
+    pub riverswim: RiverSwimOptions,
 }
 
 /// Expert calls of a robot run when `--queries` is not given.
@@ -108,17 +93,12 @@ fn riverswim_args(args: &RunArgs) -> Result<RiverSwimRunArgs> {
     })?;
     Ok(RiverSwimRunArgs {
         algorithm,
-        no_exploration: args.no_exploration,
-        alpha_rule: args.alpha_rule,
-        c_convention: args.c_convention,
-        c: args.c,
-        rank_tolerance: args.rank_tolerance,
+        options: args.riverswim.clone(),
         runs: args.runs,
         queries: args
             .queries
             .unwrap_or(swarm_ppl_shared::riverswim::experiment::DEFAULT_QUERIES),
         seed: args.seed,
         out: args.out.clone(),
-        threads: args.threads,
     })
 }

@@ -6,8 +6,12 @@
 //! whole by construction; a sweep started again with the same command skips
 //! finished runs and redoes unfinished ones — the results are identical to
 //! an uninterrupted sweep because each run depends on its seed alone.
+//! `ALG/sweep.json` records each algorithm's parameters, so one directory
+//! can hold algorithms swept with different `--queries`, and a resume with
+//! other parameters is refused (`sweep_manifest.rs`).
 
 use super::run::{load_scenario, parse_algorithm, run_one, run_seed, RunRequest, TransportKind};
+use super::sweep_manifest::{check_or_write, Manifest};
 use crate::results::create_dir;
 use crate::shutdown::Shutdown;
 use anyhow::{Context, Result};
@@ -96,14 +100,17 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     let loaded = load_scenario(Some(&args.scenario), args.robots)?;
     let transport = TransportKind::from_flags(args.transport, args.in_process);
     create_dir(&args.out)?;
-    crate::results::write_atomic(
-        &args.out.join("sweep.json"),
-        serde_json::to_string_pretty(&serde_json::json!({
-            "scenario": args.scenario, "algorithms": algorithms.iter().map(|a| a.name()).collect::<Vec<_>>(),
-            "runs": args.runs, "queries": args.queries, "seed": args.seed, "robots": args.robots,
-        }))?
-        .as_bytes(),
-    )?;
+    let scenario = serde_json::to_value(&loaded.scenario)?;
+    for &algorithm in &algorithms {
+        let manifest = Manifest {
+            algorithm: algorithm.name().to_string(),
+            queries: args.queries,
+            seed: args.seed,
+            runs: args.runs,
+            scenario: scenario.clone(),
+        };
+        check_or_write(&args.out.join(algorithm.name()), &manifest)?;
+    }
     let mut jobs = Vec::new();
     let mut skipped = 0;
     for &algorithm in &algorithms {
