@@ -72,3 +72,34 @@ fn plot_of_an_empty_directory_says_so() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("no finished runs"));
 }
+
+#[test]
+fn plot_reads_riverswim_run_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let alg = d.join("novelty");
+    std::fs::create_dir_all(&alg).unwrap();
+    let runs = [
+        "call,true_return,best_so_far,alpha,optimal_a,optimal_b\n1,-5,-5,,0,0\n2,10,10,,1,0\n3,2,10,,0,0\n",
+        "call,true_return,best_so_far,alpha,optimal_a,optimal_b\n1,-5,-5,,0,0\n2,2,2,,0,0\n3,10,10,,1,0\n",
+    ];
+    for (k, csv) in runs.iter().enumerate() {
+        std::fs::write(alg.join(format!("run-{k:03}.csv")), csv).unwrap();
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
+        .arg("plot")
+        .arg(d)
+        .arg("-o")
+        .arg(d.join("curves.svg"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = std::fs::read_to_string(d.join("summary.csv")).unwrap();
+    let row = summary.lines().find(|l| l.starts_with("novelty,")).unwrap();
+    // First A-optimal calls 2 and 3: mean 2.5, sd 0.707.
+    assert!(row.starts_with("novelty,2,2,2.500,0.707"), "{row}");
+}

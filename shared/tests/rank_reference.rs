@@ -18,7 +18,8 @@ use proptest::prelude::*;
 use std::cmp::Ordering;
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::rank::{
-    effective_c, fit, objective, svmlight, CConvention, RankModel, RankParams, RankProblem,
+    effective_c, fit, fit_within_limit, objective, svmlight, CConvention, Fitted, RankModel,
+    RankParams, RankProblem,
 };
 use swarm_ppl_shared::ErrorKind;
 
@@ -535,5 +536,47 @@ fn near_duplicate_policies_in_an_archive_converge() {
         let params = params(CConvention::Sum, c);
         let model = fit(&problem, &params, None).unwrap();
         assert_certified(&problem, &model, c);
+    }
+}
+
+/// Out of passes: `fit` says so, `fit_within_limit` hands back the last
+/// iterate, dual feasible and finite, with the gap it reached.
+#[test]
+fn pass_limit_is_an_error_for_fit_and_a_best_effort_model_within_limit() {
+    let mut problem = RankProblem::new();
+    let returns: [f64; 4] = [0.3, 1.7, 0.9, 1.1];
+    let points = [
+        [0.1, 0.7, 0.3],
+        [0.9, 0.2, 0.4],
+        [0.35, 0.65, 0.15],
+        [0.2, 0.3, 0.8],
+    ];
+    for (i, p) in points.iter().enumerate() {
+        problem.push_ranked(Mu::from_dense(p), |k| returns[i].total_cmp(&returns[k]));
+    }
+    let params = RankParams {
+        max_passes: 1,
+        ..RankParams::default()
+    };
+    let e = fit(&problem, &params, None).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Numeric);
+    assert!(e.to_string().contains("1 passes"), "{e}");
+    let best = fit(&problem, &RankParams::default(), None).unwrap();
+    match fit_within_limit(&problem, &params, None).unwrap() {
+        Fitted::PassLimit { model, error } => {
+            assert_eq!(error.kind(), ErrorKind::Numeric);
+            assert_eq!(model.iterations, 1);
+            assert!(model.w.iter().all(|x| x.is_finite()));
+            assert!(model
+                .alpha
+                .iter()
+                .all(|&a| (0.0..=model.c_effective).contains(&a)));
+            assert!(model.gap > 0.0 && model.objective >= best.objective);
+        }
+        Fitted::Converged(m) => panic!("converged in one pass, gap {}", m.gap),
+    }
+    match fit_within_limit(&problem, &RankParams::default(), None).unwrap() {
+        Fitted::Converged(m) => assert_eq!(m.w, best.w),
+        Fitted::PassLimit { error, .. } => panic!("{error}"),
     }
 }

@@ -46,6 +46,7 @@ fn params(c: f64, convention: CConvention) -> RankParams {
         c,
         convention,
         tolerance: MIN_TOLERANCE,
+        ..RankParams::default()
     }
 }
 

@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 /// Arguments of `plot`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct PlotArgs {
-    /// A sweep's output directory (ALG/run-XXX/calls.csv inside).
+    /// A sweep's output directory (ALG/run-XXX/calls.csv inside, or the
+    /// 2-D RiverSwim experiment's ALG/run-XXX.csv).
     pub dir: PathBuf,
     /// The picture to write (.svg or .png).
     #[arg(short = 'o', long = "output")]
@@ -39,12 +40,23 @@ pub fn read_sweep(dir: &Path) -> Result<BTreeMap<String, Vec<Trace>>> {
             continue;
         }
         let name = alg.file_name().to_string_lossy().to_string();
+        // A robot run is a directory run-XXX/ with calls.csv and
+        // summary.json; a 2-D RiverSwim run is one file run-XXX.csv.
         let mut runs: Vec<PathBuf> = std::fs::read_dir(alg.path())?
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.join("summary.json").is_file())
+            .filter(|p| p.join("summary.json").is_file() || is_riverswim_run(p))
             .collect();
         runs.sort();
-        let traces: Vec<Trace> = runs.iter().map(|r| read_run(r)).collect::<Result<_>>()?;
+        let traces: Vec<Trace> = runs
+            .iter()
+            .map(|r| {
+                if r.is_dir() {
+                    read_run(r)
+                } else {
+                    read_calls(r)
+                }
+            })
+            .collect::<Result<_>>()?;
         if !traces.is_empty() {
             out.insert(name, traces);
         }
@@ -58,8 +70,22 @@ pub fn read_sweep(dir: &Path) -> Result<BTreeMap<String, Vec<Trace>>> {
     Ok(out)
 }
 
+fn is_riverswim_run(path: &Path) -> bool {
+    let name = path.file_name().map(|n| n.to_string_lossy().to_string());
+    path.is_file() && name.is_some_and(|n| n.starts_with("run-") && n.ends_with(".csv"))
+}
+
 fn read_run(dir: &Path) -> Result<Trace> {
-    let path = dir.join("calls.csv");
+    let mut trace = read_calls(&dir.join("calls.csv"))?;
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json"))?)?;
+    trace.calls_to_goal = summary["expert_calls_to_goal"].as_u64().map(|c| c as usize);
+    Ok(trace)
+}
+
+/// One calls file. Where it has an `optimal_a` column (2-D RiverSwim), the
+/// goal is the first A-optimal call (docs/RESULTS.md's definition A).
+fn read_calls(path: &Path) -> Result<Trace> {
     let mut reader =
         csv::Reader::from_path(&path).with_context(|| format!("reading {}", path.display()))?;
     let headers = reader.headers()?.clone();
@@ -70,6 +96,7 @@ fn read_run(dir: &Path) -> Result<Trace> {
             .with_context(|| format!("{}: no column {name}", path.display()))
     };
     let (best_col, alpha_col) = (col("best_so_far")?, col("alpha")?);
+    let optimal_col = headers.iter().position(|h| h == "optimal_a");
     let mut trace = Trace::default();
     for (line, row) in reader.records().enumerate() {
         let row = row.with_context(|| format!("{}: row {}", path.display(), line + 2))?;
@@ -83,10 +110,12 @@ fn read_run(dir: &Path) -> Result<Trace> {
         };
         trace.best.push(num(best_col)?);
         trace.alpha.push(num(alpha_col)?);
+        if let Some(c) = optimal_col {
+            if trace.calls_to_goal.is_none() && num(c)? > 0.0 {
+                trace.calls_to_goal = Some(line + 1);
+            }
+        }
     }
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("summary.json"))?)?;
-    trace.calls_to_goal = summary["expert_calls_to_goal"].as_u64().map(|c| c as usize);
     Ok(trace)
 }
 

@@ -150,6 +150,7 @@ pub fn run(args: &RankFitArgs) -> Result<(FitReport, RankModel)> {
         c: args.c,
         convention: args.c_convention.into(),
         tolerance: args.tolerance,
+        ..RankParams::default()
     };
     let start = Instant::now();
     let model = rank::fit(&problem, &params, None)?;

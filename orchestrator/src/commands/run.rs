@@ -181,6 +181,15 @@ fn drive<A: Agents>(
                 pairs = r.pairs,
                 "expert call"
             );
+            if r.fit_at_pass_limit {
+                tracing::warn!(
+                    call = r.call,
+                    pairs = r.pairs,
+                    objective = r.fit_objective,
+                    "RankSVM refit ran out of passes before its gap certificate; \
+                     going on with its last iterate (counted in summary.json)"
+                );
+            }
             if let Some(calls) = &req.calls {
                 calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             }
@@ -221,6 +230,11 @@ fn drive<A: Agents>(
         robot_steps: last.map_or(0, |r| r.robot_steps),
         robot_steps_per_second: last.map_or(0.0, |r| r.robot_steps as f64) / wall.max(1e-9),
         wall_seconds: wall,
+        rank_fits_at_pass_limit: result
+            .records
+            .iter()
+            .filter(|r| r.fit_at_pass_limit)
+            .count(),
     };
     files.finish(&summary)?;
     tracing::info!(

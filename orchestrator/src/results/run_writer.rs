@@ -29,6 +29,9 @@ pub struct RunSummary {
     pub robot_steps_per_second: f64,
     /// Wall time of the run.
     pub wall_seconds: f64,
+    /// Expert calls whose RankSVM refit ran out of passes (J_t is then the
+    /// solver's last iterate; see the warnings in the log).
+    pub rank_fits_at_pass_limit: usize,
 }
 
 /// The open files of one run.

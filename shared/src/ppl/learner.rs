@@ -12,7 +12,7 @@ use crate::demonstrator::{Demonstration, Demonstrator};
 use crate::es::Es;
 use crate::expert::Expert;
 use crate::policy::random_theta;
-use crate::rank::{fit, RankModel, RankParams, RankProblem};
+use crate::rank::{fit_within_limit, Fitted, RankModel, RankParams, RankProblem};
 use crate::rng::{argmax_ties, stream, Rng, Role};
 use crate::Result;
 use serde::{Deserialize, Serialize};
@@ -54,6 +54,11 @@ pub struct CallRecord {
     pub fit_objective: Option<f64>,
     /// Pairs in (P) after the refit.
     pub pairs: usize,
+    /// The refit ran out of passes ([`crate::rank::MAX_EPOCHS`]) before its
+    /// gap certificate: J_t is the solver's last iterate (see
+    /// [`crate::rank::fit_within_limit`]). Happens when features are badly
+    /// scaled, e.g. PPL_param once the ES has grown θ by many orders.
+    pub fit_at_pass_limit: bool,
     /// Seconds since the run began (not deterministic: kept out of the
     /// deterministic trace by writers).
     pub wall_seconds: f64,
@@ -337,6 +342,7 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         let mu = self.demo.archive(d.id)?;
         let item = archived(self.calls() + 1, theta, d, mu);
         let (mut fit_objective, mut fit_seconds) = (None, 0.0);
+        let mut fit_at_pass_limit = false;
         if self.uses_alpha() {
             let t0 = Instant::now();
             let feature = if self.learns_on_theta() {
@@ -350,7 +356,13 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
                 convention: self.spec.params.c_convention,
                 ..RankParams::default()
             };
-            let model = fit(&self.problem, &params, self.model.as_ref())?;
+            let model = match fit_within_limit(&self.problem, &params, self.model.as_ref())? {
+                Fitted::Converged(model) => model,
+                Fitted::PassLimit { model, .. } => {
+                    fit_at_pass_limit = true;
+                    model
+                }
+            };
             fit_objective = Some(model.objective);
             if !self.learns_on_theta() {
                 self.demo
@@ -372,6 +384,7 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
             robot_steps: self.demo.robot_steps(),
             fit_objective,
             pairs: self.problem.pairs.len(),
+            fit_at_pass_limit,
             wall_seconds: self.started.elapsed().as_secs_f64(),
             fit_seconds,
         };

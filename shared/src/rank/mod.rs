@@ -34,7 +34,7 @@ pub mod svmlight;
 
 pub use crate::ppl::CConvention;
 pub use problem::RankProblem;
-pub use solver::{fit, MAX_EPOCHS};
+pub use solver::{fit, fit_within_limit, Fitted, MAX_EPOCHS};
 
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -60,6 +60,14 @@ pub struct RankParams {
     pub convention: CConvention,
     /// Relative duality gap at which [`fit`] stops (see [`DEFAULT_TOLERANCE`]).
     pub tolerance: f64,
+    /// Most passes of coordinate descent before [`fit`] gives up
+    /// ([`MAX_EPOCHS`] by default).
+    #[serde(default = "default_max_passes")]
+    pub max_passes: usize,
+}
+
+fn default_max_passes() -> usize {
+    MAX_EPOCHS
 }
 
 impl Default for RankParams {
@@ -69,6 +77,7 @@ impl Default for RankParams {
             c: DEFAULT_C,
             convention: CConvention::Svmrank,
             tolerance: DEFAULT_TOLERANCE,
+            max_passes: MAX_EPOCHS,
         }
     }
 }
@@ -91,6 +100,10 @@ impl RankParams {
             .with_hint(format!(
                 "the default, {DEFAULT_TOLERANCE:e}, certifies the objective to 9 digits"
             )));
+        }
+        if self.max_passes == 0 {
+            return Err(Error::input("max_passes = 0: no pass could run")
+                .with_hint(format!("the default is {MAX_EPOCHS}")));
         }
         Ok(())
     }

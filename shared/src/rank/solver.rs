@@ -59,25 +59,61 @@ const MAX_INNER_PASSES: usize = 16;
 ///
 /// Errors: [`ErrorKind::Input`] for an invalid problem or parameters,
 /// [`ErrorKind::Numeric`] if the gap is still too large after
-/// [`MAX_EPOCHS`] passes.
+/// [`RankParams::max_passes`] passes.
 pub fn fit(
     problem: &RankProblem,
     params: &RankParams,
     warm: Option<&RankModel>,
 ) -> Result<RankModel> {
+    match fit_within_limit(problem, params, warm)? {
+        Fitted::Converged(model) => Ok(model),
+        Fitted::PassLimit { error, .. } => Err(error),
+    }
+}
+
+/// What [`fit_within_limit`] ends with.
+#[derive(Debug)]
+pub enum Fitted {
+    /// The gap is within the tolerance.
+    Converged(RankModel),
+    /// [`RankParams::max_passes`] ran out first: the last iterate (dual
+    /// feasible; its `gap` says how far from optimal it may be) and the
+    /// error [`fit`] would return.
+    PassLimit {
+        /// The last iterate.
+        model: RankModel,
+        /// The [`ErrorKind::Numeric`] error naming the gap reached.
+        error: Error,
+    },
+}
+
+/// [`fit`], but when the pass limit is reached the last iterate is handed
+/// back with the error instead of being dropped — for a caller (the PPL
+/// loop) that would rather go on with a best-effort J_t and record it than
+/// lose a run. Input errors are still errors.
+pub fn fit_within_limit(
+    problem: &RankProblem,
+    params: &RankParams,
+    warm: Option<&RankModel>,
+) -> Result<Fitted> {
     params.validate()?;
     problem.validate()?;
     let c = effective_c(params, problem);
     let mut dcd = Dcd::new(problem, c, warm);
-    let epochs = dcd.run(params.tolerance)?;
+    let (epochs, converged) = dcd.run(params.tolerance, params.max_passes);
+    let error = (!converged).then(|| dcd.not_converged(params.tolerance, epochs));
     let cert = dcd.certificate;
-    Ok(RankModel {
+    let model = RankModel {
         w: dcd.w,
         objective: cert.primal,
         iterations: epochs,
         alpha: dcd.alpha,
         c_effective: c,
         gap: cert.gap(),
+    };
+    Ok(match error {
+        None => Fitted::Converged(model),
+        Some(error) => Fitted::PassLimit { model, error },
     })
 }
 
@@ -151,22 +187,23 @@ impl<'a> Dcd<'a> {
         dcd
     }
 
-    /// Passes until the gap is within `tolerance`; returns their number.
-    fn run(&mut self, tolerance: f64) -> Result<usize> {
+    /// Passes until the gap is within `tolerance` or `max_passes` have
+    /// run; returns their number and whether the gap was reached.
+    fn run(&mut self, tolerance: f64, max_passes: usize) -> (usize, bool) {
         let mut rng = Rng::seed_from_u64(PERMUTATION_SEED);
         let mut epochs = 0;
         let mut next_polish = polish::BELOW;
         // The gap when it last dropped tenfold, and certificates since.
         let (mut stall_reference, mut stalled_for) = (f64::INFINITY, 0);
         while !self.certificate.within(tolerance) {
-            if epochs == MAX_EPOCHS {
-                return Err(self.not_converged(tolerance, epochs));
+            if epochs >= max_passes {
+                return (epochs, false);
             }
             let mut active = self.working_set();
             // A certificate costs O(pairs), a pass O(|active|·nnz): balance them.
             let inner = ((self.pairs.len() as f64 * INNER_RATIO) / active.len().max(1) as f64)
                 .clamp(1.0, MAX_INNER_PASSES as f64) as usize;
-            for _ in 0..inner.min(MAX_EPOCHS - epochs) {
+            for _ in 0..inner.min(max_passes - epochs) {
                 epochs += 1;
                 active.shuffle(&mut rng);
                 self.pass(&active);
@@ -189,7 +226,7 @@ impl<'a> Dcd<'a> {
                 (stall_reference, stalled_for) = (relative_gap, 0);
             }
         }
-        Ok(epochs)
+        (epochs, true)
     }
 
     /// The pairs that can move, from the exact gradients of the last
