@@ -150,7 +150,7 @@ fn agents_parked_mid_episode_are_woken() {
     options.request_timeout = Some(std::time::Duration::from_secs(10));
     let mut procs = ProcessAgents::spawn(w.robots, w.agent_config(), w.lanes, options).unwrap();
     let mut hook = |_: usize, step: u32| {
-        if step % 5 == 0 {
+        if step.is_multiple_of(5) {
             std::thread::sleep(std::time::Duration::from_millis(3));
         }
     };

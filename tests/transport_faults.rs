@@ -26,8 +26,9 @@ fn workload() -> Workload {
 }
 
 /// Kill agent `victim` with SIGKILL before step `step` of batch `batch`;
-/// the run must match the undisturbed one.
-fn kill_and_compare(victim: usize, batch: usize, step: u32) {
+/// the run must match the undisturbed one, after replaying `replayed`
+/// journal entries (the work since the last checkpoint).
+fn kill_and_compare(victim: usize, batch: usize, step: u32, replayed: usize) {
     let w = workload();
     let mut local = LocalAgents::new(w.robots, w.agent_config());
     let expected = run_workload(&mut local, &w, &mut |_, _| {}).unwrap();
@@ -63,6 +64,7 @@ fn kill_and_compare(victim: usize, batch: usize, step: u32) {
     let r = &restarts[0];
     assert_eq!((r.agent, r.old_pid), (victim, pid));
     assert_ne!(r.new_pid, pid);
+    assert_eq!(r.replayed, replayed, "{r:?}");
     assert_eq!(procs.pids()[victim], r.new_pid);
     let detected = r.detected_at.duration_since(killed_at.unwrap());
     assert!(detected < DETECTION_DEADLINE, "detected after {detected:?}");
@@ -78,13 +80,16 @@ fn kill_and_compare(victim: usize, batch: usize, step: u32) {
 
 #[test]
 fn an_agent_killed_mid_episode_is_restored_and_replayed() {
-    // Batch 1: restored from the checkpoint of batch 0, then replayed.
-    kill_and_compare(1, 1, 17);
+    // Batch 1: restored from the checkpoint taken after batch 0 (while its
+    // candidates were still pending; it became the base when they were
+    // discarded), then replayed: discard, begin, 17 steps.
+    kill_and_compare(1, 1, 17, 1 + 1 + 17);
 }
 
 #[test]
 fn an_agent_killed_before_any_checkpoint_is_replayed_from_scratch() {
-    kill_and_compare(0, 0, 5);
+    // Begin and 5 steps.
+    kill_and_compare(0, 0, 5, 1 + 5);
 }
 
 #[test]

@@ -241,7 +241,6 @@ fn csv_bytes(record: &RunRecord) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::Path;
     use clap::Parser;
     use std::path::Path;
 

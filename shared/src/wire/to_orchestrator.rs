@@ -40,9 +40,6 @@ impl From<FailureKind> for ErrorKind {
 
 /// A message from an agent: a reply to a request, or a note it sends on
 /// its own (`Register`, `Parked`, `Heartbeat`).
-// `Snapshot` is far larger than the rest; it is sent once per expert call
-// and decoded straight from bytes, so boxing it would buy nothing.
-#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum ToOrchestrator {
     /// First message of a new agent process. Kept first and with fixed
