@@ -278,8 +278,8 @@ mod tests {
     /// counts, lanes and steps from `BENCH_ROBOTS` (e.g. "1,2,8"),
     /// `BENCH_LANES`, `BENCH_STEPS`; `BENCH_WORLD=synthetic` for the fake
     /// world; extra process columns: `BENCH_BUDGETS_US` (yield, then park
-    /// after that budget) and `BENCH_BLOCK_US` (the same, every message
-    /// notified).
+    /// after that budget), `BENCH_BLOCK_US` (the same, every message
+    /// notified) and `BENCH_SPIN_US` (spin that long, then yield).
     #[test]
     #[ignore = "a measurement, not a test"]
     fn print_bench() {
@@ -313,6 +313,15 @@ mod tests {
             p.busy_budget = std::time::Duration::from_micros(us);
             p.always_notify = true;
             extra.push((format!("process_yield_then_block_{us}us"), p));
+        }
+        for us in env("BENCH_SPIN_US", "")
+            .split(',')
+            .filter(|s| !s.trim().is_empty())
+            .map(|s| s.trim().parse::<u64>().expect("BENCH_SPIN_US"))
+        {
+            let mut p = WaitPolicy::adaptive(1, 1);
+            p.spin_before_yield = std::time::Duration::from_micros(us);
+            extra.push((format!("process_spin_{us}us_then_yield"), p));
         }
         let extra: Vec<(&str, WaitPolicy)> = extra.iter().map(|(n, p)| (n.as_str(), *p)).collect();
         let kind = match env("BENCH_WORLD", "physics").as_str() {

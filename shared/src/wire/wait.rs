@@ -64,6 +64,8 @@ pub struct WaitPolicy {
     pub idle_budget: Duration,
     /// Longest single block on the wake-up Event.
     pub park_slice: Duration,
+    /// In [`PollMode::Spin`]: how long to spin before yielding.
+    pub spin_before_yield: Duration,
     /// Follow every message with a notification, because the peer blocks
     /// after a short spin (spin-then-block); otherwise only control
     /// messages and messages to a peer that said it parked are notified.
@@ -90,6 +92,7 @@ impl WaitPolicy {
             busy_budget: DEFAULT_BUSY_BUDGET,
             idle_budget: DEFAULT_IDLE_BUDGET,
             park_slice: DEFAULT_PARK_SLICE,
+            spin_before_yield: SPIN_BEFORE_YIELD,
             always_notify: false,
         }
     }
@@ -102,6 +105,7 @@ impl WaitPolicy {
             busy_budget: spin,
             idle_budget: spin,
             park_slice: DEFAULT_PARK_SLICE,
+            spin_before_yield: spin,
             always_notify: true,
         }
     }
@@ -131,6 +135,7 @@ const YIELD_POLLS_PER_CLOCK: u32 = 4;
 #[derive(Debug, Clone)]
 pub struct Poller {
     spinning: bool,
+    spin_for: Duration,
     budget: Duration,
     start: Option<Instant>,
     polls: u32,
@@ -146,6 +151,7 @@ impl Poller {
         };
         Poller {
             spinning: policy.poll == PollMode::Spin,
+            spin_for: policy.spin_before_yield,
             budget: policy.budget(phase),
             start: None,
             polls: 0,
@@ -153,8 +159,8 @@ impl Poller {
         }
     }
 
-    /// Pause once between two polls: spin (for at most
-    /// [`SPIN_BEFORE_YIELD`]) or yield. Returns false once the budget is
+    /// Pause once between two polls: spin (for at most the policy's
+    /// `spin_before_yield`) or yield. Returns false once the budget is
     /// spent: time to park.
     #[inline]
     pub fn pause(&mut self) -> bool {
@@ -169,7 +175,7 @@ impl Poller {
         }
         let start = *self.start.get_or_insert_with(Instant::now);
         let elapsed = start.elapsed();
-        if self.spinning && elapsed >= SPIN_BEFORE_YIELD {
+        if self.spinning && elapsed >= self.spin_for {
             self.spinning = false;
             self.per_clock = YIELD_POLLS_PER_CLOCK;
         }
