@@ -103,7 +103,7 @@ pub fn bench_transports(robots: &[usize], lanes: usize, steps: u32) -> Value {
 /// [`bench_transports`] plus agent-process columns of other wait policies.
 ///
 /// The transports of one robot count are measured interleaved (one timed
-/// episode of each in turn, [`REPETITIONS`] rounds, medians reported), so a
+/// episode of each in turn, 5 rounds, medians reported), so a
 /// change of the machine's load hits all columns alike; idle agents park.
 pub fn bench_transports_with(
     robots: &[usize],

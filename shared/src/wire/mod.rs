@@ -7,7 +7,7 @@
 //! - **control** messages of variable size ([`to_agent::ToAgent`],
 //!   [`to_orchestrator::ToOrchestrator`]), each wrapped in an [`Envelope`]
 //!   and framed by [`encode_frame`] / [`decode_frame`]: a magic number and
-//!   the [`PROTOCOL_VERSION`] before the [`codec`](crate::codec) bytes, so a
+//!   the [`PROTOCOL_VERSION`] before the [`crate::codec`] bytes, so a
 //!   peer of another version is named as such instead of failing to decode.
 //!
 //! [`serve::AgentServer`] is the agent's side of the protocol, shared by the

@@ -2,7 +2,7 @@
 //!
 //! - **Spawning** ([`ProcessAgents::spawn`]): a fresh iceoryx2 domain per
 //!   run ([`domain`]), every service created here with limits from N
-//!   ([`services`]), one process per agent, each registering with its
+//!   (`services.rs`), one process per agent, each registering with its
 //!   protocol version before it is configured.
 //! - **Lockstep**: one sensor batch per agent per step down, one motor batch
 //!   up, waited for by SPEC §10's policy (spin while busy processes ≤ cores,
