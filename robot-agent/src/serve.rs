@@ -250,6 +250,12 @@ impl Agent<'_> {
             }
         };
         let seq = envelope.seq;
+        let ours =
+            envelope.agent == self.config.agent && envelope.incarnation == self.config.incarnation;
+        if ours && envelope.body == ToAgent::Stop {
+            // Honoured out of sequence too: teardown follows errors.
+            return Ok(Flow::Stop);
+        }
         if let Err(message) = self.check(envelope.agent, envelope.incarnation, seq) {
             self.fail(seq, FailureKind::Protocol, message)?;
             return Ok(Flow::Continue);
