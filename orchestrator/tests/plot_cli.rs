@@ -20,6 +20,22 @@ fn write_run(dir: &Path, best: &[f64], goal: Option<usize>) {
     .unwrap();
 }
 
+/// `swarm-ppl plot DIR -o DIR/NAME`, which must succeed.
+fn plot(d: &Path, name: &str) {
+    let out = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
+        .arg("plot")
+        .arg(d)
+        .arg("-o")
+        .arg(d.join(name))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 #[test]
 fn plot_writes_picture_and_summary() {
     let tmp = tempfile::tempdir().unwrap();
@@ -32,18 +48,7 @@ fn plot_writes_picture_and_summary() {
     );
     write_run(&d.join("ppl-bvr/run-000"), &[1.0, 4.0, 4.0, 4.0], Some(2));
     for name in ["curves.svg", "curves.png"] {
-        let out = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
-            .arg("plot")
-            .arg(d)
-            .arg("-o")
-            .arg(d.join(name))
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        plot(d, name);
         assert!(
             std::fs::metadata(d.join(name)).unwrap().len() > 1000,
             "{name} has content"
@@ -86,18 +91,7 @@ fn plot_reads_riverswim_run_files() {
     for (k, csv) in runs.iter().enumerate() {
         std::fs::write(alg.join(format!("run-{k:03}.csv")), csv).unwrap();
     }
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
-        .arg("plot")
-        .arg(d)
-        .arg("-o")
-        .arg(d.join("curves.svg"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    plot(d, "curves.svg");
     let summary = std::fs::read_to_string(d.join("summary.csv")).unwrap();
     let row = summary.lines().find(|l| l.starts_with("novelty,")).unwrap();
     // First A-optimal calls 2 and 3: mean 2.5, sd 0.707.
