@@ -87,7 +87,7 @@ fn read_run(dir: &Path) -> Result<Trace> {
 /// goal is the first A-optimal call (docs/RESULTS.md's definition A).
 fn read_calls(path: &Path) -> Result<Trace> {
     let mut reader =
-        csv::Reader::from_path(&path).with_context(|| format!("reading {}", path.display()))?;
+        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
     let headers = reader.headers()?.clone();
     let col = |name: &str| {
         headers
