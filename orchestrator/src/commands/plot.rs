@@ -180,7 +180,7 @@ pub fn execute(args: &PlotArgs) -> Result<()> {
 }
 
 /// Check-points k of "return after k calls".
-const REPORT_CALLS: [usize; 4] = [10, 20, 40, 100];
+const REPORT_CALLS: [usize; 6] = [10, 20, 30, 40, 50, 100];
 
 /// `summary.csv`: per algorithm, calls to goal and return after k calls,
 /// and the speed-up vs Expert-Only as the paper computes it — the calls
