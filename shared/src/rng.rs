@@ -47,19 +47,31 @@ pub fn stream(run_seed: u64, role: Role, index: u64) -> Rng {
 }
 
 /// Index of the largest value, ties (within 1e-9·max(1,|max|), SPEC §7)
-/// broken uniformly at random from `rng`. `None` for an empty slice.
+/// broken uniformly at random from `rng`. NaN never wins; `None` for a
+/// slice without a number (empty, or all NaN). An infinite maximum ties
+/// only with equal infinities.
 ///
 /// ```
 /// use swarm_ppl_shared::rng::{argmax_ties, stream, Role};
 /// let mut rng = stream(1, Role::Ties, 0);
 /// assert_eq!(argmax_ties(&[1.0, 3.0, 2.0], &mut rng), Some(1));
+/// assert_eq!(argmax_ties(&[f64::NAN, 2.0, f64::INFINITY], &mut rng), Some(2));
+/// assert_eq!(argmax_ties(&[f64::NAN], &mut rng), None);
 /// ```
 pub fn argmax_ties(values: &[f64], rng: &mut impl rand::Rng) -> Option<usize> {
-    let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if values.is_empty() {
+    let max = values
+        .iter()
+        .copied()
+        .filter(|v| !v.is_nan())
+        .fold(f64::NEG_INFINITY, f64::max);
+    if !values.iter().any(|v| !v.is_nan()) {
         return None;
     }
-    let tol = 1e-9 * max.abs().max(1.0);
+    let tol = if max.is_finite() {
+        1e-9 * max.abs().max(1.0)
+    } else {
+        0.0
+    };
     let tied: Vec<usize> = (0..values.len())
         .filter(|&i| values[i] >= max - tol)
         .collect();

@@ -204,3 +204,31 @@ fn alpha_follows_the_beats_all_rule() {
         // Up exactly when the new policy's true return beats every earlier one by the tie margin.
     }
 }
+
+/// PPL_param's J_t(θ) = ⟨w, θ⟩ is unbounded: its ES grows σ by 1.5 at
+/// every success, θ with it, until F overflows. The run then ends early
+/// and cleanly, keeping every call made; it does not panic.
+#[test]
+fn a_diverging_ppl_param_run_stops_early_and_keeps_its_calls() {
+    let mut demo = Corridor::new();
+    let mut spec = spec(Algorithm::PplParam, 3);
+    spec.params.generations = 300;
+    spec.queries = 30;
+    let mut observer =
+        |_: &CallRecord, _: &swarm_ppl_shared::ppl::Archived| -> Result<()> { Ok(()) };
+    let result = run(&mut demo, &spec, &mut observer).expect("a clean end, not an error");
+    let why = result
+        .stopped_early
+        .expect("θ overflows within 80 × 60 iterations");
+    assert!(why.contains("diverged"), "{why}");
+    assert!(result.records.len() < 30);
+    assert_eq!(result.archive.len(), result.records.len());
+    assert!(result.records.iter().all(|r| r.best_so_far.is_finite()));
+    // The other algorithms' F is bounded: they run to their budget.
+    let mut demo = Corridor::new();
+    let mut bvr = spec.clone();
+    bvr.algorithm = Algorithm::PplBvr;
+    bvr.queries = 20;
+    let result = run(&mut demo, &bvr, &mut observer).unwrap();
+    assert_eq!((result.records.len(), result.stopped_early), (20, None));
+}

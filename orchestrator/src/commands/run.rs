@@ -235,7 +235,15 @@ fn drive<A: Agents>(
             .iter()
             .filter(|r| r.fit_at_pass_limit)
             .count(),
+        stopped_early: result.stopped_early.clone(),
     };
+    if let Some(why) = &result.stopped_early {
+        tracing::warn!(
+            calls = summary.expert_calls,
+            queries = req.queries,
+            "run stopped early, its calls so far are kept: {why}"
+        );
+    }
     files.finish(&summary)?;
     tracing::info!(
         best = summary.final_best_return,

@@ -32,6 +32,9 @@ pub struct RunSummary {
     /// Expert calls whose RankSVM refit ran out of passes (J_t is then the
     /// solver's last iterate; see the warnings in the log).
     pub rank_fits_at_pass_limit: usize,
+    /// Why the run ended before its budget of expert calls (the ES
+    /// diverged), or null when it made them all.
+    pub stopped_early: Option<String>,
 }
 
 /// The open files of one run.

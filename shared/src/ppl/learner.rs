@@ -14,7 +14,7 @@ use crate::expert::Expert;
 use crate::policy::random_theta;
 use crate::rank::{fit_within_limit, Fitted, RankModel, RankParams, RankProblem};
 use crate::rng::{argmax_ties, stream, Rng, Role};
-use crate::Result;
+use crate::{Error, ErrorKind, Result};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -85,6 +85,11 @@ pub struct RunResult {
     pub records: Vec<CallRecord>,
     /// Every shown policy.
     pub archive: Vec<Archived>,
+    /// Why the run ended before its budget of expert calls, if it did: the
+    /// self-training ES diverged (a candidate's F is no longer a finite
+    /// number — PPL_param's J_t(θ) = ⟨w, θ⟩ is unbounded, so its ES grows
+    /// θ until ⟨w, θ⟩ overflows). The calls made so far are all kept.
+    pub stopped_early: Option<String>,
 }
 
 /// What the ES maximises in a phase.
@@ -124,6 +129,8 @@ pub struct Learner<'a, D: Demonstrator> {
     records: Vec<CallRecord>,
     started: Instant,
     observer: &'a mut dyn RunObserver,
+    /// Set when the ES diverged (see [`RunResult::stopped_early`]).
+    diverged: Option<String>,
 }
 
 /// Run `spec` on `demo`, reporting each call to `observer`.
@@ -139,13 +146,19 @@ pub fn run<D: Demonstrator>(
         Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit => {
             learner.initialise()?;
             while learner.calls() < spec.queries {
-                learner.ppl_iteration()?;
+                if let Err(e) = learner.ppl_iteration() {
+                    if learner.diverged.is_none() {
+                        return Err(e);
+                    }
+                    break;
+                }
             }
         }
     }
     Ok(RunResult {
         records: learner.records,
         archive: learner.archive.items().to_vec(),
+        stopped_early: learner.diverged,
     })
 }
 
@@ -163,6 +176,7 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
             rng_init: stream(seed, Role::Init, 0),
             rng_ties: stream(seed, Role::Ties, 0),
             records: Vec::new(),
+            diverged: None,
             started: Instant::now(),
             observer,
             spec,
@@ -315,7 +329,21 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
                 .zip(&demos)
                 .map(|(t, d)| self.fitness(criterion, t, d))
                 .collect();
-            let k = argmax_ties(&values, &mut self.rng_ties).expect("λ ≥ 1");
+            if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
+                let max_theta = thetas[bad].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let why = format!(
+                    "the self-training ES diverged before expert call {}: a candidate's F is {} \
+                     (max |θ| = {max_theta:e}, σ = {:e})",
+                    self.calls() + 1,
+                    values[bad],
+                    es.sigma
+                );
+                self.diverged = Some(why.clone());
+                return Err(Error::new(ErrorKind::Numeric, why).with_hint(
+                    "F = J_t + α·E_t overflowed; under PPL_param J_t(θ) = ⟨w, θ⟩ is unbounded",
+                ));
+            }
+            let k = argmax_ties(&values, &mut self.rng_ties).expect("λ ≥ 1, F finite");
             let best = Held {
                 theta: thetas[k].clone(),
                 demo: Some(demos[k].clone()),
