@@ -26,12 +26,27 @@ pub enum TransportKind {
     Processes,
 }
 
-impl TransportKind {
+/// The agent flags `run` and `sweep` share.
+#[derive(Debug, Clone, clap::Args)]
+pub struct AgentFlags {
+    /// Run the agents in this process (one thread per agent) instead of
+    /// one robot-agent process per robot.
+    #[arg(long)]
+    pub in_process: bool,
+    /// The transport explicitly (overrides --in-process).
+    #[arg(long, value_enum)]
+    pub transport: Option<TransportKind>,
+    /// Robots (swarm scenarios).
+    #[arg(long)]
+    pub robots: Option<usize>,
+}
+
+impl AgentFlags {
     /// What `--transport` and `--in-process` ask for together: an explicit
     /// transport wins; `--in-process` means agent threads; the default is
     /// one process per robot.
-    pub fn from_flags(transport: Option<TransportKind>, in_process: bool) -> TransportKind {
-        match (transport, in_process) {
+    pub fn transport_kind(&self) -> TransportKind {
+        match (self.transport, self.in_process) {
             (Some(t), _) => t,
             (None, true) => TransportKind::Threads,
             (None, false) => TransportKind::Processes,

@@ -1,7 +1,7 @@
 //! `swarm-ppl run TARGET …`: TARGET is a scenario file, or `riverswim2d`.
 
 use super::riverswim::{RiverSwimAlgorithm, RiverSwimOptions, RiverSwimRunArgs};
-use super::run::{load_scenario, parse_algorithm, run_one, run_seed, RunRequest, TransportKind};
+use super::run::{load_scenario, parse_algorithm, run_one, run_seed, AgentFlags, RunRequest};
 use crate::shutdown::Shutdown;
 use anyhow::Result;
 use std::path::PathBuf;
@@ -26,16 +26,9 @@ pub struct RunArgs {
     /// Output directory.
     #[arg(long, default_value = "results/run")]
     pub out: PathBuf,
-    /// Run the agents in this process (one thread per agent) instead of
-    /// one robot-agent process per robot.
-    #[arg(long)]
-    pub in_process: bool,
-    /// The transport explicitly (overrides --in-process).
-    #[arg(long, value_enum)]
-    pub transport: Option<TransportKind>,
-    /// Robots (swarm scenarios).
-    #[arg(long)]
-    pub robots: Option<usize>,
+    /// Where the agents run, and how many robots.
+    #[command(flatten)]
+    pub agents: AgentFlags,
     /// riverswim2d only: the learner's settings.
     #[command(flatten, next_help_heading = "riverswim2d only")]
     pub riverswim: RiverSwimOptions,
@@ -44,20 +37,13 @@ pub struct RunArgs {
 /// Expert calls of a robot run when `--queries` is not given.
 pub const DEFAULT_ROBOT_QUERIES: usize = 40;
 
-impl RunArgs {
-    /// The transport these flags ask for.
-    pub fn transport(&self) -> TransportKind {
-        TransportKind::from_flags(self.transport, self.in_process)
-    }
-}
-
 /// Execute `run`.
 pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
     if args.target == "riverswim2d" {
         return super::riverswim::run(riverswim_args(args)?);
     }
     let algorithm = parse_algorithm(&args.algorithm)?;
-    let loaded = load_scenario(Some(std::path::Path::new(&args.target)), args.robots)?;
+    let loaded = load_scenario(Some(std::path::Path::new(&args.target)), args.agents.robots)?;
     for index in 0..args.runs {
         let dir = if args.runs == 1 {
             args.out.clone()
@@ -70,7 +56,7 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
             seed: run_seed(args.seed, index, args.runs),
             queries: args.queries.unwrap_or(DEFAULT_ROBOT_QUERIES),
             dir,
-            transport: args.transport(),
+            transport: args.agents.transport_kind(),
             calls: None,
         };
         let summary = run_one(&req, shutdown)?;

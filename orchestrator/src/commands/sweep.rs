@@ -10,7 +10,7 @@
 //! can hold algorithms swept with different `--queries`, and a resume with
 //! other parameters is refused (`sweep_manifest.rs`).
 
-use super::run::{load_scenario, parse_algorithm, run_one, run_seed, RunRequest, TransportKind};
+use super::run::{load_scenario, parse_algorithm, run_one, run_seed, AgentFlags, RunRequest};
 use super::sweep_manifest::{check_or_write, Manifest};
 use crate::results::create_dir;
 use crate::shutdown::Shutdown;
@@ -49,15 +49,9 @@ pub struct SweepArgs {
     /// Runs at once (default: the number of online cores).
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// Agents as threads in this process instead of robot-agent processes.
-    #[arg(long)]
-    pub in_process: bool,
-    /// The transport explicitly (overrides --in-process).
-    #[arg(long, value_enum)]
-    pub transport: Option<TransportKind>,
-    /// Robots (swarm scenarios).
-    #[arg(long)]
-    pub robots: Option<usize>,
+    /// Where the agents run, and how many robots.
+    #[command(flatten)]
+    pub agents: AgentFlags,
 }
 
 /// One (algorithm, run) job.
@@ -97,8 +91,8 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         .split(',')
         .map(|s| parse_algorithm(s.trim()))
         .collect::<Result<_>>()?;
-    let loaded = load_scenario(Some(&args.scenario), args.robots)?;
-    let transport = TransportKind::from_flags(args.transport, args.in_process);
+    let loaded = load_scenario(Some(&args.scenario), args.agents.robots)?;
+    let transport = args.agents.transport_kind();
     create_dir(&args.out)?;
     let scenario = serde_json::to_value(&loaded.scenario)?;
     for &algorithm in &algorithms {
