@@ -1,6 +1,6 @@
 //! One lockstep world step (sense, act, apply) in the physics world through
 //! each transport: the single-thread loop, agent threads, agent processes
-//! with SPEC §10's wait policy, and agent processes with spin-then-block.
+//! with DESIGN §10's wait policy, and agent processes with spin-then-block.
 //! Workloads: the maze (1 robot), two-robot (2), swarm of 8 and of 64, all
 //! with 7 lanes; every H steps the batch ends and a new one begins, as in
 //! the learning loop. Throughput is in robot-steps (robots × lanes).

@@ -1,4 +1,4 @@
-//! Speed of the physics world (SPEC §10: budget ≤ 3 µs per robot-step).
+//! Speed of the physics world (DESIGN §10: budget ≤ 3 µs per robot-step).
 //!
 //! - `world/sense+step/*`: the world alone — 8 IR rays per robot, motors
 //!   applied, one rapier step, outcomes updated — driven by a cheap fixed

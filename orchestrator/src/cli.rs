@@ -63,7 +63,7 @@ pub enum ScenarioCommand {
 /// Problems `enumerate` knows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum EnumerableProblem {
-    /// The 2-D RiverSwim (SPEC §7).
+    /// The 2-D RiverSwim (DESIGN §7).
     Riverswim2d,
 }
 

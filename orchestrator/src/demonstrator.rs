@@ -23,7 +23,7 @@ pub struct WorldDemonstrator<A: Agents> {
 
 impl<A: Agents> WorldDemonstrator<A> {
     /// Demonstrate in `world` through `agents`; episode start positions
-    /// derive from `seed` (SPEC §11: one stream per episode).
+    /// derive from `seed` (DESIGN §11: one stream per episode).
     pub fn new(world: World, agents: A, seed: u64) -> Self {
         assert_eq!(world.robots(), agents.count(), "one agent per robot");
         WorldDemonstrator {

@@ -4,7 +4,7 @@
 //!
 //! The three sweeps take turns (one lock) and run one job at a time: on a
 //! 2-core machine, parallel sweeps of busy-waiting agents starve each other
-//! (SPEC §10), and the point here is that every part runs, not speed.
+//! (DESIGN §10), and the point here is that every part runs, not speed.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -1,4 +1,4 @@
-//! IR readings against hand-computed geometry (SPEC §1): rays start at the
+//! IR readings against hand-computed geometry (DESIGN §1): rays start at the
 //! body edge, range 6 cm, r = 1 − d/6.
 
 use orchestrator::world::World;

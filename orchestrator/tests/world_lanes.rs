@@ -1,4 +1,4 @@
-//! Lanes share one rapier world but never interact (SPEC §10).
+//! Lanes share one rapier world but never interact (DESIGN §10).
 
 use orchestrator::world::World;
 use swarm_ppl_shared::policy::{forward, random_theta};

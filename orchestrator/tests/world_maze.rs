@@ -1,4 +1,4 @@
-//! The hard maze (SPEC §9): geometry, oracle bounds, reactive solvability.
+//! The hard maze (DESIGN §9): geometry, oracle bounds, reactive solvability.
 
 use orchestrator::commands::scenario::summary;
 use orchestrator::world::arena::ArenaGeometry;
@@ -8,7 +8,7 @@ use orchestrator::world::wall_follower::WallFollower;
 use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::scenario::{parse, MAZE_TOML};
 
-/// SPEC §9's walls in Lehman & Stanley's units (y down).
+/// DESIGN §9's walls in Lehman & Stanley's units (y down).
 const LS_WALLS: [((f64, f64), (f64, f64)); 7] = [
     ((5.0, 49.0), (57.0, 53.0)),
     ((56.0, 54.0), (56.0, 157.0)),
@@ -19,7 +19,7 @@ const LS_WALLS: [((f64, f64), (f64, f64)); 7] = [
     ((56.0, 55.0), (133.0, 30.0)),
 ];
 
-/// Subtract 5, scale by 253/195, flip y (SPEC §9, scenarios/maze.toml).
+/// Subtract 5, scale by 253/195, flip y (DESIGN §9, scenarios/maze.toml).
 fn map(p: (f64, f64)) -> (f64, f64) {
     let k = 253.0 / 195.0;
     ((p.0 - 5.0) * k, (200.0 - p.1) * k)
@@ -53,7 +53,7 @@ fn maze_toml_is_spec_geometry_mapped() {
 fn narrowest_corridor_is_about_28_cm() {
     let s = parse(MAZE_TOML, "maze.toml").unwrap();
     let gap = ArenaGeometry::new(&s).narrowest_gap().unwrap();
-    // SPEC §9 measured 27.8 cm with a prototype; square wall caps make it a
+    // DESIGN §9 measured 27.8 cm with a prototype; square wall caps make it a
     // little narrower here.
     assert!((26.5..28.5).contains(&gap), "{gap}");
 }
@@ -65,7 +65,7 @@ fn oracle_needs_900_to_1100_steps() {
     let steps = j["oracle_steps"].as_u64().unwrap();
     assert!((900..=1100).contains(&steps), "{steps}");
     let len = j["oracle_path_cm"].as_f64().unwrap();
-    // SPEC §9: ≈ 554 cm to the goal's centre.
+    // DESIGN §9: ≈ 554 cm to the goal's centre.
     assert!((540.0..570.0).contains(&len), "{len}");
     // The path is collision-free for the disc and ends at the goal.
     let oracle = maze_oracle(&s).unwrap();

@@ -1,4 +1,4 @@
-//! Outcomes (SPEC §6) on hand-made trajectories, and the world's outcome
+//! Outcomes (DESIGN §6) on hand-made trajectories, and the world's outcome
 //! against an independent recount along its own trajectories.
 
 use orchestrator::world::reach::ReachTracker;

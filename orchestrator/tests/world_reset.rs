@@ -1,4 +1,4 @@
-//! Episodes depend only on their seeds (SPEC §11): the same seeds give the
+//! Episodes depend only on their seeds (DESIGN §11): the same seeds give the
 //! same starts and the same trajectories, whatever ran before; random starts
 //! are distinct, collision-free and uniform-looking.
 

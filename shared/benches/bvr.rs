@@ -1,4 +1,4 @@
-//! Per-step cost of `StateTable::observe` (SPEC §3's ε-clustering), fast
+//! Per-step cost of `StateTable::observe` (DESIGN §3's ε-clustering), fast
 //! table against the naive reference, at tables of 10, 100 and 1000 states.
 //!
 //! Data: robot-like streams (a disc robot in the maze driven by random
@@ -35,7 +35,7 @@ use swarm_ppl_shared::policy::SENSORS;
 use swarm_ppl_shared::rng::{stream, Role};
 
 const SIZES: [usize; 3] = [10, 100, 1000];
-/// Steps per iteration: one episode of the maze (H = 2000, SPEC §9).
+/// Steps per iteration: one episode of the maze (H = 2000, DESIGN §9).
 const BATCH: usize = 2000;
 
 type X = [f64; DIM];

@@ -1,7 +1,7 @@
-//! RankSVM on PPL-sized problems (SPEC §4): an archive of 100 policies,
+//! RankSVM on PPL-sized problems (DESIGN §4): an archive of 100 policies,
 //! ~1000 sparse BvR dimensions, ~5000 pairs; a cold fit against a fit warm-
 //! started from the 99-policy model, and a whole run of refits (one after
-//! every expert call) cold against warm. Then SPEC §4's upper end: 316
+//! every expert call) cold against warm. Then DESIGN §4's upper end: 316
 //! policies, ~50k pairs.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -13,7 +13,7 @@ use swarm_ppl_shared::rng::{stream, Role};
 
 /// Archived policies.
 const ITEMS: usize = 100;
-/// Archived policies at SPEC §4's upper end (316·315/2 ≈ 50k pairs).
+/// Archived policies at DESIGN §4's upper end (316·315/2 ≈ 50k pairs).
 const LARGE_ITEMS: usize = 316;
 /// States discovered by the end of the run.
 const DIMS: usize = 1000;

@@ -1,4 +1,4 @@
-//! The baselines of the paper (§4.1, SPEC §6) beside PPL_BvR:
+//! The baselines of the paper (§4.1, DESIGN §6) beside PPL_BvR:
 //!
 //! - **PPL_param** and **PPL w/o init** are PPL with another feature space
 //!   or another start; they live in the PPL loop ([`crate::ppl`]) and are

@@ -45,12 +45,12 @@ pub struct Demonstration {
 }
 
 impl Demonstration {
-    /// J = Σ_a J_a (one RankSVM over the concatenated μ's, SPEC §10).
+    /// J = Σ_a J_a (one RankSVM over the concatenated μ's, DESIGN §10).
     pub fn j(&self) -> f64 {
         self.scores.iter().map(|s| s.j).sum()
     }
 
-    /// E = mean_a E_a (SPEC §10).
+    /// E = mean_a E_a (DESIGN §10).
     pub fn e_min(&self) -> f64 {
         mean(self.scores.iter().map(|s| s.e_min))
     }

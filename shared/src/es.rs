@@ -1,11 +1,11 @@
-//! The (1+λ)-ES of the self-training phase (SPEC §5, paper §3.4): isotropic
+//! The (1+λ)-ES of the self-training phase (DESIGN §5, paper §3.4): isotropic
 //! Gaussian mutations θ + σ·N(0, I) of the parent, σ ×1.5 on success and
 //! ×1.5^(−1/4) otherwise.
 
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-/// Parameters of the ES (SPEC §5 defaults).
+/// Parameters of the ES (DESIGN §5 defaults).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EsParams {
@@ -20,9 +20,9 @@ pub struct EsParams {
     pub failure_root: f64,
 }
 
-/// λ = 7 (SPEC §5).
+/// λ = 7 (DESIGN §5).
 pub const DEFAULT_LAMBDA: usize = 7;
-/// σ₀ = 0.3 (SPEC §5).
+/// σ₀ = 0.3 (DESIGN §5).
 pub const DEFAULT_SIGMA0: f64 = 0.3;
 
 impl Default for EsParams {

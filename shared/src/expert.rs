@@ -1,4 +1,4 @@
-//! Scripted, honest experts (SPEC §6, §7) and the true returns they judge by.
+//! Scripted, honest experts (DESIGN §6, §7) and the true returns they judge by.
 //!
 //! An expert sees only the [`Outcome`] of a demonstration: what a person
 //! watching the robot would see (when it reached the goal, how close it came,
@@ -29,7 +29,7 @@ pub enum Outcome {
 }
 
 impl Outcome {
-    /// The true return (SPEC §6): H − arrival if it arrives, else −min
+    /// The true return (DESIGN §6): H − arrival if it arrives, else −min
     /// distance; the tile count for exploration.
     pub fn true_return(&self) -> f64 {
         match *self {

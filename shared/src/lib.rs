@@ -4,7 +4,7 @@
 //! ES, expert, RankSVM) and the robot agents (policy net, BvR, self-assessment).
 //!
 //! It implements *Preference-based Policy Learning* (Akrour, Schoenauer,
-//! Sebag, ECML-PKDD 2011) with the decisions of the project's SPEC where the
+//! Sebag, ECML-PKDD 2011) with the decisions of the project's docs/DESIGN.md where the
 //! paper is vague. One module per concept:
 //!
 //! | module | concept |

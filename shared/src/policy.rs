@@ -1,11 +1,11 @@
-//! The robot policy (SPEC §2): a feed-forward net with 8 IR inputs plus a
+//! The robot policy (DESIGN §2): a feed-forward net with 8 IR inputs plus a
 //! bias, 10 tanh hidden units, and 2 tanh outputs with a bias of their own.
 //!
 //! That is 9·10 + 11·2 = **112 weights**. The paper states Θ = R¹²¹ without a
 //! breakdown; 112 is what the architecture it describes has (documented in
 //! docs/RESULTS.md).
 
-/// IR readings a robot has (SPEC §1).
+/// IR readings a robot has (DESIGN §1).
 pub const SENSORS: usize = 8;
 /// Motor outputs: o₁ (translation) and o₂ (rotation), both in [−1, 1].
 pub const MOTORS: usize = 2;
@@ -14,7 +14,7 @@ pub const HIDDEN: usize = 10;
 /// Number of weights θ of one policy.
 pub const THETA_LEN: usize = (SENSORS + 1) * HIDDEN + (HIDDEN + 1) * MOTORS;
 
-/// Draw a random policy: each weight uniform in [−1, 1] (SPEC §2).
+/// Draw a random policy: each weight uniform in [−1, 1] (DESIGN §2).
 pub fn random_theta(rng: &mut impl rand::Rng) -> Vec<f64> {
     (0..THETA_LEN)
         .map(|_| rng.random_range(-1.0..=1.0))

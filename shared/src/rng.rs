@@ -1,4 +1,4 @@
-//! Seeded random streams (SPEC §11): all randomness comes from ChaCha
+//! Seeded random streams (DESIGN §11): all randomness comes from ChaCha
 //! streams derived from the run seed, one per (run, role, index), so the
 //! numbers do not depend on how work is spread over processes or threads.
 
@@ -46,7 +46,7 @@ pub fn stream(run_seed: u64, role: Role, index: u64) -> Rng {
     Rng::seed_from_u64(derive_seed(run_seed, role, index))
 }
 
-/// Index of the largest value, ties (within 1e-9·max(1,|max|), SPEC §7)
+/// Index of the largest value, ties (within 1e-9·max(1,|max|), DESIGN §7)
 /// broken uniformly at random from `rng`. NaN never wins; `None` for a
 /// slice without a number (empty, or all NaN). An infinite maximum ties
 /// only with equal infinities.

@@ -1,4 +1,4 @@
-//! The TOML scenario schema of the robot tasks (SPEC §1, §6, §9).
+//! The TOML scenario schema of the robot tasks (DESIGN §1, §6, §9).
 //!
 //! A scenario file says what world the robots live in (arena, walls, goal),
 //! what the robots are (radius, speeds, IR rays), how episodes start and end,
@@ -30,42 +30,42 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-/// The hard maze (SPEC §9), as shipped in `scenarios/maze.toml`.
+/// The hard maze (DESIGN §9), as shipped in `scenarios/maze.toml`.
 pub const MAZE_TOML: &str = include_str!("../../scenarios/maze.toml");
-/// Two robots exploring together (SPEC §6), `scenarios/two-robot.toml`.
+/// Two robots exploring together (DESIGN §6), `scenarios/two-robot.toml`.
 pub const TWO_ROBOT_TOML: &str = include_str!("../../scenarios/two-robot.toml");
-/// A swarm of N robots exploring together (SPEC §6), `scenarios/swarm.toml`.
+/// A swarm of N robots exploring together (DESIGN §6), `scenarios/swarm.toml`.
 pub const SWARM_TOML: &str = include_str!("../../scenarios/swarm.toml");
 
-/// Side of the square arena of every robot scenario: 6.4 m² → 253 cm (SPEC §1).
+/// Side of the square arena of every robot scenario: 6.4 m² → 253 cm (DESIGN §1).
 pub const ARENA_SIZE_CM: f64 = 253.0;
-/// Robot radius, e-puck-like (SPEC §1).
+/// Robot radius, e-puck-like (DESIGN §1).
 pub const ROBOT_RADIUS_CM: f64 = 3.5;
-/// IR range: a ray sees obstacles up to this far from the body edge (SPEC §1).
+/// IR range: a ray sees obstacles up to this far from the body edge (DESIGN §1).
 pub const IR_RANGE_CM: f64 = 6.0;
 /// IR ray headings relative to the robot's heading, in degrees, positive to
-/// the left (SPEC §1: ±15°, ±45°, ±90°, ±150°). Ray k of the sensor vector
+/// the left (DESIGN §1: ±15°, ±45°, ±90°, ±150°). Ray k of the sensor vector
 /// is `IR_HEADINGS_DEG[k]`: the e-puck's order, clockwise from front-right.
 pub const IR_HEADINGS_DEG: [f64; SENSORS] = [-15.0, -45.0, -90.0, -150.0, 150.0, 90.0, 45.0, 15.0];
-/// Maximal rotational speed ω_max, rad/step (SPEC §1, configurable).
+/// Maximal rotational speed ω_max, rad/step (DESIGN §1, configurable).
 pub const OMEGA_MAX: f64 = 0.2;
-/// Thickness of line walls (SPEC §9: 2 cm).
+/// Thickness of line walls (DESIGN §9: 2 cm).
 pub const WALL_THICKNESS_CM: f64 = 2.0;
-/// Radius of the maze's goal disc ("green zone", SPEC §9).
+/// Radius of the maze's goal disc ("green zone", DESIGN §9).
 pub const GOAL_RADIUS_CM: f64 = 15.0;
-/// Side of the exploration tiles (SPEC §6: 25×25 cm).
+/// Side of the exploration tiles (DESIGN §6: 25×25 cm).
 pub const TILE_SIZE_CM: f64 = 25.0;
-/// Two robots are "together" when their centres are closer than this (SPEC §6).
+/// Two robots are "together" when their centres are closer than this (DESIGN §6).
 pub const PROXIMITY_CM: f64 = 100.0;
-/// Episodes run side by side in one world: λ = 7 (SPEC §5, §10).
+/// Episodes run side by side in one world: λ = 7 (DESIGN §5, §10).
 pub const DEFAULT_LANES: usize = 7;
 /// Lanes one world can hold: one collision-group bit per lane.
 pub const MAX_LANES: usize = 32;
 /// Largest swarm a scenario may ask for.
 pub const MAX_SWARM: usize = 64;
-/// ES iterations per self-training phase in the maze (SPEC §5).
+/// ES iterations per self-training phase in the maze (DESIGN §5).
 pub const MAZE_GENERATIONS: usize = 10;
-/// ES iterations per self-training phase for two-robot and swarm (SPEC §5).
+/// ES iterations per self-training phase for two-robot and swarm (DESIGN §5).
 pub const EXPLORE_GENERATIONS: usize = 5;
 /// Largest v_max accepted, cm/step: a robot must not move farther in one step
 /// than the physics' contact prediction distance (2 cm, see the world docs),
@@ -78,11 +78,11 @@ pub const START_CLEARANCE_CM: f64 = 1.0;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Task {
-    /// One robot, reach the goal (SPEC §6, §9).
+    /// One robot, reach the goal (DESIGN §6, §9).
     Maze,
-    /// Two robots, explore tiles while staying together (SPEC §6).
+    /// Two robots, explore tiles while staying together (DESIGN §6).
     TwoRobot,
-    /// N robots, explore tiles while staying near another robot (SPEC §6).
+    /// N robots, explore tiles while staying near another robot (DESIGN §6).
     Swarm,
 }
 
@@ -96,7 +96,7 @@ impl Task {
         }
     }
 
-    /// n_g of the task (SPEC §5): maze 10, two-robot and swarm 5.
+    /// n_g of the task (DESIGN §5): maze 10, two-robot and swarm 5.
     pub fn default_generations(self) -> usize {
         match self {
             Task::Maze => MAZE_GENERATIONS,
@@ -157,10 +157,10 @@ fn default_lanes() -> usize {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Arena {
-    /// Side of the square, cm (SPEC §1: 253).
+    /// Side of the square, cm (DESIGN §1: 253).
     #[serde(default = "default_arena_size")]
     pub size: f64,
-    /// Thickness of line walls that do not set their own, cm (SPEC §9: 2).
+    /// Thickness of line walls that do not set their own, cm (DESIGN §9: 2).
     #[serde(default = "default_wall_thickness")]
     pub wall_thickness: f64,
     /// Line walls: a rectangle of the given thickness centred on the
@@ -204,17 +204,17 @@ pub struct BoxWall {
     pub max: [f64; 2],
 }
 
-/// The robot: an e-puck-like disc with differential drive (SPEC §1).
+/// The robot: an e-puck-like disc with differential drive (DESIGN §1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotSpec {
-    /// Radius, cm (SPEC §1: 3.5).
+    /// Radius, cm (DESIGN §1: 3.5).
     #[serde(default = "default_radius")]
     pub radius: f64,
-    /// Translational speed at o₁ = 1, cm/step (SPEC §1: chosen so the
+    /// Translational speed at o₁ = 1, cm/step (DESIGN §1: chosen so the
     /// maze's oracle needs 900–1100 steps).
     pub v_max: f64,
-    /// Rotational speed at o₂ = 1, rad/step (SPEC §1: 0.2).
+    /// Rotational speed at o₂ = 1, rad/step (DESIGN §1: 0.2).
     #[serde(default = "default_omega_max")]
     pub omega_max: f64,
     /// The IR sensors.
@@ -230,11 +230,11 @@ fn default_omega_max() -> f64 {
     OMEGA_MAX
 }
 
-/// The 8 IR rays (SPEC §1).
+/// The 8 IR rays (DESIGN §1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IrSpec {
-    /// Range from the body edge, cm (SPEC §1: 6).
+    /// Range from the body edge, cm (DESIGN §1: 6).
     pub range: f64,
     /// Ray headings relative to the robot's heading, degrees, positive to
     /// the left; ray k of the sensor vector is `headings_deg[k]`.
@@ -250,13 +250,13 @@ impl Default for IrSpec {
     }
 }
 
-/// The maze's goal disc (SPEC §9).
+/// The maze's goal disc (DESIGN §9).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Goal {
     /// Centre (x, y), cm.
     pub center: [f64; 2],
-    /// Radius, cm (SPEC §9: 15). Reached when the robot's centre is inside.
+    /// Radius, cm (DESIGN §9: 15). Reached when the robot's centre is inside.
     #[serde(default = "default_goal_radius")]
     pub radius: f64,
 }
@@ -272,7 +272,7 @@ pub enum StartMode {
     /// Always the same poses (`starts.poses`); the episode seed is unused.
     Fixed,
     /// Distinct uniform random collision-free positions and uniform
-    /// headings, drawn from the episode's seed (SPEC §6).
+    /// headings, drawn from the episode's seed (DESIGN §6).
     Random,
 }
 
@@ -294,15 +294,15 @@ fn default_clearance() -> f64 {
     START_CLEARANCE_CM
 }
 
-/// The exploration tiles and the proximity rule (SPEC §6).
+/// The exploration tiles and the proximity rule (DESIGN §6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Tiles {
-    /// Side of a square tile, cm (SPEC §6: 25). Tiles are aligned on (0, 0);
+    /// Side of a square tile, cm (DESIGN §6: 25). Tiles are aligned on (0, 0);
     /// the last row and column are cut by the arena's edge.
     pub size: f64,
     /// A tile counts only when the robot entering it is closer than this to
-    /// another robot, cm (SPEC §6: 100).
+    /// another robot, cm (DESIGN §6: 100).
     pub proximity: f64,
 }
 
@@ -602,7 +602,7 @@ impl RobotScenario {
                 if self.task == Task::Maze {
                     return Err(field_err(
                         "starts.mode",
-                        "\"random\" in a maze: accepted \"fixed\" (SPEC §9 fixes the start)",
+                        "\"random\" in a maze: accepted \"fixed\" (DESIGN §9 fixes the start)",
                     ));
                 }
                 if !s.poses.is_empty() {

@@ -1,4 +1,4 @@
-//! The fast `StateTable` against the naive reference of SPEC §3
+//! The fast `StateTable` against the naive reference of DESIGN §3
 //! (`bvr_support/naive.rs`): same states in the same order, same μ's, on
 //! random streams of every shape the index has a special path for —
 //! interleaved lanes sharing one table (as `AgentCore` runs them), repeated

@@ -1,4 +1,4 @@
-//! The RankSVM solver against independent oracles (SPEC §4): objectives
+//! The RankSVM solver against independent oracles (DESIGN §4): objectives
 //! agree to 1e-6 relative under every C convention.
 //!
 //! Two references, both dense and slow, sharing no code with the solver:
@@ -309,7 +309,7 @@ fn effective_c_follows_the_conventions() {
         1.5
     );
     assert_eq!(effective_c(&params(CConvention::Dlib, 3.0), &problem), 0.75);
-    // PPL's archive is one ranking: svmrank equals sum there (SPEC §4).
+    // PPL's archive is one ranking: svmrank equals sum there (DESIGN §4).
     let single = RankProblem::new();
     assert_eq!(
         effective_c(&params(CConvention::Svmrank, 3.0), &single),

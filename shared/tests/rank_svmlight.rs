@@ -1,4 +1,4 @@
-//! SVM^rank's file format (SPEC §4): parsing, the errors a malformed line
+//! SVM^rank's file format (DESIGN §4): parsing, the errors a malformed line
 //! gives, and write → read round trips.
 
 use proptest::prelude::*;

@@ -1,6 +1,6 @@
-//! The 2-D RiverSwim's enumeration and BvR (SPEC §7), checked against
+//! The 2-D RiverSwim's enumeration and BvR (DESIGN §7), checked against
 //! independent computations: brute force over policies for short horizons,
-//! SPEC §3's ε-clustering, and [`bvr::delta`].
+//! DESIGN §3's ε-clustering, and [`bvr::delta`].
 
 use std::collections::HashSet;
 use swarm_ppl_shared::bvr::{delta, StateTable};
@@ -90,7 +90,7 @@ fn random_policies_are_in_the_space_with_their_outcomes() {
     }
 }
 
-/// SPEC §3's clustering with ε = 0.45 on a fresh table, which numbers the
+/// DESIGN §3's clustering with ε = 0.45 on a fresh table, which numbers the
 /// states in the order it meets them, gives the canonical μ up to that
 /// numbering; a table seeded in the canonical order never grows.
 #[test]

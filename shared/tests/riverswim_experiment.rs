@@ -1,4 +1,4 @@
-//! The enumerative optimisation of the 2-D RiverSwim (SPEC §7): each call's
+//! The enumerative optimisation of the 2-D RiverSwim (DESIGN §7): each call's
 //! pick re-derived by brute force from the bvr and rank functions.
 
 use swarm_ppl_shared::bvr::{delta, novelty_min, Mu};
@@ -22,7 +22,7 @@ fn config(algorithm: Algorithm, queries: usize) -> RunConfig {
     }
 }
 
-/// Whether `value` is the max of `values` within SPEC §7's tie tolerance.
+/// Whether `value` is the max of `values` within DESIGN §7's tie tolerance.
 fn is_argmax(value: f64, values: impl Iterator<Item = f64>) -> bool {
     let max = values.fold(f64::NEG_INFINITY, f64::max);
     value >= max - 1e-9 * max.abs().max(1.0)

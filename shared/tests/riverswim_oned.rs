@@ -1,4 +1,4 @@
-//! The 1-D RiverSwim (paper §3.6, SPEC §8): the RankSVM on random archives
+//! The 1-D RiverSwim (paper §3.6, DESIGN §8): the RankSVM on random archives
 //! against Prop. 1's closed form, and E_t = −1 on archived policies.
 
 use rand::Rng;
@@ -12,7 +12,7 @@ use swarm_ppl_shared::riverswim::oned::{
 };
 use swarm_ppl_shared::rng::{stream, Role};
 
-/// Agreement required by SPEC §8.
+/// Agreement required by DESIGN §8.
 const TOL: f64 = 1e-9;
 
 /// A random policy of `n` states, biased to the right so that levels

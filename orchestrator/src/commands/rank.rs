@@ -1,4 +1,4 @@
-//! `swarm-ppl rank fit`: solve problem (P) (SPEC §4) on an SVM^rank
+//! `swarm-ppl rank fit`: solve problem (P) (DESIGN §4) on an SVM^rank
 //! training file, so the RankSVM can be cross-checked against other
 //! rankers on the same data.
 //!
@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use swarm_ppl_shared::rank::{self, svmlight, CConvention, RankModel, RankParams};
 
-/// How C is scaled, as the command line spells it (SPEC §4).
+/// How C is scaled, as the command line spells it (DESIGN §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum CConventionArg {
     /// SVM^rank's `-c`: C divided by the number of rankings (qids).
@@ -51,7 +51,7 @@ impl CConventionArg {
 pub struct RankFitArgs {
     /// Training file in SVM^rank's format (`<target> qid:<q> <f>:<v> ... # info`).
     pub train: PathBuf,
-    /// C of problem (P), before the convention scales it (SPEC §4: 1).
+    /// C of problem (P), before the convention scales it (DESIGN §4: 1).
     #[arg(long, default_value_t = rank::DEFAULT_C)]
     pub c: f64,
     /// How C is scaled: svmrank (C / rankings), sum (C as is), dlib (C / pairs).

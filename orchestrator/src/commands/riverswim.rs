@@ -1,5 +1,5 @@
 //! `swarm-ppl enumerate riverswim2d` and `swarm-ppl run riverswim2d`: the
-//! 2-D RiverSwim solved in-process (SPEC §7).
+//! 2-D RiverSwim solved in-process (DESIGN §7).
 //!
 //! Wiring in main.rs: `enumerate riverswim2d` takes [`EnumerateArgs`] and
 //! calls [`enumerate`]; `run riverswim2d` takes [`RiverSwimRunArgs`] and
@@ -30,7 +30,7 @@ use swarm_ppl_shared::riverswim::grid::HORIZON;
 /// `swarm-ppl enumerate riverswim2d`: count the distinct BvRs.
 #[derive(Debug, Clone, Args)]
 pub struct EnumerateArgs {
-    /// Horizon H (SPEC §7: 16).
+    /// Horizon H (DESIGN §7: 16).
     #[arg(long, default_value_t = HORIZON)]
     pub horizon: usize,
 }
@@ -56,7 +56,7 @@ impl From<RiverSwimAlgorithm> for Algorithm {
     }
 }
 
-/// When α grows (SPEC §7).
+/// When α grows (DESIGN §7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum AlphaRuleArg {
     /// The new policy beats every archived one (paper's text).
@@ -65,7 +65,7 @@ pub enum AlphaRuleArg {
     BeatsPrevious,
 }
 
-/// How C of problem (P) is scaled (SPEC §4).
+/// How C of problem (P) is scaled (DESIGN §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum CConventionArg {
     /// SVM^rank's: C / number of rankings (one here, so = sum).
@@ -112,7 +112,7 @@ pub struct RiverSwimOptions {
     /// How C is scaled.
     #[arg(long, value_enum, default_value = "svmrank")]
     pub c_convention: CConventionArg,
-    /// C of problem (P) (SPEC §4: 1).
+    /// C of problem (P) (DESIGN §4: 1).
     #[arg(long, default_value_t = DEFAULT_C)]
     pub c: f64,
     /// Relative duality gap at which each RankSVM fit stops.

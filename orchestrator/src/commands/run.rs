@@ -82,7 +82,7 @@ pub fn load_scenario(path: Option<&Path>, robots: Option<usize>) -> Result<Loade
     Ok(LoadedScenario { scenario, text })
 }
 
-/// The scripted expert of a task (SPEC §6).
+/// The scripted expert of a task (DESIGN §6).
 pub fn expert_for(task: Task) -> Expert {
     match task {
         Task::Maze => MAZE_TIE,

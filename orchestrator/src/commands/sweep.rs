@@ -73,7 +73,7 @@ fn partial(dir: &Path) -> PathBuf {
     PathBuf::from(s)
 }
 
-/// Online cores (SPEC §10: `sysconf`, not the affinity mask).
+/// Online cores (DESIGN §10: `sysconf`, not the affinity mask).
 pub fn online_cores() -> usize {
     // SAFETY: sysconf has no preconditions.
     let n = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_ONLN) };

@@ -1,4 +1,4 @@
-//! Side-by-side throughput of the transports on one workload (SPEC §10:
+//! Side-by-side throughput of the transports on one workload (DESIGN §10:
 //! "the multi-process/in-process ratio is measured side by side; report the
 //! single-thread loop as a third column"), for `swarm-ppl bench`.
 //!
@@ -94,7 +94,7 @@ fn make_world(
 }
 
 /// Robot-steps per second of the single-thread loop, agent threads,
-/// agent processes (SPEC §10 policy) and agent processes with
+/// agent processes (DESIGN §10 policy) and agent processes with
 /// spin-then-block, for each robot count, with their ratios.
 pub fn bench_transports(robots: &[usize], lanes: usize, steps: u32) -> Value {
     bench_transports_with(robots, lanes, steps, BenchWorld::Physics, &[])

@@ -16,7 +16,7 @@ use swarm_ppl_shared::Result;
 const POSE: usize = 3;
 /// Side of the fake world's torus.
 const SIDE: f64 = 10.0;
-/// Largest turn per step (SPEC §1's default ω_max).
+/// Largest turn per step (DESIGN §1's default ω_max).
 const OMEGA_MAX: f64 = 0.2;
 /// Readings below this read as nothing in range, like a short IR ray.
 const IR_FLOOR: f64 = 0.35;

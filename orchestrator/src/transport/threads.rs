@@ -1,6 +1,6 @@
 //! Agents as OS threads: the same lockstep protocol and wait policy as the
 //! agent processes, over in-memory mailboxes instead of iceoryx2. It puts
-//! the cost of the process boundary in a column of its own (SPEC §10: "the
+//! the cost of the process boundary in a column of its own (DESIGN §10: "the
 //! same trait has an in-process implementation … measured side by side").
 //!
 //! Each agent thread serves an [`AgentServer`], exactly like `robot-agent`,
@@ -129,7 +129,7 @@ pub struct ThreadAgents {
 }
 
 impl ThreadAgents {
-    /// `count` agent threads with SPEC §10's adaptive wait policy for
+    /// `count` agent threads with DESIGN §10's adaptive wait policy for
     /// `count + 1` busy threads (plus what else runs) on this machine.
     pub fn new(count: usize, config: AgentConfig) -> Result<Self> {
         let policy = super::process::default_policy(count + 1);

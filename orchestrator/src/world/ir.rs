@@ -1,4 +1,4 @@
-//! The 8 IR rays (SPEC §1): cast from the body edge at fixed headings
+//! The 8 IR rays (DESIGN §1): cast from the body edge at fixed headings
 //! relative to the robot's heading, range 6 cm; reading r = 1 − d/range
 //! (0 = nothing within range, 1 = touching). Rays hit walls and robots of
 //! the robot's own lane, never the robot itself.
@@ -8,7 +8,7 @@
 //! measured on this machine, rapier's BVH ray casts cost 1.4–4.2 µs per
 //! robot for 8 rays (more when lanes overlap in space, as every lane's
 //! robot is a candidate that the group filter then rejects), over the
-//! 3 µs per robot-step budget of SPEC §10 on their own. Here each robot
+//! 3 µs per robot-step budget of DESIGN §10 on their own. Here each robot
 //! only looks at the walls listed for its grid cell and at its own lane's
 //! robots within reach. [`rapier_readings`] casts the same rays through
 //! rapier; a test checks both agree.

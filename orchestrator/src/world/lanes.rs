@@ -1,4 +1,4 @@
-//! Keeping lanes apart in one rapier world (SPEC §10): lane l owns
+//! Keeping lanes apart in one rapier world (DESIGN §10): lane l owns
 //! collision-group bit l. Walls belong to every group, so every lane sees
 //! them; a robot of lane l belongs to and filters on bit l only, so robots
 //! of one lane collide with each other and the walls, never with another

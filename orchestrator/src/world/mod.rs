@@ -1,4 +1,4 @@
-//! The physics world of the robot scenarios (SPEC §1, §6, §9, §10).
+//! The physics world of the robot scenarios (DESIGN §1, §6, §9, §10).
 //!
 //! One rapier2d world holds L independent episodes ("lanes"): lane l's
 //! robots collide with each other and with the walls, never with another
@@ -17,7 +17,7 @@
 //! a wall between two contact updates. Gravity is zero (a top view). Rapier
 //! computes in f32: positions are exact to ~2·10⁻⁵ cm over the arena.
 //!
-//! **Material.** Rapier's default, fixed for every scenario (SPEC §9):
+//! **Material.** Rapier's default, fixed for every scenario (DESIGN §9):
 //! friction 0.5, restitution 0, density 1 (a robot's mass is π·3.5² ≈ 38.5),
 //! 4 solver iterations, CCD as rapier sets it by default.
 //!

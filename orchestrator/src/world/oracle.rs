@@ -1,4 +1,4 @@
-//! The maze's oracle (SPEC §1): the shortest collision-free path of the
+//! The maze's oracle (DESIGN §1): the shortest collision-free path of the
 //! robot's disc from its start to the goal, and the steps it takes at v_max.
 //!
 //! Method: a visibility graph in configuration space. Walls inflated by the

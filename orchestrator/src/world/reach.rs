@@ -1,4 +1,4 @@
-//! The maze's outcome (SPEC §6, §9): when the robot first reached the goal
+//! The maze's outcome (DESIGN §6, §9): when the robot first reached the goal
 //! disc, and how close it came.
 
 use super::arena::P2;

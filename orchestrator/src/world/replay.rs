@@ -58,7 +58,7 @@ pub fn run_episode(
     })
 }
 
-/// Replay policy `theta` (all robots run it, SPEC §6) for the episode with
+/// Replay policy `theta` (all robots run it, DESIGN §6) for the episode with
 /// lane seed `episode_seed`: each robot's path, steps 0..=H.
 pub fn replay(
     world_scenario: &RobotScenario,

@@ -1,4 +1,4 @@
-//! Start poses of an episode (SPEC §6, §9): fixed for the maze; for the
+//! Start poses of an episode (DESIGN §6, §9): fixed for the maze; for the
 //! exploration tasks distinct uniform random collision-free positions and
 //! uniform headings drawn from a ChaCha stream seeded with the lane's seed.
 

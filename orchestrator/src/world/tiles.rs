@@ -1,4 +1,4 @@
-//! The exploration outcome (SPEC §6): distinct 25×25 cm tiles entered by a
+//! The exploration outcome (DESIGN §6): distinct 25×25 cm tiles entered by a
 //! robot while it is near another robot.
 
 use super::arena::P2;

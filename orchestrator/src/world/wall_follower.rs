@@ -1,5 +1,5 @@
 //! A hand-written reactive controller that follows the wall on its right
-//! using only the 8 IR readings (SPEC §9: the maze must be solvable by a
+//! using only the 8 IR readings (DESIGN §9: the maze must be solvable by a
 //! reactive policy). It is a fixed rule (IR → o₁, o₂), like the learnt
 //! policies: no memory, no position.
 

@@ -1,4 +1,4 @@
-//! The behavioural representation (SPEC §3, paper §3.2).
+//! The behavioural representation (DESIGN §3, paper §3.2).
 //!
 //! A robot's (sensor, motor) stream x₁…x_H is compressed by online
 //! ε-clustering under the L∞ norm into *sensori-motor states*: x_h creates a
@@ -23,7 +23,7 @@ pub use counts::EpisodeCounts;
 pub use mu::{delta, novelty_knn, novelty_min, Mu};
 pub use table::StateTable;
 
-/// ε of the clustering, in the units of x (SPEC §3).
+/// ε of the clustering, in the units of x (DESIGN §3).
 pub const DEFAULT_EPSILON: f64 = 0.45;
 
 #[cfg(test)]

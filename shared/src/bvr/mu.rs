@@ -1,10 +1,10 @@
 //! BvR vectors μ and what is computed from them: Δ, novelty, entropy
-//! (SPEC §3, paper §3.4–3.5).
+//! (DESIGN §3, paper §3.4–3.5).
 
 use serde::{Deserialize, Serialize};
 
 /// A BvR vector μ, sparse: (state index, fraction of the H steps), sorted
-/// by index, zero elsewhere (zero padding of SPEC §3 is implicit).
+/// by index, zero elsewhere (zero padding of DESIGN §3 is implicit).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Mu {
     /// (index, value) pairs with value > 0, sorted by index.

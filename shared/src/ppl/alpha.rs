@@ -1,4 +1,4 @@
-//! The weight α_t of the exploration term (paper §3.4, SPEC §5).
+//! The weight α_t of the exploration term (paper §3.4, DESIGN §5).
 
 use super::params::{AlphaRule, PplParams};
 use serde::{Deserialize, Serialize};

@@ -124,7 +124,7 @@ pub fn archived(call: usize, theta: &[f64], demo: &Demonstration, mu: Vec<Mu>) -
 ///
 /// Robot a's state i goes to index `i·N + a` (interleaved rather than
 /// end-to-end): each robot's table grows on its own, and interleaving keeps
-/// every index fixed as they grow, so the zero padding of SPEC §3 still
+/// every index fixed as they grow, so the zero padding of DESIGN §3 still
 /// holds for the concatenation. J = ⟨w, μ⟩ = Σ_a ⟨w_a, μ_a⟩ with
 /// w_a = (w[a], w[N+a], w[2N+a], …) — see [`weight_slices`].
 pub fn interleave(mus: &[Mu]) -> Mu {

@@ -1,4 +1,4 @@
-//! The PPL loop over any [`Demonstrator`] (paper §3, SPEC §5).
+//! The PPL loop over any [`Demonstrator`] (paper §3, DESIGN §5).
 //!
 //! One iteration: self-train (n_g ES iterations on F = J_t + α_t·E_t, no
 //! expert), show the chosen policy, let the expert rank it against the
@@ -199,7 +199,7 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         )
     }
 
-    /// π₁ and π₂ (SPEC §5): entropy ES then diversity ES, or two random θ.
+    /// π₁ and π₂ (DESIGN §5): entropy ES then diversity ES, or two random θ.
     fn initialise(&mut self) -> Result<()> {
         if self.spec.algorithm == Algorithm::PplNoinit {
             let thetas = vec![
@@ -312,7 +312,7 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
     /// n_g iterations of the (1+λ)-ES from `parent`. Returns the policy to
     /// show: the final parent, or — if the parent never changed (it is
     /// archived already) — the best candidate of the last iteration, so
-    /// every call shows a new policy (SPEC §5).
+    /// every call shows a new policy (DESIGN §5).
     pub(crate) fn evolve(
         &mut self,
         es: &mut Es,

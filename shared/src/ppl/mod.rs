@@ -1,4 +1,4 @@
-//! The PPL loop (paper §3, SPEC §5): demonstrate, rank, learn, self-train.
+//! The PPL loop (paper §3, DESIGN §5): demonstrate, rank, learn, self-train.
 //!
 //! [`run`] drives any [`Demonstrator`](crate::demonstrator::Demonstrator):
 //! the loop never depends on what runs the episodes.

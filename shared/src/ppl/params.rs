@@ -1,4 +1,4 @@
-//! The learning parameters of a run (SPEC §4–§6 defaults), as they appear in
+//! The learning parameters of a run (DESIGN §4–§6 defaults), as they appear in
 //! a scenario's `[learning]` table.
 
 use crate::es::EsParams;
@@ -53,7 +53,7 @@ impl std::fmt::Display for Algorithm {
     }
 }
 
-/// How C of problem (P) is scaled (SPEC §4).
+/// How C of problem (P) is scaled (DESIGN §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CConvention {
@@ -65,7 +65,7 @@ pub enum CConvention {
     Dlib,
 }
 
-/// When α grows (SPEC §7).
+/// When α grows (DESIGN §7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum AlphaRule {
@@ -75,37 +75,37 @@ pub enum AlphaRule {
     BeatsPrevious,
 }
 
-/// Parameters of the learner. Every default cites SPEC; a scenario's
+/// Parameters of the learner. Every default cites docs/DESIGN.md; a scenario's
 /// `[learning]` table may override any of them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PplParams {
-    /// ε of the BvR clustering (SPEC §3: 0.45).
+    /// ε of the BvR clustering (DESIGN §3: 0.45).
     pub epsilon: f64,
-    /// C of problem (P) (SPEC §4: 1.0).
+    /// C of problem (P) (DESIGN §4: 1.0).
     pub c: f64,
-    /// How C is scaled (SPEC §4: SVM^rank's).
+    /// How C is scaled (DESIGN §4: SVM^rank's).
     pub c_convention: CConvention,
-    /// Initial α (SPEC §5: 1).
+    /// Initial α (DESIGN §5: 1).
     pub alpha0: f64,
-    /// α's factor c (SPEC §5: 1.5).
+    /// α's factor c (DESIGN §5: 1.5).
     pub alpha_factor: f64,
-    /// α's p: p failures cancel one success (SPEC §5: 4).
+    /// α's p: p failures cancel one success (DESIGN §5: 4).
     pub alpha_p: f64,
-    /// When α grows (SPEC §7: beats every archived policy).
+    /// When α grows (DESIGN §7: beats every archived policy).
     pub alpha_rule: AlphaRule,
-    /// ES iterations per self-training phase, n_g (SPEC §5: maze 10,
+    /// ES iterations per self-training phase, n_g (DESIGN §5: maze 10,
     /// two-robot and swarm 5).
     pub generations: usize,
-    /// ES iterations of each initial policy (SPEC §5: 20).
+    /// ES iterations of each initial policy (DESIGN §5: 20).
     pub init_generations: usize,
-    /// k of Novelty-Search (SPEC §6: 5 for the robot tasks).
+    /// k of Novelty-Search (DESIGN §6: 5 for the robot tasks).
     pub knn: u32,
     /// The ES.
     pub es: EsParams,
 }
 
-/// ε = 0.45 (SPEC §3).
+/// ε = 0.45 (DESIGN §3).
 pub const DEFAULT_EPSILON: f64 = crate::bvr::DEFAULT_EPSILON;
 
 impl Default for PplParams {

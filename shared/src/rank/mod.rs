@@ -1,4 +1,4 @@
-//! RankSVM (SPEC §4): learns J(μ) = ⟨w, μ⟩ from pairwise preferences.
+//! RankSVM (DESIGN §4): learns J(μ) = ⟨w, μ⟩ from pairwise preferences.
 //!
 //! Problem (P): min ½‖w‖² + C_eff·Σ_p ξ_p subject to
 //! ⟨w, f\[preferred\] − f\[other\]⟩ ≥ 1 − ξ_p, ξ_p ≥ 0, one constraint per pair
@@ -39,16 +39,16 @@ pub use solver::{fit, fit_within_limit, Fitted, MAX_EPOCHS};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
-/// C of problem (P) (SPEC §4: 1.0, the paper's SVM^rank C).
+/// C of problem (P) (DESIGN §4: 1.0, the paper's SVM^rank C).
 pub const DEFAULT_C: f64 = 1.0;
 
 /// Default relative tolerance: [`fit`] stops when its duality gap is at
 /// most this fraction of the primal objective, so the objective is within
-/// this of the optimum (SPEC §4: solve (P) exactly, to a stated tolerance).
+/// this of the optimum (DESIGN §4: solve (P) exactly, to a stated tolerance).
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 
 /// The smallest tolerance accepted: below it the gap drowns in the rounding
-/// of sums over tens of thousands of pairs (SPEC §4's problem sizes).
+/// of sums over tens of thousands of pairs (DESIGN §4's problem sizes).
 pub const MIN_TOLERANCE: f64 = 1e-14;
 
 /// How to fit problem (P).
@@ -56,7 +56,7 @@ pub const MIN_TOLERANCE: f64 = 1e-14;
 pub struct RankParams {
     /// C as given by the user, before the convention scales it.
     pub c: f64,
-    /// How C is scaled into C_eff (SPEC §4).
+    /// How C is scaled into C_eff (DESIGN §4).
     pub convention: CConvention,
     /// Relative duality gap at which [`fit`] stops (see [`DEFAULT_TOLERANCE`]).
     pub tolerance: f64,
@@ -71,7 +71,7 @@ fn default_max_passes() -> usize {
 }
 
 impl Default for RankParams {
-    /// C = 1 under SVM^rank's convention, tolerance 1e-9 (SPEC §4).
+    /// C = 1 under SVM^rank's convention, tolerance 1e-9 (DESIGN §4).
     fn default() -> Self {
         RankParams {
             c: DEFAULT_C,
@@ -88,7 +88,7 @@ impl RankParams {
         if !(self.c.is_finite() && self.c > 0.0) {
             return Err(
                 Error::input(format!("C = {} is not a positive number", self.c))
-                    .with_hint("C of problem (P) must be > 0; SPEC §4's default is 1"),
+                    .with_hint("C of problem (P) must be > 0; DESIGN §4's default is 1"),
             );
         }
         if !(self.tolerance.is_finite() && self.tolerance >= MIN_TOLERANCE && self.tolerance < 1.0)
@@ -133,7 +133,7 @@ impl RankModel {
     }
 }
 
-/// C_eff of problem (P) under `params.convention` (SPEC §4): `svmrank`
+/// C_eff of problem (P) under `params.convention` (DESIGN §4): `svmrank`
 /// divides C by the number of rankings, `sum` keeps it, `dlib` divides it
 /// by the number of pairs. A problem with no rankings or no pairs counts as
 /// one, so C_eff is always finite.

@@ -1,5 +1,5 @@
 //! A ranking problem: items (sparse feature vectors) and the preference
-//! pairs among them, the data of problem (P) of SPEC §4.
+//! pairs among them, the data of problem (P) of DESIGN §4.
 
 use crate::bvr::Mu;
 use crate::{Error, Result};
@@ -8,7 +8,7 @@ use std::cmp::Ordering;
 /// One or more rankings of items, as the constraints of problem (P).
 ///
 /// Pair `(p, o)` says item `p` is preferred to item `o`: the constraint
-/// ⟨w, f\[p\] − f\[o\]⟩ ≥ 1 − ξ. Ties give no pair (SPEC §4).
+/// ⟨w, f\[p\] − f\[o\]⟩ ≥ 1 − ξ. Ties give no pair (DESIGN §4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RankProblem {
     /// The items' feature vectors; index 0 of a [`Mu`] is feature 1.

@@ -28,12 +28,12 @@ use crate::{Error, ErrorKind, Result};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 
-/// Passes before [`fit`] gives up. PPL-sized problems (SPEC §4: ≤ 1000
+/// Passes before [`fit`] gives up. PPL-sized problems (DESIGN §4: ≤ 1000
 /// dims, ≤ ~50k pairs) take 5–150 passes to the default tolerance (the
 /// bench's archives of 100 and 316 policies).
 pub const MAX_EPOCHS: usize = 100_000;
 
-/// Seed of the stream that shuffles the pairs each pass (SPEC §11: all
+/// Seed of the stream that shuffles the pairs each pass (DESIGN §11: all
 /// randomness from seeded ChaCha). The optimum does not depend on it; only
 /// the path to it does, so it is fixed rather than taken from a run seed.
 const PERMUTATION_SEED: u64 = 0x5241_4e4b_5356_4d31; // "RANKSVM1"

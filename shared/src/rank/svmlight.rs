@@ -1,4 +1,4 @@
-//! SVM^rank's file format (SPEC §4), so results can be cross-checked with
+//! SVM^rank's file format (DESIGN §4), so results can be cross-checked with
 //! other rankers:
 //!
 //! ```text
@@ -31,7 +31,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// The largest feature index accepted. w is dense, so an index bounds its
-/// allocation (80 MB here); SPEC §4's problems have ≤ ~1000 dims.
+/// allocation (80 MB here); DESIGN §4's problems have ≤ ~1000 dims.
 pub const MAX_FEATURE_INDEX: u64 = 10_000_000;
 
 /// One example line.

@@ -1,4 +1,4 @@
-//! Every distinct BvR of the 2-D RiverSwim (SPEC §7: the paper's removed
+//! Every distinct BvR of the 2-D RiverSwim (DESIGN §7: the paper's removed
 //! figure), by depth-first search over the actions of the cells a
 //! trajectory visits.
 //!
@@ -99,7 +99,7 @@ impl BvrSpace {
         &self.masks
     }
 
-    /// What the expert sees of BvR `i` (SPEC §7).
+    /// What the expert sees of BvR `i` (DESIGN §7).
     pub fn outcome(&self, i: usize) -> Outcome {
         grid::outcome(
             self.arrivals[i].map(u32::from),
@@ -273,7 +273,7 @@ pub fn enumerate(horizon: usize) -> Result<(BvrSpace, EnumerationStats)> {
     if !(1..=MAX_HORIZON).contains(&horizon) {
         return Err(
             Error::input(format!("horizon {horizon} is outside 1..={MAX_HORIZON}"))
-                .with_hint("the 2-D RiverSwim's horizon is 16 (SPEC §7)"),
+                .with_hint("the 2-D RiverSwim's horizon is 16 (DESIGN §7)"),
         );
     }
     let mut search = Search {

@@ -1,4 +1,4 @@
-//! The enumerative optimisation of the 2-D RiverSwim (SPEC §7, paper §4.2).
+//! The enumerative optimisation of the 2-D RiverSwim (DESIGN §7, paper §4.2).
 //!
 //! No ES: each call shows the argmax of a criterion over every distinct BvR
 //! not yet in the archive ([`BvrSpace`]), so every call shows a new BvR.
@@ -31,7 +31,7 @@ use std::cmp::Ordering;
 /// Expert calls per run (the paper's Fig. 2 shows 100).
 pub const DEFAULT_QUERIES: usize = 100;
 
-/// Independent runs per experiment (SPEC §6: the paper's 41).
+/// Independent runs per experiment (DESIGN §6: the paper's 41).
 pub const DEFAULT_RUNS: usize = 41;
 
 /// How many random policies PPL w/o init may draw before it finds one whose
@@ -55,7 +55,7 @@ pub struct RunConfig {
 }
 
 impl RunConfig {
-    /// SPEC defaults for `algorithm`: exploration on, 100 calls, α₀ = 1,
+    /// DESIGN defaults for `algorithm`: exploration on, 100 calls, α₀ = 1,
     /// c = 1.5, p = 4, beats-all, C = 1 under SVM^rank's convention.
     pub fn new(algorithm: Algorithm) -> Self {
         let learning = PplParams::default();
@@ -119,7 +119,7 @@ pub struct CallRecord {
     pub call: usize,
     /// Index of the BvR shown, in the [`BvrSpace`].
     pub bvr: usize,
-    /// Its true return R (SPEC §7).
+    /// Its true return R (DESIGN §7).
     pub true_return: f64,
     /// The best R shown so far, this call included.
     pub best_so_far: f64,
@@ -238,7 +238,7 @@ impl<'a> Archive<'a> {
     }
 }
 
-/// The argmax of `values` with random tie breaking (SPEC §7).
+/// The argmax of `values` with random tie breaking (DESIGN §7).
 fn pick(values: &[f64], rng: &mut crate::rng::Rng) -> Result<usize> {
     argmax_ties(values, rng)
         .filter(|&i| values[i] > f64::NEG_INFINITY)
@@ -333,7 +333,7 @@ pub fn run(space: &BvrSpace, config: &RunConfig, run_seed: u64) -> Result<RunRec
 }
 
 /// The seed of run `run` of an experiment seeded `seed` (one stream per
-/// run, SPEC §11).
+/// run, DESIGN §11).
 pub fn run_seed(seed: u64, run: usize) -> u64 {
     derive_seed(seed, Role::Sweep, run as u64)
 }

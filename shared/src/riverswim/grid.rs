@@ -1,9 +1,9 @@
-//! The 2-D RiverSwim grid world (SPEC §7, paper §4.2): cells, actions,
+//! The 2-D RiverSwim grid world (DESIGN §7, paper §4.2): cells, actions,
 //! policies, trajectories, what the expert sees of them, and their BvR.
 //!
 //! The robot observes cell p_h, takes a_h = π(p_h), moves to p_{h+1}; a
 //! move into a wall stays put. The sensori-motor vector is
-//! x_h = (column, row, a_h) for h = 0..H−1, and the BvR is SPEC §3's
+//! x_h = (column, row, a_h) for h = 0..H−1, and the BvR is DESIGN §3's
 //! ε-clustering of those vectors. With integer coordinates and ε < 1 two
 //! different triples are at L∞ distance ≥ 1 > ε, so every distinct
 //! (column, row, action) triple is its own state and only an identical
@@ -16,38 +16,38 @@
 use crate::bvr::{EpisodeCounts, Mu, StateTable, DEFAULT_EPSILON};
 use crate::expert::Outcome;
 
-/// Cells per side of the grid (SPEC §7: 4×4).
+/// Cells per side of the grid (DESIGN §7: 4×4).
 pub const SIDE: u8 = 4;
 
-/// Number of cells, SIDE² (SPEC §7: 16).
+/// Number of cells, SIDE² (DESIGN §7: 16).
 pub const CELLS: usize = (SIDE as usize) * (SIDE as usize);
 
-/// Number of actions: up, down, left, right (SPEC §7).
+/// Number of actions: up, down, left, right (DESIGN §7).
 pub const ACTIONS: usize = 4;
 
 /// Number of sensori-motor states: one per (cell, action) triple.
 pub const STATES: usize = CELLS * ACTIONS;
 
-/// The horizon H (SPEC §7: 16).
+/// The horizon H (DESIGN §7: 16).
 pub const HORIZON: usize = 16;
 
 /// The largest horizon accepted: visit counts are stored in a byte.
 pub const MAX_HORIZON: usize = u8::MAX as usize;
 
-/// Start cell, lower left (SPEC §7: (0, 0)).
+/// Start cell, lower left (DESIGN §7: (0, 0)).
 pub const START: Cell = Cell { col: 0, row: 0 };
 
-/// Goal cell, upper right (SPEC §7: (3, 3)).
+/// Goal cell, upper right (DESIGN §7: (3, 3)).
 pub const GOAL: Cell = Cell {
     col: SIDE - 1,
     row: SIDE - 1,
 };
 
-/// ε of the clustering (SPEC §3 and §7: 0.45).
+/// ε of the clustering (DESIGN §3 and §7: 0.45).
 pub const EPSILON: f64 = DEFAULT_EPSILON;
 
 /// The earliest possible arrival, the Manhattan distance from start to goal
-/// (6): optimality definition A of SPEC §7 is t_arr = this.
+/// (6): optimality definition A of DESIGN §7 is t_arr = this.
 pub const EARLIEST_ARRIVAL: u32 = START.manhattan(GOAL);
 
 // Every distinct (column, row, action) triple is its own state only when two
@@ -83,7 +83,7 @@ impl Cell {
     }
 }
 
-/// The four moves, numbered as in SPEC §7 (the motor value of x_h).
+/// The four moves, numbered as in DESIGN §7 (the motor value of x_h).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[repr(u8)]
 pub enum Action {
@@ -130,7 +130,7 @@ pub const fn state_index(cell: Cell, action: Action) -> usize {
     cell.index() * ACTIONS + action.index()
 }
 
-/// The sensori-motor vector x = (column, row, action) (SPEC §7).
+/// The sensori-motor vector x = (column, row, action) (DESIGN §7).
 pub fn sensorimotor(cell: Cell, action: Action) -> [f64; 3] {
     [
         f64::from(cell.col),
@@ -192,7 +192,7 @@ impl Trajectory {
         self.actions.len()
     }
 
-    /// t_arr: the first h ∈ 1..=H with p_h = goal (SPEC §7).
+    /// t_arr: the first h ∈ 1..=H with p_h = goal (DESIGN §7).
     pub fn arrival(&self) -> Option<u32> {
         arrival(&self.cells)
     }
@@ -202,7 +202,7 @@ impl Trajectory {
         min_distance(&self.cells)
     }
 
-    /// What the expert sees (SPEC §7): arrival, else the closest approach.
+    /// What the expert sees (DESIGN §7): arrival, else the closest approach.
     pub fn outcome(&self) -> Outcome {
         outcome(self.arrival(), self.min_distance(), self.horizon())
     }
@@ -238,7 +238,7 @@ impl Trajectory {
         )
     }
 
-    /// The BvR by SPEC §3's ε-clustering: every x_h is observed in `table`
+    /// The BvR by DESIGN §3's ε-clustering: every x_h is observed in `table`
     /// (which grows as needed), μ[i] = #{h : ‖x_h − s_i‖∞ < ε} / H.
     pub fn mu_by_clustering(&self, table: &mut StateTable) -> Mu {
         let mut counts = EpisodeCounts::new();

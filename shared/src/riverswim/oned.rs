@@ -1,4 +1,4 @@
-//! The 1-D RiverSwim of the paper's convergence study (§3.6, SPEC §8).
+//! The 1-D RiverSwim of the paper's convergence study (§3.6, DESIGN §8).
 //!
 //! A chain of N states, numbered 1..N from the left; the robot starts in
 //! state 1 and a policy picks *left* or *right* in each state (a move past

@@ -1,5 +1,5 @@
 //! Hot-path messages: one per agent per world step (per lane group), fixed
-//! layout, written straight into shared memory (SPEC §10).
+//! layout, written straight into shared memory (DESIGN §10).
 //!
 //! The type names carry the protocol version, so iceoryx2 itself refuses to
 //! connect ports of two different layouts.

@@ -1,7 +1,7 @@
 //! Where the messages travel: iceoryx2 service names and the per-run
 //! iceoryx2 configuration both sides build from the same two strings.
 //!
-//! Isolation (SPEC §10): every run has its own iceoryx2 domain — its own
+//! Isolation (DESIGN §10): every run has its own iceoryx2 domain — its own
 //! `global.prefix` (the names of its shared-memory segments) and its own
 //! root path (its node and service files) — so two runs on one machine,
 //! or tests running in parallel, never see each other's services.

@@ -1,6 +1,6 @@
 //! Messages between the orchestrator and the robot agents, by direction.
 //!
-//! Two kinds of traffic (SPEC §10):
+//! Two kinds of traffic (DESIGN §10):
 //! - the **hot path**, one fixed-layout message per agent per world step
 //!   carrying all its lanes ([`hot::SensorBatch`] down, [`hot::MotorBatch`]
 //!   up), `#[repr(C)]` so it sits in shared memory as is;

@@ -1,4 +1,4 @@
-//! How each side waits for the other (SPEC §10).
+//! How each side waits for the other (DESIGN §10).
 //!
 //! Measured on the 2-core target machine: blocking on an iceoryx2 Event
 //! costs 40–85 µs per hop, so the per-step path never sleeps. Pure spinning
@@ -12,15 +12,15 @@
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
-/// Shortest budget before a busy waiter may park (SPEC §10: "as a fallback
+/// Shortest budget before a busy waiter may park (DESIGN §10: "as a fallback
 /// after a long budget (≥ 100 µs)").
 pub const MIN_PARK_BUDGET: Duration = Duration::from_micros(100);
 
 /// Default budget in a busy phase (inside an episode, awaiting a reply).
 /// Far above any per-step gap of the peer (one world step of 64 robots × 7
-/// lanes is ~0.8 ms at SPEC §10's 1.8 µs per robot-step), so a busy waiter
+/// lanes is ~0.8 ms at DESIGN §10's 1.8 µs per robot-step), so a busy waiter
 /// parks only when the peer stalls: "a spin budget below the peer's
-/// longest gap turns into a blocking convoy" (SPEC §10).
+/// longest gap turns into a blocking convoy" (DESIGN §10).
 pub const DEFAULT_BUSY_BUDGET: Duration = Duration::from_millis(20);
 
 /// Default budget in an idle phase (an agent between episode batches):
@@ -32,7 +32,7 @@ pub const DEFAULT_IDLE_BUDGET: Duration = Duration::from_millis(1);
 pub const DEFAULT_PARK_SLICE: Duration = Duration::from_millis(50);
 
 /// Budget of the spin-then-block strategy measured against the default
-/// (the prototype of SPEC §10 spun ~10–20 µs before blocking).
+/// (the prototype of DESIGN §10 spun ~10–20 µs before blocking).
 pub const SPIN_THEN_BLOCK_BUDGET: Duration = Duration::from_micros(20);
 
 /// What a waiter does between two polls.
@@ -73,7 +73,7 @@ pub struct WaitPolicy {
 }
 
 impl WaitPolicy {
-    /// SPEC §10's policy: spin while `busy_processes ≤ cores`, yield-poll
+    /// DESIGN §10's policy: spin while `busy_processes ≤ cores`, yield-poll
     /// otherwise; park only after the long default budgets.
     ///
     /// ```
@@ -97,7 +97,7 @@ impl WaitPolicy {
         }
     }
 
-    /// The strategy SPEC §10 measured as 5–20× slower: spin for `spin`,
+    /// The strategy DESIGN §10 measured as 5–20× slower: spin for `spin`,
     /// then block on the Event; every message is notified.
     pub fn spin_then_block(spin: Duration) -> Self {
         WaitPolicy {
@@ -123,7 +123,7 @@ impl WaitPolicy {
 const SPIN_POLLS_PER_CLOCK: u32 = 64;
 
 /// How long a spinning waiter spins before it starts yielding: a peer on
-/// another free core answers within a few µs (SPEC §10: the busy-poll
+/// another free core answers within a few µs (DESIGN §10: the busy-poll
 /// round trip is ~1–1.5 µs plus compute). Past that, the core the peer
 /// needs is taken — by another process of the machine — and spinning on
 /// would only keep it from running ("pure spinning collapses").

@@ -1,4 +1,4 @@
-//! The BvR of SPEC §3 written the plain way, as the oracle the fast
+//! The BvR of DESIGN §3 written the plain way, as the oracle the fast
 //! [`swarm_ppl_shared::bvr::StateTable`] is checked against: for each x,
 //! compute the L∞ distance to every state; create a state iff the smallest
 //! is > ε; count x for every state closer than ε.

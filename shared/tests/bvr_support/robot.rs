@@ -1,6 +1,6 @@
 //! Robot-like (sensor, motor) streams for the BvR tests and bench.
 //!
-//! A disc robot in the hard maze (SPEC §9) driven by random policy nets: 8
+//! A disc robot in the hard maze (DESIGN §9) driven by random policy nets: 8
 //! IR rays of 6 cm, so readings are mostly 0 in open space and the tanh
 //! motors often sit near ±1 — the data the state table sees in a real run,
 //! with its long runs of identical x (same sensors ⇒ same motors). The
@@ -15,7 +15,7 @@ use rand::Rng;
 /// Components of one x.
 pub const DIM: usize = SENSORS + MOTORS;
 
-/// Maze walls and box in Lehman & Stanley's units (SPEC §9).
+/// Maze walls and box in Lehman & Stanley's units (DESIGN §9).
 const WALLS: [[f64; 4]; 11] = [
     [5.0, 5.0, 200.0, 5.0],
     [200.0, 5.0, 200.0, 200.0],
@@ -29,22 +29,22 @@ const WALLS: [[f64; 4]; 11] = [
     [200.0, 146.0, 87.0, 91.0],
     [56.0, 55.0, 133.0, 30.0],
 ];
-/// Maze units → cm (SPEC §9: the 195-unit box onto 253 cm).
+/// Maze units → cm (DESIGN §9: the 195-unit box onto 253 cm).
 const SCALE: f64 = 253.0 / 195.0;
-/// Start position in maze units (SPEC §9).
+/// Start position in maze units (DESIGN §9).
 const START: (f64, f64) = (36.0, 184.0);
-/// Robot radius, cm (SPEC §1).
+/// Robot radius, cm (DESIGN §1).
 const RADIUS: f64 = 3.5;
-/// IR range from the body edge, cm (SPEC §1).
+/// IR range from the body edge, cm (DESIGN §1).
 const IR_RANGE: f64 = 6.0;
-/// v_max, cm/step (SPEC §9's prototype figure for the maze).
+/// v_max, cm/step (DESIGN §9's prototype figure for the maze).
 const V_MAX: f64 = 0.55;
-/// ω_max, rad/step (SPEC §1).
+/// ω_max, rad/step (DESIGN §1).
 const TURN_MAX: f64 = 0.2;
-/// Largest scale of a policy's weights (not from SPEC: evolved policies
+/// Largest scale of a policy's weights (not from DESIGN: evolved policies
 /// drift beyond the initial U[−1, 1]; see `RobotStream`).
 const GAIN_MAX: f64 = 4.0;
-/// Sensor headings relative to the robot's, degrees (SPEC §1).
+/// Sensor headings relative to the robot's, degrees (DESIGN §1).
 const IR_DEG: [f64; SENSORS] = [-150.0, -90.0, -45.0, -15.0, 15.0, 45.0, 90.0, 150.0];
 
 fn to_cm(v: f64) -> f64 {

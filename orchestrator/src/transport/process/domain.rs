@@ -1,4 +1,4 @@
-//! A run's own iceoryx2 domain (SPEC §10 isolation): a unique prefix and a
+//! A run's own iceoryx2 domain (DESIGN §10 isolation): a unique prefix and a
 //! root directory under the runs' directory, removed with the run; and the
 //! cleanup of domains left behind by runs that crashed.
 //!

@@ -1,4 +1,4 @@
-//! Sending requests, routing what comes back, and waiting (SPEC §10's wait
+//! Sending requests, routing what comes back, and waiting (DESIGN §10's wait
 //! policy) while watching the agents' liveness.
 
 use super::peer::{Awaiting, Exchange, Fault, Peer};

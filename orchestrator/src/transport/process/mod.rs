@@ -5,7 +5,7 @@
 //!   (`services.rs`), one process per agent, each registering with its
 //!   protocol version before it is configured.
 //! - **Lockstep**: one sensor batch per agent per step down, one motor batch
-//!   up, waited for by SPEC §10's policy (spin while busy processes ≤ cores,
+//!   up, waited for by DESIGN §10's policy (spin while busy processes ≤ cores,
 //!   `sched_yield()` otherwise, park only after a long budget).
 //! - **Faults**: a dead or hung agent is respawned, restored to the last
 //!   checkpoint and replayed ([`journal`]), so a run with a crash gives the
@@ -47,7 +47,7 @@ use swarm_ppl_shared::wire::wait::{Phase, WaitPolicy};
 use swarm_ppl_shared::wire::MAX_LANES;
 use swarm_ppl_shared::{Error, Result};
 
-/// Cores online (SPEC §10: `sysconf(_SC_NPROCESSORS_ONLN)`, since
+/// Cores online (DESIGN §10: `sysconf(_SC_NPROCESSORS_ONLN)`, since
 /// `available_parallelism()` honours the affinity mask).
 pub fn online_cores() -> usize {
     // SAFETY: sysconf has no preconditions.
@@ -72,7 +72,7 @@ pub fn other_running_tasks() -> usize {
         .map_or(0, |n| n.saturating_sub(1))
 }
 
-/// SPEC §10's wait policy for `ours` busy processes (agents + the
+/// DESIGN §10's wait policy for `ours` busy processes (agents + the
 /// orchestrator), counting as busy also whatever else runs on the machine
 /// now: on a shared machine, spinning on a core another process needs is
 /// what "collapses" (measured in docs/TRANSPORT.md).

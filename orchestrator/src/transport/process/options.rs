@@ -67,7 +67,7 @@ pub struct ProcessOptions {
     pub log_dir: Option<PathBuf>,
     /// Format of the agents' logs.
     pub log_format: LogFormat,
-    /// Wait policy; default: SPEC §10's adaptive policy for N + 1 busy
+    /// Wait policy; default: DESIGN §10's adaptive policy for N + 1 busy
     /// processes on this machine's cores.
     pub wait: Option<WaitPolicy>,
     /// Time to start and register; default [`DEFAULT_START_TIMEOUT`].

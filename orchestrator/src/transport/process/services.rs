@@ -1,5 +1,5 @@
 //! The orchestrator's iceoryx2 node, services and ports. The orchestrator
-//! creates every service, with limits set from N (SPEC §10); agents only
+//! creates every service, with limits set from N (DESIGN §10); agents only
 //! open them.
 
 use iceoryx2::port::listener::Listener;
@@ -17,10 +17,10 @@ use swarm_ppl_shared::{Error, Result};
 /// The iceoryx2 service flavour: inter-process, single-threaded ports.
 pub type Ipc = ipc::Service;
 
-/// Lane groups a hot-path service is sized for (SPEC §10: 2 pipelined).
+/// Lane groups a hot-path service is sized for (DESIGN §10: 2 pipelined).
 pub const MAX_LANE_GROUPS: usize = 2;
 
-/// Buffer of a hot-path subscriber: SPEC §10 "subscriber_max_buffer_size
+/// Buffer of a hot-path subscriber: DESIGN §10 "subscriber_max_buffer_size
 /// ≥ groups + 1 on both sides (the default 2 silently overwrote in-flight
 /// samples in the prototype)".
 pub const HOT_BUFFER: usize = MAX_LANE_GROUPS + 1;
@@ -177,7 +177,7 @@ impl Link {
         Ok(())
     }
 
-    /// Whether agent `agent`'s ports are connected (the handshake of SPEC
+    /// Whether agent `agent`'s ports are connected (the handshake of DESIGN
     /// §10: a sample published before its subscriber exists is lost).
     pub fn agent_connected(&self, agent: usize) -> bool {
         let d = &self.down[agent];

@@ -106,7 +106,7 @@ impl ProcessAgents {
             }
         }
         // The agent opened its ports before answering; the services
-        // count them (SPEC §10 handshake).
+        // count them (DESIGN §10 handshake).
         let deadline = Instant::now() + self.options.start_timeout();
         while !self.link.agent_connected(agent) {
             if Instant::now() > deadline {
