@@ -175,13 +175,15 @@ fn riverswim_runs_are_unchanged() {
         // relative to --out with the layout flattened to run index + file.
         let files: Vec<PathBuf> = walk(&out)
             .into_iter()
-            .filter(|p| {
-                p.extension().is_some_and(|e| e == "csv") && !p.ends_with("timing.csv")
-            })
+            .filter(|p| p.extension().is_some_and(|e| e == "csv") && !p.ends_with("timing.csv"))
             .collect();
         assert_eq!(files.len(), 2, "two runs of {alg}: {files:?}");
         for (i, f) in files.iter().enumerate() {
-            check(f, &format!("riverswim2d/{alg}/run-{i}.csv"), &mut mismatches);
+            check(
+                f,
+                &format!("riverswim2d/{alg}/run-{i}.csv"),
+                &mut mismatches,
+            );
         }
     }
     assert!(
