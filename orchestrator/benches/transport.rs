@@ -14,10 +14,10 @@ use orchestrator::transport::synthetic::LockstepWorld;
 use orchestrator::transport::{Agents, LocalAgents, ProcessAgents, ThreadAgents};
 use orchestrator::world::World;
 use std::time::Duration;
-use swarm_ppl_shared::agent::AgentConfig;
 use swarm_ppl_shared::policy::{random_theta, MOTORS, SENSORS};
 use swarm_ppl_shared::rng::{derive_seed, stream, Role};
 use swarm_ppl_shared::scenario::{parse, RobotScenario, MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};
+use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::wait::{WaitPolicy, SPIN_THEN_BLOCK_BUDGET};
 
 const LANES: usize = 7;

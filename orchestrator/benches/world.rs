@@ -21,8 +21,8 @@
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use orchestrator::world::World;
+use robot_agent::core::{AgentConfig, AgentCore};
 use std::time::{Duration, Instant};
-use swarm_ppl_shared::agent::{AgentConfig, AgentCore};
 use swarm_ppl_shared::policy::{random_theta, MOTORS, SENSORS};
 use swarm_ppl_shared::rng::{stream, Role};
 use swarm_ppl_shared::scenario::{parse, RobotScenario, MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};

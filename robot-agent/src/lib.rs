@@ -1,12 +1,19 @@
 //! One robot of swarm-ppl: runs its policy net, its own BvR clustering and
-//! its own self-assessment (an [`AgentServer`](swarm_ppl_shared::wire::serve::AgentServer)),
-//! in lockstep with the orchestrator over iceoryx2 shared memory.
+//! its own self-assessment ([`core::AgentCore`]), answers the orchestrator's
+//! requests ([`handle::AgentServer`]), in lockstep with it over iceoryx2
+//! shared memory.
 //!
 //! The orchestrator starts one process per robot (see the orchestrator's
 //! `transport::process` and docs/TRANSPORT.md); [`run`] is that process.
+//! Its in-process transports (agent threads, the single-thread loop) use
+//! [`core`] and [`handle`] from this library, so every transport runs the
+//! same agent. Dependencies point one way: orchestrator → robot-agent →
+//! swarm-ppl-shared.
 
 pub mod args;
+pub mod core;
 pub mod fault;
+pub mod handle;
 pub mod logging;
 pub mod ports;
 mod serve;

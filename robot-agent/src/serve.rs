@@ -3,12 +3,12 @@
 
 use crate::args::RunConfig;
 use crate::fault::Fault;
+use crate::handle::AgentServer;
 use crate::ports::{ControlPorts, HotPorts};
 use anyhow::{anyhow, bail, Result};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::wire::hot::SensorBatch;
-use swarm_ppl_shared::wire::serve::AgentServer;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::{FailureKind, ToOrchestrator};
 use swarm_ppl_shared::wire::wait::{Phase, Poller, WaitPolicy};

@@ -61,8 +61,6 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8], what: &str) -> Result<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agent::AgentSnapshot;
-    use crate::bvr::{Mu, StateTable};
     use crate::ErrorKind;
 
     #[test]
@@ -78,17 +76,6 @@ mod tests {
         let back: Vec<f64> = decode(&encode(&v).unwrap(), "floats").unwrap();
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&back), bits(&v));
-    }
-
-    #[test]
-    fn snapshot_round_trips() {
-        let snap = AgentSnapshot {
-            table: StateTable::new(10, 0.45),
-            archive: vec![Mu::from_dense(&[0.25, 0.0, 0.75])],
-            weights: vec![1.5, -2.0],
-        };
-        let back: AgentSnapshot = decode(&encode(&snap).unwrap(), "snapshot").unwrap();
-        assert_eq!(back, snap);
     }
 
     #[test]

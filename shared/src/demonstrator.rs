@@ -15,20 +15,9 @@ use serde::{Deserialize, Serialize};
 /// Identifies one candidate run (one episode of one θ) within a run.
 pub type CandidateId = u64;
 
-/// What one robot's agent says of one candidate it ran.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct AgentScores {
-    /// J_a = ⟨w_a, μ_a⟩ under the agent's current weight slice.
-    pub j: f64,
-    /// E_a = min over the agent's archive of Δ(μ_a, μ_u); +∞ when empty.
-    pub e_min: f64,
-    /// Mean Δ to the k nearest archived μ's (Novelty-Search); +∞ when empty.
-    pub e_knn: f64,
-    /// Information quantity J₀(μ_a) = −Σ μ log μ.
-    pub entropy: f64,
-    /// Size of the agent's state table after the episode.
-    pub states: u32,
-}
+/// What one robot's agent says of one candidate it ran: the agent sends
+/// it as plain data, so its one home is the wire.
+pub use crate::wire::to_orchestrator::AgentScores;
 
 /// One candidate's demonstration: every robot's scores and the outcome.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -2,6 +2,8 @@
 //!
 //! The library both halves of swarm-ppl use: the orchestrator (physics world,
 //! ES, expert, RankSVM) and the robot agents (policy net, BvR, self-assessment).
+//! It depends on no other crate of the workspace; the agent itself (its
+//! learner state and request handling) lives in the `robot-agent` crate.
 //!
 //! It implements *Preference-based Policy Learning* (Akrour, Schoenauer,
 //! Sebag, ECML-PKDD 2011) with the decisions of the project's docs/DESIGN.md where the
@@ -15,18 +17,16 @@
 //! | [`rank`] | RankSVM solving problem (P) exactly; SVM^rank file I/O |
 //! | [`es`] | the (1+λ)-ES and its σ rule |
 //! | [`expert`] | scripted experts with ties, true returns |
-//! | [`agent`] | one robot's learner state: BvR table, archive μ's, w slice |
 //! | [`demonstrator`] | the seam between the PPL loop and whatever runs episodes |
 //! | [`ppl`] | the PPL loop, α schedule, init, archive |
 //! | [`baselines`] | PPL_param, Expert-Only, Novelty-Search, PPL w/o init |
 //! | [`riverswim`] | the 1-D and 2-D RiverSwim problems |
 //! | [`scenario`] | the TOML scenario schema |
-//! | [`wire`] | messages between orchestrator and agents, by direction |
+//! | [`wire`] | messages between orchestrator and agents, by direction: plain data |
 //! | [`codec`] | the one encode/decode seam for variable-size messages |
 //! | [`error`] | the error type: kinds and hints |
 #![deny(missing_docs)]
 
-pub mod agent;
 pub mod baselines;
 pub mod bvr;
 pub mod codec;

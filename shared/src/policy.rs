@@ -5,10 +5,10 @@
 //! breakdown; 112 is what the architecture it describes has (documented in
 //! docs/RESULTS.md).
 
-/// IR readings a robot has (DESIGN §1).
-pub const SENSORS: usize = 8;
-/// Motor outputs: o₁ (translation) and o₂ (rotation), both in [−1, 1].
-pub const MOTORS: usize = 2;
+/// The net's inputs and outputs are the robot's I/O: 8 IR readings
+/// (DESIGN §1) and the motor outputs o₁ (translation), o₂ (rotation), both
+/// in [−1, 1] — as the hot-path batches carry them, where they are defined.
+pub use crate::wire::hot::{MOTORS, SENSORS};
 /// Hidden tanh units.
 pub const HIDDEN: usize = 10;
 /// Number of weights θ of one policy.

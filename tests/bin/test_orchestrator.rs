@@ -11,7 +11,7 @@ use orchestrator::transport::ProcessAgents;
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use swarm_ppl_shared::agent::AgentConfig;
+use swarm_ppl_shared::wire::to_agent::AgentConfig;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();

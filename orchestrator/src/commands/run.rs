@@ -8,11 +8,11 @@ use crate::transport::{Agents, LocalAgents};
 use crate::world::World;
 use anyhow::{bail, Result};
 use std::path::{Path, PathBuf};
-use swarm_ppl_shared::agent::AgentConfig;
 use swarm_ppl_shared::expert::{Expert, Outcome, EXACT, MAZE_TIE};
 use swarm_ppl_shared::ppl::{self, Algorithm, RunSpec};
 use swarm_ppl_shared::rng::{derive_seed, Role};
 use swarm_ppl_shared::scenario::{RobotScenario, Task};
+use swarm_ppl_shared::wire::to_agent::AgentConfig;
 
 /// How the orchestrator reaches the agents.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]

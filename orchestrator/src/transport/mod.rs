@@ -15,7 +15,7 @@ pub mod threads;
 pub use process::{ProcessAgents, ProcessOptions};
 pub use threads::ThreadAgents;
 
-use swarm_ppl_shared::agent::{AgentConfig, AgentCore};
+use robot_agent::core::{AgentConfig, AgentCore};
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
 use swarm_ppl_shared::Result;

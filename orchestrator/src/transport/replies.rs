@@ -2,10 +2,10 @@
 //! process transports: a reply of the wrong kind or a `Failed` becomes an
 //! error naming the agent.
 
-use swarm_ppl_shared::agent::AgentSnapshot;
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
 use swarm_ppl_shared::wire::to_agent::LaneStart;
+use swarm_ppl_shared::wire::to_orchestrator::AgentSnapshot;
 use swarm_ppl_shared::wire::to_orchestrator::ToOrchestrator;
 use swarm_ppl_shared::wire::MAX_LANES;
 use swarm_ppl_shared::{Error, ErrorKind, Result};
@@ -66,7 +66,9 @@ pub fn scores(agent: usize, lanes: usize, reply: ToOrchestrator) -> Result<Vec<A
 /// The μ of an `Archive`.
 pub fn archived(agent: usize, reply: ToOrchestrator) -> Result<Mu> {
     match reply {
-        ToOrchestrator::Archived { mu } => Ok(mu),
+        ToOrchestrator::Archived { mu } => Ok(Mu {
+            entries: mu.entries,
+        }),
         other => Err(agent_failure(agent, "archive", other)),
     }
 }

@@ -5,11 +5,11 @@
 //! divergence between transports shows up at once.
 
 use super::Agents;
-use swarm_ppl_shared::agent::AgentConfig;
 use swarm_ppl_shared::bvr::{Mu, DEFAULT_EPSILON};
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
 use swarm_ppl_shared::policy::{random_theta, MOTORS, SENSORS};
 use swarm_ppl_shared::rng::{derive_seed, stream, Role};
+use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::Result;
 
 /// Per robot and lane: position x, y and heading.

@@ -8,14 +8,14 @@
 
 use super::replies;
 use super::Agents;
+use robot_agent::handle::AgentServer;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::{self, JoinHandle, Thread};
-use swarm_ppl_shared::agent::AgentConfig;
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
 use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
-use swarm_ppl_shared::wire::serve::AgentServer;
+use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::ToOrchestrator;
 use swarm_ppl_shared::wire::wait::{Phase, Poller, WaitPolicy};

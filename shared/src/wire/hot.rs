@@ -5,14 +5,19 @@
 //! connect ports of two different layouts.
 
 use super::MAX_LANES;
-use crate::policy::{MOTORS, SENSORS};
 use crate::{Error, Result};
 use iceoryx2::prelude::ZeroCopySend;
+
+/// IR readings per robot and step (DESIGN §1): the robot's input, so also
+/// the policy net's (`policy::SENSORS` is this constant).
+pub const SENSORS: usize = 8;
+/// Motor outputs per robot and step: o₁ (translation), o₂ (rotation).
+pub const MOTORS: usize = 2;
 
 /// Sensors of every lane of one agent for one step (orchestrator → agent).
 #[derive(Debug, Clone, Copy, ZeroCopySend)]
 #[repr(C)]
-#[type_name("swarm_ppl::wire::SensorBatch/v1")]
+#[type_name("swarm_ppl::wire::SensorBatch/v2")]
 pub struct SensorBatch {
     /// Request sequence number (shared with control requests).
     pub seq: u64,
@@ -35,7 +40,7 @@ pub struct SensorBatch {
 /// Motors of every lane of one agent for one step (agent → orchestrator).
 #[derive(Debug, Clone, Copy, ZeroCopySend)]
 #[repr(C)]
-#[type_name("swarm_ppl::wire::MotorBatch/v1")]
+#[type_name("swarm_ppl::wire::MotorBatch/v2")]
 pub struct MotorBatch {
     /// Sequence number of the sensor batch answered.
     pub seq: u64,

@@ -10,13 +10,17 @@
 //!   the [`PROTOCOL_VERSION`] before the [`crate::codec`] bytes, so a
 //!   peer of another version is named as such instead of failing to decode.
 //!
-//! [`serve::AgentServer`] is the agent's side of the protocol, shared by the
-//! `robot-agent` process and the in-process agent threads; [`wait`] holds
-//! the wait policy both sides use; [`ipc`] names the iceoryx2 services.
+//! [`wait`] holds the wait policy both sides use; [`ipc`] names the
+//! iceoryx2 services.
+//!
+//! The wire is plain data: it imports no algorithm module (`agent`, `ppl`,
+//! `bvr`, `policy`, `rank`, …), only the codec and the error type, so both
+//! sides depend on it and it depends on neither (checked by
+//! `shared/tests/wire_layout.rs`). Applying a request to an agent is the
+//! agent's business (`robot_agent::handle`).
 
 pub mod hot;
 pub mod ipc;
-pub mod serve;
 pub mod to_agent;
 pub mod to_orchestrator;
 pub mod wait;
@@ -27,7 +31,14 @@ use serde::{Deserialize, Serialize};
 
 /// Version of the wire protocol. Bump it whenever a message changes; the
 /// orchestrator refuses agents of another version at registration.
-pub const PROTOCOL_VERSION: u32 = 1;
+/// `shared/tests/wire_layout.rs` pins every message's encoding and every hot
+/// batch's layout per version, so a change without a bump fails there.
+///
+/// 2: `Configure`'s `WaitPolicy` had gained its spin-before-yield field
+/// under version 1; `AgentConfig` and the snapshot became wire-owned plain
+/// data (the snapshot: opaque
+/// agent-encoded bytes); the hot batches' type names carry `/v2`.
+pub const PROTOCOL_VERSION: u32 = 2;
 
 /// Most lanes one hot-path message carries (the payload is fixed-size).
 pub const MAX_LANES: usize = 16;

@@ -1,16 +1,26 @@
 //! Control messages from the orchestrator to one agent. The per-step sensor
 //! batch is a hot-path type ([`super::hot::SensorBatch`]), not one of these.
 
+use super::to_orchestrator::AgentSnapshot;
 use super::wait::WaitPolicy;
-use crate::agent::{AgentConfig, AgentSnapshot};
-use crate::demonstrator::CandidateId;
 use serde::{Deserialize, Serialize};
+
+/// Settings of an agent, fixed for a run (what `Configure` carries).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AgentConfig {
+    /// ε of the clustering.
+    pub epsilon: f64,
+    /// Episode length H (μ = counts / H).
+    pub horizon: u32,
+    /// k of Novelty-Search's k nearest neighbours.
+    pub knn: u32,
+}
 
 /// One lane of an episode batch: which candidate runs there, and its θ.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LaneStart {
-    /// The candidate's id (to archive it later).
-    pub id: CandidateId,
+    /// The candidate's id (to archive it later; the loop's `CandidateId`).
+    pub id: u64,
     /// Its policy weights θ.
     pub theta: Vec<f64>,
 }
@@ -36,8 +46,8 @@ pub enum ToAgent {
     End,
     /// Archive pending candidate `id`. Reply: `Archived` with its μ.
     Archive {
-        /// The candidate.
-        id: CandidateId,
+        /// The candidate (its `LaneStart::id`).
+        id: u64,
     },
     /// Forget every pending candidate. Reply: `Ack`.
     DiscardPending,

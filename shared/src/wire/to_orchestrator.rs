@@ -1,11 +1,43 @@
 //! Control messages from an agent to the orchestrator. The per-step motor
 //! batch is a hot-path type ([`super::hot::MotorBatch`]), not one of these.
 
-use crate::agent::AgentSnapshot;
-use crate::bvr::Mu;
-use crate::demonstrator::AgentScores;
 use crate::ErrorKind;
 use serde::{Deserialize, Serialize};
+
+/// What one robot's agent says of one candidate it ran (the loop reads it
+/// as `demonstrator::AgentScores`, this type).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AgentScores {
+    /// J_a = ⟨w_a, μ_a⟩ under the agent's current weight slice.
+    pub j: f64,
+    /// E_a = min over the agent's archive of Δ(μ_a, μ_u); +∞ when empty.
+    pub e_min: f64,
+    /// Mean Δ to the k nearest archived μ's (Novelty-Search); +∞ when empty.
+    pub e_knn: f64,
+    /// Information quantity J₀(μ_a) = −Σ μ log μ.
+    pub entropy: f64,
+    /// Size of the agent's state table after the episode.
+    pub states: u32,
+}
+
+/// An archived candidate's μ_a as the wire carries it: (state index,
+/// fraction of the H steps) pairs, sorted by index, zeros left out. The
+/// orchestrator turns it into a `bvr::Mu` (same pairs).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct MuEntries {
+    /// (index, value) pairs with value > 0, sorted by index.
+    pub entries: Vec<(u32, f64)>,
+}
+
+/// What survives an agent crash, opaque to the orchestrator: the agent's
+/// own encoding of its state (table, archive, weights), which it stores
+/// after each expert call and sends back verbatim in `Restore` to a
+/// respawned agent of the same build (registration checked the version).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AgentSnapshot {
+    /// The encoded state, read only by the agent that wrote it.
+    pub state: Vec<u8>,
+}
 
 /// Why a request failed on the agent, as the orchestrator will report it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -64,7 +96,7 @@ pub enum ToOrchestrator {
     /// Reply to `Archive`: the archived candidate's μ.
     Archived {
         /// μ_a of the candidate.
-        mu: Mu,
+        mu: MuEntries,
     },
     /// Reply to `Checkpoint`.
     Snapshot {

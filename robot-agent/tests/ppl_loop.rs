@@ -2,7 +2,7 @@
 //! every algorithm runs to its budget, the trace is consistent, and the
 //! same seed gives the same numbers.
 
-use swarm_ppl_shared::agent::{AgentConfig, AgentCore};
+use robot_agent::core::{AgentConfig, AgentCore};
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{CandidateId, Demonstration, Demonstrator};
 use swarm_ppl_shared::expert::{Outcome, MAZE_TIE};

@@ -4,35 +4,44 @@
 //! scores each candidate it ran (J_a, E_a, novelty, entropy).
 //!
 //! The same [`AgentCore`] runs inside an agent process, an agent thread, or
-//! the single-thread loop, so all three give the same numbers.
+//! the single-thread loop, so all three give the same numbers. Its settings
+//! ([`AgentConfig`]) and its snapshot ([`AgentSnapshot`]) are the wire's
+//! plain data; this module converts.
 
-use crate::bvr::{novelty_knn, novelty_min, EpisodeCounts, Mu, StateTable};
-use crate::demonstrator::{AgentScores, CandidateId};
-use crate::policy::{forward, MOTORS, SENSORS, THETA_LEN};
-use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
-
-/// Settings of an agent, fixed for a run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct AgentConfig {
-    /// ε of the clustering.
-    pub epsilon: f64,
-    /// Episode length H (μ = counts / H).
-    pub horizon: u32,
-    /// k of Novelty-Search's k nearest neighbours.
-    pub knn: u32,
-}
+use swarm_ppl_shared::bvr::{novelty_knn, novelty_min, EpisodeCounts, Mu, StateTable};
+use swarm_ppl_shared::codec;
+use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
+use swarm_ppl_shared::policy::{forward, MOTORS, SENSORS, THETA_LEN};
+pub use swarm_ppl_shared::wire::to_agent::AgentConfig;
+pub use swarm_ppl_shared::wire::to_orchestrator::AgentSnapshot;
+use swarm_ppl_shared::{Error, Result};
 
 /// What survives an agent crash: restored into a fresh agent it gives the
-/// same numbers as the agent that died (snapshotted after each expert call).
+/// same numbers as the agent that died (snapshotted after each expert
+/// call). Travels encoded inside an [`AgentSnapshot`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct AgentSnapshot {
+pub struct AgentState {
     /// The state table.
     pub table: StateTable,
     /// μ's of the archived policies.
     pub archive: Vec<Mu>,
     /// The agent's weight slice w_a.
     pub weights: Vec<f64>,
+}
+
+impl AgentState {
+    /// Encode for the wire.
+    pub fn to_snapshot(&self) -> Result<AgentSnapshot> {
+        Ok(AgentSnapshot {
+            state: codec::encode(self)?,
+        })
+    }
+
+    /// Decode what [`AgentState::to_snapshot`] wrote.
+    pub fn from_snapshot(snapshot: &AgentSnapshot) -> Result<Self> {
+        codec::decode(&snapshot.state, "agent snapshot")
+    }
 }
 
 #[derive(Debug, Clone, Default)]
@@ -179,21 +188,46 @@ impl AgentCore {
     }
 
     /// The state to restore after a crash.
-    pub fn snapshot(&self) -> AgentSnapshot {
-        AgentSnapshot {
+    pub fn state(&self) -> AgentState {
+        AgentState {
             table: self.table.clone(),
             archive: self.archive.clone(),
             weights: self.weights.clone(),
         }
     }
 
-    /// Restore a snapshot (pending candidates and lanes are dropped: the
+    /// Restore a state (pending candidates and lanes are dropped: the
     /// interrupted episode is replayed).
-    pub fn restore(&mut self, snap: AgentSnapshot) {
-        self.table = snap.table;
-        self.archive = snap.archive;
-        self.weights = snap.weights;
+    pub fn restore(&mut self, state: AgentState) {
+        self.table = state.table;
+        self.archive = state.archive;
+        self.weights = state.weights;
         self.pending.clear();
         self.active = 0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn snapshot_round_trips() {
+        let state = AgentState {
+            table: StateTable::new(10, 0.45),
+            archive: vec![Mu::from_dense(&[0.25, 0.0, 0.75])],
+            weights: vec![1.5, -2.0],
+        };
+        let back = AgentState::from_snapshot(&state.to_snapshot().unwrap()).unwrap();
+        assert_eq!(back, state);
+    }
+
+    #[test]
+    fn a_corrupt_snapshot_is_a_protocol_error() {
+        let snap = AgentSnapshot {
+            state: vec![0xff; 5],
+        };
+        let err = AgentState::from_snapshot(&snap).unwrap_err();
+        assert_eq!(err.kind(), swarm_ppl_shared::ErrorKind::Protocol);
     }
 }

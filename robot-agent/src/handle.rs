@@ -1,16 +1,16 @@
 //! The agent's side of the protocol: apply one request to an
 //! [`AgentCore`] and produce its reply. The `robot-agent` process and the
-//! in-process agent threads both serve through this, so they share every
-//! check and give the numbers of the single-thread loop.
+//! orchestrator's in-process agent threads both serve through this, so they
+//! share every check and give the numbers of the single-thread loop.
 
-use super::hot::{MotorBatch, SensorBatch};
-use super::to_agent::ToAgent;
-use super::to_orchestrator::ToOrchestrator;
-use super::MAX_LANES;
-use crate::agent::{AgentConfig, AgentCore};
-use crate::demonstrator::CandidateId;
-use crate::policy::MOTORS;
-use crate::{Error, Result};
+use crate::core::{AgentConfig, AgentCore, AgentState};
+use swarm_ppl_shared::demonstrator::CandidateId;
+use swarm_ppl_shared::policy::MOTORS;
+use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
+use swarm_ppl_shared::wire::to_agent::ToAgent;
+use swarm_ppl_shared::wire::to_orchestrator::{MuEntries, ToOrchestrator};
+use swarm_ppl_shared::wire::MAX_LANES;
+use swarm_ppl_shared::{Error, Result};
 
 /// One agent's learner behind the protocol.
 #[derive(Debug, Clone)]
@@ -53,7 +53,9 @@ impl AgentServer {
                 scores: self.core.end(),
             }),
             ToAgent::Archive { id } => Ok(ToOrchestrator::Archived {
-                mu: self.core.archive(id)?,
+                mu: MuEntries {
+                    entries: self.core.archive(id)?.entries,
+                },
             }),
             ToAgent::DiscardPending => {
                 self.core.discard_pending();
@@ -64,10 +66,10 @@ impl AgentServer {
                 Ok(ToOrchestrator::Ack)
             }
             ToAgent::Checkpoint => Ok(ToOrchestrator::Snapshot {
-                snapshot: Box::new(self.core.snapshot()),
+                snapshot: Box::new(self.core.state().to_snapshot()?),
             }),
             ToAgent::Restore { snapshot } => {
-                self.core.restore(*snapshot);
+                self.core.restore(AgentState::from_snapshot(&snapshot)?);
                 Ok(ToOrchestrator::Ack)
             }
             ToAgent::Stop => Ok(ToOrchestrator::Ack),
@@ -106,10 +108,11 @@ impl AgentServer {
 
 #[cfg(test)]
 mod tests {
-    use super::super::to_agent::LaneStart;
     use super::*;
-    use crate::policy::{SENSORS, THETA_LEN};
-    use crate::ErrorKind;
+    use swarm_ppl_shared::policy::{SENSORS, THETA_LEN};
+    use swarm_ppl_shared::wire::to_agent::LaneStart;
+    use swarm_ppl_shared::wire::wait::WaitPolicy;
+    use swarm_ppl_shared::ErrorKind;
 
     fn config() -> AgentConfig {
         AgentConfig {
@@ -157,11 +160,20 @@ mod tests {
             server.handle(ToAgent::End).unwrap(),
             ToOrchestrator::Scores { scores }
         );
-        let mu = core.archive(1).unwrap();
+        let entries = core.archive(1).unwrap().entries;
         assert_eq!(
             server.handle(ToAgent::Archive { id: 1 }).unwrap(),
-            ToOrchestrator::Archived { mu }
+            ToOrchestrator::Archived {
+                mu: MuEntries { entries }
+            }
         );
+        let ToOrchestrator::Snapshot { snapshot } = server.handle(ToAgent::Checkpoint).unwrap()
+        else {
+            panic!("checkpoint answered with something else");
+        };
+        let mut restored = AgentServer::new(config());
+        restored.handle(ToAgent::Restore { snapshot }).unwrap();
+        assert_eq!(restored.core().state(), core.state());
     }
 
     #[test]
@@ -183,7 +195,7 @@ mod tests {
         assert!(server.handle(ToAgent::Archive { id: 99 }).is_err());
         let again = ToAgent::Configure {
             config: config(),
-            wait: super::super::wait::WaitPolicy::adaptive(1, 1),
+            wait: WaitPolicy::adaptive(1, 1),
         };
         assert!(server.handle(again).is_err());
     }
