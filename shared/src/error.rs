@@ -18,6 +18,10 @@ pub enum ErrorKind {
     Agent,
     /// A numerical routine did not converge or was given a degenerate problem.
     Numeric,
+    /// A shutdown was requested (Ctrl-C, SIGTERM) and the work stopped on
+    /// purpose: not a failure of an agent or an input, so nothing is
+    /// retried and what was finished is kept.
+    Interrupted,
 }
 
 /// The library's error: kind, message and an optional hint.
@@ -58,6 +62,11 @@ impl Error {
         Self::new(ErrorKind::Agent, message)
     }
 
+    /// Shorthand for an [`ErrorKind::Interrupted`] error.
+    pub fn interrupted(message: impl Into<String>) -> Self {
+        Self::new(ErrorKind::Interrupted, message)
+    }
+
     /// An [`ErrorKind::Io`] error about `path`.
     pub fn io(path: impl AsRef<std::path::Path>, err: std::io::Error) -> Self {
         let hint = match err.kind() {
@@ -81,6 +90,16 @@ impl Error {
     /// Attach a hint saying what the user can do.
     pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
         self.hint = Some(hint.into());
+        self
+    }
+
+    /// Keep `source` as the cause of this error (shown by `{:#}` in anyhow
+    /// and by [`std::error::Error::source`]).
+    pub fn with_source(
+        mut self,
+        source: impl Into<Box<dyn std::error::Error + Send + Sync + 'static>>,
+    ) -> Self {
+        self.source = Some(source.into());
         self
     }
 
@@ -115,5 +134,25 @@ impl std::error::Error for Error {
         self.source
             .as_deref()
             .map(|e| e as &(dyn std::error::Error + 'static))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::error::Error as _;
+
+    #[test]
+    fn interrupted_is_its_own_kind() {
+        let e = Error::interrupted("stopped after call 3");
+        assert_eq!(e.kind(), ErrorKind::Interrupted);
+        assert_ne!(e.kind(), ErrorKind::Agent);
+    }
+
+    #[test]
+    fn a_source_is_kept() {
+        let io = std::io::Error::other("disk on fire");
+        let e = Error::new(ErrorKind::Io, "writing calls.csv").with_source(io);
+        assert_eq!(e.source().unwrap().to_string(), "disk on fire");
     }
 }

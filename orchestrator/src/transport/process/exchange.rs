@@ -185,7 +185,7 @@ impl ProcessAgents {
     pub(super) fn check_liveness(&mut self, scope: Scope) -> Exchange<()> {
         if let Some(flag) = &self.options.shutdown {
             if flag.load(std::sync::atomic::Ordering::SeqCst) {
-                return Err(Fault::Fatal(Error::agent(
+                return Err(Fault::Fatal(Error::interrupted(
                     "interrupted by a signal: stopping the agents",
                 )));
             }

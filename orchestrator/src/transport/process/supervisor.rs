@@ -174,7 +174,7 @@ impl ProcessAgents {
                     tracing::warn!(agent, pid = p.pid, attempt, %how, "restart failed");
                     failures.push(format!("attempt {attempt}: pid {} {how}", p.pid));
                 }
-                Err(Fault::Fatal(e)) if e.kind() == ErrorKind::Agent && !is_interrupt(&e) => {
+                Err(Fault::Fatal(e)) if e.kind() == ErrorKind::Agent => {
                     failures.push(format!("attempt {attempt}: {e}"));
                 }
                 Err(Fault::Fatal(e)) => return Err(e),
@@ -264,8 +264,4 @@ impl ProcessAgents {
         }
         Ok(())
     }
-}
-
-fn is_interrupt(e: &Error) -> bool {
-    e.message().starts_with("interrupted")
 }
