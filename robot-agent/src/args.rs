@@ -1,8 +1,9 @@
 //! The command line the orchestrator gives an agent.
 
 use crate::fault::Fault;
-use clap::{Parser, ValueEnum};
+use clap::Parser;
 use std::path::PathBuf;
+pub use swarm_ppl_shared::log_format::LogFormat;
 
 /// One robot's agent: runs its policy net, its own BvR clustering and its
 /// own self-assessment, in lockstep with the orchestrator over iceoryx2.
@@ -31,15 +32,6 @@ pub struct Args {
     /// Log format.
     #[arg(long, value_enum, default_value_t = LogFormat::Pretty)]
     pub log_format: LogFormat,
-}
-
-/// Output format of the log.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum LogFormat {
-    /// Human-readable lines.
-    Pretty,
-    /// One JSON object per line.
-    Json,
 }
 
 /// What [`crate::run`] needs.

@@ -34,6 +34,7 @@ pub mod demonstrator;
 pub mod error;
 pub mod es;
 pub mod expert;
+pub mod log_format;
 pub mod policy;
 pub mod ppl;
 pub mod rank;

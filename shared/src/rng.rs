@@ -46,6 +46,25 @@ pub fn stream(run_seed: u64, role: Role, index: u64) -> Rng {
     Rng::seed_from_u64(derive_seed(run_seed, role, index))
 }
 
+/// Seed of run `index` of a batch of `runs` started with `seed` (DESIGN §11).
+/// A single run uses `seed` itself, so `run --seed S` reproduces with the
+/// seed it was given; the runs of a batch (`run --runs N`, `sweep`, the
+/// 2-D RiverSwim experiment) use one derived stream each, so run r of every
+/// algorithm gets the same seed (common random numbers).
+///
+/// ```
+/// use swarm_ppl_shared::rng::{derive_seed, run_seed, Role};
+/// assert_eq!(run_seed(5, 0, 1), 5);
+/// assert_eq!(run_seed(5, 1, 2), derive_seed(5, Role::Sweep, 1));
+/// ```
+pub fn run_seed(seed: u64, index: usize, runs: usize) -> u64 {
+    if runs == 1 {
+        seed
+    } else {
+        derive_seed(seed, Role::Sweep, index as u64)
+    }
+}
+
 /// Index of the largest value, ties (within 1e-9·max(1,|max|), DESIGN §7)
 /// broken uniformly at random from `rng`. NaN never wins; `None` for a
 /// slice without a number (empty, or all NaN). An infinite maximum ties

@@ -33,25 +33,8 @@ pub const DEFAULT_REQUEST_TIMEOUT: Duration = Duration::from_secs(60);
 /// Default bound of the replay journal (inputs since the last checkpoint).
 pub const DEFAULT_JOURNAL_LIMIT_BYTES: usize = 1 << 30;
 
-/// Output format of the agents' logs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum LogFormat {
-    /// Human-readable lines.
-    #[default]
-    Pretty,
-    /// One JSON object per line.
-    Json,
-}
-
-impl LogFormat {
-    /// The value of `robot-agent --log-format`.
-    pub fn as_arg(self) -> &'static str {
-        match self {
-            LogFormat::Pretty => "pretty",
-            LogFormat::Json => "json",
-        }
-    }
-}
+/// Output format of the agents' logs (one definition, in `shared`).
+pub use swarm_ppl_shared::log_format::LogFormat;
 
 /// Options of [`ProcessAgents::spawn`](super::ProcessAgents::spawn).
 #[derive(Debug, Clone, Default)]

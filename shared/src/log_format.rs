@@ -1,0 +1,28 @@
+//! How a process writes its log lines: the one definition the orchestrator,
+//! its `--log-format` flag, the agents' `--log-format` flag and the
+//! transport that passes it on all share. With the `clap` feature it is a
+//! `clap::ValueEnum`, so neither binary declares its own copy.
+
+use serde::{Deserialize, Serialize};
+
+/// Output format of a log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
+pub enum LogFormat {
+    /// Human-readable lines.
+    #[default]
+    Pretty,
+    /// One JSON object per line (for machines).
+    Json,
+}
+
+impl LogFormat {
+    /// The value of a `--log-format` flag.
+    pub fn as_arg(self) -> &'static str {
+        match self {
+            LogFormat::Pretty => "pretty",
+            LogFormat::Json => "json",
+        }
+    }
+}
