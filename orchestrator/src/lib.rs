@@ -11,6 +11,7 @@ pub mod demonstrator;
 pub mod logging;
 pub mod plotting;
 pub mod results;
+pub mod runner;
 pub mod shutdown;
 pub mod transport;
 pub mod world;
@@ -42,7 +43,8 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
 /// The default experiment: PPL_BvR on the embedded two-robot task, two
 /// robot-agent processes, results under `results/default`.
 fn default_experiment(shutdown: &Shutdown) -> Result<()> {
-    use commands::run::{load_scenario, run_one, RunRequest, TransportKind};
+    use cli::values::TransportKind;
+    use runner::{load_scenario, run_one, RunRequest};
     let loaded = load_scenario(None, None)?;
     let dir = std::path::PathBuf::from("results/default");
     let req = RunRequest {
@@ -62,7 +64,7 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
     println!(
         "results in {}/ (calls.csv, archive.jsonl, summary.json): best return {} after {} expert calls",
         dir.display(),
-        summary.final_best_return,
+        summary.final_best_return.unwrap_or(f64::NAN),
         summary.expert_calls
     );
     Ok(())

@@ -3,17 +3,8 @@
 
 use anyhow::{Context, Result};
 use std::path::Path;
+use swarm_ppl_shared::log_format::LogFormat;
 use tracing_subscriber::EnvFilter;
-
-/// Output format of the logs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Default)]
-pub enum LogFormat {
-    /// Human-readable lines.
-    #[default]
-    Pretty,
-    /// One JSON object per event (for machines).
-    Json,
-}
 
 /// Install the global subscriber. Logs go to stderr, or to `file`.
 pub fn init(format: LogFormat, file: Option<&Path>) -> Result<()> {

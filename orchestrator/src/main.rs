@@ -7,7 +7,7 @@ fn main() -> ExitCode {
     // Started as an agent by an orchestrator that found no `robot-agent`
     // binary (e.g. after `cargo run -p orchestrator`, which builds only this
     // package): be that agent process.
-    if std::env::var_os(orchestrator::commands::run::AS_AGENT_ENV).is_some() {
+    if std::env::var_os(orchestrator::runner::AS_AGENT_ENV).is_some() {
         let args = <robot_agent::Args as clap::Parser>::parse();
         return robot_agent::main_with(args, robot_agent::signals::install_shutdown_flag());
     }

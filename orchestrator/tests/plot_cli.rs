@@ -1,9 +1,12 @@
 //! `plot` on a made-up sweep directory: the picture and summary.csv appear
 //! and hold the numbers of the runs.
 
+use orchestrator::results::{RunSummary, SCHEMA_VERSION};
 use std::path::Path;
 use std::process::Command;
 
+/// A finished robot run as `run` writes it (calls.csv as its bytes, so the
+/// test also pins the column order plot reads).
 fn write_run(dir: &Path, best: &[f64], goal: Option<usize>) {
     std::fs::create_dir_all(dir).unwrap();
     let mut csv = String::from(
@@ -13,10 +16,21 @@ fn write_run(dir: &Path, best: &[f64], goal: Option<usize>) {
         csv.push_str(&format!("{},{b},{b},1,0.3,10,100,,0\n", k + 1));
     }
     std::fs::write(dir.join("calls.csv"), csv).unwrap();
-    std::fs::write(
-        dir.join("summary.json"),
-        serde_json::json!({ "expert_calls_to_goal": goal }).to_string(),
-    )
+    RunSummary {
+        schema_version: SCHEMA_VERSION,
+        algorithm: "made-up".into(),
+        seed: 1,
+        expert_calls: best.len(),
+        expert_calls_to_goal: goal,
+        final_best_return: best.last().copied(),
+        bvr_states: 10,
+        robot_steps: 100,
+        robot_steps_per_second: 1.0,
+        wall_seconds: 1.0,
+        rank_fits_at_pass_limit: 0,
+        stopped_early: None,
+    }
+    .write(dir)
     .unwrap();
 }
 

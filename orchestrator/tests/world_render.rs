@@ -2,6 +2,7 @@
 //! and of a run's best archived policies replayed.
 
 use orchestrator::commands::render::{render, RenderArgs};
+use orchestrator::results::{Archived, RunInfo};
 use orchestrator::world::replay::replay_policy;
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::policy::random_theta;
@@ -68,22 +69,24 @@ fn a_run_replays_its_best_three_policies() {
     let run = dir.path().join("run");
     std::fs::create_dir(&run).unwrap();
     let seed = 31;
-    std::fs::write(
-        run.join("run.json"),
-        serde_json::json!({"seed": seed, "scenario": TWO_ROBOT_TOML}).to_string(),
-    )
-    .unwrap();
     let s = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();
+    RunInfo::new(seed, "ppl-bvr", 5, &s.name, TWO_ROBOT_TOML, s.robots)
+        .write(&run)
+        .unwrap();
     let mut lines = String::new();
     for call in 0..5u64 {
         let theta = random_theta(&mut stream(call, Role::Init, 0));
         let episode = 100 + call;
         let replayed = replay_policy(&s, &theta, derive_seed(seed, Role::Starts, episode)).unwrap();
-        let line = serde_json::json!({
-            "call": call, "theta": theta, "episode": episode,
-            "true_return": replayed.outcome.true_return(), "extra": "ignored"
-        });
-        lines.push_str(&format!("{line}\n"));
+        let shown = Archived {
+            call: call as usize + 1,
+            theta,
+            episode,
+            mu: Vec::new(),
+            outcome: replayed.outcome,
+            true_return: replayed.outcome.true_return(),
+        };
+        lines.push_str(&format!("{}\n", serde_json::to_string(&shown).unwrap()));
     }
     std::fs::write(run.join("archive.jsonl"), lines).unwrap();
     let plain = dir.path().join("plain.svg");

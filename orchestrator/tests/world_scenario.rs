@@ -1,7 +1,8 @@
 //! Scenario files: errors name the file, the field and what is accepted;
 //! `scenario check` describes a scenario in one JSON object.
 
-use orchestrator::commands::scenario::{load_scenario, summary};
+use orchestrator::commands::scenario::summary;
+use orchestrator::runner::load_scenario;
 use std::path::PathBuf;
 use swarm_ppl_shared::scenario::{load, parse, SWARM_TOML, TWO_ROBOT_TOML};
 use swarm_ppl_shared::ErrorKind;
@@ -143,8 +144,9 @@ fn a_missing_file_is_an_io_error_naming_it() {
 fn robots_override() {
     let dir = tempfile::tempdir().unwrap();
     let path = write(&dir, "swarm.toml", SWARM_TOML);
-    assert_eq!(load_scenario(&path, Some(64)).unwrap().robots, 64);
-    let e = load_scenario(&path, Some(100)).unwrap_err();
+    let loaded = load_scenario(Some(&path), Some(64)).unwrap();
+    assert_eq!(loaded.scenario.robots, 64);
+    let e = load_scenario(Some(&path), Some(100)).unwrap_err();
     assert!(
         e.message()
             .contains("swarm.toml: --robots: 100 robots in a swarm: accepted 2..=64"),

@@ -1,9 +1,13 @@
 //! The command line (clap). `main` parses it and hands it to [`crate::run`].
+//! Each subcommand's arguments live with its command in `commands/`; the
+//! values several commands take are declared once in [`values`].
 
 use crate::commands;
-use crate::logging::LogFormat;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
+use swarm_ppl_shared::log_format::LogFormat;
+
+pub mod values;
 
 /// swarm-ppl: Preference-based Policy Learning on simulated robot swarms.
 ///

@@ -1,11 +1,11 @@
-//! One module per subcommand.
+//! One module per subcommand: arguments in, a [`crate::runner`] request or
+//! a [`crate::results`] read, output printed.
 
 pub mod bench;
 pub mod plot;
 pub mod rank;
 pub mod render;
 pub mod riverswim;
-pub mod run;
 pub mod run_args;
 pub mod scenario;
 pub mod sweep;

@@ -3,7 +3,8 @@
 //! `DIR/summary.csv`.
 
 use crate::plotting::{ensure_font, format_of, plot_err, series_color, ImageFormat};
-use anyhow::{Context, Result};
+use crate::results::{read_calls, read_riverswim_calls, RunSummary};
+use anyhow::Result;
 use plotters::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -44,16 +45,16 @@ pub fn read_sweep(dir: &Path) -> Result<BTreeMap<String, Vec<Trace>>> {
         // summary.json; a 2-D RiverSwim run is one file run-XXX.csv.
         let mut runs: Vec<PathBuf> = std::fs::read_dir(alg.path())?
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.join("summary.json").is_file() || is_riverswim_run(p))
+            .filter(|p| RunSummary::exists(p) || is_riverswim_run(p))
             .collect();
         runs.sort();
         let traces: Vec<Trace> = runs
             .iter()
             .map(|r| {
                 if r.is_dir() {
-                    read_run(r)
+                    read_robot_run(r)
                 } else {
-                    read_calls(r)
+                    read_riverswim_run(r)
                 }
             })
             .collect::<Result<_>>()?;
@@ -75,48 +76,25 @@ fn is_riverswim_run(path: &Path) -> bool {
     path.is_file() && name.is_some_and(|n| n.starts_with("run-") && n.ends_with(".csv"))
 }
 
-fn read_run(dir: &Path) -> Result<Trace> {
-    let mut trace = read_calls(&dir.join("calls.csv"))?;
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("summary.json"))?)?;
-    trace.calls_to_goal = summary["expert_calls_to_goal"].as_u64().map(|c| c as usize);
-    Ok(trace)
+/// A robot run: its calls.csv, and its calls to goal from summary.json.
+fn read_robot_run(dir: &Path) -> Result<Trace> {
+    let calls = read_calls(&dir.join("calls.csv"))?;
+    Ok(Trace {
+        best: calls.iter().map(|c| c.best_so_far).collect(),
+        alpha: calls.iter().map(|c| c.alpha.unwrap_or(f64::NAN)).collect(),
+        calls_to_goal: RunSummary::read(dir)?.expert_calls_to_goal,
+    })
 }
 
-/// One calls file. Where it has an `optimal_a` column (2-D RiverSwim), the
-/// goal is the first A-optimal call (docs/RESULTS.md's definition A).
-fn read_calls(path: &Path) -> Result<Trace> {
-    let mut reader =
-        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    let headers = reader.headers()?.clone();
-    let col = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h == name)
-            .with_context(|| format!("{}: no column {name}", path.display()))
-    };
-    let (best_col, alpha_col) = (col("best_so_far")?, col("alpha")?);
-    let optimal_col = headers.iter().position(|h| h == "optimal_a");
-    let mut trace = Trace::default();
-    for (line, row) in reader.records().enumerate() {
-        let row = row.with_context(|| format!("{}: row {}", path.display(), line + 2))?;
-        let num = |c: usize| -> Result<f64> {
-            let s = &row[c];
-            if s.is_empty() {
-                return Ok(f64::NAN);
-            }
-            s.parse()
-                .with_context(|| format!("{}:{}: {s:?} is not a number", path.display(), line + 2))
-        };
-        trace.best.push(num(best_col)?);
-        trace.alpha.push(num(alpha_col)?);
-        if let Some(c) = optimal_col {
-            if trace.calls_to_goal.is_none() && num(c)? > 0.0 {
-                trace.calls_to_goal = Some(line + 1);
-            }
-        }
-    }
-    Ok(trace)
+/// A 2-D RiverSwim run file; the goal is the first A-optimal call
+/// (docs/RESULTS.md's definition A).
+fn read_riverswim_run(path: &Path) -> Result<Trace> {
+    let calls = read_riverswim_calls(path)?;
+    Ok(Trace {
+        best: calls.iter().map(|c| c.best_so_far).collect(),
+        alpha: calls.iter().map(|c| c.alpha.unwrap_or(f64::NAN)).collect(),
+        calls_to_goal: calls.iter().find(|c| c.optimal_a).map(|c| c.call),
+    })
 }
 
 /// Mean and sample standard deviation of `v` (NaN, NaN when empty).

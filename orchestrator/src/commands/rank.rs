@@ -7,44 +7,13 @@
 //! dense w (w[0] is feature 1's weight). `--model` also writes the model,
 //! dual variables included, as JSON.
 
+use crate::cli::values::CConventionArg;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use swarm_ppl_shared::rank::{self, svmlight, CConvention, RankModel, RankParams};
-
-/// How C is scaled, as the command line spells it (DESIGN §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum CConventionArg {
-    /// SVM^rank's `-c`: C divided by the number of rankings (qids).
-    Svmrank,
-    /// C exactly as written in (P).
-    Sum,
-    /// dlib's svm_rank_trainer: C divided by the number of pairs.
-    Dlib,
-}
-
-impl From<CConventionArg> for CConvention {
-    fn from(arg: CConventionArg) -> Self {
-        match arg {
-            CConventionArg::Svmrank => CConvention::Svmrank,
-            CConventionArg::Sum => CConvention::Sum,
-            CConventionArg::Dlib => CConvention::Dlib,
-        }
-    }
-}
-
-impl CConventionArg {
-    /// The name on the command line and in the JSON output.
-    pub fn name(self) -> &'static str {
-        match self {
-            CConventionArg::Svmrank => "svmrank",
-            CConventionArg::Sum => "sum",
-            CConventionArg::Dlib => "dlib",
-        }
-    }
-}
+use swarm_ppl_shared::rank::{self, svmlight, RankModel, RankParams};
 
 /// Arguments of `rank fit`.
 #[derive(Debug, Clone, clap::Args)]

@@ -7,8 +7,10 @@
 //! time from the usual places (`fonts-dejavu-core`); without it the picture
 //! is drawn without text.
 
-use crate::commands::scenario::load_scenario;
 use crate::plotting::series_color;
+use crate::results::{read_archive, RunInfo};
+use crate::runner::load_scenario;
+use crate::runner::scenario::parse_with_robots;
 use crate::world::arena::{ArenaGeometry, P2};
 use crate::world::oracle::maze_oracle;
 use crate::world::replay::{replay_policy, run_episode, Replay};
@@ -17,12 +19,10 @@ use crate::world::wall_follower::WallFollower;
 use anyhow::{anyhow, bail, Context};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use serde::Deserialize;
-use std::io::BufRead;
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::rng::{derive_seed, Role};
-use swarm_ppl_shared::scenario::{parse, RobotScenario, StartMode, Task};
+use swarm_ppl_shared::scenario::{RobotScenario, StartMode, Task};
 
 /// Arguments of `render`.
 #[derive(Debug, Clone, clap::Args)]
@@ -52,25 +52,6 @@ pub struct RenderArgs {
     pub width: u32,
 }
 
-/// One line of a run's archive.jsonl (extra fields are ignored).
-#[derive(Debug, Clone, Deserialize)]
-struct ArchivedPolicy {
-    call: u64,
-    theta: Vec<f64>,
-    episode: u64,
-    true_return: f64,
-}
-
-/// A run's run.json (extra fields are ignored).
-#[derive(Debug, Clone, Deserialize)]
-struct RunInfo {
-    seed: u64,
-    scenario: String,
-    /// Robots of the run when `--robots` overrode the scenario's.
-    #[serde(default)]
-    robots: Option<usize>,
-}
-
 /// A set of paths drawn in one colour, with its legend.
 #[derive(Debug, Clone)]
 struct Track {
@@ -95,14 +76,12 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     // A run's own scenario is what produced its archive: it wins over FILE.
     let (scenario, origin) = match (&args.run, &args.file) {
         (Some(dir), file) => {
-            let info = read_run(dir)?;
-            let origin = dir.join("run.json").display().to_string();
-            let mut s = parse(&info.scenario, &origin)?;
-            if let Some(n) = args.robots.or(info.robots) {
-                s = s.with_robots(n, &origin)?;
-            }
+            let info = RunInfo::read(dir)?;
+            let origin = RunInfo::path(dir).display().to_string();
+            let robots = args.robots.unwrap_or(info.robots);
+            let s = parse_with_robots(&info.scenario, &origin, Some(robots))?;
             if let Some(file) = file {
-                if load_scenario(file, args.robots)? != s {
+                if load_scenario(Some(file), args.robots)?.scenario != s {
                     eprintln!(
                         "warning: {} differs from the run's scenario; drawing the run's",
                         file.display()
@@ -112,7 +91,7 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
             (s, origin)
         }
         (None, Some(file)) => (
-            load_scenario(file, args.robots)?,
+            load_scenario(Some(file), args.robots)?.scenario,
             file.display().to_string(),
         ),
         (None, None) => bail!("render needs a scenario FILE or --run DIR"),
@@ -156,39 +135,11 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     draw_to(&args.output, args.width, &scene)
 }
 
-fn read_run(dir: &Path) -> anyhow::Result<RunInfo> {
-    let path = dir.join("run.json");
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("{}: cannot read the run's description", path.display()))?;
-    serde_json::from_str(&text).with_context(|| {
-        format!(
-            "{}: expected {{\"seed\": S, \"scenario\": \"<TOML text>\"}}",
-            path.display()
-        )
-    })
-}
-
 /// Replay the best 3 archived policies of run `dir` into `scene`.
 fn add_run(scene: &mut Scene, dir: &Path) -> anyhow::Result<()> {
-    let info = read_run(dir)?;
+    let info = RunInfo::read(dir)?;
     let path = dir.join("archive.jsonl");
-    let file = std::fs::File::open(&path)
-        .with_context(|| format!("{}: cannot read the archive", path.display()))?;
-    let mut archive = Vec::new();
-    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
-        let line = line.with_context(|| format!("{}: read failed", path.display()))?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let p: ArchivedPolicy = serde_json::from_str(&line).with_context(|| {
-            format!(
-                "{}:{}: expected {{\"call\":k, \"theta\":[112 floats], \"episode\":e, \"true_return\":x}}",
-                path.display(),
-                i + 1
-            )
-        })?;
-        archive.push(p);
-    }
+    let mut archive = read_archive(&path)?;
     if archive.is_empty() {
         bail!("{}: the archive is empty", path.display());
     }

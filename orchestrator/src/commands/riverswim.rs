@@ -1,30 +1,17 @@
 //! `swarm-ppl enumerate riverswim2d` and `swarm-ppl run riverswim2d`: the
-//! 2-D RiverSwim solved in-process (DESIGN §7).
-//!
-//! Wiring in main.rs: `enumerate riverswim2d` takes [`EnumerateArgs`] and
-//! calls [`enumerate`]; `run riverswim2d` takes [`RiverSwimRunArgs`] and
-//! calls [`run`] (neither struct holds the problem name).
-//!
-//! `run` writes `DIR/<algorithm>/run-XXX.csv` (one row per expert call:
-//! `call,true_return,best_so_far,alpha,optimal_a,optimal_b`; `alpha` is
-//! α_t after the call, empty for Novelty-Search; the flags are 0/1) and
-//! `DIR/<algorithm>/summary.json`, each written to a temporary file and
-//! renamed. The files hold no timing, so the same `--seed` gives the same
-//! bytes; the wall time goes to stdout.
+//! 2-D RiverSwim solved in-process (DESIGN §7). The experiment itself is
+//! [`crate::runner::riverswim`]; this module holds its flags and prints.
 
-use crate::results::write_atomic;
-use anyhow::Context as _;
-use clap::{Args, ValueEnum};
+use crate::cli::values::{AlphaRuleArg, CConventionArg};
+use crate::runner::riverswim::{RiverSwimOutcome, RiverSwimRequest};
+use clap::Args;
 use serde_json::json;
-use std::io::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
-use swarm_ppl_shared::ppl::{Algorithm, AlphaRule, CConvention};
+use swarm_ppl_shared::ppl::Algorithm;
 use swarm_ppl_shared::rank::{DEFAULT_C, DEFAULT_TOLERANCE};
-use swarm_ppl_shared::riverswim::enumerate::{self as bvr_enum, BvrSpace};
-use swarm_ppl_shared::riverswim::experiment::{
-    self, RunConfig, RunRecord, DEFAULT_QUERIES, DEFAULT_RUNS,
-};
+use swarm_ppl_shared::riverswim::enumerate as bvr_enum;
+use swarm_ppl_shared::riverswim::experiment::RunConfig;
 use swarm_ppl_shared::riverswim::grid::HORIZON;
 
 /// `swarm-ppl enumerate riverswim2d`: count the distinct BvRs.
@@ -35,72 +22,7 @@ pub struct EnumerateArgs {
     pub horizon: usize,
 }
 
-/// The algorithms with an enumerative 2-D RiverSwim version.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum RiverSwimAlgorithm {
-    /// PPL_BvR: entropy init, F = J + α·E.
-    PplBvr,
-    /// Novelty-Search, k = 1.
-    Novelty,
-    /// PPL with two random initial policies.
-    PplNoinit,
-}
-
-impl From<RiverSwimAlgorithm> for Algorithm {
-    fn from(a: RiverSwimAlgorithm) -> Self {
-        match a {
-            RiverSwimAlgorithm::PplBvr => Algorithm::PplBvr,
-            RiverSwimAlgorithm::Novelty => Algorithm::Novelty,
-            RiverSwimAlgorithm::PplNoinit => Algorithm::PplNoinit,
-        }
-    }
-}
-
-/// When α grows (DESIGN §7).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum AlphaRuleArg {
-    /// The new policy beats every archived one (paper's text).
-    BeatsAll,
-    /// The new policy beats the previous one (paper's formula).
-    BeatsPrevious,
-}
-
-/// How C of problem (P) is scaled (DESIGN §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum CConventionArg {
-    /// SVM^rank's: C / number of rankings (one here, so = sum).
-    Svmrank,
-    /// C as written in (P).
-    Sum,
-    /// dlib's: C / number of pairs.
-    Dlib,
-}
-
-/// `swarm-ppl run riverswim2d`: the enumerative optimisation, many runs.
-#[derive(Debug, Clone, Args)]
-pub struct RiverSwimRunArgs {
-    /// Which algorithm.
-    #[arg(long, value_enum)]
-    pub algorithm: RiverSwimAlgorithm,
-    /// The learner's settings.
-    #[command(flatten)]
-    pub options: RiverSwimOptions,
-    /// Independent runs (the paper: 41).
-    #[arg(long, default_value_t = DEFAULT_RUNS)]
-    pub runs: usize,
-    /// Expert calls per run, the initial ones included.
-    #[arg(long, default_value_t = DEFAULT_QUERIES)]
-    pub queries: usize,
-    /// Seed of the experiment; run k's is derived from it.
-    #[arg(long)]
-    pub seed: u64,
-    /// Output directory; files go to DIR/<algorithm>/.
-    #[arg(long)]
-    pub out: PathBuf,
-}
-
-/// The 2-D RiverSwim learner's flags, shared by `riverswim run` and
-/// `run riverswim2d`.
+/// The 2-D RiverSwim learner's flags of `run riverswim2d`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RiverSwimOptions {
     /// PPL with α ≡ 0: F = J only.
@@ -123,25 +45,30 @@ pub struct RiverSwimOptions {
     pub threads: usize,
 }
 
-impl RiverSwimRunArgs {
-    /// The experiment's settings.
-    pub fn config(&self) -> RunConfig {
-        let o = &self.options;
-        let mut c = RunConfig::new(self.algorithm.into());
-        c.exploration = !o.no_exploration;
-        c.queries = self.queries;
-        c.learning.alpha_rule = match o.alpha_rule {
-            AlphaRuleArg::BeatsAll => AlphaRule::BeatsAll,
-            AlphaRuleArg::BeatsPrevious => AlphaRule::BeatsPrevious,
-        };
-        c.rank.c = o.c;
-        c.rank.tolerance = o.rank_tolerance;
-        c.rank.convention = match o.c_convention {
-            CConventionArg::Svmrank => CConvention::Svmrank,
-            CConventionArg::Sum => CConvention::Sum,
-            CConventionArg::Dlib => CConvention::Dlib,
-        };
-        c
+impl RiverSwimOptions {
+    /// The experiment of `algorithm` with these settings.
+    pub fn request(
+        &self,
+        algorithm: Algorithm,
+        queries: usize,
+        runs: usize,
+        seed: u64,
+        out: PathBuf,
+    ) -> RiverSwimRequest {
+        let mut config = RunConfig::new(algorithm);
+        config.exploration = !self.no_exploration;
+        config.queries = queries;
+        config.learning.alpha_rule = self.alpha_rule.into();
+        config.rank.c = self.c;
+        config.rank.tolerance = self.rank_tolerance;
+        config.rank.convention = self.c_convention.into();
+        RiverSwimRequest {
+            config,
+            runs,
+            seed,
+            threads: self.threads,
+            out,
+        }
     }
 }
 
@@ -156,24 +83,10 @@ pub fn enumerate(args: EnumerateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Run the experiment, write its files, print a one-line JSON digest.
-pub fn run(args: RiverSwimRunArgs) -> anyhow::Result<()> {
+/// Run the experiment, print a one-line JSON digest.
+pub fn run(req: &RiverSwimRequest) -> anyhow::Result<()> {
     let start = Instant::now();
-    anyhow::ensure!(args.runs >= 1, "--runs must be at least 1");
-    anyhow::ensure!(args.options.threads >= 1, "--threads must be at least 1");
-    let config = args.config();
-    let (space, _) = bvr_enum::enumerate(HORIZON)?;
-    config.validate(&space)?;
-    let records = run_parallel(&space, &config, args.seed, args.runs, args.options.threads)?;
-    let dir = args.out.join(config.algorithm.name());
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    for (k, r) in records.iter().enumerate() {
-        write_atomic(&dir.join(format!("run-{k:03}.csv")), &csv_bytes(r))?;
-    }
-    let summary = experiment::summarize(&config, args.seed, &space, &records);
-    let mut json_bytes = serde_json::to_vec_pretty(&summary)?;
-    json_bytes.push(b'\n');
-    write_atomic(&dir.join("summary.json"), &json_bytes)?;
+    let RiverSwimOutcome { dir, summary } = crate::runner::riverswim::run(req)?;
     let digest = json!({
         "variant": summary.variant,
         "out": dir,
@@ -189,82 +102,36 @@ pub fn run(args: RiverSwimRunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// All runs, spread over `threads` workers by run index; the records come
-/// back in run order whatever the thread count.
-fn run_parallel(
-    space: &BvrSpace,
-    config: &RunConfig,
-    seed: u64,
-    runs: usize,
-    threads: usize,
-) -> anyhow::Result<Vec<RunRecord>> {
-    let threads = threads.min(runs);
-    let results: Vec<Vec<(usize, swarm_ppl_shared::Result<RunRecord>)>> = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..threads)
-            .map(|t| {
-                s.spawn(move || {
-                    (t..runs)
-                        .step_by(threads)
-                        .map(|k| {
-                            (
-                                k,
-                                experiment::run(space, config, experiment::run_seed(seed, k)),
-                            )
-                        })
-                        .collect()
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .map(|w| w.join().expect("a RiverSwim worker panicked"))
-            .collect()
-    });
-    let mut flat: Vec<(usize, swarm_ppl_shared::Result<RunRecord>)> =
-        results.into_iter().flatten().collect();
-    flat.sort_by_key(|(k, _)| *k);
-    flat.into_iter()
-        .map(|(k, r)| r.with_context(|| format!("run {k}")))
-        .collect()
-}
-
-/// One run's CSV.
-fn csv_bytes(record: &RunRecord) -> Vec<u8> {
-    let mut out = b"call,true_return,best_so_far,alpha,optimal_a,optimal_b\n".to_vec();
-    for c in &record.calls {
-        let alpha = c.alpha.map(|a| a.to_string()).unwrap_or_default();
-        // Writing into a Vec cannot fail.
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{}",
-            c.call,
-            c.true_return,
-            c.best_so_far,
-            alpha,
-            u8::from(c.optimal_a),
-            u8::from(c.optimal_b)
-        );
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::commands::run_args::riverswim_request;
+    use crate::commands::RunArgs;
     use clap::Parser;
     use std::path::Path;
+    use swarm_ppl_shared::ppl::{AlphaRule, CConvention};
 
     #[derive(Parser)]
     struct Cli {
         #[command(flatten)]
-        args: RiverSwimRunArgs,
+        args: RunArgs,
     }
 
-    fn args(extra: &[&str], out: &Path) -> RiverSwimRunArgs {
-        let mut argv = vec!["test", "--runs", "3", "--queries", "12", "--seed", "7"];
+    /// `run riverswim2d --runs 3 --queries 12 --seed 7 EXTRA --out OUT`.
+    fn request(extra: &[&str], out: &Path) -> RiverSwimRequest {
+        let mut argv = vec![
+            "test",
+            "riverswim2d",
+            "--runs",
+            "3",
+            "--queries",
+            "12",
+            "--seed",
+            "7",
+        ];
         argv.extend_from_slice(extra);
         argv.extend_from_slice(&["--out", out.to_str().unwrap()]);
-        Cli::parse_from(argv).args
+        riverswim_request(&Cli::parse_from(argv).args)
     }
 
     fn read_dir_bytes(dir: &Path) -> Vec<(String, Vec<u8>)> {
@@ -285,8 +152,8 @@ mod tests {
     #[test]
     fn same_seed_gives_identical_bytes_whatever_the_threads() {
         let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
-        run(args(&["--algorithm", "ppl-bvr"], a.path())).unwrap();
-        run(args(
+        run(&request(&["--algorithm", "ppl-bvr"], a.path())).unwrap();
+        run(&request(
             &["--algorithm", "ppl-bvr", "--threads", "2"],
             b.path(),
         ))
@@ -310,7 +177,7 @@ mod tests {
     #[test]
     fn variants_parse_and_novelty_has_no_alpha() {
         let d = tempfile::tempdir().unwrap();
-        let a = args(
+        let r = request(
             &[
                 "--algorithm",
                 "ppl-noinit",
@@ -322,29 +189,35 @@ mod tests {
             ],
             d.path(),
         );
-        let c = a.config();
+        let c = r.config;
         assert_eq!(c.algorithm, Algorithm::PplNoinit);
         assert!(!c.exploration);
         assert_eq!(c.learning.alpha_rule, AlphaRule::BeatsPrevious);
         assert_eq!(c.rank.convention, CConvention::Dlib);
-        run(args(&["--algorithm", "novelty"], d.path())).unwrap();
-        let csv = std::fs::read_to_string(d.path().join("novelty/run-000.csv")).unwrap();
-        let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
-        assert_eq!(row[3], "");
+        run(&request(&["--algorithm", "novelty"], d.path())).unwrap();
+        let rows =
+            crate::results::read_riverswim_calls(&d.path().join("novelty/run-000.csv")).unwrap();
+        assert_eq!(rows.len(), 12);
+        assert!(rows.iter().all(|r| r.alpha.is_none()));
     }
 
     #[test]
     fn bad_arguments_are_errors() {
         let d = tempfile::tempdir().unwrap();
-        let mut a = args(&["--algorithm", "ppl-bvr"], d.path());
-        a.queries = 1;
-        assert!(run(a.clone()).is_err());
-        a.queries = 10;
-        a.options.c = -1.0;
-        assert!(run(a.clone()).is_err());
-        a.options.c = 1.0;
-        a.runs = 0;
-        assert!(run(a).is_err());
+        let mut r = request(&["--algorithm", "ppl-bvr"], d.path());
+        r.config.queries = 1;
+        assert!(run(&r).is_err());
+        r.config.queries = 10;
+        r.config.rank.c = -1.0;
+        assert!(run(&r).is_err());
+        r.config.rank.c = 1.0;
+        r.runs = 0;
+        assert!(run(&r).is_err());
+        let e = run(&request(&["--algorithm", "expert-only"], d.path())).unwrap_err();
+        assert!(
+            matches!(e.downcast_ref::<swarm_ppl_shared::Error>(), Some(e) if e.kind() == swarm_ppl_shared::ErrorKind::Input),
+            "{e:#}"
+        );
         assert!(enumerate(EnumerateArgs { horizon: 0 }).is_err());
     }
 }

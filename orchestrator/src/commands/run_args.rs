@@ -1,19 +1,22 @@
 //! `swarm-ppl run TARGET …`: TARGET is a scenario file, or `riverswim2d`.
 
-use super::riverswim::{RiverSwimAlgorithm, RiverSwimOptions, RiverSwimRunArgs};
-use super::run::{load_scenario, parse_algorithm, run_one, run_seed, AgentFlags, RunRequest};
+use super::riverswim::RiverSwimOptions;
+use crate::cli::values::{parse_algorithm, AgentFlags};
+use crate::runner::riverswim::RiverSwimRequest;
+use crate::runner::{load_scenario, run_one, run_seed, RunRequest, RunTarget};
 use crate::shutdown::Shutdown;
 use anyhow::Result;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use swarm_ppl_shared::ppl::Algorithm;
 
 /// Arguments of `run`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RunArgs {
     /// A scenario TOML file, or `riverswim2d`.
-    pub target: String,
+    pub target: RunTarget,
     /// ppl-bvr, ppl-param, expert-only, novelty or ppl-noinit.
-    #[arg(long, default_value = "ppl-bvr")]
-    pub algorithm: String,
+    #[arg(long, default_value = "ppl-bvr", value_parser = parse_algorithm)]
+    pub algorithm: Algorithm,
     /// The seed: same seed, same numbers.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -39,11 +42,15 @@ pub const DEFAULT_ROBOT_QUERIES: usize = 40;
 
 /// Execute `run`.
 pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
-    if args.target == "riverswim2d" {
-        return super::riverswim::run(riverswim_args(args)?);
+    match &args.target {
+        RunTarget::RiverSwim2d => super::riverswim::run(&riverswim_request(args)),
+        RunTarget::Scenario(path) => run_scenario(args, path, shutdown),
     }
-    let algorithm = parse_algorithm(&args.algorithm)?;
-    let loaded = load_scenario(Some(std::path::Path::new(&args.target)), args.agents.robots)?;
+}
+
+/// `--runs` runs of a robot scenario, one line of JSON per run.
+fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> {
+    let loaded = load_scenario(Some(path), args.agents.robots)?;
     for index in 0..args.runs {
         let dir = if args.runs == 1 {
             args.out.clone()
@@ -52,7 +59,7 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
         };
         let req = RunRequest {
             loaded: &loaded,
-            algorithm,
+            algorithm: args.algorithm,
             seed: run_seed(args.seed, index, args.runs),
             queries: args.queries.unwrap_or(DEFAULT_ROBOT_QUERIES),
             dir,
@@ -68,23 +75,14 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
     Ok(())
 }
 
-/// The 2-D RiverSwim experiment's arguments from `run riverswim2d …`.
-fn riverswim_args(args: &RunArgs) -> Result<RiverSwimRunArgs> {
-    use clap::ValueEnum;
-    let algorithm = RiverSwimAlgorithm::from_str(&args.algorithm, true).map_err(|_| {
-        anyhow::anyhow!(
-            "riverswim2d has no algorithm {:?}; accepted: ppl-bvr, novelty, ppl-noinit",
-            args.algorithm
-        )
-    })?;
-    Ok(RiverSwimRunArgs {
-        algorithm,
-        options: args.riverswim.clone(),
-        runs: args.runs,
-        queries: args
-            .queries
+/// The 2-D RiverSwim experiment `run riverswim2d …` asks for.
+pub fn riverswim_request(args: &RunArgs) -> RiverSwimRequest {
+    args.riverswim.request(
+        args.algorithm,
+        args.queries
             .unwrap_or(swarm_ppl_shared::riverswim::experiment::DEFAULT_QUERIES),
-        seed: args.seed,
-        out: args.out.clone(),
-    })
+        args.runs,
+        args.seed,
+        args.out.clone(),
+    )
 }

@@ -2,6 +2,7 @@
 //! world, and print one JSON object describing it (with the oracle for a
 //! maze).
 
+use crate::runner::load_scenario;
 use crate::world::arena::ArenaGeometry;
 use crate::world::oracle::maze_oracle;
 use crate::world::wall_follower::WallFollower;
@@ -10,8 +11,7 @@ use anyhow::Context;
 use serde_json::{json, Value};
 use std::path::PathBuf;
 use swarm_ppl_shared::expert::Outcome;
-use swarm_ppl_shared::scenario::{load, RobotScenario, Task};
-use swarm_ppl_shared::Error;
+use swarm_ppl_shared::scenario::{RobotScenario, Task};
 
 /// Arguments of `scenario check`.
 #[derive(Debug, Clone, clap::Args)]
@@ -21,19 +21,6 @@ pub struct ScenarioCheckArgs {
     /// Override the number of robots (swarm: 2..=64).
     #[arg(long)]
     pub robots: Option<usize>,
-}
-
-/// Load `args.file`, apply `--robots`, and build its world: the scenario
-/// as it will run, or an error naming what is wrong.
-pub fn load_scenario(
-    file: &std::path::Path,
-    robots: Option<usize>,
-) -> Result<RobotScenario, Error> {
-    let scenario = load(file)?;
-    match robots {
-        Some(n) => scenario.with_robots(n, &file.display().to_string()),
-        None => Ok(scenario),
-    }
 }
 
 /// The JSON summary of `scenario` (what `scenario check` prints).
@@ -95,7 +82,8 @@ fn round2(x: f64) -> f64 {
 
 /// `scenario check`: print the summary as one JSON line.
 pub fn check(args: ScenarioCheckArgs) -> anyhow::Result<()> {
-    let scenario = load_scenario(&args.file, args.robots)?;
+    // The same loading as `run`, so both accept and refuse the same files.
+    let scenario = load_scenario(Some(&args.file), args.robots)?.scenario;
     let out = summary(&scenario)
         .with_context(|| format!("{}: the scenario does not build", args.file.display()))?;
     println!("{}", serde_json::to_string(&out)?);

@@ -10,10 +10,12 @@
 //! can hold algorithms swept with different `--queries`, and a resume with
 //! other parameters is refused (`sweep_manifest.rs`).
 
-use super::run::{load_scenario, parse_algorithm, run_one, run_seed, AgentFlags, RunRequest};
 use super::sweep_manifest::{check_or_write, Manifest};
-use crate::results::create_dir;
+use crate::cli::values::{parse_algorithm, AgentFlags};
+use crate::results::{create_dir, RunSummary};
+use crate::runner::{load_scenario, run_one, run_seed, RunRequest};
 use crate::shutdown::Shutdown;
+use crate::transport::process::online_cores;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -73,23 +75,12 @@ fn partial(dir: &Path) -> PathBuf {
     PathBuf::from(s)
 }
 
-/// Online cores (DESIGN §10: `sysconf`, not the affinity mask).
-pub fn online_cores() -> usize {
-    // SAFETY: sysconf has no preconditions.
-    let n = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_ONLN) };
-    if n > 0 {
-        n as usize
-    } else {
-        1
-    }
-}
-
 /// Execute `sweep`.
 pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     let algorithms: Vec<Algorithm> = args
         .algorithms
         .split(',')
-        .map(|s| parse_algorithm(s.trim()))
+        .map(|s| parse_algorithm(s.trim()).map_err(anyhow::Error::msg))
         .collect::<Result<_>>()?;
     let loaded = load_scenario(Some(&args.scenario), args.agents.robots)?;
     let transport = args.agents.transport_kind();
@@ -110,7 +101,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     for &algorithm in &algorithms {
         for index in 0..args.runs {
             let dir = run_dir(&args.out, algorithm, index);
-            if dir.join("summary.json").is_file() {
+            if RunSummary::exists(&dir) {
                 skipped += 1;
                 continue;
             }

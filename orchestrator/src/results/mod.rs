@@ -1,19 +1,37 @@
-//! What a run leaves on disk, written as it goes so nothing computed is
-//! lost (DIR is one run's directory):
+//! What a run leaves on disk, as typed records that are written *and* read
+//! back through the same types (DIR is one run's directory):
 //!
-//! | file | content | deterministic |
-//! |---|---|---|
-//! | `run.json` | seed, algorithm, mode, the scenario text | yes |
-//! | `calls.csv` | one row per expert call (appended, flushed per call) | yes |
-//! | `archive.jsonl` | every shown policy: θ, μ per robot, outcome | yes |
-//! | `timing.csv` | wall time per call | no |
-//! | `summary.json` | written last, atomically: marks the run finished | no (timing fields) |
+//! | file | type | content | deterministic |
+//! |---|---|---|---|
+//! | `run.json` | [`RunInfo`] | seed, algorithm, queries, the scenario text | yes |
+//! | `calls.csv` | [`CallRecord`] | one row per expert call (appended, flushed per call) | yes |
+//! | `archive.jsonl` | [`Archived`] | every shown policy: θ, μ per robot, outcome | yes |
+//! | `timing.csv` | [`TimingRecord`] | wall time per call | no |
+//! | `summary.json` | [`RunSummary`] | written last, atomically: marks the run finished | no (timing fields) |
+//!
+//! The 2-D RiverSwim experiment writes `ALG/run-XXX.csv`, rows of
+//! [`RiverSwimCallRecord`].
 //!
 //! Timing lives in its own files so that the same seed gives byte-identical
-//! `calls.csv` and `archive.jsonl` in every mode.
+//! `calls.csv` and `archive.jsonl` in every mode. The JSON files carry a
+//! `schema_version` ([`SCHEMA_VERSION`]); a reader refuses a newer one.
 
+mod archive;
 mod atomic;
+mod calls;
+mod csv_fields;
+mod riverswim;
+mod run_info;
+mod run_summary;
 mod run_writer;
+mod schema;
 
+pub use archive::read_archive;
 pub use atomic::{create_dir, write_atomic};
-pub use run_writer::{RunFiles, RunSummary};
+pub use calls::{read_calls, read_timing, CallRecord, TimingRecord};
+pub use riverswim::{read_riverswim_calls, riverswim_csv, RiverSwimCallRecord};
+pub use run_info::RunInfo;
+pub use run_summary::RunSummary;
+pub use run_writer::RunFiles;
+pub use schema::SCHEMA_VERSION;
+pub use swarm_ppl_shared::ppl::Archived;

@@ -1,0 +1,112 @@
+//! The values and flag groups of the command line, declared once and used
+//! by every subcommand that takes them: the transport and agent flags of
+//! `run` and `sweep`, the RankSVM's C convention of `rank fit` and
+//! `run riverswim2d`, α's rule, and the algorithm names. (`LogFormat` is
+//! the one in `swarm_ppl_shared::log_format`, which the agents parse too.)
+
+use swarm_ppl_shared::ppl::{Algorithm, AlphaRule, CConvention};
+
+/// How the orchestrator reaches the agents.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TransportKind {
+    /// Agents called in order from the step loop (one thread).
+    Local,
+    /// One thread per agent.
+    Threads,
+    /// One `robot-agent` process per robot over iceoryx2 (the default).
+    Processes,
+}
+
+/// The agent flags `run` and `sweep` share.
+#[derive(Debug, Clone, clap::Args)]
+pub struct AgentFlags {
+    /// Run the agents in this process (one thread per agent) instead of
+    /// one robot-agent process per robot.
+    #[arg(long)]
+    pub in_process: bool,
+    /// The transport explicitly (overrides --in-process).
+    #[arg(long, value_enum)]
+    pub transport: Option<TransportKind>,
+    /// Robots (swarm scenarios).
+    #[arg(long)]
+    pub robots: Option<usize>,
+}
+
+impl AgentFlags {
+    /// What `--transport` and `--in-process` ask for together: an explicit
+    /// transport wins; `--in-process` means agent threads; the default is
+    /// one process per robot.
+    pub fn transport_kind(&self) -> TransportKind {
+        match (self.transport, self.in_process) {
+            (Some(t), _) => t,
+            (None, true) => TransportKind::Threads,
+            (None, false) => TransportKind::Processes,
+        }
+    }
+}
+
+/// How C of problem (P) is scaled, as the command line spells it (DESIGN §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CConventionArg {
+    /// SVM^rank's `-c`: C divided by the number of rankings (qids).
+    Svmrank,
+    /// C exactly as written in (P).
+    Sum,
+    /// dlib's svm_rank_trainer: C divided by the number of pairs.
+    Dlib,
+}
+
+impl From<CConventionArg> for CConvention {
+    fn from(arg: CConventionArg) -> Self {
+        match arg {
+            CConventionArg::Svmrank => CConvention::Svmrank,
+            CConventionArg::Sum => CConvention::Sum,
+            CConventionArg::Dlib => CConvention::Dlib,
+        }
+    }
+}
+
+impl CConventionArg {
+    /// The name on the command line and in JSON output.
+    pub fn name(self) -> &'static str {
+        match self {
+            CConventionArg::Svmrank => "svmrank",
+            CConventionArg::Sum => "sum",
+            CConventionArg::Dlib => "dlib",
+        }
+    }
+}
+
+/// When α grows (DESIGN §7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AlphaRuleArg {
+    /// The new policy beats every archived one (paper's text).
+    BeatsAll,
+    /// The new policy beats the previous one (paper's formula).
+    BeatsPrevious,
+}
+
+impl From<AlphaRuleArg> for AlphaRule {
+    fn from(arg: AlphaRuleArg) -> Self {
+        match arg {
+            AlphaRuleArg::BeatsAll => AlphaRule::BeatsAll,
+            AlphaRuleArg::BeatsPrevious => AlphaRule::BeatsPrevious,
+        }
+    }
+}
+
+/// Parse an algorithm name (a clap value parser), with the accepted names
+/// in the error.
+pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
+    Algorithm::parse(s).ok_or_else(|| {
+        format!(
+            "unknown algorithm {s:?}; accepted: {}",
+            Algorithm::ALL
+                .iter()
+                .map(|a| a.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })
+}

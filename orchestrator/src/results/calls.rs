@@ -1,0 +1,106 @@
+//! `calls.csv` (deterministic: one row per expert call) and `timing.csv`
+//! (its wall times), one record type each.
+
+use super::csv_fields::{display_f64, display_opt_f64, read_rows};
+use anyhow::Result;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use swarm_ppl_shared::ppl;
+
+/// One row of `calls.csv`: what the learner's [`ppl::CallRecord`] holds
+/// that the same seed reproduces (no times).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CallRecord {
+    /// Expert call number (1-based).
+    pub call: usize,
+    /// True return of the policy shown at this call.
+    #[serde(serialize_with = "display_f64")]
+    pub true_return: f64,
+    /// Best true return shown so far.
+    #[serde(serialize_with = "display_f64")]
+    pub best_so_far: f64,
+    /// α_t after this call (empty for algorithms without α).
+    #[serde(serialize_with = "display_opt_f64")]
+    pub alpha: Option<f64>,
+    /// σ of the ES after this call.
+    #[serde(serialize_with = "display_f64")]
+    pub sigma: f64,
+    /// States in the robots' tables (summed over robots).
+    pub bvr_states: u64,
+    /// Robot-steps simulated since the run began.
+    pub robot_steps: u64,
+    /// Objective of (P) after the refit (empty without a refit).
+    #[serde(serialize_with = "display_opt_f64")]
+    pub fit_objective: Option<f64>,
+    /// Pairs in (P) after the refit.
+    pub pairs: usize,
+}
+
+impl CallRecord {
+    /// The header of `calls.csv`: the field names, in order.
+    pub const HEADER: [&'static str; 9] = [
+        "call",
+        "true_return",
+        "best_so_far",
+        "alpha",
+        "sigma",
+        "bvr_states",
+        "robot_steps",
+        "fit_objective",
+        "pairs",
+    ];
+}
+
+impl From<&ppl::CallRecord> for CallRecord {
+    fn from(r: &ppl::CallRecord) -> Self {
+        CallRecord {
+            call: r.call,
+            true_return: r.true_return,
+            best_so_far: r.best_so_far,
+            alpha: r.alpha,
+            sigma: r.sigma,
+            bvr_states: r.bvr_states,
+            robot_steps: r.robot_steps,
+            fit_objective: r.fit_objective,
+            pairs: r.pairs,
+        }
+    }
+}
+
+/// One row of `timing.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimingRecord {
+    /// Expert call number (1-based).
+    pub call: usize,
+    /// Seconds since the run began.
+    #[serde(serialize_with = "display_f64")]
+    pub wall_seconds: f64,
+    /// Seconds the RankSVM refit of this call took.
+    #[serde(serialize_with = "display_f64")]
+    pub fit_seconds: f64,
+}
+
+impl TimingRecord {
+    /// The header of `timing.csv`.
+    pub const HEADER: [&'static str; 3] = ["call", "wall_seconds", "fit_seconds"];
+}
+
+impl From<&ppl::CallRecord> for TimingRecord {
+    fn from(r: &ppl::CallRecord) -> Self {
+        TimingRecord {
+            call: r.call,
+            wall_seconds: r.wall_seconds,
+            fit_seconds: r.fit_seconds,
+        }
+    }
+}
+
+/// Every row of a `calls.csv`.
+pub fn read_calls(path: &Path) -> Result<Vec<CallRecord>> {
+    read_rows(path)
+}
+
+/// Every row of a `timing.csv`.
+pub fn read_timing(path: &Path) -> Result<Vec<TimingRecord>> {
+    read_rows(path)
+}

@@ -1,0 +1,71 @@
+//! The 2-D RiverSwim experiment's `ALG/run-XXX.csv`: one row per expert
+//! call, `call,true_return,best_so_far,alpha,optimal_a,optimal_b` (`alpha`
+//! is α_t after the call, empty for Novelty-Search; the flags are 0/1).
+
+use super::csv_fields::{display_f64, display_opt_f64, flag01, read_flag01, read_rows, writer};
+use anyhow::Result;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use swarm_ppl_shared::riverswim::experiment;
+
+/// One row of a 2-D RiverSwim run file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RiverSwimCallRecord {
+    /// 1-based call number.
+    pub call: usize,
+    /// True return R of the BvR shown.
+    #[serde(serialize_with = "display_f64")]
+    pub true_return: f64,
+    /// Best R shown so far.
+    #[serde(serialize_with = "display_f64")]
+    pub best_so_far: f64,
+    /// α_t after this call (None for Novelty-Search).
+    #[serde(serialize_with = "display_opt_f64")]
+    pub alpha: Option<f64>,
+    /// Optimal under definition A (DESIGN §7).
+    #[serde(serialize_with = "flag01", deserialize_with = "read_flag01")]
+    pub optimal_a: bool,
+    /// Optimal under definition B.
+    #[serde(serialize_with = "flag01", deserialize_with = "read_flag01")]
+    pub optimal_b: bool,
+}
+
+impl RiverSwimCallRecord {
+    /// The header of a run file.
+    pub const HEADER: [&'static str; 6] = [
+        "call",
+        "true_return",
+        "best_so_far",
+        "alpha",
+        "optimal_a",
+        "optimal_b",
+    ];
+}
+
+impl From<&experiment::CallRecord> for RiverSwimCallRecord {
+    fn from(c: &experiment::CallRecord) -> Self {
+        RiverSwimCallRecord {
+            call: c.call,
+            true_return: c.true_return,
+            best_so_far: c.best_so_far,
+            alpha: c.alpha,
+            optimal_a: c.optimal_a,
+            optimal_b: c.optimal_b,
+        }
+    }
+}
+
+/// The bytes of one run's file.
+pub fn riverswim_csv(record: &experiment::RunRecord) -> Result<Vec<u8>> {
+    let mut w = writer(Vec::new());
+    w.write_record(RiverSwimCallRecord::HEADER)?;
+    for c in &record.calls {
+        w.serialize(RiverSwimCallRecord::from(c))?;
+    }
+    Ok(w.into_inner().map_err(|e| e.into_error())?)
+}
+
+/// Every row of a run file.
+pub fn read_riverswim_calls(path: &Path) -> Result<Vec<RiverSwimCallRecord>> {
+    read_rows(path)
+}

@@ -1,0 +1,61 @@
+//! `summary.json`: how a run ended. Written last and atomically, so its
+//! presence marks a finished run.
+
+use super::schema::{read_json, to_json_bytes, unversioned};
+use anyhow::Result;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The end-of-run summary.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Version of this file's fields ([`super::SCHEMA_VERSION`]).
+    #[serde(default = "unversioned")]
+    pub schema_version: u32,
+    /// Algorithm name.
+    pub algorithm: String,
+    /// Run seed.
+    pub seed: u64,
+    /// Expert calls made.
+    pub expert_calls: usize,
+    /// First call whose shown policy reached the goal (reach tasks), else null.
+    pub expert_calls_to_goal: Option<usize>,
+    /// Best true return shown (null when no call was made).
+    pub final_best_return: Option<f64>,
+    /// States in the robots' tables at the end (summed over robots).
+    pub bvr_states: u64,
+    /// Robot-steps simulated.
+    pub robot_steps: u64,
+    /// Robot-steps per second of wall time.
+    pub robot_steps_per_second: f64,
+    /// Wall time of the run.
+    pub wall_seconds: f64,
+    /// Expert calls whose RankSVM refit ran out of passes (J_t is then the
+    /// solver's last iterate; see the warnings in the log).
+    pub rank_fits_at_pass_limit: usize,
+    /// Why the run ended before its budget of expert calls (the ES
+    /// diverged), or null when it made them all.
+    pub stopped_early: Option<String>,
+}
+
+impl RunSummary {
+    /// `DIR/summary.json`.
+    pub fn path(dir: &Path) -> PathBuf {
+        dir.join("summary.json")
+    }
+
+    /// Is there a finished run in `dir`?
+    pub fn exists(dir: &Path) -> bool {
+        Self::path(dir).is_file()
+    }
+
+    /// Write `DIR/summary.json` atomically.
+    pub fn write(&self, dir: &Path) -> Result<()> {
+        super::write_atomic(&Self::path(dir), &to_json_bytes(self)?)
+    }
+
+    /// Read `DIR/summary.json`.
+    pub fn read(dir: &Path) -> Result<Self> {
+        read_json(&Self::path(dir), |s: &Self| s.schema_version)
+    }
+}

@@ -1,0 +1,26 @@
+//! The agents' processes: the `robot-agent` binary when there is one, else
+//! this executable in agent mode.
+
+use anyhow::Result;
+use std::path::PathBuf;
+
+/// Set in an agent process's environment when the orchestrator's own
+/// executable stands in for a missing `robot-agent` binary (`main` reads it).
+pub const AS_AGENT_ENV: &str = "SWARM_PPL_AS_AGENT";
+
+/// Options of the agent processes: the `robot-agent` binary when there is
+/// one; otherwise this executable in agent mode ([`AS_AGENT_ENV`]), so
+/// `cargo run -p orchestrator` works without building robot-agent first.
+/// Either way every robot is its own OS process.
+pub fn process_options(log_dir: PathBuf) -> Result<crate::transport::ProcessOptions> {
+    let mut options = crate::transport::ProcessOptions {
+        log_dir: Some(log_dir),
+        ..Default::default()
+    };
+    if crate::transport::process::find_agent_binary(None).is_err() {
+        options.agent_bin = Some(std::env::current_exe()?);
+        options.env.push((AS_AGENT_ENV.into(), "1".into()));
+        tracing::info!("no robot-agent binary found: the agents run this executable in agent mode");
+    }
+    Ok(options)
+}

@@ -1,0 +1,126 @@
+//! One robot run on a demonstrator: the PPL loop, its records streamed to
+//! disk call by call, the summary at the end.
+
+use super::{expert_for, RunRequest};
+use crate::demonstrator::WorldDemonstrator;
+use crate::results::{RunFiles, RunInfo, RunSummary};
+use crate::shutdown::Shutdown;
+use crate::transport::Agents;
+use anyhow::Result;
+use swarm_ppl_shared::expert::Outcome;
+use swarm_ppl_shared::ppl::{self, RunResult, RunSpec};
+
+/// Run `req` on `demo` and write its files.
+pub(super) fn drive<A: Agents>(
+    mut demo: WorldDemonstrator<A>,
+    req: &RunRequest<'_>,
+    shutdown: &Shutdown,
+) -> Result<RunSummary> {
+    let scenario = &req.loaded.scenario;
+    let spec = RunSpec {
+        algorithm: req.algorithm,
+        params: scenario.learning,
+        queries: req.queries,
+        seed: req.seed,
+        expert: expert_for(scenario.task),
+    };
+    let info = RunInfo::new(
+        req.seed,
+        req.algorithm.name(),
+        req.queries,
+        &scenario.name,
+        &req.loaded.text,
+        demo.world().robots(),
+    );
+    let mut files = RunFiles::create(&req.dir, &info)?;
+    let started = std::time::Instant::now();
+    let mut observer =
+        |r: &ppl::CallRecord, shown: &ppl::Archived| -> swarm_ppl_shared::Result<()> {
+            log_call(r);
+            if let Some(calls) = &req.calls {
+                calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+            files.record(r, shown)?;
+            if shutdown.is_requested() {
+                return Err(swarm_ppl_shared::Error::interrupted(format!(
+                    "interrupted after expert call {}; results so far are in {}",
+                    r.call,
+                    req.dir.display()
+                )));
+            }
+            Ok(())
+        };
+    let result = ppl::run(&mut demo, &spec, &mut observer)?;
+    let summary = summarize(req, &result, started.elapsed().as_secs_f64());
+    if let Some(why) = &result.stopped_early {
+        tracing::warn!(
+            calls = summary.expert_calls,
+            queries = req.queries,
+            "run stopped early, its calls so far are kept: {why}"
+        );
+    }
+    files.finish(&summary)?;
+    tracing::info!(
+        best = summary.final_best_return,
+        wall_s = summary.wall_seconds,
+        "run finished"
+    );
+    Ok(summary)
+}
+
+fn log_call(r: &ppl::CallRecord) {
+    tracing::info!(
+        call = r.call,
+        true_return = r.true_return,
+        best = r.best_so_far,
+        alpha = r.alpha,
+        objective = r.fit_objective,
+        fit_ms = r.fit_seconds * 1e3,
+        pairs = r.pairs,
+        "expert call"
+    );
+    if r.fit_at_pass_limit {
+        tracing::warn!(
+            call = r.call,
+            pairs = r.pairs,
+            objective = r.fit_objective,
+            "RankSVM refit ran out of passes before its gap certificate; \
+             going on with its last iterate (counted in summary.json)"
+        );
+    }
+}
+
+/// The summary of a finished run that took `wall` seconds.
+fn summarize(req: &RunRequest<'_>, result: &RunResult, wall: f64) -> RunSummary {
+    let last = result.records.last();
+    RunSummary {
+        schema_version: crate::results::SCHEMA_VERSION,
+        algorithm: req.algorithm.name().to_string(),
+        seed: req.seed,
+        expert_calls: result.records.len(),
+        expert_calls_to_goal: result
+            .archive
+            .iter()
+            .find(|a| {
+                matches!(
+                    a.outcome,
+                    Outcome::Reach {
+                        arrival: Some(_),
+                        ..
+                    }
+                )
+            })
+            .map(|a| a.call),
+        final_best_return: last.map(|r| r.best_so_far),
+        bvr_states: last.map_or(0, |r| r.bvr_states),
+        robot_steps: last.map_or(0, |r| r.robot_steps),
+        robot_steps_per_second: last.map_or(0.0, |r| r.robot_steps as f64) / wall.max(1e-9),
+        wall_seconds: wall,
+        rank_fits_at_pass_limit: result
+            .records
+            .iter()
+            .filter(|r| r.fit_at_pass_limit)
+            .count(),
+        stopped_early: result.stopped_early.clone(),
+    }
+}

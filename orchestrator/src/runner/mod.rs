@@ -1,0 +1,97 @@
+//! The application layer: what a command asks for, done. Load a scenario
+//! once, choose the transport and the expert of its task, drive the PPL
+//! loop and write the run's files through [`crate::results`]; or run the
+//! 2-D RiverSwim experiment. The `commands/` turn arguments into these
+//! requests and print what comes back.
+
+mod agent_mode;
+mod drive;
+pub mod riverswim;
+pub(crate) mod scenario;
+mod target;
+
+pub use agent_mode::{process_options, AS_AGENT_ENV};
+pub use scenario::{load_scenario, LoadedScenario};
+pub use swarm_ppl_shared::rng::run_seed;
+pub use target::RunTarget;
+
+use crate::cli::values::TransportKind;
+use crate::demonstrator::WorldDemonstrator;
+use crate::results::RunSummary;
+use crate::shutdown::Shutdown;
+use crate::transport::LocalAgents;
+use crate::world::World;
+use anyhow::Result;
+use std::path::PathBuf;
+use swarm_ppl_shared::agent::AgentConfig;
+use swarm_ppl_shared::expert::{Expert, EXACT, MAZE_TIE};
+use swarm_ppl_shared::ppl::Algorithm;
+use swarm_ppl_shared::scenario::Task;
+
+/// The scripted expert of a task (DESIGN §6).
+pub fn expert_for(task: Task) -> Expert {
+    match task {
+        Task::Maze => MAZE_TIE,
+        Task::TwoRobot | Task::Swarm => EXACT,
+    }
+}
+
+/// One robot run to make.
+#[derive(Debug, Clone)]
+pub struct RunRequest<'a> {
+    /// The scenario.
+    pub loaded: &'a LoadedScenario,
+    /// The algorithm.
+    pub algorithm: Algorithm,
+    /// Its seed.
+    pub seed: u64,
+    /// Expert calls.
+    pub queries: usize,
+    /// Output directory of this run.
+    pub dir: PathBuf,
+    /// Transport to the agents.
+    pub transport: TransportKind,
+    /// Counts expert calls as they happen (sweep progress), if given.
+    pub calls: Option<std::sync::Arc<std::sync::atomic::AtomicU64>>,
+}
+
+/// Make one run on the transport it asks for and write its files.
+pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> {
+    let scenario = &req.loaded.scenario;
+    let span = tracing::info_span!("run", scenario = %scenario.name, algorithm = %req.algorithm, seed = req.seed);
+    let _enter = span.enter();
+    let world = World::new(scenario, scenario.lanes)?;
+    let config = AgentConfig {
+        epsilon: scenario.learning.epsilon,
+        horizon: scenario.horizon,
+        knn: scenario.learning.knn,
+    };
+    let robots = world.robots();
+    match req.transport {
+        TransportKind::Local => drive::drive(
+            WorldDemonstrator::new(world, LocalAgents::new(robots, config), req.seed),
+            req,
+            shutdown,
+        ),
+        TransportKind::Threads => {
+            let agents = crate::transport::ThreadAgents::new(robots, config)?;
+            drive::drive(
+                WorldDemonstrator::new(world, agents, req.seed),
+                req,
+                shutdown,
+            )
+        }
+        TransportKind::Processes => {
+            let log_dir = req.dir.join("agent-logs");
+            crate::results::create_dir(&log_dir)?;
+            let options = process_options(log_dir)?;
+            let agents =
+                crate::transport::ProcessAgents::spawn(robots, config, scenario.lanes, options)?;
+            drive::drive(
+                WorldDemonstrator::new(world, agents, req.seed),
+                req,
+                shutdown,
+            )
+        }
+    }
+}
