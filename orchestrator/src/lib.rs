@@ -20,6 +20,21 @@ pub use shutdown::Shutdown;
 
 use anyhow::Result;
 use cli::{Cli, Command, RankCommand, ScenarioCommand};
+use swarm_ppl_shared::ErrorKind;
+
+/// Exit status of a run stopped by Ctrl-C / SIGTERM (128 + SIGINT, as
+/// shells report it), so scripts can tell an interrupt from a failure.
+pub const EXIT_INTERRUPTED: u8 = 130;
+
+/// Did `e` come from a requested shutdown ([`ErrorKind::Interrupted`]
+/// anywhere in its chain) rather than a failure?
+pub fn is_interrupted(e: &anyhow::Error) -> bool {
+    e.chain().any(|cause| {
+        cause
+            .downcast_ref::<swarm_ppl_shared::Error>()
+            .is_some_and(|e| e.kind() == ErrorKind::Interrupted)
+    })
+}
 
 /// Expert calls of the default experiment (small enough for a first try).
 pub const DEFAULT_QUERIES: usize = 20;

@@ -140,3 +140,43 @@ fn bad_inputs_are_clear_errors() {
     assert!(err.contains("bad.toml") && err.contains("lanez"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn ctrl_c_stops_between_calls_keeps_them_and_exits_130() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(tmp.path(), "maze.toml", 300);
+    let out = tmp.path().join("interrupted");
+    let child = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
+        .arg("run")
+        .arg(&scenario)
+        .args(["--algorithm", "expert-only", "--queries", "100000"])
+        .args(["--transport", "local", "--out"])
+        .arg(&out)
+        .env("RUST_LOG", "warn")
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let rows = || {
+        std::fs::read_to_string(out.join("calls.csv"))
+            .map(|t| t.lines().count().saturating_sub(1))
+            .unwrap_or(0)
+    };
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while rows() < 2 && std::time::Instant::now() < deadline {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(rows() >= 2, "the run made two calls");
+    // SAFETY: kill(2) on our own child's pid.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted after expert call"), "{err}");
+    // Every call made is kept, whole; the run is not marked finished.
+    let calls = orchestrator::results::read_calls(&out.join("calls.csv")).unwrap();
+    assert!(calls.len() >= 2);
+    assert!(calls.iter().enumerate().all(|(k, c)| c.call == k + 1));
+    let archive = orchestrator::results::read_archive(&out.join("archive.jsonl")).unwrap();
+    assert_eq!(archive.len(), calls.len());
+    assert!(!orchestrator::results::RunSummary::exists(&out));
+}

@@ -174,7 +174,10 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         ));
     }
     if shutdown.is_requested() {
-        anyhow::bail!("interrupted; finished runs are kept — run the same command again to resume");
+        return Err(swarm_ppl_shared::Error::interrupted(
+            "interrupted; finished runs are kept — run the same command again to resume",
+        )
+        .into());
     }
     println!(
         "{}",
