@@ -111,3 +111,30 @@ fn plot_reads_riverswim_run_files() {
     // First A-optimal calls 2 and 3: mean 2.5, sd 0.707.
     assert!(row.starts_with("novelty,2,2,2.500,0.707"), "{row}");
 }
+
+/// The published results (docs/results/, written by earlier versions, some
+/// before summary.json had `rank_fits_at_pass_limit` or `stopped_early`)
+/// read through the typed results and give the summary.csv committed
+/// beside them.
+#[test]
+fn published_results_read_back_to_their_summary_csv() {
+    use orchestrator::commands::plot::{read_sweep, summary_csv};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/results");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&root).unwrap() {
+        let dir = entry.unwrap().path();
+        let committed = dir.join("summary.csv");
+        if !committed.is_file() {
+            continue;
+        }
+        let sweep = read_sweep(&dir).unwrap_or_else(|e| panic!("{}: {e:#}", dir.display()));
+        assert_eq!(
+            summary_csv(&sweep),
+            std::fs::read_to_string(&committed).unwrap(),
+            "{}",
+            dir.display()
+        );
+        checked += 1;
+    }
+    assert!(checked >= 2, "docs/results has its experiments");
+}

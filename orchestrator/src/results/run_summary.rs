@@ -31,10 +31,13 @@ pub struct RunSummary {
     /// Wall time of the run.
     pub wall_seconds: f64,
     /// Expert calls whose RankSVM refit ran out of passes (J_t is then the
-    /// solver's last iterate; see the warnings in the log).
+    /// solver's last iterate; see the warnings in the log). Absent, and 0,
+    /// in files written before the solver had a pass limit.
+    #[serde(default)]
     pub rank_fits_at_pass_limit: usize,
     /// Why the run ended before its budget of expert calls (the ES
-    /// diverged), or null when it made them all.
+    /// diverged), or null when it made them all (absent in older files).
+    #[serde(default)]
     pub stopped_early: Option<String>,
 }
 
