@@ -40,7 +40,7 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 41)]
     pub runs: usize,
     /// Expert calls per run.
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = super::run_args::DEFAULT_ROBOT_QUERIES)]
     pub queries: usize,
     /// The sweep's seed; run r's seed derives from it.
     #[arg(long, default_value_t = 1)]
