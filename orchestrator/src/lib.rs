@@ -11,6 +11,7 @@ pub mod demonstrator;
 pub mod logging;
 pub mod plotting;
 pub mod results;
+pub mod runner;
 pub mod shutdown;
 pub mod transport;
 pub mod world;
@@ -19,6 +20,21 @@ pub use shutdown::Shutdown;
 
 use anyhow::Result;
 use cli::{Cli, Command, RankCommand, ScenarioCommand};
+use swarm_ppl_shared::ErrorKind;
+
+/// Exit status of a run stopped by Ctrl-C / SIGTERM (128 + SIGINT, as
+/// shells report it), so scripts can tell an interrupt from a failure.
+pub const EXIT_INTERRUPTED: u8 = 130;
+
+/// Did `e` come from a requested shutdown ([`ErrorKind::Interrupted`]
+/// anywhere in its chain) rather than a failure?
+pub fn is_interrupted(e: &anyhow::Error) -> bool {
+    e.chain().any(|cause| {
+        cause
+            .downcast_ref::<swarm_ppl_shared::Error>()
+            .is_some_and(|e| e.kind() == ErrorKind::Interrupted)
+    })
+}
 
 /// Expert calls of the default experiment (small enough for a first try).
 pub const DEFAULT_QUERIES: usize = 20;
@@ -42,7 +58,8 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
 /// The default experiment: PPL_BvR on the embedded two-robot task, two
 /// robot-agent processes, results under `results/default`.
 fn default_experiment(shutdown: &Shutdown) -> Result<()> {
-    use commands::run::{load_scenario, run_one, RunRequest, TransportKind};
+    use cli::values::TransportKind;
+    use runner::{load_scenario, run_one, RunRequest};
     let loaded = load_scenario(None, None)?;
     let dir = std::path::PathBuf::from("results/default");
     let req = RunRequest {
@@ -62,7 +79,7 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
     println!(
         "results in {}/ (calls.csv, archive.jsonl, summary.json): best return {} after {} expert calls",
         dir.display(),
-        summary.final_best_return,
+        summary.final_best_return.unwrap_or(f64::NAN),
         summary.expert_calls
     );
     Ok(())
