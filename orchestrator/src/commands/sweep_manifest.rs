@@ -30,52 +30,148 @@ pub struct Manifest {
 /// File name of the manifest inside `DIR/ALG/`.
 pub const MANIFEST: &str = "sweep.json";
 
+/// A field in which two manifests are two different experiments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Difference {
+    /// Another algorithm (a manifest moved to another directory).
+    Algorithm,
+    /// Another budget of expert calls.
+    Queries,
+    /// Another sweep seed.
+    Seed,
+    /// Another scenario (or `--robots`).
+    Scenario,
+}
+
+impl Difference {
+    /// The first field in which `found` and `wanted` differ, or `None` when
+    /// they are one experiment (the run count does not count: adding runs
+    /// extends an experiment).
+    pub fn between(found: &Manifest, wanted: &Manifest) -> Option<Difference> {
+        if found.algorithm != wanted.algorithm {
+            Some(Difference::Algorithm)
+        } else if found.queries != wanted.queries {
+            Some(Difference::Queries)
+        } else if found.seed != wanted.seed {
+            Some(Difference::Seed)
+        } else if found.scenario != wanted.scenario {
+            Some(Difference::Scenario)
+        } else {
+            None
+        }
+    }
+
+    /// The field as the command line names it.
+    pub fn flag(self) -> &'static str {
+        match self {
+            Difference::Algorithm => "--algorithms",
+            Difference::Queries => "--queries",
+            Difference::Seed => "--seed",
+            Difference::Scenario => "the scenario",
+        }
+    }
+
+    /// The field's value in `manifest`, for messages.
+    pub fn value(self, manifest: &Manifest) -> String {
+        match self {
+            Difference::Algorithm => manifest.algorithm.clone(),
+            Difference::Queries => manifest.queries.to_string(),
+            Difference::Seed => manifest.seed.to_string(),
+            Difference::Scenario => "another scenario (or --robots)".into(),
+        }
+    }
+}
+
+/// Read `path`, or `None` when there is no such file.
+pub fn read(path: &Path) -> Result<Option<Manifest>> {
+    let bytes = match std::fs::read(path) {
+        Ok(bytes) => bytes,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(swarm_ppl_shared::Error::io(path, e).into()),
+    };
+    let found = serde_json::from_slice(&bytes).with_context(|| {
+        format!(
+            "{}: not a sweep manifest; move it away (and the runs beside it) or pick a new --out",
+            path.display()
+        )
+    })?;
+    Ok(Some(found))
+}
+
 /// Check `dir/sweep.json` against `wanted`, or write it when there is none.
+///
+/// Several shards may start at once on one directory (on a network file
+/// system, from several hosts): the file is created exclusively, whole
+/// (written aside, then hard-linked into place, which fails if it exists),
+/// and whoever loses the race compares against the winner's. It is never
+/// replaced except to raise the informational run count, by a rename of a
+/// file whose compared fields are the same.
 pub fn check_or_write(dir: &Path, wanted: &Manifest) -> Result<()> {
     let path = dir.join(MANIFEST);
-    if path.is_file() {
-        let bytes = std::fs::read(&path).map_err(|e| swarm_ppl_shared::Error::io(&path, e))?;
-        let found: Manifest = serde_json::from_slice(&bytes).with_context(|| {
-            format!(
-                "{}: not a sweep manifest; move it away (and the runs beside it) or pick a new --out",
-                path.display()
-            )
-        })?;
-        let mismatch = |field: &str, was: String, now: String| {
-            anyhow::anyhow!(
-                "{}: {}'s runs here were made with {field} {was}, this command gives {now}; \
+    crate::results::create_dir(dir)?;
+    let bytes = serde_json::to_string_pretty(wanted)?;
+    loop {
+        let Some(found) = read(&path)? else {
+            if publish(&path, bytes.as_bytes(), Publish::CreateNew)? {
+                return Ok(());
+            }
+            continue; // another shard created it first: compare with theirs
+        };
+        if let Some(difference) = Difference::between(&found, wanted) {
+            let field = difference.flag();
+            let now = match difference {
+                Difference::Scenario => "a different one".to_string(),
+                _ => difference.value(wanted),
+            };
+            anyhow::bail!(
+                "{}: {}'s runs here were made with {field} {}, this command gives {now}; \
                  give the same {field} to resume, or a new --out",
                 path.display(),
                 wanted.algorithm,
-            )
-        };
-        if found.queries != wanted.queries {
-            return Err(mismatch(
-                "--queries",
-                found.queries.to_string(),
-                wanted.queries.to_string(),
-            ));
+                difference.value(&found),
+            );
         }
-        if found.seed != wanted.seed {
-            return Err(mismatch(
-                "--seed",
-                found.seed.to_string(),
-                wanted.seed.to_string(),
-            ));
+        if found.runs < wanted.runs {
+            publish(&path, bytes.as_bytes(), Publish::Replace)?;
         }
-        if found.scenario != wanted.scenario {
-            return Err(mismatch(
-                "the scenario",
-                "another scenario (or --robots)".into(),
-                "a different one".into(),
-            ));
-        }
-        if found.runs >= wanted.runs {
-            return Ok(());
-        }
+        return Ok(());
     }
-    crate::results::create_dir(dir)?;
-    crate::results::write_atomic(&path, serde_json::to_string_pretty(wanted)?.as_bytes())
+}
+
+/// How [`publish`] puts a whole file at its path.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Publish {
+    /// Only if there is none (hard link: atomic and exclusive, also on NFS).
+    CreateNew,
+    /// Over whatever is there (rename).
+    Replace,
+}
+
+/// Write `bytes` beside `path` under a name no other process or host uses,
+/// then put it at `path`. `Ok(false)`: `CreateNew` found the file existing.
+fn publish(path: &Path, bytes: &[u8], how: Publish) -> Result<bool> {
+    use std::io::Write;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let tmp = dir.join(format!(
+        ".{MANIFEST}.{}-{:016x}",
+        std::process::id(),
+        rand::random::<u64>()
+    ));
+    let written = (|| -> std::io::Result<()> {
+        let mut f = std::fs::File::create_new(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()
+    })();
+    let placed = written.and_then(|()| match how {
+        Publish::CreateNew => match std::fs::hard_link(&tmp, path) {
+            Ok(()) => Ok(true),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(false),
+            Err(e) => Err(e),
+        },
+        Publish::Replace => std::fs::rename(&tmp, path).map(|()| true),
+    });
+    let _ = std::fs::remove_file(&tmp);
+    placed.map_err(|e| swarm_ppl_shared::Error::io(path, e).into())
 }
 
 #[cfg(test)]
@@ -118,5 +214,35 @@ mod tests {
         let err = check_or_write(&dir, &manifest(10)).unwrap_err().to_string();
         assert!(err.contains("not a sweep manifest"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn shards_starting_at_once_agree_on_one_manifest() {
+        let tmp = tempfile::tempdir().unwrap();
+        for round in 0..20 {
+            let dir = tmp.path().join(format!("round-{round}"));
+            // Half the writers are of one sweep, half of another (seed 2).
+            let results: Vec<(u64, bool)> = std::thread::scope(|scope| {
+                let writers: Vec<_> = (0..8u64)
+                    .map(|k| {
+                        let dir = &dir;
+                        scope.spawn(move || {
+                            let wanted = Manifest {
+                                seed: 1 + k % 2,
+                                ..manifest(10)
+                            };
+                            (wanted.seed, check_or_write(dir, &wanted).is_ok())
+                        })
+                    })
+                    .collect();
+                writers.into_iter().map(|w| w.join().unwrap()).collect()
+            });
+            let kept = read(&dir.join(MANIFEST)).unwrap().unwrap();
+            for (seed, ok) in results {
+                assert_eq!(ok, seed == kept.seed, "round {round}: seed {seed}");
+            }
+            let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+            assert_eq!(leftovers.len(), 1, "only {MANIFEST} is left");
+        }
     }
 }
