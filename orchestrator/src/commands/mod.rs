@@ -8,6 +8,7 @@ pub mod riverswim;
 pub mod run;
 pub mod run_args;
 pub mod scenario;
+pub mod shard;
 pub mod sweep;
 pub mod sweep_manifest;
 

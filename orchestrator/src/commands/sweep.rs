@@ -8,9 +8,12 @@
 //! an uninterrupted sweep because each run depends on its seed alone.
 //! `ALG/sweep.json` records each algorithm's parameters, so one directory
 //! can hold algorithms swept with different `--queries`, and a resume with
-//! other parameters is refused (`sweep_manifest.rs`).
+//! other parameters is refused (`sweep_manifest.rs`). `--shard I/N` makes
+//! only one share of the pairs (`shard.rs`), for clusters; `merge` joins
+//! shards made in separate directories.
 
 use super::run::{load_scenario, parse_algorithm, run_one, run_seed, AgentFlags, RunRequest};
+use super::shard::Shard;
 use super::sweep_manifest::{check_or_write, Manifest};
 use crate::results::create_dir;
 use crate::shutdown::Shutdown;
@@ -49,6 +52,10 @@ pub struct SweepArgs {
     /// Runs at once (default: the number of online cores).
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Make only shard I of N of the (algorithm, run) pairs (`shard.rs`);
+    /// shards may share --out or each have their own (then `merge`).
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
     /// Where the agents run, and how many robots.
     #[command(flatten)]
     pub agents: AgentFlags,
@@ -105,10 +112,12 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         };
         check_or_write(&args.out.join(algorithm.name()), &manifest)?;
     }
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
     let mut jobs = Vec::new();
     let mut skipped = 0;
     for &algorithm in &algorithms {
-        for index in 0..args.runs {
+        // Another shard's pairs (and their `.partial` directories) are not ours.
+        for index in (0..args.runs).filter(|&r| shard.owns(&algorithms, algorithm, r)) {
             let dir = run_dir(&args.out, algorithm, index);
             if dir.join("summary.json").is_file() {
                 skipped += 1;
@@ -131,7 +140,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         .jobs
         .unwrap_or_else(online_cores)
         .clamp(1, total.max(1));
-    tracing::info!(total, skipped, workers, "sweep starting");
+    tracing::info!(total, skipped, workers, shard = %shard, "sweep starting");
     let progress = Progress::new(total as u64, skipped);
     let queue = Mutex::new(jobs.into_iter());
     let first_error: Mutex<Option<anyhow::Error>> = Mutex::new(None);
@@ -187,7 +196,12 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     }
     println!(
         "{}",
-        serde_json::json!({ "out": args.out, "runs_done": total, "runs_skipped": skipped })
+        serde_json::json!({
+            "out": args.out,
+            "shard": shard.to_string(),
+            "runs_done": total,
+            "runs_skipped": skipped
+        })
     );
     Ok(())
 }
