@@ -40,6 +40,8 @@ pub enum Command {
     Render(commands::render::RenderArgs),
     /// Every (algorithm, run) pair of a scenario, J at a time; resumable.
     Sweep(commands::sweep::SweepArgs),
+    /// Join the shards of one sweep (`sweep --shard I/N`) into one directory.
+    Merge(commands::merge::MergeArgs),
     /// Curves and summary.csv of a sweep directory.
     Plot(commands::plot::PlotArgs),
     /// Robot-steps/s in-process vs multi-process on the same workload.

@@ -34,6 +34,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Scenario(ScenarioCommand::Check(args))) => commands::scenario::check(args),
         Some(Command::Render(args)) => commands::render::render(args),
         Some(Command::Sweep(args)) => commands::sweep::execute(&args, &shutdown),
+        Some(Command::Merge(args)) => commands::merge::execute(&args),
         Some(Command::Plot(args)) => commands::plot::execute(&args),
         Some(Command::Bench(args)) => commands::bench::execute(&args),
     }

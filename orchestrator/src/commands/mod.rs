@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod merge;
 pub mod plot;
 pub mod rank;
 pub mod render;
