@@ -319,20 +319,23 @@ pub fn plan(dirs: &[PathBuf]) -> Result<Plan> {
         }
     }
     let mut algorithms = BTreeMap::new();
-    for (name, holders) in by_algorithm {
+    for (name, mut holders) in by_algorithm {
         let (reference_dir, reference) = holders[0];
-        for &(dir, found) in &holders[1..] {
-            if let Some(difference) = Difference::between(&found.manifest, &reference.manifest) {
-                problems.push(Problem::OtherSweep {
-                    algorithm: name.clone(),
-                    dir: dir.clone(),
-                    reference: reference_dir.clone(),
-                    difference,
-                    found: difference.value(&found.manifest),
-                    expected: difference.value(&reference.manifest),
-                });
-            }
-        }
+        // Another sweep's runs are reported as such, not as duplicates.
+        holders.retain(|&(dir, found)| {
+            let Some(difference) = Difference::between(&found.manifest, &reference.manifest) else {
+                return true;
+            };
+            problems.push(Problem::OtherSweep {
+                algorithm: name.clone(),
+                dir: dir.clone(),
+                reference: reference_dir.clone(),
+                difference,
+                found: difference.value(&found.manifest),
+                expected: difference.value(&reference.manifest),
+            });
+            false
+        });
         let widest = holders
             .iter()
             .map(|&(_, f)| f)
@@ -552,7 +555,7 @@ mod tests {
         let [a, b, c] = ["a", "b", "c"].map(|n| tmp.path().join(n));
         fake(&a, "novelty", 5, 4, &[0, 1], &[]);
         fake(&b, "novelty", 5, 4, &[1], &[3]);
-        fake(&c, "novelty", 6, 4, &[], &[]);
+        fake(&c, "novelty", 6, 4, &[2], &[]); // fills no gap
         let found = problems(&[a.clone(), b.clone(), c.clone()]);
         let foreign = Problem::OtherSweep {
             algorithm: "novelty".into(),
