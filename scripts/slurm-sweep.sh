@@ -20,10 +20,13 @@
 #   SWEEP_RUNS       runs per algorithm           (default: 41)
 #   SWEEP_QUERIES    expert calls per run         (default: 40)
 #   SWEEP_SEED       the sweep's seed             (default: 1)
-#   SWEEP_ROBOTS     robots (agent processes) per run, for the default of
-#                    SWEEP_JOBS                   (default: 1)
+#   SWEEP_TRANSPORT  local | threads | processes  (default: local, one
+#                    thread per run; the numbers are the same in all three)
+#   SWEEP_CORES_PER_RUN  cores one run keeps busy (default: 1 for local,
+#                    robots + 1 for processes: the agents and the orchestrator
+#                    poll in lockstep)
 #   SWEEP_JOBS       runs at once in this task    (default: SLURM_CPUS_PER_TASK
-#                    / SWEEP_ROBOTS, at least 1)
+#                    / SWEEP_CORES_PER_RUN, at least 1)
 #
 #SBATCH --job-name=swarm-ppl-sweep
 #SBATCH --array=0-9
@@ -53,14 +56,15 @@ algorithms=${SWEEP_ALGORITHMS:-ppl-bvr,ppl-param,expert-only,novelty,ppl-noinit}
 runs=${SWEEP_RUNS:-41}
 queries=${SWEEP_QUERIES:-40}
 seed=${SWEEP_SEED:-1}
-# One run's robots are one process each, in lockstep (docs/CLUSTER.md): a
-# task of C cores runs about C / robots runs at once.
+transport=${SWEEP_TRANSPORT:-local}
+# Give --jobs explicitly: swarm-ppl's default counts the node's online
+# cores, not the task's allocation (docs/CLUSTER.md, sizing).
 cores=${SLURM_CPUS_PER_TASK:-1}
-robots=${SWEEP_ROBOTS:-1}
-jobs=${SWEEP_JOBS:-$((cores / robots > 0 ? cores / robots : 1))}
+per_run=${SWEEP_CORES_PER_RUN:-1}
+jobs=${SWEEP_JOBS:-$((cores / per_run > 0 ? cores / per_run : 1))}
 
 echo "slurm-sweep: shard ${index}/${count} of ${algorithms} x ${runs} runs into ${out}," \
-  "${jobs} at once on $(hostname)" >&2
+  "${jobs} at once on ${HOSTNAME:-this host}" >&2
 exec "$swarm_ppl" sweep "$scenario" \
   --algorithms "$algorithms" --runs "$runs" --queries "$queries" --seed "$seed" \
-  --out "$out" --jobs "$jobs" --shard "${index}/${count}" "$@"
+  --transport "$transport" --out "$out" --jobs "$jobs" --shard "${index}/${count}" "$@"

@@ -29,7 +29,7 @@ fn task(dir: &Path, id: usize, min: usize, count: usize) -> Output {
     let names: Vec<&str> = ALGORITHMS.iter().map(|a| a.name()).collect();
     Command::new("bash")
         .arg(script())
-        .args(["--transport", "local"])
+        .args(["--log-format", "json"])
         .current_dir(dir)
         .env("SLURM_ARRAY_TASK_ID", id.to_string())
         .env("SLURM_ARRAY_TASK_MIN", min.to_string())
@@ -68,6 +68,16 @@ fn the_script_parses() {
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn docs_cluster_shows_the_script_as_it_is() {
+    let doc = std::fs::read_to_string(repo_root().join("docs/CLUSTER.md")).unwrap();
+    let script = std::fs::read_to_string(script()).unwrap();
+    assert!(
+        doc.contains(&format!("```bash\n{script}```")),
+        "docs/CLUSTER.md shows scripts/slurm-sweep.sh verbatim; copy it again"
     );
 }
 

@@ -6,7 +6,9 @@
 //! record is per algorithm. Resuming with a different seed, call budget or
 //! scenario would silently mix two experiments in one curve; it is refused
 //! instead, naming the field. The run count may grow: run r's seed depends
-//! on r alone, so adding runs extends the same experiment.
+//! on r alone, so adding runs extends the same experiment. Shards of one
+//! sweep (`--shard`) starting at once on one directory race to create the
+//! file; one wins, the others compare (`check_or_write`).
 
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
