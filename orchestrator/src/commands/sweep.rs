@@ -52,7 +52,7 @@ pub struct SweepArgs {
     /// Runs at once (default: the number of online cores).
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// Make only shard I of N of the (algorithm, run) pairs (`shard.rs`);
+    /// Make only shard I of N of the (algorithm, run) pairs (docs/CLUSTER.md);
     /// shards may share --out or each have their own (then `merge`).
     #[arg(long, value_name = "I/N")]
     pub shard: Option<Shard>,
