@@ -2,12 +2,14 @@
 //! a [`crate::results`] read, output printed.
 
 pub mod bench;
+pub mod merge;
 pub mod plot;
 pub mod rank;
 pub mod render;
 pub mod riverswim;
 pub mod run_args;
 pub mod scenario;
+pub mod shard;
 pub mod sweep;
 pub mod sweep_manifest;
 
