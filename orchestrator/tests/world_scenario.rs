@@ -70,7 +70,7 @@ fn out_of_range_values_name_the_range() {
         (
             "lanes = 7",
             "lanes = 40",
-            "lanes: 40 is out of range: accepted 1..=32",
+            "lanes: 40 is out of range: accepted 1..=16",
         ),
         (
             "robots = 2",
@@ -80,7 +80,7 @@ fn out_of_range_values_name_the_range() {
         (
             "size = 25.0",
             "size = 0.0",
-            "tiles.size: 0 is out of range: accepted (0, 253] cm",
+            "tiles.size: 0 is out of range: accepted [0.253, 253] cm",
         ),
         (
             "range = 6.0",

@@ -20,7 +20,8 @@
 //! | [`ppl`] | the PPL loop, α schedule, init, archive |
 //! | [`baselines`] | PPL_param, Expert-Only, Novelty-Search, PPL w/o init |
 //! | [`riverswim`] | the 1-D and 2-D RiverSwim problems |
-//! | [`scenario`] | the TOML scenario schema |
+//! | [`limits`] | every bound on a run's inputs, defined once |
+//! | [`scenario`] | the TOML scenario: schema, validation, source spans |
 //! | [`wire`] | messages between orchestrator and agents, by direction |
 //! | [`codec`] | the one encode/decode seam for variable-size messages |
 //! | [`error`] | the error type: kinds and hints |
@@ -34,6 +35,7 @@ pub mod demonstrator;
 pub mod error;
 pub mod es;
 pub mod expert;
+pub mod limits;
 pub mod policy;
 pub mod ppl;
 pub mod rank;

@@ -3,6 +3,7 @@
 //! side in one run, and their ratios (printed as one JSON object).
 
 use anyhow::{ensure, Result};
+use swarm_ppl_shared::limits::{LANES, ROBOTS};
 
 /// Arguments of `bench`.
 #[derive(Debug, Clone, clap::Args)]
@@ -22,10 +23,10 @@ pub struct BenchArgs {
 pub fn execute(args: &BenchArgs) -> Result<()> {
     ensure!(!args.robots.is_empty(), "--robots needs at least one count");
     ensure!(
-        args.robots.iter().all(|&n| (1..=64).contains(&n)),
-        "--robots: each count must be in 1..=64"
+        args.robots.iter().all(|&n| ROBOTS.contains(n)),
+        "--robots: each count must be in {ROBOTS}"
     );
-    ensure!((1..=16).contains(&args.lanes), "--lanes must be in 1..=16");
+    ensure!(LANES.contains(args.lanes), "--lanes must be in {LANES}");
     let report = crate::transport::bench::bench_transports(&args.robots, args.lanes, args.steps);
     println!("{report}");
     Ok(())

@@ -7,7 +7,7 @@
 //! they see the same.
 
 use rapier2d::prelude::{Group, InteractionGroups, InteractionTestMode};
-use swarm_ppl_shared::scenario::MAX_LANES;
+use swarm_ppl_shared::limits::WORLD_LANES;
 
 /// Groups of the walls: members of every lane, interacting with every lane.
 pub fn wall_groups() -> InteractionGroups {
@@ -17,8 +17,8 @@ pub fn wall_groups() -> InteractionGroups {
 /// Groups of lane `lane`'s robots and of its IR rays.
 pub fn lane_groups(lane: usize) -> InteractionGroups {
     assert!(
-        lane < MAX_LANES,
-        "lane {lane} exceeds the {MAX_LANES} group bits"
+        lane < WORLD_LANES,
+        "lane {lane} exceeds the {WORLD_LANES} group bits"
     );
     let bit = Group::from_bits_retain(1 << lane);
     InteractionGroups::new(bit, bit, InteractionTestMode::And)

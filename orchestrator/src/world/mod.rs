@@ -13,7 +13,7 @@
 //! o₂·ω_max, applied along the current heading. `length_unit = 100` (cm per
 //! metre) scales rapier's metre-tuned tolerances to centimetres; its contact
 //! prediction distance is then 2 cm, above the largest accepted v_max
-//! ([`swarm_ppl_shared::scenario::MAX_V_MAX`]), so a robot never moves past
+//! ([`swarm_ppl_shared::limits::V_MAX`]), so a robot never moves past
 //! a wall between two contact updates. Gravity is zero (a top view). Rapier
 //! computes in f32: positions are exact to ~2·10⁻⁵ cm over the arena.
 //!
@@ -52,8 +52,9 @@ use rapier2d::prelude::{
 use reach::ReachTracker;
 use starts::{start_poses, Pose};
 use swarm_ppl_shared::expert::Outcome;
+use swarm_ppl_shared::limits::WORLD_LANES;
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
-use swarm_ppl_shared::scenario::{RobotScenario, Task, MAX_LANES};
+use swarm_ppl_shared::scenario::{RobotScenario, Task};
 use swarm_ppl_shared::{Error, Result};
 use tiles::TileTracker;
 
@@ -127,9 +128,9 @@ impl World {
     /// (1..=32). Checks that the start poses are collision-free (for random
     /// starts: that a placement exists, with seed 0).
     pub fn new(scenario: &RobotScenario, lanes: usize) -> Result<World> {
-        if !(1..=MAX_LANES).contains(&lanes) {
+        if !(1..=WORLD_LANES).contains(&lanes) {
             return Err(Error::input(format!(
-                "lanes: {lanes} is out of range: accepted 1..={MAX_LANES} (one collision group per lane)"
+                "lanes: {lanes} is out of range: accepted 1..={WORLD_LANES} (one collision group per lane)"
             ))
             .with_hint("run more episodes side by side with several worlds"));
         }

@@ -29,8 +29,9 @@ use serde::{Deserialize, Serialize};
 /// orchestrator refuses agents of another version at registration.
 pub const PROTOCOL_VERSION: u32 = 1;
 
-/// Most lanes one hot-path message carries (the payload is fixed-size).
-pub const MAX_LANES: usize = 16;
+/// Most lanes one hot-path message carries (the payload is fixed-size);
+/// the bound lives in [`crate::limits::WIRE_LANES`].
+pub const MAX_LANES: usize = crate::limits::WIRE_LANES;
 
 /// First four bytes of every control frame: "SWPL".
 pub const FRAME_MAGIC: [u8; 4] = *b"SWPL";

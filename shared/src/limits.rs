@@ -1,0 +1,280 @@
+//! Every bound on a run's inputs, defined once.
+//!
+//! The scenario validator ([`crate::scenario`]), the wire's fixed-capacity
+//! messages ([`crate::wire`]) and the command line all read their bounds
+//! here, so `scenario check` rejects exactly what `run` rejects. A bound is
+//! either a [`Count`] (an inclusive integer range) or a [`Real`] (a real
+//! interval, closed or open at its low end); both check a value and say
+//! what they accept.
+//!
+//! Bounds relative to another field (a point inside the arena, a tile no
+//! larger than the arena) are checked by the validator from the fields
+//! these bounds accept.
+//!
+//! ```
+//! use swarm_ppl_shared::limits::{LANES, OMEGA_MAX};
+//! assert!(LANES.contains(16) && !LANES.contains(17));
+//! assert_eq!(LANES.check(20).unwrap_err(), "20 is out of range: accepted 1..=16");
+//! assert!(OMEGA_MAX.check(4.0).unwrap_err().contains("accepted (0, 3.14"));
+//! ```
+
+use std::f64::consts::PI;
+use std::fmt;
+
+/// An inclusive range of accepted integers, `min..=max`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Count {
+    /// Smallest accepted value.
+    pub min: usize,
+    /// Largest accepted value.
+    pub max: usize,
+    /// Unit named after the range in messages ("" for none).
+    pub unit: &'static str,
+}
+
+impl Count {
+    /// `min..=max` without a unit.
+    pub const fn new(min: usize, max: usize) -> Count {
+        Count { min, max, unit: "" }
+    }
+
+    /// The same range with `unit` named in messages.
+    pub const fn with_unit(self, unit: &'static str) -> Count {
+        Count { unit, ..self }
+    }
+
+    /// True when `n` is accepted.
+    pub const fn contains(&self, n: usize) -> bool {
+        self.min <= n && n <= self.max
+    }
+
+    /// `Ok` when `n` is accepted, else what is wrong and what is accepted.
+    pub fn check(&self, n: usize) -> Result<(), String> {
+        if self.contains(n) {
+            Ok(())
+        } else {
+            Err(format!("{n} is out of range: accepted {self}"))
+        }
+    }
+}
+
+impl fmt::Display for Count {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}..={}", self.min, self.max)?;
+        if !self.unit.is_empty() {
+            write!(f, " {}", self.unit)?;
+        }
+        Ok(())
+    }
+}
+
+/// An interval of accepted finite reals: `[lo, hi]`, or `(lo, hi]` when
+/// `open_low`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Real {
+    /// Low end.
+    pub lo: f64,
+    /// High end (always included).
+    pub hi: f64,
+    /// The low end itself is excluded.
+    pub open_low: bool,
+    /// Unit named after the interval in messages ("" for none).
+    pub unit: &'static str,
+}
+
+impl Real {
+    /// `[lo, hi]` in `unit`.
+    pub const fn closed(lo: f64, hi: f64, unit: &'static str) -> Real {
+        Real {
+            lo,
+            hi,
+            open_low: false,
+            unit,
+        }
+    }
+
+    /// `(lo, hi]` in `unit`.
+    pub const fn open_low(lo: f64, hi: f64, unit: &'static str) -> Real {
+        Real {
+            lo,
+            hi,
+            open_low: true,
+            unit,
+        }
+    }
+
+    /// True when `x` is finite and accepted.
+    pub fn contains(&self, x: f64) -> bool {
+        let low_ok = if self.open_low {
+            x > self.lo
+        } else {
+            x >= self.lo
+        };
+        x.is_finite() && low_ok && x <= self.hi
+    }
+
+    /// `Ok` when `x` is accepted, else what is wrong and what is accepted.
+    pub fn check(&self, x: f64) -> Result<(), String> {
+        if self.contains(x) {
+            Ok(())
+        } else {
+            Err(format!("{x} is out of range: accepted {self}"))
+        }
+    }
+}
+
+impl fmt::Display for Real {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let open = if self.open_low { "(" } else { "[" };
+        write!(f, "{open}{}, {}]", self.lo, self.hi)?;
+        if !self.unit.is_empty() {
+            write!(f, " {}", self.unit)?;
+        }
+        Ok(())
+    }
+}
+
+// ---- lanes and robots --------------------------------------------------
+
+/// Lanes one world can hold: lane l owns rapier collision-group bit l.
+pub const WORLD_LANES: usize = 32;
+
+/// Lanes one hot-path message carries: its `#[repr(C)]` payload is
+/// fixed-size, and one message carries all of an agent's lanes.
+pub const WIRE_LANES: usize = 16;
+
+/// Lanes (episodes side by side) a scenario may ask for: every transport
+/// must carry them, so the smaller of [`WORLD_LANES`] and [`WIRE_LANES`].
+pub const LANES: Count = Count::new(
+    1,
+    if WIRE_LANES < WORLD_LANES {
+        WIRE_LANES
+    } else {
+        WORLD_LANES
+    },
+);
+
+/// Robots in one world (one agent each).
+pub const ROBOTS: Count = Count::new(1, 64);
+
+/// Robots of a swarm scenario (a swarm has at least two).
+pub const SWARM_ROBOTS: Count = Count::new(2, ROBOTS.max);
+
+// A scenario's lanes fit both the world and the wire; a swarm fits a world.
+const _: () = assert!(LANES.max <= WORLD_LANES && LANES.max <= WIRE_LANES);
+const _: () = assert!(ROBOTS.contains(SWARM_ROBOTS.min) && ROBOTS.contains(SWARM_ROBOTS.max));
+
+// ---- episodes and the robot ---------------------------------------------
+
+/// Episode length H, in steps.
+pub const HORIZON: Count = Count::new(1, 100_000).with_unit("steps");
+
+/// Translational speed v_max: a robot must not move farther in one step
+/// than the physics' contact prediction distance (2 cm), or it could tunnel
+/// into a 2 cm wall.
+pub const V_MAX: Real = Real::open_low(0.0, 2.0, "cm/step");
+
+/// Rotational speed ω_max: at most half a turn per step.
+pub const OMEGA_MAX: Real = Real::open_low(0.0, PI, "rad/step");
+
+/// Robot radius.
+pub const ROBOT_RADIUS: Real = Real::open_low(0.0, 50.0, "cm");
+
+/// IR range from the body edge.
+pub const IR_RANGE: Real = Real::open_low(0.0, 100.0, "cm");
+
+/// IR ray heading relative to the robot's heading.
+pub const IR_HEADING: Real = Real::closed(-180.0, 180.0, "degrees");
+
+/// Heading of a fixed start pose.
+pub const START_HEADING: Real = Real::closed(-2.0 * PI, 2.0 * PI, "rad");
+
+/// Gap kept between random start positions and any obstacle.
+pub const START_CLEARANCE: Real = Real::closed(0.0, 50.0, "cm");
+
+// ---- the arena and the tiles --------------------------------------------
+
+/// Side of the square arena.
+pub const ARENA_SIZE: Real = Real::closed(10.0, 10_000.0, "cm");
+
+/// Thickness of a line wall.
+pub const WALL_THICKNESS: Real = Real::open_low(0.0, 50.0, "cm");
+
+/// Radius of the maze's goal disc, in an arena of side `arena`.
+pub fn goal_radius(arena: f64) -> Real {
+    Real::open_low(0.0, arena, "cm")
+}
+
+/// Tiles per side of the arena at most: the tile tracker keeps one bit per
+/// tile, so a tiny tile must not ask for 10¹⁴ of them.
+pub const MAX_TILES_PER_SIDE: usize = 1000;
+
+/// Side of an exploration tile in an arena of side `arena`: at most the
+/// arena, at least 1/[`MAX_TILES_PER_SIDE`] of it.
+pub fn tile_size(arena: f64) -> Real {
+    Real::closed(arena / MAX_TILES_PER_SIDE as f64, arena, "cm")
+}
+
+/// The proximity radius of the exploration tasks.
+pub const PROXIMITY: Real = Real::open_low(0.0, 1e6, "cm");
+
+// ---- learning -----------------------------------------------------------
+
+/// ε of the BvR clustering.
+pub const EPSILON: Real = Real::open_low(0.0, 1e3, "");
+/// C of problem (P).
+pub const RANK_C: Real = Real::open_low(0.0, 1e9, "");
+/// α₀.
+pub const ALPHA0: Real = Real::closed(0.0, 1e9, "");
+/// α's factor c.
+pub const ALPHA_FACTOR: Real = Real::closed(1.0, 1e3, "");
+/// α's p.
+pub const ALPHA_P: Real = Real::open_low(0.0, 1e3, "");
+/// ES iterations per self-training phase, n_g.
+pub const GENERATIONS: Count = Count::new(1, 100_000);
+/// ES iterations of each initial policy.
+pub const INIT_GENERATIONS: Count = Count::new(0, 100_000);
+/// k of Novelty-Search.
+pub const KNN: Count = Count::new(1, 10_000);
+/// Offspring per ES iteration, λ.
+pub const ES_LAMBDA: Count = Count::new(1, 10_000);
+/// σ₀ of the ES.
+pub const ES_SIGMA0: Real = Real::open_low(0.0, 1e6, "");
+/// σ's factor.
+pub const ES_SIGMA_FACTOR: Real = Real::closed(1.0, 1e3, "");
+/// σ's p.
+pub const ES_FAILURE_ROOT: Real = Real::open_low(0.0, 1e3, "");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lanes_fit_the_world_and_the_wire() {
+        assert_eq!(LANES.max, WIRE_LANES.min(WORLD_LANES));
+        assert_eq!(LANES.to_string(), "1..=16");
+        assert!(LANES.check(0).is_err() && LANES.check(1).is_ok());
+    }
+
+    #[test]
+    fn swarms_fit_one_world() {
+        assert_eq!(
+            SWARM_ROBOTS.check(65).unwrap_err(),
+            "65 is out of range: accepted 2..=64"
+        );
+    }
+
+    #[test]
+    fn reals_say_their_interval_and_unit() {
+        assert_eq!(
+            V_MAX.check(-1.0).unwrap_err(),
+            "-1 is out of range: accepted (0, 2] cm/step"
+        );
+        assert!(V_MAX.check(0.0).is_err() && V_MAX.check(2.0).is_ok());
+        assert!(START_CLEARANCE.check(0.0).is_ok());
+        assert!(!OMEGA_MAX.contains(f64::NAN) && !OMEGA_MAX.contains(f64::INFINITY));
+        assert_eq!(EPSILON.to_string(), "(0, 1000]");
+        assert_eq!(HORIZON.to_string(), "1..=100000 steps");
+        assert_eq!(tile_size(1000.0).to_string(), "[1, 1000] cm");
+    }
+}

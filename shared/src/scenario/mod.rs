@@ -1,0 +1,100 @@
+//! The TOML scenario of the robot tasks (DESIGN §1, §6, §9).
+//!
+//! A scenario file says what world the robots live in (arena, walls, goal),
+//! what the robots are (radius, speeds, IR rays), how episodes start and end,
+//! what the expert counts, and the learning parameters. Units: cm, control
+//! steps ("moves"), radians — except IR ray headings, which are in degrees.
+//! Coordinates: x to the right, **y up**, the arena is `[0, size]²`, a
+//! heading of 0 points along +x and angles grow counter-clockwise.
+//!
+//! [`parse`] and [`load`] check the file strictly: unknown fields are
+//! rejected, and every error names the file, the line and column, the field
+//! as a dotted path (`robot.v_max`, `arena.walls[2].from`) and the values it
+//! accepts ([`crate::limits`]).
+//!
+//! - [`schema`]: the types and their defaults (re-exported here);
+//! - `validate`: the range and consistency checks;
+//! - `spans`: from a dotted field path to its place in the text, and back.
+//!
+//! ```
+//! use swarm_ppl_shared::scenario::{parse, Task, MAZE_TOML};
+//! let maze = parse(MAZE_TOML, "maze.toml").unwrap();
+//! assert_eq!(maze.task, Task::Maze);
+//! assert_eq!(maze.horizon, 2000);
+//! let err = parse("name = 1", "bad.toml").unwrap_err();
+//! assert!(err.message().starts_with("bad.toml:1:8: name:"));
+//! ```
+
+pub mod schema;
+mod spans;
+#[cfg(test)]
+mod tests;
+mod validate;
+
+pub use schema::*;
+
+use crate::{Error, Result};
+use spans::{join, line_col, locate, lookup, path_at};
+use std::path::Path;
+use toml::de::DeTable;
+use validate::{field_err, FieldError};
+
+/// Read and check the scenario file at `path`.
+pub fn load(path: impl AsRef<Path>) -> Result<RobotScenario> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse(&text, &path.display().to_string())
+}
+
+/// Parse and check scenario `text`; `origin` names it in errors (a file
+/// name). Fills `learning.generations` with the task's n_g when unset.
+pub fn parse(text: &str, origin: &str) -> Result<RobotScenario> {
+    let doc = DeTable::parse(text).map_err(|e| {
+        let span = e.span();
+        to_error(
+            origin,
+            span.map(|s| (text, s.start)),
+            field_err("(syntax)", e.message().trim().to_string()),
+        )
+    })?;
+    let mut scenario: RobotScenario = toml::from_str(text).map_err(|e| {
+        let span = e.span().unwrap_or(0..0);
+        let mut path = path_at(doc.get_ref(), span.start);
+        // serde names a missing field but points at its table: add the name.
+        if let Some(missing) = e
+            .message()
+            .strip_prefix("missing field `")
+            .and_then(|m| m.split('`').next())
+        {
+            path = join(&path, missing);
+        }
+        if path.is_empty() {
+            path = "(document)".to_string();
+        }
+        to_error(
+            origin,
+            Some((text, span.start)),
+            field_err(path, e.message().trim().to_string()),
+        )
+    })?;
+    if lookup(doc.get_ref(), &["learning", "generations"]).is_none() {
+        scenario.learning.generations = scenario.task.default_generations();
+    }
+    scenario.check().map_err(|e| {
+        let at = locate(doc.get_ref(), &e.path).map(|s| (text, s.start));
+        to_error(origin, at, e)
+    })?;
+    Ok(scenario)
+}
+
+fn to_error(origin: &str, at: Option<(&str, usize)>, e: FieldError) -> Error {
+    let place = match at {
+        Some((text, offset)) => {
+            let (line, col) = line_col(text, offset);
+            format!("{origin}:{line}:{col}")
+        }
+        None => origin.to_string(),
+    };
+    Error::input(format!("{place}: {}: {}", e.path, e.message))
+        .with_hint("see docs/SCENARIOS.md for every field and its accepted values")
+}

@@ -1,0 +1,252 @@
+//! The scenario parser's errors and the shipped scenarios.
+
+use super::*;
+
+fn err(text: &str) -> String {
+    parse(text, "t.toml").unwrap_err().message().to_string()
+}
+
+#[test]
+fn shipped_scenarios_parse() {
+    let maze = parse(MAZE_TOML, "maze.toml").unwrap();
+    assert_eq!(maze.task, Task::Maze);
+    assert_eq!(maze.learning.generations, MAZE_GENERATIONS);
+    let two = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();
+    assert_eq!(two.task, Task::TwoRobot);
+    assert_eq!(two.robots, 2);
+    assert_eq!(two.learning.generations, EXPLORE_GENERATIONS);
+    let swarm = parse(SWARM_TOML, "swarm.toml").unwrap();
+    assert_eq!(swarm.task, Task::Swarm);
+    assert_eq!(swarm.learning.generations, EXPLORE_GENERATIONS);
+}
+
+#[test]
+fn unknown_field_names_file_line_and_dotted_path() {
+    let text = MAZE_TOML.replace("v_max =", "v_maxx =");
+    let m = err(&text);
+    assert!(m.starts_with("t.toml:"), "{m}");
+    assert!(m.contains(": robot.v_maxx: unknown field `v_maxx`"), "{m}");
+    assert!(m.contains("`v_max`"), "lists accepted fields: {m}");
+}
+
+#[test]
+fn out_of_range_names_field_and_range() {
+    let text = MAZE_TOML.replace("v_max = ", "v_max = -");
+    let m = err(&text);
+    assert!(m.contains("robot.v_max: -"), "{m}");
+    assert!(m.contains("accepted (0, 2] cm/step"), "{m}");
+    let line = text.lines().position(|l| l.starts_with("v_max")).unwrap() + 1;
+    assert!(m.starts_with(&format!("t.toml:{line}:")), "{m}");
+}
+
+#[test]
+fn nested_array_errors_have_indices() {
+    let text = MAZE_TOML.replacen("from = [", "from = [\"x\", ", 3);
+    let m = err(&text);
+    assert!(m.contains("arena.walls[0].from"), "{m}");
+    // Only the second box's `max`.
+    let second = TWO_ROBOT_TOML.match_indices("max = [").nth(1).unwrap().0;
+    let text = format!(
+        "{}max = [-{}",
+        &TWO_ROBOT_TOML[..second],
+        &TWO_ROBOT_TOML[second + "max = [".len()..]
+    );
+    let m = err(&text);
+    assert!(m.contains("arena.boxes[1].max"), "{m}");
+}
+
+#[test]
+fn missing_field_is_named() {
+    let text: String = MAZE_TOML
+        .lines()
+        .filter(|l| !l.starts_with("v_max"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let m = err(&text);
+    assert!(m.contains("robot.v_max: missing field `v_max`"), "{m}");
+}
+
+#[test]
+fn bad_task_lists_accepted_values() {
+    let text = MAZE_TOML.replace("task = \"maze\"", "task = \"mace\"");
+    let m = err(&text);
+    assert!(m.contains(": task: unknown variant `mace`"), "{m}");
+    assert!(m.contains("`two-robot`"), "{m}");
+}
+
+#[test]
+fn syntax_error_has_position() {
+    let m = err("name = \"x\"\n[robot\n");
+    assert!(m.starts_with("t.toml:2:"), "{m}");
+}
+
+#[test]
+fn robots_override_is_checked() {
+    let swarm = parse(SWARM_TOML, "swarm.toml").unwrap();
+    assert_eq!(swarm.with_robots(64, "swarm.toml").unwrap().robots, 64);
+    let m = swarm.with_robots(65, "swarm.toml").unwrap_err();
+    assert!(m.message().contains("--robots"), "{}", m.message());
+    assert!(m.message().contains("2..=64"), "{}", m.message());
+    let maze = parse(MAZE_TOML, "maze.toml").unwrap();
+    assert!(maze.with_robots(2, "maze.toml").is_err());
+}
+
+#[test]
+fn learning_generations_can_be_overridden() {
+    let text = format!("{TWO_ROBOT_TOML}\n");
+    let text = text.replace("generations = 5", "generations = 7");
+    assert_eq!(parse(&text, "t").unwrap().learning.generations, 7);
+}
+
+#[test]
+fn learning_generations_default_to_the_task() {
+    let cut = TWO_ROBOT_TOML.find("[learning]").unwrap();
+    let two = parse(&TWO_ROBOT_TOML[..cut], "t").unwrap();
+    assert_eq!(two.learning.generations, EXPLORE_GENERATIONS);
+    let cut = MAZE_TOML.find("[learning]").unwrap();
+    let maze = parse(&MAZE_TOML[..cut], "t").unwrap();
+    assert_eq!(maze.learning.generations, MAZE_GENERATIONS);
+}
+
+#[test]
+fn goal_only_in_maze() {
+    let text = format!("{TWO_ROBOT_TOML}\n[goal]\ncenter = [10.0, 10.0]\n");
+    let m = err(&text);
+    assert!(m.contains(": goal: is set in a two-robot task"), "{m}");
+}
+
+/// The swarm scenario with `key = value` set: replaced where the file sets
+/// it (the first line starting with `key =`), appended to `[learning]`
+/// (the file's last table) otherwise.
+fn swarm_with(key: &str, value: &str) -> String {
+    let (table, field) = key.rsplit_once('.').unwrap_or(("", key));
+    let prefix = format!("{field} =");
+    let mut in_table = table.is_empty();
+    let mut done = false;
+    let mut out = String::new();
+    for line in SWARM_TOML.lines() {
+        if line.starts_with('[') {
+            in_table = line.trim_matches(['[', ']']) == table;
+        }
+        if !done && in_table && line.starts_with(&prefix) {
+            out.push_str(&format!("{field} = {value}\n"));
+            done = true;
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    if !done {
+        let t = table.strip_prefix("learning").unwrap_or(table);
+        if !t.is_empty() {
+            out.push_str(&format!("[learning{t}]\n"));
+        }
+        out.push_str(&format!("{field} = {value}\n"));
+    }
+    out
+}
+
+#[test]
+fn every_bound_is_enforced_naming_its_field_and_range() {
+    use crate::limits::{self, Count, Real};
+    let count = |key: &str, c: Count| {
+        let lo = (c.min > 0).then(|| (c.min - 1).to_string());
+        (
+            (c.max).to_string(),
+            vec![Some((c.max + 1).to_string()), lo],
+            c.to_string(),
+            key.to_string(),
+        )
+    };
+    let real = |key: &str, r: Real| {
+        let lo = if r.open_low { r.lo } else { r.lo - 1e-3 };
+        (
+            r.hi.to_string(),
+            vec![Some(format!("{}", r.hi * 1.5 + 1.0)), Some(format!("{lo}"))],
+            r.to_string(),
+            key.to_string(),
+        )
+    };
+    let arena = 253.0;
+    let cases = [
+        count("lanes", limits::LANES),
+        count("robots", limits::SWARM_ROBOTS),
+        count("horizon", limits::HORIZON),
+        real("robot.v_max", limits::V_MAX),
+        real("robot.omega_max", limits::OMEGA_MAX),
+        real("robot.radius", limits::ROBOT_RADIUS),
+        real("robot.ir.range", limits::IR_RANGE),
+        real("starts.clearance", limits::START_CLEARANCE),
+        real("tiles.size", limits::tile_size(arena)),
+        real("tiles.proximity", limits::PROXIMITY),
+        real("arena.wall_thickness", limits::WALL_THICKNESS),
+        real("learning.epsilon", limits::EPSILON),
+        real("learning.c", limits::RANK_C),
+        real("learning.alpha0", limits::ALPHA0),
+        real("learning.alpha_factor", limits::ALPHA_FACTOR),
+        real("learning.alpha_p", limits::ALPHA_P),
+        count("learning.generations", limits::GENERATIONS),
+        count("learning.init_generations", limits::INIT_GENERATIONS),
+        count("learning.knn", limits::KNN),
+        count("learning.es.lambda", limits::ES_LAMBDA),
+        real("learning.es.sigma0", limits::ES_SIGMA0),
+        real("learning.es.sigma_factor", limits::ES_SIGMA_FACTOR),
+        real("learning.es.failure_root", limits::ES_FAILURE_ROOT),
+    ];
+    for (top, bad, accepted, key) in cases {
+        // The largest accepted value passes (the arena's size is
+        // checked below: the tiles are relative to it)...
+        let ok = swarm_with(&key, &top);
+        if let Err(e) = parse(&ok, "t.toml") {
+            panic!("{key} = {top} refused: {}", e.message());
+        }
+        // ...one past either end is refused, naming the file, line, field
+        // and accepted range.
+        for value in bad.into_iter().flatten() {
+            let text = swarm_with(&key, &value);
+            let m = parse(&text, "t.toml").unwrap_err().message().to_string();
+            let field = key.rsplit('.').next().unwrap();
+            let line = text
+                .lines()
+                .position(|l| l.starts_with(&format!("{field} = {value}")))
+                .unwrap()
+                + 1;
+            assert!(m.starts_with(&format!("t.toml:{line}:")), "{key}: {m}");
+            assert!(m.contains(&format!(": {key}: ")), "{key}: {m}");
+            assert!(m.contains(&format!("accepted {accepted}")), "{key}: {m}");
+        }
+    }
+}
+
+#[test]
+fn arena_size_is_bounded() {
+    let text = SWARM_TOML.replace("size = 253.0", "size = 5.0");
+    let m = err(&text);
+    assert!(
+        m.contains(": arena.size: 5 is out of range: accepted [10, 10000] cm"),
+        "{m}"
+    );
+}
+
+#[test]
+fn task_robot_counts() {
+    let m = err(&MAZE_TOML.replace("robots = 1", "robots = 2"));
+    assert!(
+        m.contains(": robots: 2 robots in a maze: accepted exactly 1"),
+        "{m}"
+    );
+    let m = err(&TWO_ROBOT_TOML.replace("robots = 2", "robots = 3"));
+    assert!(
+        m.contains("robots in a two-robot task: accepted exactly 2"),
+        "{m}"
+    );
+}
+
+#[test]
+fn lanes_name_the_wire() {
+    let m = err(&swarm_with("lanes", "20"));
+    assert!(
+        m.contains(": lanes: 20 is out of range: accepted 1..=16 (an agent's lanes"),
+        "{m}"
+    );
+}

@@ -1,0 +1,287 @@
+//! Checking a scenario: every field against its bound in [`crate::limits`]
+//! and the fields' consistency with the task. A failed check names the
+//! field as a dotted path (`robot.v_max`, `arena.walls[2].from`); the
+//! caller adds the file and, when it has the text, the line.
+
+use super::schema::{RobotScenario, StartMode, Task};
+use super::to_error;
+use crate::limits::{self, Count, Real};
+use crate::policy::SENSORS;
+use crate::Result;
+
+/// One failed check: the field and what it accepts.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct FieldError {
+    /// Dotted path of the field, e.g. `robot.v_max` or `arena.walls[2].from`.
+    pub path: String,
+    /// What is wrong and what is accepted.
+    pub message: String,
+}
+
+type Checked = std::result::Result<(), FieldError>;
+
+pub(super) fn field_err(path: impl Into<String>, message: impl Into<String>) -> FieldError {
+    FieldError {
+        path: path.into(),
+        message: message.into(),
+    }
+}
+
+/// `value` of field `path` against `bound`.
+fn real(path: &str, bound: Real, value: f64) -> Checked {
+    bound.check(value).map_err(|m| field_err(path, m))
+}
+
+/// `n` of field `path` against `bound`.
+fn count(path: &str, bound: Count, n: usize) -> Checked {
+    bound.check(n).map_err(|m| field_err(path, m))
+}
+
+/// A point inside the arena of side `size`, at least `margin` from its edge.
+fn point(path: &str, p: [f64; 2], size: f64, margin: f64) -> Checked {
+    let inside = p
+        .iter()
+        .all(|c| c.is_finite() && *c >= margin && *c <= size - margin);
+    if inside {
+        Ok(())
+    } else {
+        Err(field_err(
+            path,
+            format!(
+                "[{}, {}] is outside the arena: accepted coordinates in [{margin}, {}] cm",
+                p[0],
+                p[1],
+                size - margin
+            ),
+        ))
+    }
+}
+
+impl RobotScenario {
+    /// Check every field's range and the fields' consistency with the task.
+    /// Errors name `origin` (the file), the field and the accepted values.
+    pub fn validate(&self, origin: &str) -> Result<()> {
+        self.check().map_err(|e| to_error(origin, None, e))
+    }
+
+    /// The same scenario with `robots` robots (`--robots N`), re-validated.
+    pub fn with_robots(&self, robots: usize, origin: &str) -> Result<RobotScenario> {
+        let mut s = self.clone();
+        s.robots = robots;
+        s.check().map_err(|e| {
+            // The override is the likely culprit; name it when `robots` is.
+            let path = if e.path == "robots" {
+                "--robots".to_string()
+            } else {
+                e.path
+            };
+            to_error(origin, None, FieldError { path, ..e })
+        })?;
+        Ok(s)
+    }
+
+    pub(super) fn check(&self) -> Checked {
+        if self.name.trim().is_empty() {
+            return Err(field_err("name", "is empty: accepted a non-empty string"));
+        }
+        self.check_robots()?;
+        count("horizon", limits::HORIZON, self.horizon as usize)?;
+        count("lanes", limits::LANES, self.lanes).map_err(|e| FieldError {
+            message: format!(
+                "{} (an agent's lanes travel in one fixed-size wire message)",
+                e.message
+            ),
+            ..e
+        })?;
+        self.check_arena()?;
+        self.check_robot()?;
+        self.check_goal()?;
+        self.check_starts()?;
+        let size = self.arena.size;
+        real("tiles.size", limits::tile_size(size), self.tiles.size)?;
+        real("tiles.proximity", limits::PROXIMITY, self.tiles.proximity)?;
+        self.check_learning()
+    }
+
+    fn check_robots(&self) -> Checked {
+        let accepted = self.task.robots();
+        if accepted.contains(self.robots) {
+            return Ok(());
+        }
+        let what = if accepted.min == accepted.max {
+            format!("exactly {}", accepted.min)
+        } else {
+            accepted.to_string()
+        };
+        let task = match self.task {
+            Task::Maze => "a maze",
+            Task::TwoRobot => "a two-robot task",
+            Task::Swarm => "a swarm",
+        };
+        Err(field_err(
+            "robots",
+            format!("{} robots in {task}: accepted {what}", self.robots),
+        ))
+    }
+
+    fn check_arena(&self) -> Checked {
+        let a = &self.arena;
+        real("arena.size", limits::ARENA_SIZE, a.size)?;
+        real(
+            "arena.wall_thickness",
+            limits::WALL_THICKNESS,
+            a.wall_thickness,
+        )?;
+        for (i, w) in a.walls.iter().enumerate() {
+            let p = format!("arena.walls[{i}]");
+            point(&format!("{p}.from"), w.from, a.size, 0.0)?;
+            point(&format!("{p}.to"), w.to, a.size, 0.0)?;
+            if w.from == w.to {
+                return Err(field_err(
+                    format!("{p}.to"),
+                    "equals `from`: accepted a segment of positive length",
+                ));
+            }
+            if let Some(t) = w.thickness {
+                real(&format!("{p}.thickness"), limits::WALL_THICKNESS, t)?;
+            }
+        }
+        for (i, b) in a.boxes.iter().enumerate() {
+            let p = format!("arena.boxes[{i}]");
+            point(&format!("{p}.min"), b.min, a.size, 0.0)?;
+            point(&format!("{p}.max"), b.max, a.size, 0.0)?;
+            if !(b.min[0] < b.max[0] && b.min[1] < b.max[1]) {
+                return Err(field_err(
+                    format!("{p}.max"),
+                    format!(
+                        "[{}, {}] is not above and right of `min` [{}, {}]: accepted max > min in x and y",
+                        b.max[0], b.max[1], b.min[0], b.min[1]
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn check_robot(&self) -> Checked {
+        let r = &self.robot;
+        real("robot.radius", limits::ROBOT_RADIUS, r.radius)?;
+        real("robot.v_max", limits::V_MAX, r.v_max)?;
+        real("robot.omega_max", limits::OMEGA_MAX, r.omega_max)?;
+        real("robot.ir.range", limits::IR_RANGE, r.ir.range)?;
+        if r.ir.headings_deg.len() != SENSORS {
+            return Err(field_err(
+                "robot.ir.headings_deg",
+                format!(
+                    "has {} headings: accepted exactly {SENSORS} (the policy has {SENSORS} inputs)",
+                    r.ir.headings_deg.len()
+                ),
+            ));
+        }
+        for (k, h) in r.ir.headings_deg.iter().enumerate() {
+            real(
+                &format!("robot.ir.headings_deg[{k}]"),
+                limits::IR_HEADING,
+                *h,
+            )?;
+        }
+        Ok(())
+    }
+
+    fn check_goal(&self) -> Checked {
+        match (self.task, &self.goal) {
+            (Task::Maze, None) => Err(field_err(
+                "goal",
+                "is missing: a maze needs a [goal] table with `center` and `radius`",
+            )),
+            (Task::Maze, Some(g)) => {
+                point("goal.center", g.center, self.arena.size, 0.0)?;
+                real(
+                    "goal.radius",
+                    limits::goal_radius(self.arena.size),
+                    g.radius,
+                )
+            }
+            (_, Some(_)) => Err(field_err(
+                "goal",
+                format!(
+                    "is set in a {} task: accepted only with task = \"maze\"",
+                    self.task
+                ),
+            )),
+            (_, None) => Ok(()),
+        }
+    }
+
+    fn check_starts(&self) -> Checked {
+        let s = &self.starts;
+        real("starts.clearance", limits::START_CLEARANCE, s.clearance)?;
+        match s.mode {
+            StartMode::Fixed => {
+                if s.poses.len() != self.robots {
+                    return Err(field_err(
+                        "starts.poses",
+                        format!(
+                            "has {} poses for {} robots: accepted one (x, y, heading) per robot",
+                            s.poses.len(),
+                            self.robots
+                        ),
+                    ));
+                }
+                for (i, p) in s.poses.iter().enumerate() {
+                    let path = format!("starts.poses[{i}]");
+                    point(&path, [p[0], p[1]], self.arena.size, self.robot.radius)?;
+                    real(&format!("{path}[2]"), limits::START_HEADING, p[2])?;
+                }
+                Ok(())
+            }
+            StartMode::Random => {
+                if self.task == Task::Maze {
+                    return Err(field_err(
+                        "starts.mode",
+                        "\"random\" in a maze: accepted \"fixed\" (DESIGN §9 fixes the start)",
+                    ));
+                }
+                if !s.poses.is_empty() {
+                    return Err(field_err(
+                        "starts.poses",
+                        "is set with mode = \"random\": accepted only with mode = \"fixed\"",
+                    ));
+                }
+                Ok(())
+            }
+        }
+    }
+
+    fn check_learning(&self) -> Checked {
+        let l = &self.learning;
+        real("learning.epsilon", limits::EPSILON, l.epsilon)?;
+        real("learning.c", limits::RANK_C, l.c)?;
+        real("learning.alpha0", limits::ALPHA0, l.alpha0)?;
+        real(
+            "learning.alpha_factor",
+            limits::ALPHA_FACTOR,
+            l.alpha_factor,
+        )?;
+        real("learning.alpha_p", limits::ALPHA_P, l.alpha_p)?;
+        count("learning.generations", limits::GENERATIONS, l.generations)?;
+        count(
+            "learning.init_generations",
+            limits::INIT_GENERATIONS,
+            l.init_generations,
+        )?;
+        count("learning.knn", limits::KNN, l.knn as usize)?;
+        count("learning.es.lambda", limits::ES_LAMBDA, l.es.lambda)?;
+        real("learning.es.sigma0", limits::ES_SIGMA0, l.es.sigma0)?;
+        real(
+            "learning.es.sigma_factor",
+            limits::ES_SIGMA_FACTOR,
+            l.es.sigma_factor,
+        )?;
+        real(
+            "learning.es.failure_root",
+            limits::ES_FAILURE_ROOT,
+            l.es.failure_root,
+        )
+    }
+}
