@@ -17,8 +17,7 @@
 //! | [`expert`] | scripted experts with ties, true returns |
 //! | [`agent`] | one robot's learner state: BvR table, archive μ's, w slice |
 //! | [`demonstrator`] | the seam between the PPL loop and whatever runs episodes |
-//! | [`ppl`] | the PPL loop, α schedule, init, archive |
-//! | [`baselines`] | PPL_param, Expert-Only, Novelty-Search, PPL w/o init |
+//! | [`ppl`] | the algorithm family: PPL and its variants, Expert-Only, Novelty-Search; the learner toolkit, archive, α |
 //! | [`riverswim`] | the 1-D and 2-D RiverSwim problems |
 //! | [`limits`] | every bound on a run's inputs, defined once |
 //! | [`scenario`] | the TOML scenario: schema, validation, source spans |
@@ -28,7 +27,6 @@
 #![deny(missing_docs)]
 
 pub mod agent;
-pub mod baselines;
 pub mod bvr;
 pub mod codec;
 pub mod demonstrator;

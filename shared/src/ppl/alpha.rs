@@ -1,5 +1,6 @@
 //! The weight α_t of the exploration term (paper §3.4, DESIGN §5).
 
+use super::archive::Verdict;
 use super::params::{AlphaRule, PplParams};
 use serde::{Deserialize, Serialize};
 
@@ -28,13 +29,13 @@ impl AlphaSchedule {
         }
     }
 
-    /// Update after a new policy was shown: `beats_all` — the expert prefers
-    /// it to every archived policy; `beats_previous` — to the policy shown
-    /// just before it. Which one counts is [`AlphaRule`].
-    pub fn update(&mut self, beats_all: bool, beats_previous: bool) {
+    /// Update after a new policy was shown, from the expert's `verdict` on
+    /// it: a success when it beats every archived policy, or the one shown
+    /// just before it, as [`AlphaRule`] says.
+    pub fn update(&mut self, verdict: &Verdict) {
         let success = match self.rule {
-            AlphaRule::BeatsAll => beats_all,
-            AlphaRule::BeatsPrevious => beats_previous,
+            AlphaRule::BeatsAll => verdict.beats_all(),
+            AlphaRule::BeatsPrevious => verdict.beats_previous(),
         };
         if success {
             self.alpha *= self.factor;
@@ -47,14 +48,25 @@ impl AlphaSchedule {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::cmp::Ordering::{Greater, Less};
+
+    /// A verdict that beats all (`all`) or not, and the previous or not.
+    fn verdict(all: bool, previous: bool) -> Verdict {
+        let last = if previous { Greater } else { Less };
+        let first = if all { Greater } else { Less };
+        assert!(!all || previous);
+        Verdict {
+            against: vec![first, last],
+        }
+    }
 
     #[test]
     fn p_failures_cancel_a_success() {
         let mut a = AlphaSchedule::new(&PplParams::default());
-        a.update(true, false);
+        a.update(&verdict(true, true));
         assert!((a.alpha - 1.5).abs() < 1e-12);
         for _ in 0..4 {
-            a.update(false, true);
+            a.update(&verdict(false, true));
         }
         assert!((a.alpha - 1.0).abs() < 1e-12);
     }
@@ -66,7 +78,7 @@ mod tests {
             ..PplParams::default()
         };
         let mut a = AlphaSchedule::new(&params);
-        a.update(false, true);
+        a.update(&verdict(false, true));
         assert!((a.alpha - 1.5).abs() < 1e-12);
     }
 }

@@ -1,5 +1,7 @@
-//! The archive Π_t of shown policies with the expert's verdicts, and the
-//! ranking problem built from them.
+//! The archive Π_t of shown policies and the expert's [`Verdict`] on a new
+//! one, shared by the robot tasks' loop (items [`Archived`]) and the 2-D
+//! RiverSwim's enumeration (its own items, see [`Shown`]); and the
+//! interleaved concatenation of the robots' μ's the RankSVM learns on.
 
 use crate::bvr::Mu;
 use crate::demonstrator::Demonstration;
@@ -24,6 +26,24 @@ pub struct Archived {
     pub true_return: f64,
 }
 
+/// What the archive needs of a shown policy: what the expert saw of it and
+/// its true return.
+pub trait Shown {
+    /// What the expert saw.
+    fn outcome(&self) -> &Outcome;
+    /// Its true return (reported, never used by a learner).
+    fn true_return(&self) -> f64;
+}
+
+impl Shown for Archived {
+    fn outcome(&self) -> &Outcome {
+        &self.outcome
+    }
+    fn true_return(&self) -> f64 {
+        self.true_return
+    }
+}
+
 /// The expert's verdicts on a new policy against the archive.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Verdict {
@@ -32,8 +52,9 @@ pub struct Verdict {
 }
 
 impl Verdict {
-    /// The expert prefers the new policy to every archived one (false on an
-    /// empty archive: there is nothing to beat).
+    /// The expert prefers the new policy to every archived one. False on an
+    /// empty archive (there is nothing to beat); no run asks then: α is
+    /// updated only after selections made with two or more policies shown.
     pub fn beats_all(&self) -> bool {
         !self.against.is_empty() && self.against.iter().all(|&o| o == Ordering::Greater)
     }
@@ -45,14 +66,20 @@ impl Verdict {
 }
 
 /// Π_t: every shown policy, in call order.
-#[derive(Debug, Clone, Default)]
-pub struct Archive {
-    items: Vec<Archived>,
+#[derive(Debug, Clone)]
+pub struct Archive<T = Archived> {
+    items: Vec<T>,
 }
 
-impl Archive {
+impl<T> Default for Archive<T> {
+    fn default() -> Self {
+        Archive { items: Vec::new() }
+    }
+}
+
+impl<T: Shown> Archive<T> {
     /// The archived policies.
-    pub fn items(&self) -> &[Archived] {
+    pub fn items(&self) -> &[T] {
         &self.items
     }
 
@@ -72,13 +99,13 @@ impl Archive {
             against: self
                 .items
                 .iter()
-                .map(|a| expert.compare(outcome, &a.outcome))
+                .map(|a| expert.compare(outcome, a.outcome()))
                 .collect(),
         }
     }
 
     /// Add a shown policy.
-    pub fn push(&mut self, item: Archived) {
+    pub fn push(&mut self, item: T) {
         self.items.push(item);
     }
 
@@ -90,7 +117,8 @@ impl Archive {
             match best {
                 None => best = Some(i),
                 Some(b) => {
-                    if expert.compare(&item.outcome, &self.items[b].outcome) == Ordering::Greater {
+                    if expert.compare(item.outcome(), self.items[b].outcome()) == Ordering::Greater
+                    {
                         best = Some(i);
                     }
                 }
@@ -103,7 +131,7 @@ impl Archive {
     pub fn best_true_return(&self) -> f64 {
         self.items
             .iter()
-            .map(|a| a.true_return)
+            .map(Shown::true_return)
             .fold(f64::NEG_INFINITY, f64::max)
     }
 }
@@ -126,7 +154,7 @@ pub fn archived(call: usize, theta: &[f64], demo: &Demonstration, mu: Vec<Mu>) -
 /// end-to-end): each robot's table grows on its own, and interleaving keeps
 /// every index fixed as they grow, so the zero padding of DESIGN §3 still
 /// holds for the concatenation. J = ⟨w, μ⟩ = Σ_a ⟨w_a, μ_a⟩ with
-/// w_a = (w[a], w[N+a], w[2N+a], …) — see [`weight_slices`].
+/// w_a = (w\[a\], w\[N+a\], w\[2N+a\], …) — see [`weight_slices`].
 pub fn interleave(mus: &[Mu]) -> Mu {
     let n = mus.len() as u32;
     let mut entries: Vec<(u32, f64)> = mus
@@ -180,5 +208,17 @@ mod tests {
             });
         }
         assert_eq!(a.best(&MAZE_TIE), Some(1));
+    }
+
+    #[test]
+    fn verdicts() {
+        use Ordering::{Equal, Greater, Less};
+        let v = |against: &[Ordering]| Verdict {
+            against: against.to_vec(),
+        };
+        assert!(!v(&[]).beats_all() && !v(&[]).beats_previous());
+        assert!(v(&[Greater, Greater]).beats_all());
+        assert!(!v(&[Greater, Equal]).beats_all() && !v(&[Greater, Equal]).beats_previous());
+        assert!(!v(&[Less, Greater]).beats_all() && v(&[Less, Greater]).beats_previous());
     }
 }

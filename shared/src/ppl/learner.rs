@@ -1,130 +1,76 @@
-//! The PPL loop over any [`Demonstrator`] (paper §3, DESIGN §5).
+//! The learner toolkit every algorithm of the family is written with
+//! (`algorithms/`): demonstrate candidates, evolve them with the (1+λ)-ES
+//! on a fitness, show a policy to the expert, and keep the run's records.
 //!
-//! One iteration: self-train (n_g ES iterations on F = J_t + α_t·E_t, no
-//! expert), show the chosen policy, let the expert rank it against the
-//! archive, refit the RankSVM on every pairwise preference, hand each
-//! robot its weight slice, update α.
+//! A [`Learner`] owns what every algorithm shares: the demonstrator, the
+//! archive Π_t, the run's ES, the random streams (init, ES, ties) and the
+//! records. What an algorithm learns from the expert (PPL's RankSVM and α)
+//! stays with the algorithm and is plugged into [`Learner::show_learning`].
 
-use super::archive::{archived, interleave, weight_slices, Archive, Archived, Verdict};
-use super::{Algorithm, AlphaSchedule, PplParams};
-use crate::bvr::{novelty_knn, Mu};
+use super::archive::{archived, Archive, Archived, Verdict};
+use super::record::{CallRecord, RunObserver, RunResult, RunSpec};
 use crate::demonstrator::{Demonstration, Demonstrator};
 use crate::es::Es;
-use crate::expert::Expert;
-use crate::policy::random_theta;
-use crate::rank::{fit_within_limit, Fitted, RankModel, RankParams, RankProblem};
+use crate::policy;
 use crate::rng::{argmax_ties, stream, Rng, Role};
 use crate::{Error, ErrorKind, Result};
-use serde::{Deserialize, Serialize};
 use std::time::Instant;
-
-/// Everything that fixes a run's numbers.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunSpec {
-    /// Which algorithm.
-    pub algorithm: Algorithm,
-    /// Learning parameters.
-    pub params: PplParams,
-    /// Expert calls in the run (policies shown, initial ones included).
-    pub queries: usize,
-    /// The run seed; every random stream derives from it.
-    pub seed: u64,
-    /// The scripted expert.
-    pub expert: Expert,
-}
-
-/// One row of a run's trace: one expert call.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CallRecord {
-    /// Expert call number (1-based).
-    pub call: usize,
-    /// True return of the policy shown at this call.
-    pub true_return: f64,
-    /// Best true return shown so far.
-    pub best_so_far: f64,
-    /// α_t after this call (PPL variants only).
-    pub alpha: Option<f64>,
-    /// σ of the ES after this call.
-    pub sigma: f64,
-    /// States in the robots' tables (summed over robots).
-    pub bvr_states: u64,
-    /// Robot-steps simulated since the run began.
-    pub robot_steps: u64,
-    /// Objective of (P) after the refit (PPL variants only).
-    pub fit_objective: Option<f64>,
-    /// Pairs in (P) after the refit.
-    pub pairs: usize,
-    /// The refit ran out of passes ([`crate::rank::MAX_EPOCHS`]) before its
-    /// gap certificate: J_t is the solver's last iterate (see
-    /// [`crate::rank::fit_within_limit`]). Happens when features are badly
-    /// scaled, e.g. PPL_param once the ES has grown θ by many orders.
-    pub fit_at_pass_limit: bool,
-    /// Seconds since the run began (not deterministic: kept out of the
-    /// deterministic trace by writers).
-    pub wall_seconds: f64,
-    /// Seconds the refit took (not deterministic).
-    pub fit_seconds: f64,
-}
-
-/// Sees every expert call as it happens (to stream results to disk, log).
-pub trait RunObserver {
-    /// Called after each expert call with its record and the shown policy.
-    fn on_call(&mut self, record: &CallRecord, shown: &Archived) -> Result<()>;
-}
-
-impl<F: FnMut(&CallRecord, &Archived) -> Result<()>> RunObserver for F {
-    fn on_call(&mut self, record: &CallRecord, shown: &Archived) -> Result<()> {
-        self(record, shown)
-    }
-}
-
-/// A finished run.
-#[derive(Debug, Clone)]
-pub struct RunResult {
-    /// One record per expert call.
-    pub records: Vec<CallRecord>,
-    /// Every shown policy.
-    pub archive: Vec<Archived>,
-    /// Why the run ended before its budget of expert calls, if it did: the
-    /// self-training ES diverged (a candidate's F is no longer a finite
-    /// number — PPL_param's J_t(θ) = ⟨w, θ⟩ is unbounded, so its ES grows
-    /// θ until ⟨w, θ⟩ overflows). The calls made so far are all kept.
-    pub stopped_early: Option<String>,
-}
-
-/// What the ES maximises in a phase.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Criterion {
-    /// Init π₁: mean entropy J₀.
-    Entropy,
-    /// Init π₂: Δ to π₁ (E_t with the archive {π₁}).
-    Diversity,
-    /// PPL: J_t + α_t·E_t.
-    Ppl,
-    /// Novelty-Search: mean Δ to the k nearest archived.
-    Novelty,
-}
 
 /// A policy the ES holds, with the demonstration that scored it (none for
 /// an archived parent, whose μ is stored).
 #[derive(Debug, Clone)]
-pub(crate) struct Held {
+pub struct Held {
+    /// Its parameters θ.
     pub theta: Vec<f64>,
+    /// Its demonstration, if it was run in this phase.
     pub demo: Option<Demonstration>,
+    /// Its F under the phase's criterion.
     pub fitness: f64,
+}
+
+impl Held {
+    /// A start of a phase that has not been run: every candidate beats it.
+    pub fn unscored(theta: Vec<f64>) -> Held {
+        Held {
+            theta,
+            demo: None,
+            fitness: f64::NEG_INFINITY,
+        }
+    }
+
+    /// An archived policy as parent, with its F recomputed from its record.
+    pub fn archived(item: &Archived, fitness: f64) -> Held {
+        Held {
+            theta: item.theta.clone(),
+            demo: None,
+            fitness,
+        }
+    }
+}
+
+/// What an algorithm learned from one expert call, for its record.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Learned {
+    /// α_t when the policy was chosen (PPL variants).
+    pub alpha: Option<f64>,
+    /// Objective of (P) after the refit (PPL variants).
+    pub fit_objective: Option<f64>,
+    /// Pairs in (P) after the refit.
+    pub pairs: usize,
+    /// The refit stopped at its pass limit (see [`CallRecord`]).
+    pub fit_at_pass_limit: bool,
+    /// Seconds the refit took.
+    pub fit_seconds: f64,
 }
 
 /// The learner's state between expert calls.
 pub struct Learner<'a, D: Demonstrator> {
-    pub(crate) demo: &'a mut D,
-    pub(crate) spec: RunSpec,
-    pub(crate) archive: Archive,
-    problem: RankProblem,
-    model: Option<RankModel>,
-    pub(crate) alpha: AlphaSchedule,
-    pub(crate) es: Es,
-    pub(crate) rng_es: Rng,
-    pub(crate) rng_init: Rng,
+    demo: &'a mut D,
+    spec: RunSpec,
+    archive: Archive,
+    es: Es,
+    rng_es: Rng,
+    rng_init: Rng,
     rng_ties: Rng,
     records: Vec<CallRecord>,
     started: Instant,
@@ -133,44 +79,14 @@ pub struct Learner<'a, D: Demonstrator> {
     diverged: Option<String>,
 }
 
-/// Run `spec` on `demo`, reporting each call to `observer`.
-pub fn run<D: Demonstrator>(
-    demo: &mut D,
-    spec: &RunSpec,
-    observer: &mut dyn RunObserver,
-) -> Result<RunResult> {
-    let mut learner = Learner::new(demo, spec.clone(), observer);
-    match spec.algorithm {
-        Algorithm::ExpertOnly => crate::baselines::expert_only(&mut learner)?,
-        Algorithm::Novelty => crate::baselines::novelty_search(&mut learner)?,
-        Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit => {
-            learner.initialise()?;
-            while learner.calls() < spec.queries {
-                if let Err(e) = learner.ppl_iteration() {
-                    if learner.diverged.is_none() {
-                        return Err(e);
-                    }
-                    break;
-                }
-            }
-        }
-    }
-    Ok(RunResult {
-        records: learner.records,
-        archive: learner.archive.items().to_vec(),
-        stopped_early: learner.diverged,
-    })
-}
-
 impl<'a, D: Demonstrator> Learner<'a, D> {
-    fn new(demo: &'a mut D, spec: RunSpec, observer: &'a mut dyn RunObserver) -> Self {
+    /// A learner at the start of `spec`'s run: empty archive, ES at σ₀,
+    /// streams derived from the run seed.
+    pub fn new(demo: &'a mut D, spec: RunSpec, observer: &'a mut dyn RunObserver) -> Self {
         let seed = spec.seed;
         Learner {
             demo,
             archive: Archive::default(),
-            problem: RankProblem::new(),
-            model: None,
-            alpha: AlphaSchedule::new(&spec.params),
             es: Es::new(spec.params.es),
             rng_es: stream(seed, Role::Es, 0),
             rng_init: stream(seed, Role::Init, 0),
@@ -183,142 +99,87 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         }
     }
 
+    /// What fixes the run.
+    pub fn spec(&self) -> &RunSpec {
+        &self.spec
+    }
+
+    /// The policies shown so far.
+    pub fn archive(&self) -> &Archive {
+        &self.archive
+    }
+
     /// Expert calls so far.
     pub fn calls(&self) -> usize {
         self.archive.len()
     }
 
-    fn learns_on_theta(&self) -> bool {
-        self.spec.algorithm == Algorithm::PplParam
+    /// True while the run's budget of expert calls is not spent.
+    pub fn has_calls_left(&self) -> bool {
+        self.calls() < self.spec.queries
     }
 
-    fn uses_alpha(&self) -> bool {
-        matches!(
-            self.spec.algorithm,
-            Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit
-        )
+    /// True once the ES diverged (the run then stops, keeping its calls).
+    pub fn diverged(&self) -> bool {
+        self.diverged.is_some()
     }
 
-    /// π₁ and π₂ (DESIGN §5): entropy ES then diversity ES, or two random θ.
-    fn initialise(&mut self) -> Result<()> {
-        if self.spec.algorithm == Algorithm::PplNoinit {
-            let thetas = vec![
-                random_theta(&mut self.rng_init),
-                random_theta(&mut self.rng_init),
-            ];
-            let demos = self.demo.demonstrate(&thetas)?;
-            for (theta, d) in thetas.iter().zip(&demos) {
-                if self.calls() < self.spec.queries {
-                    self.show(theta, d)?;
-                }
-            }
-            return self.demo.discard_pending();
-        }
-        for criterion in [Criterion::Entropy, Criterion::Diversity] {
-            if self.calls() >= self.spec.queries {
-                break;
-            }
-            let start = random_theta(&mut self.rng_init);
-            let mut es = Es::new(self.spec.params.es);
-            let held = Held {
-                theta: start,
-                demo: None,
-                fitness: f64::NEG_INFINITY,
-            };
-            let chosen =
-                self.evolve(&mut es, held, self.spec.params.init_generations, criterion)?;
-            self.show(
-                &chosen.theta,
-                chosen.demo.as_ref().expect("an evolved policy has a demo"),
-            )?;
-            self.demo.discard_pending()?;
-        }
-        Ok(())
+    /// Robots per episode.
+    pub fn robots(&self) -> usize {
+        self.demo.robots()
     }
 
-    /// One PPL iteration: self-train from the archive's best, show, learn.
-    fn ppl_iteration(&mut self) -> Result<()> {
-        let best = self
-            .archive
-            .best(&self.spec.expert)
-            .expect("PPL starts with two shown policies");
-        let parent = &self.archive.items()[best];
-        // An archived μ has E_t = −1 (Prop. 1: Δ(μ, μ) = −1).
-        let fitness = self.j_archived(parent) - self.alpha.alpha;
-        let held = Held {
-            theta: parent.theta.clone(),
-            demo: None,
-            fitness,
-        };
-        let mut es = self.es;
-        let chosen = self.evolve(&mut es, held, self.spec.params.generations, Criterion::Ppl)?;
-        self.es = es;
-        let d = chosen.demo.expect("evolve shows a demonstrated policy");
-        let verdict = self.show(&chosen.theta, &d)?;
-        self.alpha
-            .update(verdict.beats_all(), verdict.beats_previous());
-        if let Some(last) = self.records.last_mut() {
-            last.alpha = Some(self.alpha.alpha);
-        }
+    /// A uniformly random θ from the run's init stream.
+    pub fn random_theta(&mut self) -> Vec<f64> {
+        policy::random_theta(&mut self.rng_init)
+    }
+
+    /// Run one episode per candidate (see [`Demonstrator::demonstrate`]).
+    pub fn demonstrate(&mut self, thetas: &[Vec<f64>]) -> Result<Vec<Demonstration>> {
+        self.demo.demonstrate(thetas)
+    }
+
+    /// End a phase: the agents forget the candidates not archived.
+    pub fn discard_pending(&mut self) -> Result<()> {
         self.demo.discard_pending()
     }
 
-    /// J_t of an archived policy from its stored μ (or θ for PPL_param).
-    fn j_archived(&self, item: &Archived) -> f64 {
-        let Some(model) = &self.model else { return 0.0 };
-        if self.learns_on_theta() {
-            Mu::from_dense(&item.theta).dot(&model.w)
-        } else {
-            interleave(&item.mu).dot(&model.w)
-        }
+    /// λ offspring of `parent` under the run's ES, from the ES stream.
+    pub fn offspring(&mut self, parent: &[f64]) -> Vec<Vec<f64>> {
+        self.es.offspring(parent, &mut self.rng_es)
     }
 
-    /// Novelty of an archived policy from its stored μ's.
-    pub(crate) fn novelty_archived(&self, item: &Archived) -> f64 {
-        let k = self.spec.params.knn as usize;
-        let robots = item.mu.len();
-        let total: f64 = (0..robots)
-            .map(|a| {
-                let others: Vec<Mu> = self
-                    .archive
-                    .items()
-                    .iter()
-                    .map(|x| x.mu[a].clone())
-                    .collect();
-                novelty_knn(&item.mu[a], &others, k)
-            })
-            .sum();
-        total / robots.max(1) as f64
+    /// The run's ES σ rule after an iteration that did (not) succeed.
+    pub fn adapt_step(&mut self, success: bool) {
+        self.es.update(success);
     }
 
-    fn fitness(&self, criterion: Criterion, theta: &[f64], d: &Demonstration) -> f64 {
-        match criterion {
-            Criterion::Entropy => d.entropy(),
-            Criterion::Diversity => d.e_min(),
-            Criterion::Novelty => d.e_knn(),
-            Criterion::Ppl => {
-                let j = if self.learns_on_theta() {
-                    self.model
-                        .as_ref()
-                        .map_or(0.0, |m| Mu::from_dense(theta).dot(&m.w))
-                } else {
-                    d.j()
-                };
-                j + self.alpha.alpha * d.e_min()
-            }
-        }
+    /// n_g iterations of the run's ES from `parent` on `fitness` (see
+    /// [`Learner::evolve_with`]); the run's σ carries over between calls.
+    pub fn evolve(
+        &mut self,
+        parent: Held,
+        generations: usize,
+        fitness: &dyn Fn(&[f64], &Demonstration) -> f64,
+    ) -> Result<Held> {
+        let mut es = self.es;
+        let chosen = self.evolve_with(&mut es, parent, generations, fitness)?;
+        self.es = es;
+        Ok(chosen)
     }
 
-    /// n_g iterations of the (1+λ)-ES from `parent`. Returns the policy to
-    /// show: the final parent, or — if the parent never changed (it is
-    /// archived already) — the best candidate of the last iteration, so
-    /// every call shows a new policy (DESIGN §5).
-    pub(crate) fn evolve(
+    /// n_g iterations of the (1+λ)-ES `es` from `parent`, maximising
+    /// `fitness(θ, demonstration)`; ties among the offspring go by the ties
+    /// stream. Returns the policy to show: the final parent, or — if the
+    /// parent never changed (it is archived already) — the best candidate
+    /// of the last iteration, so every call shows a new policy (DESIGN §5).
+    /// A candidate whose F is not finite stops the run ([`RunResult::stopped_early`]).
+    pub fn evolve_with(
         &mut self,
         es: &mut Es,
         mut parent: Held,
         generations: usize,
-        criterion: Criterion,
+        fitness: &dyn Fn(&[f64], &Demonstration) -> f64,
     ) -> Result<Held> {
         let mut last_best: Option<Held> = None;
         for _ in 0..generations.max(1) {
@@ -327,21 +188,10 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
             let values: Vec<f64> = thetas
                 .iter()
                 .zip(&demos)
-                .map(|(t, d)| self.fitness(criterion, t, d))
+                .map(|(t, d)| fitness(t, d))
                 .collect();
             if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
-                let max_theta = thetas[bad].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                let why = format!(
-                    "the self-training ES diverged before expert call {}: a candidate's F is {} \
-                     (max |θ| = {max_theta:e}, σ = {:e})",
-                    self.calls() + 1,
-                    values[bad],
-                    es.sigma
-                );
-                self.diverged = Some(why.clone());
-                return Err(Error::new(ErrorKind::Numeric, why).with_hint(
-                    "F = J_t + α·E_t overflowed; under PPL_param J_t(θ) = ⟨w, θ⟩ is unbounded",
-                ));
+                return Err(self.diverge(&thetas[bad], values[bad], es.sigma));
             }
             let k = argmax_ties(&values, &mut self.rng_ties).expect("λ ≥ 1, F finite");
             let best = Held {
@@ -363,42 +213,39 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         })
     }
 
-    /// Show a policy to the expert: rank it against the archive, archive
-    /// it on the agents, refit J_t (PPL variants), report the call.
-    pub(crate) fn show(&mut self, theta: &[f64], d: &Demonstration) -> Result<Verdict> {
+    fn diverge(&mut self, theta: &[f64], value: f64, sigma: f64) -> Error {
+        let max_theta = theta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let why = format!(
+            "the self-training ES diverged before expert call {}: a candidate's F is {value} \
+             (max |θ| = {max_theta:e}, σ = {sigma:e})",
+            self.calls() + 1,
+        );
+        self.diverged = Some(why.clone());
+        Error::new(ErrorKind::Numeric, why)
+            .with_hint("F = J_t + α·E_t overflowed; under PPL_param J_t(θ) = ⟨w, θ⟩ is unbounded")
+    }
+
+    /// Show a policy to the expert without learning from it (the
+    /// baselines): see [`Learner::show_learning`].
+    pub fn show(&mut self, theta: &[f64], d: &Demonstration) -> Result<Verdict> {
+        self.show_learning(theta, d, |_, _, _| Ok(Learned::default()))
+    }
+
+    /// Show a policy to the expert: the expert ranks it against the
+    /// archive, the agents archive its μ, `learn` sees the new item and
+    /// the verdict (and may install weights on the demonstrator) before it
+    /// joins the archive; then the agents checkpoint and the call is
+    /// recorded and reported to the observer.
+    pub fn show_learning(
+        &mut self,
+        theta: &[f64],
+        d: &Demonstration,
+        learn: impl FnOnce(&mut D, &Archived, &Verdict) -> Result<Learned>,
+    ) -> Result<Verdict> {
         let verdict = self.archive.judge(&self.spec.expert, &d.outcome);
         let mu = self.demo.archive(d.id)?;
         let item = archived(self.calls() + 1, theta, d, mu);
-        let (mut fit_objective, mut fit_seconds) = (None, 0.0);
-        let mut fit_at_pass_limit = false;
-        if self.uses_alpha() {
-            let t0 = Instant::now();
-            let feature = if self.learns_on_theta() {
-                Mu::from_dense(theta)
-            } else {
-                interleave(&item.mu)
-            };
-            self.problem.push_ranked(feature, |k| verdict.against[k]);
-            let params = RankParams {
-                c: self.spec.params.c,
-                convention: self.spec.params.c_convention,
-                ..RankParams::default()
-            };
-            let model = match fit_within_limit(&self.problem, &params, self.model.as_ref())? {
-                Fitted::Converged(model) => model,
-                Fitted::PassLimit { model, .. } => {
-                    fit_at_pass_limit = true;
-                    model
-                }
-            };
-            fit_objective = Some(model.objective);
-            if !self.learns_on_theta() {
-                self.demo
-                    .set_weights(&weight_slices(&model.w, self.demo.robots()))?;
-            }
-            self.model = Some(model);
-            fit_seconds = t0.elapsed().as_secs_f64();
-        }
+        let learned = learn(self.demo, &item, &verdict)?;
         self.archive.push(item);
         self.demo.checkpoint()?;
         let shown = self.archive.items().last().expect("just pushed");
@@ -406,18 +253,36 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
             call: shown.call,
             true_return: shown.true_return,
             best_so_far: self.archive.best_true_return(),
-            alpha: self.uses_alpha().then_some(self.alpha.alpha),
+            alpha: learned.alpha,
             sigma: self.es.sigma,
             bvr_states: d.states(),
             robot_steps: self.demo.robot_steps(),
-            fit_objective,
-            pairs: self.problem.pairs.len(),
-            fit_at_pass_limit,
+            fit_objective: learned.fit_objective,
+            pairs: learned.pairs,
+            fit_at_pass_limit: learned.fit_at_pass_limit,
             wall_seconds: self.started.elapsed().as_secs_f64(),
-            fit_seconds,
+            fit_seconds: learned.fit_seconds,
         };
         self.observer.on_call(&record, shown)?;
         self.records.push(record);
         Ok(verdict)
+    }
+
+    /// Set the last record's α to α after its update (the observer has
+    /// seen the record already, with the α the policy was chosen with).
+    pub fn set_last_alpha(&mut self, alpha: f64) {
+        if let Some(last) = self.records.last_mut() {
+            last.alpha = Some(alpha);
+        }
+    }
+
+    /// The finished run: its records, every shown policy, and why it
+    /// stopped early if the ES diverged.
+    pub fn finish(self) -> RunResult {
+        RunResult {
+            records: self.records,
+            archive: self.archive.items().to_vec(),
+            stopped_early: self.diverged,
+        }
     }
 }

@@ -2,6 +2,7 @@
 //! a scenario's `[learning]` table.
 
 use crate::es::EsParams;
+pub use crate::rank::CConvention;
 use serde::{Deserialize, Serialize};
 
 /// Which algorithm a run uses (paper §4.1).
@@ -51,18 +52,6 @@ impl std::fmt::Display for Algorithm {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
     }
-}
-
-/// How C of problem (P) is scaled (DESIGN §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum CConvention {
-    /// SVM^rank's `-c`: C divided by the number of rankings (qids).
-    Svmrank,
-    /// C exactly as written in (P).
-    Sum,
-    /// dlib's svm_rank_trainer: C divided by the number of pairs.
-    Dlib,
 }
 
 /// When α grows (DESIGN §7).

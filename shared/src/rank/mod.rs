@@ -32,12 +32,23 @@ mod problem;
 mod solver;
 pub mod svmlight;
 
-pub use crate::ppl::CConvention;
 pub use problem::RankProblem;
 pub use solver::{fit, fit_within_limit, Fitted, MAX_EPOCHS};
 
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
+
+/// How C of problem (P) is scaled (DESIGN §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CConvention {
+    /// SVM^rank's `-c`: C divided by the number of rankings (qids).
+    Svmrank,
+    /// C exactly as written in (P).
+    Sum,
+    /// dlib's svm_rank_trainer: C divided by the number of pairs.
+    Dlib,
+}
 
 /// C of problem (P) (DESIGN §4: 1.0, the paper's SVM^rank C).
 pub const DEFAULT_C: f64 = 1.0;

@@ -19,7 +19,7 @@ use std::collections::{HashMap, HashSet};
 
 /// A BvR as at most [`CELLS`] (state, count) entries — a policy takes one
 /// action per cell, so it visits at most one state per cell — packed as
-/// `state << 8 | count`, sorted, padded with [`EMPTY`]. μ[state] = count / H.
+/// `state << 8 | count`, sorted, padded with [`EMPTY`]. μ\[state\] = count / H.
 pub type MuKey = [u16; CELLS];
 
 /// Padding of a [`MuKey`].

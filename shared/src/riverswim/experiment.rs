@@ -16,17 +16,20 @@
 //! Ties in every argmax are broken uniformly at random from the run's
 //! [`Role::Ties`] stream; random policies come from its [`Role::Init`]
 //! stream. E_t is kept per BvR and lowered as the archive grows, so a call
-//! costs one Δ and one ⟨w, μ⟩ per BvR plus the RankSVM fit.
+//! costs one Δ and one ⟨w, μ⟩ per BvR plus the RankSVM fit. The archive,
+//! the expert's verdict and the α rule are the robot tasks' own
+//! ([`crate::ppl::Archive`], [`crate::ppl::Verdict`], [`AlphaSchedule`]).
 
 use super::enumerate::{delta_masks, BvrSpace};
 use super::grid::Policy;
 use crate::expert::{Outcome, EXACT};
-use crate::ppl::{Algorithm, AlphaRule, AlphaSchedule, CConvention, PplParams};
+use crate::ppl::{
+    Algorithm, AlphaRule, AlphaSchedule, Archive, CConvention, PplParams, Shown, Verdict,
+};
 use crate::rank::{fit, RankModel, RankParams, RankProblem};
 use crate::rng::{argmax_ties, derive_seed, stream, Role};
 use crate::{Error, Result};
 use serde::Serialize;
-use std::cmp::Ordering;
 
 /// Expert calls per run (the paper's Fig. 2 shows 100).
 pub const DEFAULT_QUERIES: usize = 100;
@@ -164,37 +167,42 @@ impl RunRecord {
     }
 }
 
-/// The archive: every BvR shown, the expert's preorder over them as
-/// RankSVM pairs, and each BvR's E_t = min Δ to it.
-struct Archive<'a> {
+/// A BvR shown to the expert: the archive's item.
+struct ShownBvr {
+    outcome: Outcome,
+}
+
+impl Shown for ShownBvr {
+    fn outcome(&self) -> &Outcome {
+        &self.outcome
+    }
+    fn true_return(&self) -> f64 {
+        self.outcome.true_return()
+    }
+}
+
+/// The enumeration's state: the archive of shown BvRs (the loop's own
+/// [`Archive`] type), the expert's preorder over them as RankSVM pairs,
+/// and each BvR's E_t = min Δ to the archive.
+struct Enumeration<'a> {
     space: &'a BvrSpace,
-    shown: Vec<usize>,
-    outcomes: Vec<Outcome>,
+    archive: Archive<ShownBvr>,
     in_archive: Vec<bool>,
     /// E_t(μ_i) for every BvR i (+∞ while the archive is empty).
     e_min: Vec<f64>,
     problem: RankProblem,
-    best: f64,
 }
 
-/// What the expert said of a newly shown policy.
-struct Verdict {
-    beats_all: bool,
-    beats_previous: bool,
-}
-
-impl<'a> Archive<'a> {
+impl<'a> Enumeration<'a> {
     fn new(space: &'a BvrSpace) -> Self {
         let mut problem = RankProblem::new();
         problem.dims = super::grid::STATES;
-        Archive {
+        Enumeration {
             space,
-            shown: Vec::new(),
-            outcomes: Vec::new(),
+            archive: Archive::default(),
             in_archive: vec![false; space.len()],
             e_min: vec![f64::INFINITY; space.len()],
             problem,
-            best: f64::NEG_INFINITY,
         }
     }
 
@@ -203,24 +211,15 @@ impl<'a> Archive<'a> {
     fn show(&mut self, i: usize) -> Verdict {
         debug_assert!(!self.in_archive[i], "BvR {i} shown twice");
         let outcome = self.space.outcome(i);
-        let cmp: Vec<Ordering> = self
-            .outcomes
-            .iter()
-            .map(|o| EXACT.compare(&outcome, o))
-            .collect();
-        let verdict = Verdict {
-            beats_all: cmp.iter().all(|&c| c == Ordering::Greater),
-            beats_previous: cmp.last() == Some(&Ordering::Greater),
-        };
-        self.problem.push_ranked(self.space.mu(i), |k| cmp[k]);
+        let verdict = self.archive.judge(&EXACT, &outcome);
+        self.problem
+            .push_ranked(self.space.mu(i), |k| verdict.against[k]);
         let m = self.space.mask(i);
         for (e, &other) in self.e_min.iter_mut().zip(self.space.masks()) {
             *e = e.min(delta_masks(other, m));
         }
         self.in_archive[i] = true;
-        self.shown.push(i);
-        self.outcomes.push(outcome);
-        self.best = self.best.max(outcome.true_return());
+        self.archive.push(ShownBvr { outcome });
         verdict
     }
 
@@ -260,7 +259,7 @@ pub fn run(space: &BvrSpace, config: &RunConfig, run_seed: u64) -> Result<RunRec
     config.validate(space)?;
     let mut ties = stream(run_seed, Role::Ties, 0);
     let mut init = stream(run_seed, Role::Init, 0);
-    let mut archive = Archive::new(space);
+    let mut state = Enumeration::new(space);
     let mut alpha = AlphaSchedule::new(&config.learning);
     if !config.exploration {
         alpha.alpha = 0.0;
@@ -270,13 +269,12 @@ pub fn run(space: &BvrSpace, config: &RunConfig, run_seed: u64) -> Result<RunRec
     for call in 1..=config.queries {
         let (i, ppl_selection) = match (config.algorithm, call) {
             (Algorithm::PplBvr, 1) => (
-                pick(&archive.scores(|i| space.mu(i).entropy()), &mut ties)?,
+                pick(&state.scores(|i| space.mu(i).entropy()), &mut ties)?,
                 false,
             ),
-            (Algorithm::PplBvr, 2) | (Algorithm::Novelty, 2..) => (
-                pick(&archive.scores(|i| archive.e_min[i]), &mut ties)?,
-                false,
-            ),
+            (Algorithm::PplBvr, 2) | (Algorithm::Novelty, 2..) => {
+                (pick(&state.scores(|i| state.e_min[i]), &mut ties)?, false)
+            }
             (Algorithm::Novelty, 1) | (Algorithm::PplNoinit, 1) => {
                 (random_bvr(space, &mut init)?, false)
             }
@@ -284,7 +282,7 @@ pub fn run(space: &BvrSpace, config: &RunConfig, run_seed: u64) -> Result<RunRec
                 let mut draws = 0;
                 loop {
                     let i = random_bvr(space, &mut init)?;
-                    if !archive.in_archive[i] {
+                    if !state.in_archive[i] {
                         break (i, false);
                     }
                     draws += 1;
@@ -297,10 +295,10 @@ pub fn run(space: &BvrSpace, config: &RunConfig, run_seed: u64) -> Result<RunRec
                 }
             }
             _ => {
-                let fitted = fit(&archive.problem, &config.rank, model.as_ref())?;
+                let fitted = fit(&state.problem, &config.rank, model.as_ref())?;
                 let a = alpha.alpha;
-                let e = &archive.e_min;
-                let values = archive.scores(|i| {
+                let e = &state.e_min;
+                let values = state.scores(|i| {
                     let j = space.dot(i, &fitted.w);
                     if config.exploration {
                         j + a * e[i]
@@ -312,15 +310,15 @@ pub fn run(space: &BvrSpace, config: &RunConfig, run_seed: u64) -> Result<RunRec
                 (pick(&values, &mut ties)?, true)
             }
         };
-        let verdict = archive.show(i);
+        let verdict = state.show(i);
         if ppl_selection && config.exploration {
-            alpha.update(verdict.beats_all, verdict.beats_previous);
+            alpha.update(&verdict);
         }
         calls.push(CallRecord {
             call,
             bvr: i,
             true_return: space.outcome(i).true_return(),
-            best_so_far: archive.best,
+            best_so_far: state.archive.best_true_return(),
             alpha: (config.algorithm != Algorithm::Novelty).then_some(alpha.alpha),
             optimal_a: space.optimal_a(i),
             optimal_b: space.optimal_b(i),

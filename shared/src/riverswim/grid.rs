@@ -9,7 +9,7 @@
 //! (column, row, action) triple is its own state and only an identical
 //! triple counts for it: μ is the histogram of the triples, up to the order
 //! in which a [`StateTable`] discovers them. [`canonical_table`] fixes that
-//! order once (state index = [`state_index`]), which [`canonical_mu`]
+//! order once (state index = [`state_index`]), which [`Trajectory::canonical_mu`]
 //! computes without scanning a table; the tests check both agree with a
 //! fresh table for any discovery order.
 
@@ -239,7 +239,7 @@ impl Trajectory {
     }
 
     /// The BvR by DESIGN §3's ε-clustering: every x_h is observed in `table`
-    /// (which grows as needed), μ[i] = #{h : ‖x_h − s_i‖∞ < ε} / H.
+    /// (which grows as needed), μ\[i\] = #{h : ‖x_h − s_i‖∞ < ε} / H.
     pub fn mu_by_clustering(&self, table: &mut StateTable) -> Mu {
         let mut counts = EpisodeCounts::new();
         for (&cell, &a) in self.cells.iter().zip(&self.actions) {

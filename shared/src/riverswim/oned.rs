@@ -11,9 +11,9 @@
 //!
 //! With the archive's distinct levels ℓ₁ < … < ℓ_m, problem (P) has the
 //! closed form ([`closed_form_w`])
-//! w[k] = 1/(ℓ_{i+1} − ℓ_i) for ℓ_i < k ≤ ℓ_{i+1}, 0 for k ≤ ℓ₁ or k > ℓ_m,
+//! w\[k\] = 1/(ℓ_{i+1} − ℓ_i) for ℓ_i < k ≤ ℓ_{i+1}, 0 for k ≤ ℓ₁ or k > ℓ_m,
 //! provided C is large enough that no slack is paid ([`zero_slack_min_c`]).
-//! Then Σ_k w[k] = m − 1 — one per gap between consecutive levels — where
+//! Then Σ_k w\[k\] = m − 1 — one per gap between consecutive levels — where
 //! the paper's Prop. 1 says Σ w = t (see [`closed_form_sum`]).
 
 use crate::bvr::Mu;
@@ -94,7 +94,7 @@ pub fn closed_form_w(levels: &[usize], states: usize) -> Vec<f64> {
     w
 }
 
-/// Σ_k w[k] of the closed form: the number of distinct levels minus one.
+/// Σ_k w\[k\] of the closed form: the number of distinct levels minus one.
 /// The paper's Prop. 1 states Σ w = t for an archive of t policies; with t
 /// distinct levels each of the t − 1 gaps carries a total weight of exactly
 /// 1 (the margin of its adjacent pair), so the sum is t − 1.
@@ -116,7 +116,7 @@ pub fn closed_form_objective(levels: &[usize]) -> f64 {
 /// Why: at the closed form only the adjacent pairs are active (margin
 /// exactly 1, the others ≥ 2), so the dual variables of the
 /// n_i·n_{i+1} adjacent pairs across gap i (n_i archived policies at level
-/// ℓ_i) must add up to w[k] = 1/(ℓ_{i+1} − ℓ_i), each at most C. That is
+/// ℓ_i) must add up to w\[k\] = 1/(ℓ_{i+1} − ℓ_i), each at most C. That is
 /// possible iff C ≥ 1/((ℓ_{i+1} − ℓ_i)·n_i·n_{i+1}) for every gap. The
 /// worst case is a gap of one state between two single policies: C = 1 —
 /// the paper's SVM^rank default — always suffices; dlib's per-pair

@@ -1,6 +1,6 @@
 //! The scenario schema: the types a scenario file deserializes into, their
 //! defaults (DESIGN §1, §6, §9) and the shipped scenarios. The accepted
-//! ranges are in [`crate::limits`]; [`super::validate`] checks them.
+//! ranges are in [`crate::limits`]; `validate.rs` checks them.
 
 use crate::limits::{self, Count};
 use crate::policy::SENSORS;

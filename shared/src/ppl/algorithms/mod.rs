@@ -1,0 +1,29 @@
+//! The algorithm family of paper §4.1, one file each, behind one dispatch
+//! ([`run`]): [`ppl`] (PPL_BvR and its variants PPL_param and PPL w/o
+//! init), [`expert_only`] and [`novelty`]. Each is written with the
+//! learner toolkit ([`super::learner`]) alone.
+
+pub mod expert_only;
+pub mod novelty;
+pub mod ppl;
+
+use super::learner::Learner;
+use super::params::Algorithm;
+use super::record::{RunObserver, RunResult, RunSpec};
+use crate::demonstrator::Demonstrator;
+use crate::Result;
+
+/// Run `spec` on `demo`, reporting each call to `observer`.
+pub fn run<D: Demonstrator>(
+    demo: &mut D,
+    spec: &RunSpec,
+    observer: &mut dyn RunObserver,
+) -> Result<RunResult> {
+    let mut learner = Learner::new(demo, spec.clone(), observer);
+    match spec.algorithm {
+        Algorithm::ExpertOnly => expert_only::run(&mut learner)?,
+        Algorithm::Novelty => novelty::run(&mut learner)?,
+        Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit => ppl::run(&mut learner)?,
+    }
+    Ok(learner.finish())
+}
