@@ -50,21 +50,14 @@ impl Count {
 
     /// `Ok` when `n` is accepted, else what is wrong and what is accepted.
     pub fn check(&self, n: usize) -> Result<(), String> {
-        if self.contains(n) {
-            Ok(())
-        } else {
-            Err(format!("{n} is out of range: accepted {self}"))
-        }
+        verdict(self.contains(n), n, self)
     }
 }
 
 impl fmt::Display for Count {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}..={}", self.min, self.max)?;
-        if !self.unit.is_empty() {
-            write!(f, " {}", self.unit)?;
-        }
-        Ok(())
+        unit(f, self.unit)
     }
 }
 
@@ -115,11 +108,7 @@ impl Real {
 
     /// `Ok` when `x` is accepted, else what is wrong and what is accepted.
     pub fn check(&self, x: f64) -> Result<(), String> {
-        if self.contains(x) {
-            Ok(())
-        } else {
-            Err(format!("{x} is out of range: accepted {self}"))
-        }
+        verdict(self.contains(x), x, self)
     }
 }
 
@@ -127,10 +116,25 @@ impl fmt::Display for Real {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let open = if self.open_low { "(" } else { "[" };
         write!(f, "{open}{}, {}]", self.lo, self.hi)?;
-        if !self.unit.is_empty() {
-            write!(f, " {}", self.unit)?;
-        }
+        unit(f, self.unit)
+    }
+}
+
+/// The message of a check: what is wrong and what `accepted` is.
+fn verdict(ok: bool, value: impl fmt::Display, accepted: &impl fmt::Display) -> Result<(), String> {
+    if ok {
         Ok(())
+    } else {
+        Err(format!("{value} is out of range: accepted {accepted}"))
+    }
+}
+
+/// " unit" after a range, nothing without a unit.
+fn unit(f: &mut fmt::Formatter<'_>, unit: &str) -> fmt::Result {
+    if unit.is_empty() {
+        Ok(())
+    } else {
+        write!(f, " {unit}")
     }
 }
 
