@@ -18,22 +18,22 @@
 //! | [`es`] | the (1+λ)-ES and its σ rule |
 //! | [`expert`] | scripted experts with ties, true returns |
 //! | [`demonstrator`] | the seam between the PPL loop and whatever runs episodes |
-//! | [`ppl`] | the PPL loop, α schedule, init, archive |
-//! | [`baselines`] | PPL_param, Expert-Only, Novelty-Search, PPL w/o init |
+//! | [`ppl`] | the algorithm family: PPL and its variants, Expert-Only, Novelty-Search; the learner toolkit, archive, α |
 //! | [`riverswim`] | the 1-D and 2-D RiverSwim problems |
-//! | [`scenario`] | the TOML scenario schema |
+//! | [`limits`] | every bound on a run's inputs, defined once |
+//! | [`scenario`] | the TOML scenario: schema, validation, source spans |
 //! | [`wire`] | messages between orchestrator and agents, by direction: plain data |
 //! | [`codec`] | the one encode/decode seam for variable-size messages |
 //! | [`error`] | the error type: kinds and hints |
 #![deny(missing_docs)]
 
-pub mod baselines;
 pub mod bvr;
 pub mod codec;
 pub mod demonstrator;
 pub mod error;
 pub mod es;
 pub mod expert;
+pub mod limits;
 pub mod log_format;
 pub mod policy;
 pub mod ppl;
