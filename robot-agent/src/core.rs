@@ -61,8 +61,15 @@ pub struct AgentCore {
     lanes: Vec<Lane>,
     active: usize,
     pending: Vec<(CandidateId, Mu)>,
-    x: [f64; SENSORS + MOTORS],
+    /// The last step's (sensor, motor) pair per lane, lane-major, until
+    /// [`AgentCore::settle`] clusters it.
+    unsettled: Vec<f64>,
+    /// Whether `unsettled` holds a step not yet clustered.
+    has_unsettled: bool,
 }
+
+/// Values of one lane's (sensor, motor) pair.
+const PAIR: usize = SENSORS + MOTORS;
 
 impl AgentCore {
     /// A fresh agent with an empty table and archive.
@@ -75,7 +82,8 @@ impl AgentCore {
             lanes: Vec::new(),
             active: 0,
             pending: Vec::new(),
-            x: [0.0; SENSORS + MOTORS],
+            unsettled: Vec::new(),
+            has_unsettled: false,
         }
     }
 
@@ -84,13 +92,14 @@ impl AgentCore {
         &self.config
     }
 
-    /// The state table.
+    /// The state table, as of the last settled step.
     pub fn table(&self) -> &StateTable {
         &self.table
     }
 
     /// Start one episode per lane: lane l runs candidate `lanes[l]`.
     pub fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()> {
+        self.settle();
         if self.lanes.len() < lanes.len() {
             self.lanes.resize_with(lanes.len(), Lane::default);
         }
@@ -118,24 +127,56 @@ impl AgentCore {
     /// One step of every active lane: `sensors` holds lanes × 8 readings,
     /// `motors` receives lanes × 2 outputs. Lanes are processed in order —
     /// the table grows in that order, so every transport must keep it.
+    /// The same as [`AgentCore::respond`] then [`AgentCore::settle`].
     pub fn act(&mut self, sensors: &[f64], motors: &mut [f64]) {
+        self.respond(sensors, motors);
+        self.settle();
+    }
+
+    /// The reply half of a step (issue 9, "reply first"): run the net of
+    /// every active lane and keep the (sensor, motor) pairs for
+    /// [`AgentCore::settle`], so the caller can send the motors before the
+    /// clustering. A step still unsettled is settled first, and every
+    /// method that reads the table or the counts settles too, so the table
+    /// grows in the same order (lanes in order, steps in order) whenever
+    /// the caller settles.
+    pub fn respond(&mut self, sensors: &[f64], motors: &mut [f64]) {
         debug_assert_eq!(sensors.len(), self.active * SENSORS);
         debug_assert_eq!(motors.len(), self.active * MOTORS);
-        for ((lane, s), m) in self.lanes[..self.active]
-            .iter_mut()
+        self.settle();
+        self.unsettled.resize(self.active * PAIR, 0.0);
+        for (((lane, s), m), x) in self.lanes[..self.active]
+            .iter()
             .zip(sensors.chunks_exact(SENSORS))
             .zip(motors.chunks_exact_mut(MOTORS))
+            .zip(self.unsettled.chunks_exact_mut(PAIR))
         {
             forward(&lane.theta, s, m);
-            self.x[..SENSORS].copy_from_slice(s);
-            self.x[SENSORS..].copy_from_slice(m);
-            self.table.observe(&self.x, &mut lane.counts);
+            x[..SENSORS].copy_from_slice(s);
+            x[SENSORS..].copy_from_slice(m);
+        }
+        self.has_unsettled = true;
+    }
+
+    /// The learning half of a step: cluster the pairs [`AgentCore::respond`]
+    /// kept into the table and the lanes' counts, lanes in lane order. Does
+    /// nothing when no step is waiting.
+    pub fn settle(&mut self) {
+        if !std::mem::take(&mut self.has_unsettled) {
+            return;
+        }
+        for (lane, x) in self.lanes[..self.active]
+            .iter_mut()
+            .zip(self.unsettled.chunks_exact(PAIR))
+        {
+            self.table.observe(x, &mut lane.counts);
         }
     }
 
     /// End the episode batch: score each lane's candidate and keep its μ
     /// as pending.
     pub fn end(&mut self) -> Vec<AgentScores> {
+        self.settle();
         let horizon = self.config.horizon as usize;
         let mut out = Vec::with_capacity(self.active);
         for lane in &self.lanes[..self.active] {
@@ -187,7 +228,8 @@ impl AgentCore {
         &self.archive
     }
 
-    /// The state to restore after a crash.
+    /// The state to restore after a crash (as of the last settled step;
+    /// the transports checkpoint between episodes, when none is waiting).
     pub fn state(&self) -> AgentState {
         AgentState {
             table: self.table.clone(),
@@ -204,6 +246,7 @@ impl AgentCore {
         self.weights = state.weights;
         self.pending.clear();
         self.active = 0;
+        self.has_unsettled = false;
     }
 }
 
@@ -220,6 +263,52 @@ mod tests {
         };
         let back = AgentState::from_snapshot(&state.to_snapshot().unwrap()).unwrap();
         assert_eq!(back, state);
+    }
+
+    fn stepped(settle_each_step: bool) -> (Vec<f64>, AgentCore) {
+        let mut core = AgentCore::new(AgentConfig {
+            epsilon: 0.3,
+            horizon: 20,
+            knn: 2,
+        });
+        let theta: Vec<Vec<f64>> = (0..3)
+            .map(|l| {
+                (0..THETA_LEN)
+                    .map(|i| ((i * 7 + l * 3) % 11) as f64 / 5.0 - 1.0)
+                    .collect()
+            })
+            .collect();
+        let lanes: Vec<(CandidateId, &[f64])> = theta
+            .iter()
+            .enumerate()
+            .map(|(l, t)| (l as u64, t.as_slice()))
+            .collect();
+        core.begin(&lanes).unwrap();
+        let mut motors_seen = Vec::new();
+        for step in 0..20 {
+            let sensors: Vec<f64> = (0..3 * SENSORS)
+                .map(|i| ((i * 13 + step * 5) % 17) as f64 / 17.0)
+                .collect();
+            let mut motors = vec![0.0; 3 * MOTORS];
+            if settle_each_step {
+                core.act(&sensors, &mut motors);
+            } else {
+                core.respond(&sensors, &mut motors);
+            }
+            motors_seen.extend_from_slice(&motors);
+        }
+        (motors_seen, core)
+    }
+
+    #[test]
+    fn reply_first_grows_the_table_as_act_does() {
+        let (motors_a, mut a) = stepped(true);
+        let (motors_b, mut b) = stepped(false);
+        assert_eq!(motors_a, motors_b);
+        // `b` still holds its last step; `end` settles it.
+        assert_ne!(a.table().len(), 0);
+        assert_eq!(a.end(), b.end());
+        assert_eq!(a.state(), b.state());
     }
 
     #[test]

@@ -76,8 +76,10 @@ impl AgentServer {
         }
     }
 
-    /// One world step: read `batch`, write the motors and the echoed
-    /// header into `out`.
+    /// The reply half of one world step: read `batch`, write the motors
+    /// and the echoed header into `out`. Send `out`, then call
+    /// [`AgentServer::settle`] to cluster the step while the orchestrator
+    /// steps its physics (every later request settles it anyway).
     pub fn act(&mut self, batch: &SensorBatch, out: &mut MotorBatch) -> Result<()> {
         let readings = batch.readings()?;
         let lanes = batch.lanes as usize;
@@ -94,7 +96,8 @@ impl AgentServer {
                 batch.group
             )));
         }
-        self.core.act(readings, &mut out.motors[..lanes * MOTORS]);
+        self.core
+            .respond(readings, &mut out.motors[..lanes * MOTORS]);
         out.seq = batch.seq;
         out.agent = batch.agent;
         out.incarnation = batch.incarnation;
@@ -103,6 +106,12 @@ impl AgentServer {
         out.lanes = batch.lanes;
         out.reserved = 0;
         Ok(())
+    }
+
+    /// The learning half of the last step: cluster it (see
+    /// [`AgentCore::settle`]).
+    pub fn settle(&mut self) {
+        self.core.settle();
     }
 }
 

@@ -207,6 +207,10 @@ impl Agent<'_> {
                 if self.policy.always_notify {
                     self.control.notify()?;
                 }
+                // Reply first: cluster this step while the orchestrator
+                // steps its physics (issue 9); the table grows in the same
+                // order, so the numbers do not change.
+                server.settle();
                 Ok(())
             }
             Err(message) => {

@@ -387,6 +387,7 @@ fn serve(agent: usize, config: AgentConfig, mb: &Arc<Mailbox>, shared: &Shared) 
         drop((request, reply));
         mb.reply_seq.store(seen, Ordering::SeqCst);
         shared.orchestrator.wake(policy.always_notify);
+        server.settle(); // reply first: cluster the step after replying
     }
 }
 
