@@ -3,12 +3,15 @@
 //!
 //! That is 9·10 + 11·2 = **112 weights**. The paper states Θ = R¹²¹ without a
 //! breakdown; 112 is what the architecture it describes has (documented in
-//! docs/RESULTS.md).
+//! docs/RESULTS.md). Its tanh is [`tanh::tanh`] (SLEEF's, within 4 ulp of
+//! libm's), not libm's general-purpose one.
 
 /// The net's inputs and outputs are the robot's I/O: 8 IR readings
 /// (DESIGN §1) and the motor outputs o₁ (translation), o₂ (rotation), both
 /// in [−1, 1] — as the hot-path batches carry them, where they are defined.
 pub use crate::wire::hot::{MOTORS, SENSORS};
+
+pub mod tanh;
 /// Hidden tanh units.
 pub const HIDDEN: usize = 10;
 /// Number of weights θ of one policy.
@@ -35,6 +38,18 @@ pub fn random_theta(rng: &mut impl rand::Rng) -> Vec<f64> {
 /// ```
 #[inline]
 pub fn forward(theta: &[f64], sensors: &[f64], out: &mut [f64]) {
+    forward_with(theta, sensors, out, tanh::tanh);
+}
+
+/// [`forward`] with another activation in place of [`tanh::tanh`] (the
+/// benchmark compares it with libm's `f64::tanh` this way).
+#[inline(always)]
+pub fn forward_with(
+    theta: &[f64],
+    sensors: &[f64],
+    out: &mut [f64],
+    activation: impl Fn(f64) -> f64,
+) {
     debug_assert_eq!(theta.len(), THETA_LEN);
     debug_assert_eq!(sensors.len(), SENSORS);
     let mut hidden = [0.0f64; HIDDEN];
@@ -44,14 +59,19 @@ pub fn forward(theta: &[f64], sensors: &[f64], out: &mut [f64]) {
         for (w, s) in row[..SENSORS].iter().zip(sensors) {
             acc += w * s;
         }
-        *h = acc.tanh();
+        *h = acc;
+    }
+    // A separate pass, so the branch-free activation can run on all ten
+    // units side by side (SIMD) instead of one dot product at a time.
+    for h in hidden.iter_mut() {
+        *h = activation(*h);
     }
     for (o, row) in out.iter_mut().zip(output_w.chunks_exact(HIDDEN + 1)) {
         let mut acc = row[HIDDEN];
         for (w, h) in row[..HIDDEN].iter().zip(&hidden) {
             acc += w * h;
         }
-        *o = acc.tanh();
+        *o = activation(acc);
     }
 }
 
