@@ -1,7 +1,15 @@
 //! [`WorldDemonstrator`]: runs candidates in the physics world, lanes in
-//! parallel, with the robots' agents behind any [`Agents`] transport.
+//! parallel, with the robots' agents behind any [`Agents`] transport — the
+//! one step loop of the project (runs, sweeps, the bench and the transport
+//! tests all drive it).
+//!
+//! With G lane groups (DESIGN §10) the loop is pipelined: once the agents
+//! answered group g of step t, the world steps and senses group g and sends
+//! it for step t + 1, while the agents compute group g + 1 of step t. G = 1
+//! is the plain lockstep loop (sense, act, step).
 
-use crate::transport::Agents;
+use crate::transport::{Agents, LaneGroup};
+use crate::world::groups::{default_groups, LaneGroups};
 use crate::world::World;
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{CandidateId, Demonstration, Demonstrator};
@@ -11,36 +19,56 @@ use swarm_ppl_shared::Result;
 
 /// The world plus the agents: one [`Demonstrator`] for every transport.
 pub struct WorldDemonstrator<A: Agents> {
-    world: World,
+    world: LaneGroups,
     agents: A,
     seed: u64,
     next_episode: u64,
     next_id: CandidateId,
     robot_steps: u64,
-    sensors: Vec<f64>,
-    motors: Vec<f64>,
+    /// Per group: its sensors and motors, robot-major over its lanes.
+    sensors: Vec<Vec<f64>>,
+    motors: Vec<Vec<f64>>,
 }
 
 impl<A: Agents> WorldDemonstrator<A> {
-    /// Demonstrate in `world` through `agents`; episode start positions
-    /// derive from `seed` (DESIGN §11: one stream per episode).
-    pub fn new(world: World, agents: A, seed: u64) -> Self {
-        assert_eq!(world.robots(), agents.count(), "one agent per robot");
-        WorldDemonstrator {
-            world,
+    /// Demonstrate in `world` through `agents`, its lanes in
+    /// [`default_groups`] groups; episode start positions derive from
+    /// `seed` (DESIGN §11: one stream per episode).
+    pub fn new(world: World, agents: A, seed: u64) -> Result<Self> {
+        let groups = default_groups(world.lanes());
+        Self::with_groups(world, agents, seed, groups)
+    }
+
+    /// [`WorldDemonstrator::new`] with `groups` lane groups (1: no
+    /// pipelining). The numbers are the same for every G.
+    pub fn with_groups(world: World, agents: A, seed: u64, groups: usize) -> Result<Self> {
+        if world.robots() != agents.count() {
+            return Err(swarm_ppl_shared::Error::input(format!(
+                "{} agents for {} robots per lane: one agent per robot",
+                agents.count(),
+                world.robots()
+            )));
+        }
+        Ok(WorldDemonstrator {
+            world: LaneGroups::from_world(world, groups)?,
             agents,
             seed,
             next_episode: 0,
             next_id: 0,
             robot_steps: 0,
-            sensors: Vec::new(),
-            motors: Vec::new(),
-        }
+            sensors: vec![Vec::new(); groups],
+            motors: vec![Vec::new(); groups],
+        })
     }
 
-    /// The world.
-    pub fn world(&self) -> &World {
+    /// The world's lanes, in their groups.
+    pub fn world(&self) -> &LaneGroups {
         &self.world
+    }
+
+    /// Lane groups G.
+    pub fn groups(&self) -> usize {
+        self.world.count()
     }
 
     /// The agents.
@@ -64,20 +92,44 @@ impl<A: Agents> WorldDemonstrator<A> {
         let ids: Vec<CandidateId> = (0..active as u64).map(|l| self.next_id + l).collect();
         self.next_episode += active as u64;
         self.next_id += active as u64;
-        self.world.reset(&seeds);
+        self.world.reset(&seeds)?;
         let lanes: Vec<(CandidateId, &[f64])> = ids
             .iter()
             .copied()
             .zip(thetas.iter().map(Vec::as_slice))
             .collect();
         self.agents.begin(&lanes)?;
-        self.sensors.resize(robots * active * SENSORS, 0.0);
-        self.motors.resize(robots * active * MOTORS, 0.0);
+        // A short batch may leave a group empty: it takes no part.
+        let groups: Vec<LaneGroup> = (0..self.world.count())
+            .map(|g| {
+                let (first, lanes) = self.world.range(g);
+                LaneGroup {
+                    index: g as u32,
+                    first,
+                    lanes,
+                }
+            })
+            .filter(|g| g.lanes > 0)
+            .collect();
         let horizon = self.world.horizon();
+        for g in groups.iter().filter(|_| horizon > 0) {
+            let i = g.index as usize;
+            self.sensors[i].resize(robots * g.lanes * SENSORS, 0.0);
+            self.motors[i].resize(robots * g.lanes * MOTORS, 0.0);
+            self.world.world_mut(i).sense(&mut self.sensors[i]);
+            self.agents.send(0, *g, &self.sensors[i])?;
+        }
         for step in 0..horizon {
-            self.world.sense(&mut self.sensors);
-            self.agents.act(step, &self.sensors, &mut self.motors)?;
-            self.world.step(&self.motors);
+            for g in &groups {
+                let i = g.index as usize;
+                self.agents.receive(step, *g, &mut self.motors[i])?;
+                let world = self.world.world_mut(i);
+                world.step(&self.motors[i]);
+                if step + 1 < horizon {
+                    world.sense(&mut self.sensors[i]);
+                    self.agents.send(step + 1, *g, &self.sensors[i])?;
+                }
+            }
         }
         self.robot_steps += u64::from(horizon) * (robots * active) as u64;
         let scores = self.agents.end()?;

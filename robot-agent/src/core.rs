@@ -120,8 +120,17 @@ impl AgentCore {
     /// the table grows in that order, so every transport must keep it.
     pub fn act(&mut self, sensors: &[f64], motors: &mut [f64]) {
         debug_assert_eq!(sensors.len(), self.active * SENSORS);
-        debug_assert_eq!(motors.len(), self.active * MOTORS);
-        for ((lane, s), m) in self.lanes[..self.active]
+        self.act_lanes(0, sensors, motors);
+    }
+
+    /// One step of the active lanes `first..first + n` (one lane group,
+    /// DESIGN §10): `sensors` holds n × 8 readings, `motors` receives n × 2
+    /// outputs. Callers keep lane order within a step (group after group).
+    pub fn act_lanes(&mut self, first: usize, sensors: &[f64], motors: &mut [f64]) {
+        let n = sensors.len() / SENSORS;
+        debug_assert!(first + n <= self.active);
+        debug_assert_eq!(motors.len(), n * MOTORS);
+        for ((lane, s), m) in self.lanes[first..first + n]
             .iter_mut()
             .zip(sensors.chunks_exact(SENSORS))
             .zip(motors.chunks_exact_mut(MOTORS))

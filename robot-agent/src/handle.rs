@@ -4,6 +4,7 @@
 //! share every check and give the numbers of the single-thread loop.
 
 use crate::core::{AgentConfig, AgentCore, AgentState};
+use crate::groups::GroupCursor;
 use swarm_ppl_shared::demonstrator::CandidateId;
 use swarm_ppl_shared::policy::MOTORS;
 use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
@@ -16,6 +17,7 @@ use swarm_ppl_shared::{Error, Result};
 #[derive(Debug, Clone)]
 pub struct AgentServer {
     core: AgentCore,
+    cursor: GroupCursor,
 }
 
 impl AgentServer {
@@ -23,6 +25,7 @@ impl AgentServer {
     pub fn new(config: AgentConfig) -> Self {
         AgentServer {
             core: AgentCore::new(config),
+            cursor: GroupCursor::default(),
         }
     }
 
@@ -47,6 +50,7 @@ impl AgentServer {
                 let refs: Vec<(CandidateId, &[f64])> =
                     lanes.iter().map(|l| (l.id, l.theta.as_slice())).collect();
                 self.core.begin(&refs)?;
+                self.cursor.begin();
                 Ok(ToOrchestrator::Ack)
             }
             ToAgent::End => Ok(ToOrchestrator::Scores {
@@ -76,25 +80,16 @@ impl AgentServer {
         }
     }
 
-    /// One world step: read `batch`, write the motors and the echoed
-    /// header into `out`.
+    /// One world step of one lane group: read `batch`, write the motors
+    /// and the echoed header into `out`. Groups must come in lane order and
+    /// steps in order ([`GroupCursor`]).
     pub fn act(&mut self, batch: &SensorBatch, out: &mut MotorBatch) -> Result<()> {
         let readings = batch.readings()?;
         let lanes = batch.lanes as usize;
-        if lanes != self.core.active_lanes() {
-            return Err(Error::protocol(format!(
-                "sensor batch of step {} carries {lanes} lanes, the episode batch has {}",
-                batch.step,
-                self.core.active_lanes()
-            )));
-        }
-        if batch.group != 0 {
-            return Err(Error::protocol(format!(
-                "sensor batch of lane group {}; this agent runs all lanes as group 0",
-                batch.group
-            )));
-        }
-        self.core.act(readings, &mut out.motors[..lanes * MOTORS]);
+        let active = self.core.active_lanes();
+        let first = self.cursor.next(batch.step, batch.group, lanes, active)?;
+        self.core
+            .act_lanes(first, readings, &mut out.motors[..lanes * MOTORS]);
         out.seq = batch.seq;
         out.agent = batch.agent;
         out.incarnation = batch.incarnation;
@@ -191,7 +186,10 @@ mod tests {
         );
         batch.lanes = 2;
         batch.group = 1;
-        assert!(server.act(&batch, &mut out).is_err());
+        assert!(
+            server.act(&batch, &mut out).is_err(),
+            "group 1 before group 0"
+        );
         assert!(server.handle(ToAgent::Archive { id: 99 }).is_err());
         let again = ToAgent::Configure {
             config: config(),

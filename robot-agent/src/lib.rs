@@ -13,6 +13,7 @@
 pub mod args;
 pub mod core;
 pub mod fault;
+pub mod groups;
 pub mod handle;
 pub mod logging;
 pub mod ports;

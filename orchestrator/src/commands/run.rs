@@ -133,14 +133,14 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
     let robots = world.robots();
     match req.transport {
         TransportKind::Local => drive(
-            WorldDemonstrator::new(world, LocalAgents::new(robots, config), req.seed),
+            WorldDemonstrator::new(world, LocalAgents::new(robots, config), req.seed)?,
             req,
             shutdown,
         ),
         TransportKind::Threads => {
             let agents = crate::transport::ThreadAgents::new(robots, config)?;
             drive(
-                WorldDemonstrator::new(world, agents, req.seed),
+                WorldDemonstrator::new(world, agents, req.seed)?,
                 req,
                 shutdown,
             )
@@ -152,7 +152,7 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
             let agents =
                 crate::transport::ProcessAgents::spawn(robots, config, scenario.lanes, options)?;
             drive(
-                WorldDemonstrator::new(world, agents, req.seed),
+                WorldDemonstrator::new(world, agents, req.seed)?,
                 req,
                 shutdown,
             )

@@ -15,10 +15,34 @@ pub mod threads;
 pub use process::{ProcessAgents, ProcessOptions};
 pub use threads::ThreadAgents;
 
+use crate::world::groups::MAX_LANE_GROUPS;
 use robot_agent::core::{AgentConfig, AgentCore};
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
-use swarm_ppl_shared::Result;
+use swarm_ppl_shared::policy::{MOTORS, SENSORS};
+use swarm_ppl_shared::{Error, Result};
+
+/// Which lanes of the episode batch one exchange carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LaneGroup {
+    /// Group index (0 when all lanes form one group).
+    pub index: u32,
+    /// First lane of the batch in the group.
+    pub first: usize,
+    /// Lanes in the group.
+    pub lanes: usize,
+}
+
+impl LaneGroup {
+    /// All `lanes` lanes as group 0 (the plain lockstep path).
+    pub fn whole(lanes: usize) -> Self {
+        LaneGroup {
+            index: 0,
+            first: 0,
+            lanes,
+        }
+    }
+}
 
 /// The robots' agents, as the orchestrator drives them in lockstep.
 ///
@@ -31,9 +55,29 @@ pub trait Agents {
     /// Start an episode batch: lane l runs candidate `lanes[l]` on every agent.
     fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()>;
 
-    /// One world step: every agent reads its lanes' sensors (8 each) and
-    /// writes its lanes' motors (2 each).
-    fn act(&mut self, step: u32, sensors: &[f64], motors: &mut [f64]) -> Result<()>;
+    /// Hand lane group `group` of world step `step` to the agents: every
+    /// agent gets its lanes' sensors (8 each), robot-major over the group's
+    /// lanes. The motors come back from [`Agents::receive`].
+    ///
+    /// Order (DESIGN §10 pipelining): within a step the groups are sent in
+    /// index order, a group is sent for step t + 1 only after it was
+    /// received for step t, and groups are received in the order sent. So
+    /// every agent sees its lanes in lane order and the steps in order, and
+    /// its state table grows as in the single-thread loop.
+    fn send(&mut self, step: u32, group: LaneGroup, sensors: &[f64]) -> Result<()>;
+
+    /// The motors (2 per robot and lane of the group, robot-major) of the
+    /// group sent last under this step and group.
+    fn receive(&mut self, step: u32, group: LaneGroup, motors: &mut [f64]) -> Result<()>;
+
+    /// One world step of every lane as one group: [`Agents::send`], then
+    /// [`Agents::receive`].
+    fn act(&mut self, step: u32, sensors: &[f64], motors: &mut [f64]) -> Result<()> {
+        let per_lane = self.count().max(1) * SENSORS;
+        let group = LaneGroup::whole(sensors.len() / per_lane);
+        self.send(step, group, sensors)?;
+        self.receive(step, group, motors)
+    }
 
     /// End the batch: scores per agent, per lane (`[agent][lane]`).
     fn end(&mut self) -> Result<Vec<Vec<AgentScores>>>;
@@ -58,6 +102,10 @@ pub trait Agents {
 pub struct LocalAgents {
     cores: Vec<AgentCore>,
     lanes: usize,
+    /// Motors computed at `send`, per group, until `receive`.
+    motors: [Vec<f64>; MAX_LANE_GROUPS],
+    /// (step, lanes) sent per group and not yet received.
+    sent: [Option<(u32, usize)>; MAX_LANE_GROUPS],
 }
 
 impl LocalAgents {
@@ -66,6 +114,8 @@ impl LocalAgents {
         LocalAgents {
             cores: vec![AgentCore::new(config); count],
             lanes: 0,
+            motors: Default::default(),
+            sent: Default::default(),
         }
     }
 
@@ -82,22 +132,60 @@ impl Agents for LocalAgents {
 
     fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()> {
         self.lanes = lanes.len();
+        self.sent = Default::default();
         self.cores.iter_mut().try_for_each(|c| c.begin(lanes))
     }
 
-    fn act(&mut self, _step: u32, sensors: &[f64], motors: &mut [f64]) -> Result<()> {
-        let (s, m) = (
-            self.lanes * swarm_ppl_shared::policy::SENSORS,
-            self.lanes * swarm_ppl_shared::policy::MOTORS,
-        );
+    fn send(&mut self, step: u32, group: LaneGroup, sensors: &[f64]) -> Result<()> {
+        let g = group.index as usize;
+        if g >= MAX_LANE_GROUPS || group.first + group.lanes > self.lanes {
+            return Err(Error::input(format!(
+                "lane group {g} (lanes {}..{}) of a batch of {} lanes; at most {MAX_LANE_GROUPS} groups",
+                group.first,
+                group.first + group.lanes,
+                self.lanes
+            )));
+        }
+        if let Some((s, _)) = self.sent[g] {
+            return Err(Error::protocol(format!(
+                "lane group {g} sent for step {step} while step {s} is still in flight"
+            )));
+        }
+        let (s, m) = (group.lanes * SENSORS, group.lanes * MOTORS);
+        if sensors.len() != self.cores.len() * s {
+            return Err(Error::input(format!(
+                "send: {} sensor values for {} agents × {} lanes",
+                sensors.len(),
+                self.cores.len(),
+                group.lanes
+            )));
+        }
+        let out = &mut self.motors[g];
+        out.resize(self.cores.len() * m, 0.0);
         for ((core, sens), mot) in self
             .cores
             .iter_mut()
-            .zip(sensors.chunks_exact(s))
-            .zip(motors.chunks_exact_mut(m))
+            .zip(sensors.chunks_exact(s.max(1)))
+            .zip(out.chunks_exact_mut(m.max(1)))
         {
-            core.act(sens, mot);
+            core.act_lanes(group.first, sens, mot);
         }
+        self.sent[g] = Some((step, group.lanes));
+        Ok(())
+    }
+
+    fn receive(&mut self, step: u32, group: LaneGroup, motors: &mut [f64]) -> Result<()> {
+        let g = group.index as usize;
+        match self.sent.get_mut(g).and_then(Option::take) {
+            Some((s, lanes)) if s == step && lanes == group.lanes => {}
+            other => {
+                return Err(Error::protocol(format!(
+                    "receive of step {step} group {g}, but {} was sent",
+                    other.map_or("nothing".to_string(), |(s, _)| format!("step {s}"))
+                )))
+            }
+        }
+        motors.copy_from_slice(&self.motors[g]);
         Ok(())
     }
 

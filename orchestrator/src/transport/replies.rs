@@ -81,28 +81,6 @@ pub fn snapshot(agent: usize, reply: ToOrchestrator) -> Result<AgentSnapshot> {
     }
 }
 
-/// Values per agent in the sensor and motor arrays of one `act` for `agents`
-/// agents × `lanes` lanes, or an error when the arrays have another size.
-pub(crate) fn act_shape(
-    agents: usize,
-    lanes: usize,
-    sensors: &[f64],
-    motors: &[f64],
-) -> Result<(usize, usize)> {
-    let (s, m) = (
-        lanes * swarm_ppl_shared::policy::SENSORS,
-        lanes * swarm_ppl_shared::policy::MOTORS,
-    );
-    if sensors.len() != agents * s || motors.len() != agents * m {
-        return Err(swarm_ppl_shared::Error::input(format!(
-            "act: {} sensor and {} motor values for {agents} agents × {lanes} lanes",
-            sensors.len(),
-            motors.len()
-        )));
-    }
-    Ok((s, m))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

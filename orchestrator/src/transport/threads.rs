@@ -7,13 +7,16 @@
 //! so its numbers are those of [`LocalAgents`](super::LocalAgents).
 
 use super::replies;
-use super::Agents;
+use super::{Agents, LaneGroup};
+use crate::world::groups::MAX_LANE_GROUPS;
 use robot_agent::handle::AgentServer;
+use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::{self, JoinHandle, Thread};
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
+use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
@@ -60,52 +63,47 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|p| p.into_inner())
 }
 
+/// A request; sensor batches are recycled through the mailbox's spares.
 #[derive(Debug)]
-// Requests are reused in place, never moved around: size differences
-// between variants cost nothing.
+// Requests are moved through a short queue; boxing the control variant
+// would only add an allocation to the rare case.
 #[allow(clippy::large_enum_variant)]
-enum RequestKind {
-    Empty,
-    Act,
+enum Request {
+    Act(Box<SensorBatch>),
     Control(ToAgent),
 }
 
-/// A request; the sensor batch stays allocated across steps.
 #[derive(Debug)]
-struct Request {
-    kind: RequestKind,
-    sensors: Box<SensorBatch>,
+enum Reply {
+    Motors(Box<MotorBatch>),
+    Control(ToOrchestrator),
 }
 
-#[derive(Debug)]
-struct Reply {
-    motors: Box<MotorBatch>,
-    control: Option<ToOrchestrator>,
-}
-
-/// One agent's two slots and their sequence numbers.
+/// One agent's queues: requests in, replies out, in order (up to one per
+/// lane group in flight), and counters of both.
 #[derive(Debug)]
 struct Mailbox {
-    request_seq: AtomicU64,
-    reply_seq: AtomicU64,
-    request: Mutex<Request>,
-    reply: Mutex<Reply>,
+    posted: AtomicU64,
+    served: AtomicU64,
+    inbox: Mutex<VecDeque<Request>>,
+    outbox: Mutex<VecDeque<Reply>>,
+    // Boxes moved between the queues and these pools, never copied.
+    #[allow(clippy::vec_box)]
+    spare_sensors: Mutex<Vec<Box<SensorBatch>>>,
+    #[allow(clippy::vec_box)]
+    spare_motors: Mutex<Vec<Box<MotorBatch>>>,
     agent: Parking,
 }
 
 impl Mailbox {
     fn new() -> Self {
         Mailbox {
-            request_seq: AtomicU64::new(0),
-            reply_seq: AtomicU64::new(0),
-            request: Mutex::new(Request {
-                kind: RequestKind::Empty,
-                sensors: Box::new(SensorBatch::zeroed()),
-            }),
-            reply: Mutex::new(Reply {
-                motors: Box::new(MotorBatch::zeroed()),
-                control: None,
-            }),
+            posted: AtomicU64::new(0),
+            served: AtomicU64::new(0),
+            inbox: Mutex::new(VecDeque::with_capacity(MAX_LANE_GROUPS + 1)),
+            outbox: Mutex::new(VecDeque::with_capacity(MAX_LANE_GROUPS + 1)),
+            spare_sensors: Mutex::new(Vec::new()),
+            spare_motors: Mutex::new(Vec::new()),
             agent: Parking::default(),
         }
     }
@@ -124,8 +122,12 @@ pub struct ThreadAgents {
     mailboxes: Vec<Arc<Mailbox>>,
     handles: Vec<Option<JoinHandle<()>>>,
     shared: Arc<Shared>,
-    seq: u64,
+    /// Requests posted to every mailbox so far.
+    posted: u64,
     lanes: usize,
+    /// Per lane group in flight: its step, the group, and its request's
+    /// ordinal.
+    in_flight: [Option<(u32, LaneGroup, u64)>; MAX_LANE_GROUPS],
 }
 
 impl ThreadAgents {
@@ -158,8 +160,9 @@ impl ThreadAgents {
             mailboxes,
             handles,
             shared,
-            seq: 0,
+            posted: 0,
             lanes: 0,
+            in_flight: Default::default(),
         })
     }
 
@@ -168,17 +171,26 @@ impl ThreadAgents {
         &self.shared.policy
     }
 
-    fn post(&self, agent: usize, fill: impl FnOnce(&mut Request)) {
+    fn post(&self, agent: usize, request: Request) {
         let mb = &self.mailboxes[agent];
-        fill(&mut lock(&mb.request));
-        mb.request_seq.store(self.seq, Ordering::SeqCst);
+        lock(&mb.inbox).push_back(request);
+        mb.posted.store(self.posted, Ordering::SeqCst);
         mb.agent.wake(self.shared.policy.always_notify);
     }
 
-    /// Wait until every agent answered request `self.seq`.
-    fn await_all(&self, phase: Phase) -> Result<()> {
-        let seq = self.seq;
-        let done = |mb: &Arc<Mailbox>| mb.reply_seq.load(Ordering::SeqCst) == seq;
+    /// Post `request(agent)` to every agent; the ordinal of the requests.
+    fn post_all(&mut self, mut request: impl FnMut(usize) -> Request) -> u64 {
+        self.posted += 1;
+        for agent in 0..self.mailboxes.len() {
+            let r = request(agent);
+            self.post(agent, r);
+        }
+        self.posted
+    }
+
+    /// Wait until every agent served request `ordinal`.
+    fn await_all(&self, ordinal: u64, phase: Phase) -> Result<()> {
+        let done = |mb: &Arc<Mailbox>| mb.served.load(Ordering::SeqCst) >= ordinal;
         let mut poller = Poller::new(&self.shared.policy, phase);
         let mut first = 0;
         loop {
@@ -213,21 +225,30 @@ impl ThreadAgents {
         Ok(())
     }
 
+    /// The oldest reply of `agent`.
+    fn next_reply(&self, agent: usize) -> Result<Reply> {
+        lock(&self.mailboxes[agent].outbox)
+            .pop_front()
+            .ok_or_else(|| {
+                Error::protocol(format!("agent {agent} served a request but sent no reply"))
+            })
+    }
+
     /// Send `request(agent)` to every agent; their replies, in agent order.
     fn control(&mut self, request: impl Fn(usize) -> ToAgent) -> Result<Vec<ToOrchestrator>> {
-        self.seq += 1;
-        for agent in 0..self.mailboxes.len() {
-            let body = request(agent);
-            self.post(agent, |r| r.kind = RequestKind::Control(body));
+        if let Some(g) = self.in_flight.iter().position(Option::is_some) {
+            return Err(Error::protocol(format!(
+                "a control request while lane group {g} is in flight"
+            )));
         }
-        self.await_all(Phase::Busy)?;
-        self.mailboxes
-            .iter()
-            .enumerate()
-            .map(|(agent, mb)| {
-                lock(&mb.reply).control.take().ok_or_else(|| {
-                    Error::protocol(format!("agent {agent} answered without a control reply"))
-                })
+        let ordinal = self.post_all(|agent| Request::Control(request(agent)));
+        self.await_all(ordinal, Phase::Busy)?;
+        (0..self.mailboxes.len())
+            .map(|agent| match self.next_reply(agent)? {
+                Reply::Control(r) => Ok(r),
+                Reply::Motors(_) => Err(Error::protocol(format!(
+                    "agent {agent} answered a control request with motors"
+                ))),
             })
             .collect()
     }
@@ -250,35 +271,86 @@ impl Agents for ThreadAgents {
         Ok(())
     }
 
-    fn act(&mut self, step: u32, sensors: &[f64], motors: &mut [f64]) -> Result<()> {
+    fn send(&mut self, step: u32, group: LaneGroup, sensors: &[f64]) -> Result<()> {
         let n = self.mailboxes.len();
-        let (s, m) = replies::act_shape(n, self.lanes, sensors, motors)?;
-        self.seq += 1;
-        let (seq, lanes) = (self.seq, self.lanes as u32);
-        for agent in 0..n {
-            let chunk = &sensors[agent * s..(agent + 1) * s];
-            self.post(agent, |r| {
-                let b = &mut r.sensors;
-                b.seq = seq;
-                b.agent = agent as u32;
-                b.step = step;
-                b.lanes = lanes;
-                b.sensors[..s].copy_from_slice(chunk);
-                r.kind = RequestKind::Act;
-            });
+        let g = group.index as usize;
+        if g >= MAX_LANE_GROUPS || group.first + group.lanes > self.lanes {
+            return Err(Error::input(format!(
+                "lane group {g} (lanes {}..{}) of a batch of {} lanes; at most {MAX_LANE_GROUPS} groups",
+                group.first,
+                group.first + group.lanes,
+                self.lanes
+            )));
         }
-        self.await_all(Phase::Busy)?;
-        for (agent, (mb, out)) in self
-            .mailboxes
-            .iter()
-            .zip(motors.chunks_exact_mut(m.max(1)))
-            .enumerate()
-        {
-            let mut reply = lock(&mb.reply);
-            if let Some(failure) = reply.control.take() {
-                return Err(replies::agent_failure(agent, "act", failure));
+        if self.in_flight[g].is_some() {
+            return Err(Error::protocol(format!(
+                "lane group {g} sent for step {step} while it is still in flight"
+            )));
+        }
+        let s = group.lanes * SENSORS;
+        if sensors.len() != n * s {
+            return Err(Error::input(format!(
+                "send: {} sensor values for {n} agents × {} lanes",
+                sensors.len(),
+                group.lanes
+            )));
+        }
+        let lanes = group.lanes as u32;
+        self.posted += 1;
+        for agent in 0..n {
+            let mut b = lock(&self.mailboxes[agent].spare_sensors)
+                .pop()
+                .unwrap_or_else(|| Box::new(SensorBatch::zeroed()));
+            b.seq = 0;
+            b.agent = agent as u32;
+            b.step = step;
+            b.group = group.index;
+            b.lanes = lanes;
+            b.sensors[..s].copy_from_slice(&sensors[agent * s..(agent + 1) * s]);
+            self.post(agent, Request::Act(b));
+        }
+        self.in_flight[g] = Some((step, group, self.posted));
+        Ok(())
+    }
+
+    fn receive(&mut self, step: u32, group: LaneGroup, motors: &mut [f64]) -> Result<()> {
+        let g = group.index as usize;
+        let ordinal = match self.in_flight.get_mut(g).and_then(Option::take) {
+            Some((s, gr, ordinal)) if s == step && gr == group => ordinal,
+            other => {
+                return Err(Error::protocol(format!(
+                    "receive of step {step} lane group {g}, but {} was sent",
+                    other.map_or("nothing".to_string(), |(s, _, _)| format!("step {s}"))
+                )))
             }
-            out.copy_from_slice(&reply.motors.motors[..m]);
+        };
+        let m = group.lanes * MOTORS;
+        if motors.len() != self.mailboxes.len() * m {
+            return Err(Error::input(format!(
+                "receive: room for {} motor values, {} agents × {} lanes need {}",
+                motors.len(),
+                self.mailboxes.len(),
+                group.lanes,
+                self.mailboxes.len() * m
+            )));
+        }
+        self.await_all(ordinal, Phase::Busy)?;
+        for (agent, out) in motors.chunks_exact_mut(m.max(1)).enumerate() {
+            match self.next_reply(agent)? {
+                Reply::Motors(b) if b.step == step && b.group == group.index => {
+                    out.copy_from_slice(&b.motors[..m]);
+                    lock(&self.mailboxes[agent].spare_motors).push(b);
+                }
+                Reply::Motors(b) => {
+                    return Err(Error::protocol(format!(
+                        "agent {agent} answered step {step} group {g} with step {} group {}",
+                        b.step, b.group
+                    )))
+                }
+                Reply::Control(failure) => {
+                    return Err(replies::agent_failure(agent, "act", failure))
+                }
+            }
         }
         Ok(())
     }
@@ -330,17 +402,14 @@ impl Agents for ThreadAgents {
 
 impl Drop for ThreadAgents {
     fn drop(&mut self) {
-        self.seq += 1;
-        for agent in 0..self.mailboxes.len() {
-            self.post(agent, |r| r.kind = RequestKind::Control(ToAgent::Stop));
-        }
+        self.post_all(|_| Request::Control(ToAgent::Stop));
         for h in self.handles.iter_mut().filter_map(Option::take) {
             let _ = h.join();
         }
     }
 }
 
-/// The agent thread: serve requests until `Stop` or until the
+/// The agent thread: serve requests in order until `Stop` or until the
 /// orchestrator's side of the mailbox is gone.
 fn serve(agent: usize, config: AgentConfig, mb: &Arc<Mailbox>, shared: &Shared) {
     let _span = tracing::error_span!("agent", id = agent).entered();
@@ -350,42 +419,44 @@ fn serve(agent: usize, config: AgentConfig, mb: &Arc<Mailbox>, shared: &Shared) 
     let policy = shared.policy;
     loop {
         let mut poller = Poller::new(&policy, phase);
-        loop {
-            let s = mb.request_seq.load(Ordering::SeqCst);
-            if s != seen {
-                seen = s;
-                break;
-            }
+        while mb.posted.load(Ordering::SeqCst) == seen {
             if !poller.pause() {
                 if Arc::strong_count(mb) == 1 {
                     return;
                 }
                 mb.agent.park(policy.park_slice, || {
-                    mb.request_seq.load(Ordering::SeqCst) != seen
+                    mb.posted.load(Ordering::SeqCst) != seen
                 });
                 poller = Poller::new(&policy, phase);
             }
         }
-        let mut request = lock(&mb.request);
-        let mut reply = lock(&mb.reply);
-        match std::mem::replace(&mut request.kind, RequestKind::Empty) {
-            RequestKind::Empty => {}
-            RequestKind::Act => {
-                if let Err(e) = server.act(&request.sensors, &mut reply.motors) {
-                    reply.control = Some(failed(e));
-                }
+        seen += 1;
+        let Some(request) = lock(&mb.inbox).pop_front() else {
+            continue;
+        };
+        let reply = match request {
+            Request::Act(batch) => {
+                let mut out = lock(&mb.spare_motors)
+                    .pop()
+                    .unwrap_or_else(|| Box::new(MotorBatch::zeroed()));
+                let reply = match server.act(&batch, &mut out) {
+                    Ok(()) => Reply::Motors(out),
+                    Err(e) => Reply::Control(failed(e)),
+                };
+                lock(&mb.spare_sensors).push(batch);
+                reply
             }
-            RequestKind::Control(ToAgent::Stop) => return,
-            RequestKind::Control(req) => {
+            Request::Control(ToAgent::Stop) => return,
+            Request::Control(req) => {
                 phase = match req {
                     ToAgent::Begin { .. } => Phase::Busy,
                     _ => Phase::Idle,
                 };
-                reply.control = Some(server.handle(req).unwrap_or_else(failed));
+                Reply::Control(server.handle(req).unwrap_or_else(failed))
             }
-        }
-        drop((request, reply));
-        mb.reply_seq.store(seen, Ordering::SeqCst);
+        };
+        lock(&mb.outbox).push_back(reply);
+        mb.served.store(seen, Ordering::SeqCst);
         shared.orchestrator.wake(policy.always_notify);
     }
 }

@@ -32,6 +32,7 @@
 //! list of modified bodies is handed to each step and regrown).
 
 pub mod arena;
+pub mod groups;
 pub mod ir;
 pub mod lanes;
 pub mod oracle;

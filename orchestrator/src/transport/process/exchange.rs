@@ -44,7 +44,6 @@ impl ProcessAgents {
         let p = &mut self.peers[agent];
         p.awaiting = Some(awaiting);
         p.reply = None;
-        p.hot_done = false;
     }
 
     /// Send control request `body` to `agent` (always notified).
@@ -69,7 +68,6 @@ impl ProcessAgents {
             Awaiting {
                 seq: Some(seq),
                 what,
-                hot: None,
                 deadline: Instant::now() + timeout,
             },
         );
@@ -80,11 +78,13 @@ impl ProcessAgents {
         Ok(())
     }
 
-    /// Send `agent` its readings of `step` (notified only if it parked).
+    /// Send `agent` its readings of `step`, lane group `group` (notified
+    /// only if it parked).
     pub(super) fn send_sensors(
         &mut self,
         agent: usize,
         step: u32,
+        group: u32,
         readings: &[f64],
     ) -> Exchange<()> {
         let lanes = readings.len() / swarm_ppl_shared::policy::SENSORS;
@@ -97,20 +97,18 @@ impl ProcessAgents {
         b.agent = agent as u32;
         b.incarnation = p.incarnation;
         b.step = step;
-        b.group = 0;
+        b.group = group;
         b.lanes = lanes as u32;
         b.sensors[..readings.len()].copy_from_slice(readings);
         let wake = self.policy.always_notify || p.parked;
         p.parked = false;
-        self.await_from(
-            agent,
-            Awaiting {
-                seq: Some(seq),
-                what: "act",
-                hot: Some((step, lanes as u32)),
-                deadline: Instant::now() + timeout,
-            },
-        );
+        let slot = &mut p.hot[group as usize];
+        slot.seq = Some(seq);
+        slot.step = step;
+        slot.lanes = lanes as u32;
+        slot.deadline = Instant::now() + timeout;
+        slot.done = false;
+        slot.failure = None;
         self.link.send_sensors(&self.batch)?;
         if wake {
             self.link.notify(agent)?;
@@ -198,6 +196,11 @@ impl ProcessAgents {
         for agent in range {
             let p = &mut self.peers[agent];
             let answered = p.answered();
+            let hung_hot = p
+                .hot
+                .iter()
+                .find(|h| h.outstanding() && now > h.deadline)
+                .map(|h| h.step);
             let Some(child) = p.child.as_mut() else {
                 return Err(Fault::Died(agent));
             };
@@ -211,6 +214,13 @@ impl ProcessAgents {
                     p.death = Some(format!("did not answer {} in time and was killed", a.what));
                     return Err(Fault::Died(agent));
                 }
+            }
+            if let Some(step) = hung_hot {
+                child.kill();
+                p.death = Some(format!(
+                    "did not answer the sensors of step {step} in time and was killed"
+                ));
+                return Err(Fault::Died(agent));
             }
         }
         Ok(())
@@ -283,26 +293,45 @@ fn accept_motors(peers: &mut [Peer], b: &MotorBatch) -> Exchange<()> {
         );
         return Ok(());
     }
-    let Some(Awaiting {
-        seq: Some(seq),
-        hot: Some((step, lanes)),
-        ..
-    }) = p.awaiting
-    else {
-        return Err(unexpected(agent, "a motor batch", b.seq, p));
-    };
-    if b.seq != seq {
-        return Err(unexpected(agent, "a motor batch", b.seq, p));
-    }
-    if b.step != step || b.lanes != lanes || b.group != 0 {
+    let group = b.group as usize;
+    let in_flight = p.hot.get(group).filter(|s| s.outstanding());
+    let Some(slot) = in_flight.filter(|s| s.seq == Some(b.seq)) else {
+        let outstanding: Vec<String> = p
+            .hot
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.outstanding())
+            .map(|(g, s)| {
+                format!(
+                    "request {} (step {}, group {g})",
+                    s.seq.unwrap_or(0),
+                    s.step
+                )
+            })
+            .collect();
         return Err(Fault::Fatal(Error::protocol(format!(
-            "agent {agent} answered step {step} ({lanes} lanes, group 0) with step {} ({} lanes, group {})",
+            "agent {agent} sent a motor batch for request {} (step {}, group {}), but {} was outstanding",
+            b.seq,
+            b.step,
+            b.group,
+            if outstanding.is_empty() {
+                "none".to_string()
+            } else {
+                outstanding.join(" and ")
+            }
+        ))));
+    };
+    let (step, lanes) = (slot.step, slot.lanes);
+    if b.step != step || b.lanes != lanes {
+        return Err(Fault::Fatal(Error::protocol(format!(
+            "agent {agent} answered step {step} ({lanes} lanes, group {group}) with step {} ({} lanes, group {})",
             b.step, b.lanes, b.group
         ))));
     }
     let outputs = b.outputs()?;
-    p.motors[..outputs.len()].copy_from_slice(outputs);
-    p.hot_done = true;
+    let slot = &mut p.hot[group];
+    slot.motors[..outputs.len()].copy_from_slice(outputs);
+    slot.done = true;
     Ok(())
 }
 
@@ -345,11 +374,22 @@ fn accept_reply(peers: &mut [Peer], bytes: &[u8]) -> Exchange<bool> {
         }
         ToOrchestrator::Parked => {
             p.parked = true;
-            let waiting = p.awaiting.is_some() && !p.answered();
+            let waiting = p.owes();
             p.wake_now |= waiting;
             Ok(waiting)
         }
         ToOrchestrator::Heartbeat => Ok(false),
+        body @ ToOrchestrator::Failed { .. }
+            if p.hot
+                .iter()
+                .any(|h| h.outstanding() && h.seq == Some(envelope.seq)) =>
+        {
+            // The agent refused a sensor batch.
+            if let Some(h) = p.hot.iter_mut().find(|h| h.seq == Some(envelope.seq)) {
+                h.failure = Some(body);
+            }
+            Ok(false)
+        }
         body => match p.awaiting.and_then(|a| a.seq) {
             Some(seq) if seq == envelope.seq => {
                 p.reply = Some(body);

@@ -16,11 +16,14 @@ use swarm_ppl_shared::wire::to_agent::{LaneStart, ToAgent};
 pub enum Entry {
     /// `begin` with these lanes.
     Begin(Vec<LaneStart>),
-    /// `act` at `step`: the sensors of all agents, `len` values at
-    /// `offset` in the journal's sensor store, `lanes` per agent.
+    /// `act` at `step` of lane group `group`: the sensors of all agents,
+    /// `len` values at `offset` in the journal's sensor store, `lanes` per
+    /// agent.
     Act {
         /// World step.
         step: u32,
+        /// Lane group.
+        group: u32,
         /// Lanes per agent.
         lanes: usize,
         /// Where the step's sensors start in the store.
@@ -45,10 +48,13 @@ pub enum Entry {
 pub enum Replay<'a> {
     /// A control request.
     Control(ToAgent),
-    /// A sensor batch of `step` with the agent's own readings.
+    /// A sensor batch of `step` and lane group `group` with the agent's
+    /// own readings.
     Act {
         /// World step.
         step: u32,
+        /// Lane group.
+        group: u32,
         /// The agent's readings, lanes × 8.
         sensors: &'a [f64],
     },
@@ -149,10 +155,11 @@ impl Journal {
                 Entry::Begin(lanes) => self.begin(&lanes),
                 Entry::Act {
                     step,
+                    group,
                     lanes,
                     offset,
                     len,
-                } => self.act(step, lanes, &sensors[offset..offset + len]),
+                } => self.act(step, group, lanes, &sensors[offset..offset + len]),
                 Entry::End => self.end(),
                 Entry::Archive(id) => self.archive(id),
                 Entry::Discard => self.discard(),
@@ -167,8 +174,9 @@ impl Journal {
         self.push(Entry::Begin(lanes.to_vec()), bytes);
     }
 
-    /// Journal an `act` (all agents' sensors, `lanes` per agent).
-    pub fn act(&mut self, step: u32, lanes: usize, sensors: &[f64]) {
+    /// Journal an `act` of one lane group (all agents' sensors, `lanes`
+    /// per agent), once every agent answered it.
+    pub fn act(&mut self, step: u32, group: u32, lanes: usize, sensors: &[f64]) {
         if self.overflowed {
             return;
         }
@@ -176,6 +184,7 @@ impl Journal {
         self.push(
             Entry::Act {
                 step,
+                group,
                 lanes,
                 offset,
                 len: sensors.len(),
@@ -216,6 +225,7 @@ impl Journal {
             }),
             &Entry::Act {
                 step,
+                group,
                 lanes,
                 offset,
                 ..
@@ -224,6 +234,7 @@ impl Journal {
                 let start = offset + agent * n;
                 Replay::Act {
                     step,
+                    group,
                     sensors: &self.sensors[start..start + n],
                 }
             }
@@ -251,7 +262,7 @@ mod tests {
         j.begin(&lanes);
         // 2 agents × 1 lane × 8 readings.
         let sensors: Vec<f64> = (0..16).map(f64::from).collect();
-        j.act(0, 1, &sensors);
+        j.act(0, 0, 1, &sensors);
         j.end();
         j.archive(4);
         j.set_weights(&[vec![1.0], vec![2.0]]);
@@ -263,6 +274,7 @@ mod tests {
             got[1],
             Replay::Act {
                 step: 0,
+                group: 0,
                 sensors: &sensors[8..16]
             }
         );
@@ -285,7 +297,7 @@ mod tests {
             }]
         };
         j.begin(&lanes(1));
-        j.act(0, 1, &[1.0; 8]);
+        j.act(0, 0, 1, &[1.0; 8]);
         j.end();
         j.archive(1);
         let at = j.len();
@@ -294,7 +306,7 @@ mod tests {
         assert!(j.replayable_from(at));
         // A candidate begun and archived after it: still replayable.
         j.begin(&lanes(2));
-        j.act(0, 1, &[2.0; 8]);
+        j.act(0, 1, 1, &[2.0; 8]);
         j.end();
         j.archive(2);
         assert!(j.replayable_from(at));
@@ -310,6 +322,7 @@ mod tests {
             replayed[2],
             Replay::Act {
                 step: 0,
+                group: 1,
                 sensors: &[2.0; 8]
             }
         );
@@ -318,9 +331,9 @@ mod tests {
     #[test]
     fn past_its_limit_it_says_so_until_cleared() {
         let mut j = Journal::new(100);
-        j.act(0, 1, &[0.0; 8]);
+        j.act(0, 0, 1, &[0.0; 8]);
         assert!(!j.overflowed());
-        j.act(1, 1, &[0.0; 8]);
+        j.act(1, 0, 1, &[0.0; 8]);
         assert!(j.overflowed());
         assert!(j.is_empty());
         j.end();

@@ -31,15 +31,17 @@ mod supervisor;
 pub use options::{find_agent_binary, LogFormat, ProcessOptions, AGENT_BIN_ENV, IPC_DIR_ENV};
 pub use supervisor::Restart;
 
-use super::{replies, Agents};
+use super::{replies, Agents, LaneGroup};
 use domain::RunDomain;
 use exchange::Scope;
 use journal::Journal;
 use peer::{Fault, Peer};
 use services::Link;
+use services::MAX_LANE_GROUPS;
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
+use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::wire::hot::SensorBatch;
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
@@ -90,6 +92,18 @@ struct CandidateBase {
     at: usize,
 }
 
+/// A lane group's sensors sent to every agent and not yet answered by all:
+/// resent to an agent that died meanwhile, journaled once answered.
+#[derive(Debug)]
+struct InFlight {
+    step: u32,
+    group: LaneGroup,
+    /// Every agent's readings, as sent.
+    sensors: Vec<f64>,
+    /// Order of sending (groups are answered and journaled in this order).
+    ordinal: u64,
+}
+
 /// The agents as processes.
 #[derive(Debug)]
 pub struct ProcessAgents {
@@ -107,6 +121,9 @@ pub struct ProcessAgents {
     pending: bool,
     restarts: Vec<Restart>,
     batch: Box<SensorBatch>,
+    in_flight: [Option<InFlight>; MAX_LANE_GROUPS],
+    spare_sensors: [Vec<f64>; MAX_LANE_GROUPS],
+    next_ordinal: u64,
     link: Link,
     domain: RunDomain,
 }
@@ -155,6 +172,9 @@ impl ProcessAgents {
             pending: false,
             restarts: Vec::new(),
             batch: Box::new(SensorBatch::zeroed()),
+            in_flight: Default::default(),
+            spare_sensors: Default::default(),
+            next_ordinal: 0,
             link,
             domain,
         };
@@ -210,6 +230,29 @@ impl ProcessAgents {
         Ok(())
     }
 
+    /// Send a just-restored `agent` the lane groups still in flight, in
+    /// the order they were first sent: with the journal's completed ones
+    /// before them it sees exactly what its predecessor saw.
+    pub(super) fn resend_in_flight(&mut self, agent: usize) -> peer::Exchange<()> {
+        let mut order: Vec<usize> = (0..MAX_LANE_GROUPS)
+            .filter(|&g| self.in_flight[g].is_some())
+            .collect();
+        order.sort_by_key(|&g| self.in_flight[g].as_ref().map(|f| f.ordinal));
+        for g in order {
+            let f = self.in_flight[g].take().expect("filtered");
+            let s = f.group.lanes * SENSORS;
+            let sent = self.send_sensors(
+                agent,
+                f.step,
+                f.group.index,
+                &f.sensors[agent * s..(agent + 1) * s],
+            );
+            self.in_flight[g] = Some(f);
+            sent?;
+        }
+        Ok(())
+    }
+
     fn shutdown(&mut self) {
         for agent in 0..self.peers.len() {
             let alive = self.peers[agent]
@@ -255,27 +298,85 @@ impl Agents for ProcessAgents {
             replies::ack(agent, "begin", r)?;
         }
         self.lanes = lanes.len();
+        self.in_flight = Default::default();
         self.journal.begin(&starts);
         Ok(())
     }
 
-    fn act(&mut self, step: u32, sensors: &[f64], motors: &mut [f64]) -> Result<()> {
+    fn send(&mut self, step: u32, group: LaneGroup, sensors: &[f64]) -> Result<()> {
         let n = self.peers.len();
-        let (s, m) = replies::act_shape(n, self.lanes, sensors, motors)?;
-        let mut unsent: Vec<usize> = (0..n).collect();
-        loop {
-            for agent in unsent.drain(..) {
-                self.send_sensors(agent, step, &sensors[agent * s..(agent + 1) * s])
-                    .map_err(fatal)?;
+        let g = group.index as usize;
+        if g >= MAX_LANE_GROUPS || group.first + group.lanes > self.lanes {
+            return Err(Error::input(format!(
+                "lane group {g} (lanes {}..{}) of a batch of {} lanes; at most {MAX_LANE_GROUPS} groups",
+                group.first,
+                group.first + group.lanes,
+                self.lanes
+            )));
+        }
+        if let Some(sent) = &self.in_flight[g] {
+            return Err(Error::protocol(format!(
+                "lane group {g} sent for step {step} while step {} is still in flight",
+                sent.step
+            )));
+        }
+        let s = group.lanes * SENSORS;
+        if sensors.len() != n * s {
+            return Err(Error::input(format!(
+                "send: {} sensor values for {n} agents × {} lanes",
+                sensors.len(),
+                group.lanes
+            )));
+        }
+        let mut kept = std::mem::take(&mut self.spare_sensors[g]);
+        kept.clear();
+        kept.extend_from_slice(sensors);
+        self.next_ordinal += 1;
+        self.in_flight[g] = Some(InFlight {
+            step,
+            group,
+            sensors: kept,
+            ordinal: self.next_ordinal,
+        });
+        for agent in 0..n {
+            self.send_sensors(
+                agent,
+                step,
+                group.index,
+                &sensors[agent * s..(agent + 1) * s],
+            )
+            .map_err(fatal)?;
+        }
+        Ok(())
+    }
+
+    fn receive(&mut self, step: u32, group: LaneGroup, motors: &mut [f64]) -> Result<()> {
+        let g = group.index as usize;
+        match self.in_flight.get(g).and_then(Option::as_ref) {
+            Some(f) if f.step == step && f.group == group => {}
+            other => {
+                return Err(Error::protocol(format!(
+                    "receive of step {step} lane group {g}, but {} was sent",
+                    other.map_or("nothing".to_string(), |f| format!("step {}", f.step))
+                )))
             }
+        }
+        let m = group.lanes * MOTORS;
+        if motors.len() != self.peers.len() * m {
+            return Err(Error::input(format!(
+                "receive: room for {} motor values, {} agents × {} lanes need {}",
+                motors.len(),
+                self.peers.len(),
+                group.lanes,
+                self.peers.len() * m
+            )));
+        }
+        loop {
             match self.wait(Phase::Busy, Scope::All, |peers| {
-                peers.iter().all(Peer::answered)
+                peers.iter().all(|p| p.hot[g].answered())
             }) {
                 Ok(()) => break,
-                Err(Fault::Died(a)) => {
-                    self.recover(a)?;
-                    unsent.push(a);
-                }
+                Err(Fault::Died(a)) => self.recover(a)?,
                 Err(Fault::Fatal(e)) => return Err(e),
             }
         }
@@ -285,13 +386,17 @@ impl Agents for ProcessAgents {
             .zip(motors.chunks_exact_mut(m.max(1)))
             .enumerate()
         {
-            p.awaiting = None;
-            if let Some(reply) = p.reply.take() {
+            let slot = &mut p.hot[g];
+            slot.seq = None;
+            if let Some(reply) = slot.failure.take() {
                 return Err(replies::agent_failure(agent, "act", reply));
             }
-            out.copy_from_slice(&p.motors[..m]);
+            out.copy_from_slice(&slot.motors[..m]);
         }
-        self.journal.act(step, self.lanes, sensors);
+        let done = self.in_flight[g].take().expect("checked above");
+        self.journal
+            .act(step, group.index, group.lanes, &done.sensors);
+        self.spare_sensors[g] = done.sensors;
         Ok(())
     }
 

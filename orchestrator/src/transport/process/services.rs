@@ -14,11 +14,10 @@ use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::{encode_frame, Envelope};
 use swarm_ppl_shared::{Error, Result};
 
+pub use crate::world::groups::MAX_LANE_GROUPS;
+
 /// The iceoryx2 service flavour: inter-process, single-threaded ports.
 pub type Ipc = ipc::Service;
-
-/// Lane groups a hot-path service is sized for (DESIGN §10: 2 pipelined).
-pub const MAX_LANE_GROUPS: usize = 2;
 
 /// Buffer of a hot-path subscriber: DESIGN §10 "subscriber_max_buffer_size
 /// ≥ groups + 1 on both sides (the default 2 silently overwrote in-flight

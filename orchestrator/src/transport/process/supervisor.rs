@@ -73,10 +73,10 @@ impl ProcessAgents {
         p.parked = false;
         p.wake_now = false;
         p.death = None;
+        p.clear_hot();
         p.awaiting = Some(Awaiting {
             seq: None,
             what: "registration",
-            hot: None,
             deadline: Instant::now() + self.options.start_timeout(),
         });
         Ok(())
@@ -226,12 +226,19 @@ impl ProcessAgents {
                         )));
                     }
                 }
-                Replay::Act { step, sensors } => {
-                    self.send_sensors(agent, step, sensors)?;
+                Replay::Act {
+                    step,
+                    group,
+                    sensors,
+                } => {
+                    let g = group as usize;
+                    self.send_sensors(agent, step, group, sensors)?;
                     self.wait(Phase::Busy, Scope::One(agent), |peers| {
-                        peers[agent].answered()
+                        peers[agent].hot[g].answered()
                     })?;
-                    if let Some(reply) = self.peers[agent].reply.take() {
+                    let slot = &mut self.peers[agent].hot[g];
+                    slot.seq = None;
+                    if let Some(reply) = slot.failure.take() {
                         return Err(Fault::Fatal(replies::agent_failure(
                             agent,
                             "act (replayed)",
@@ -243,6 +250,7 @@ impl ProcessAgents {
             n += 1;
         }
         self.peers[agent].awaiting = None;
+        self.resend_in_flight(agent)?;
         Ok(n)
     }
 
