@@ -1,12 +1,25 @@
 //! Same inputs → same outputs: the single-thread loop, agent threads and
 //! agent processes give bit-identical motors, scores and μ's on a
-//! synthetic lockstep workload with feedback.
+//! synthetic lockstep workload with feedback, and whole PPL runs through
+//! the production step loop write byte-identical calls.csv and
+//! archive.jsonl for every transport and lane-group count, also when an
+//! agent is killed with two lane groups in flight.
 
+use orchestrator::commands::run::expert_for;
+use orchestrator::demonstrator::WorldDemonstrator;
+use orchestrator::results::RunFiles;
 use orchestrator::transport::synthetic::{run_workload, run_workload_in, Trace, Workload};
+use orchestrator::transport::{Agents, LaneGroup};
 use orchestrator::transport::{LocalAgents, ProcessAgents, ThreadAgents};
 use orchestrator::world::World;
+use swarm_ppl_shared::bvr::Mu;
+use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
+use swarm_ppl_shared::ppl::{self, Algorithm, RunSpec};
+use swarm_ppl_shared::scenario::RobotScenario;
 use swarm_ppl_shared::scenario::{parse, TWO_ROBOT_TOML};
+use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::wait::{WaitPolicy, SPIN_THEN_BLOCK_BUDGET};
+use swarm_ppl_shared::ErrorKind;
 use swarm_ppl_tests::{assert_nothing_left, process_options};
 
 const AGENT: &str = env!("CARGO_BIN_EXE_swarm-ppl-test-agent");
@@ -157,4 +170,198 @@ fn agents_parked_mid_episode_are_woken() {
     let got = run_workload(&mut procs, &w, &mut hook).unwrap();
     assert_same(&got, &expected, "parked agents");
     assert!(procs.restarts().is_empty(), "{:?}", procs.restarts());
+}
+
+// ---------------------------------------------------------------------------
+// Whole PPL runs through the production step loop (WorldDemonstrator), for
+// every transport and lane-group count G: byte-identical calls.csv and
+// archive.jsonl.
+
+/// The two-robot scenario, short episodes.
+fn short_two_robot() -> RobotScenario {
+    let text = TWO_ROBOT_TOML.replace("horizon = 2000", "horizon = 150");
+    parse(&text, "two-robot.toml").unwrap()
+}
+
+fn agent_config(s: &RobotScenario) -> AgentConfig {
+    AgentConfig {
+        epsilon: s.learning.epsilon,
+        horizon: s.horizon,
+        knn: s.learning.knn,
+    }
+}
+
+/// Run PPL_BvR for 3 expert calls through `agents` with `groups` lane
+/// groups; calls.csv and archive.jsonl as written, and the agents back.
+fn ppl_files<A: Agents>(s: &RobotScenario, agents: A, groups: usize) -> (Vec<u8>, Vec<u8>, A) {
+    let world = World::new(s, s.lanes).unwrap();
+    let mut demo = WorldDemonstrator::with_groups(world, agents, 8, groups).unwrap();
+    assert_eq!(demo.groups(), groups);
+    let spec = RunSpec {
+        algorithm: Algorithm::PplBvr,
+        params: s.learning,
+        queries: 3,
+        seed: 8,
+        expert: expert_for(s.task),
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let mut files = RunFiles::create(dir.path(), &serde_json::json!({})).unwrap();
+    let mut observer = |r: &ppl::CallRecord, shown: &ppl::Archived| {
+        files
+            .record(r, shown)
+            .map_err(|e| swarm_ppl_shared::Error::new(ErrorKind::Io, format!("{e:#}")))
+    };
+    ppl::run(&mut demo, &spec, &mut observer).unwrap();
+    drop(files);
+    let read = |f: &str| std::fs::read(dir.path().join(f)).unwrap();
+    (read("calls.csv"), read("archive.jsonl"), demo.into_agents())
+}
+
+fn processes(s: &RobotScenario, dir: &std::path::Path) -> ProcessAgents {
+    ProcessAgents::spawn(
+        s.robots,
+        agent_config(s),
+        s.lanes,
+        process_options(AGENT, dir),
+    )
+    .unwrap()
+}
+
+#[test]
+fn every_transport_and_group_count_writes_the_same_files() {
+    let s = short_two_robot();
+    let (calls, archive, _) = ppl_files(&s, LocalAgents::new(s.robots, agent_config(&s)), 1);
+    assert!(calls.split(|&b| b == b'\n').count() > 3, "calls were made");
+    for groups in [1, 2] {
+        let what = |t: &str| format!("{t}, G = {groups}");
+        let (c, a, _) = ppl_files(&s, LocalAgents::new(s.robots, agent_config(&s)), groups);
+        assert!(c == calls && a == archive, "{}", what("local"));
+        let threads = ThreadAgents::new(s.robots, agent_config(&s)).unwrap();
+        let (c, a, _) = ppl_files(&s, threads, groups);
+        assert!(c == calls && a == archive, "{}", what("threads"));
+        let dir = tempfile::tempdir().unwrap();
+        let (c, a, procs) = ppl_files(&s, processes(&s, dir.path()), groups);
+        assert!(c == calls && a == archive, "{}", what("processes"));
+        assert!(procs.restarts().is_empty());
+    }
+}
+
+/// Process agents that SIGKILL one agent just before a given step's
+/// group 1 is sent, i.e. while group 0 of that step is in flight.
+struct KillBefore {
+    inner: ProcessAgents,
+    victim: usize,
+    episode_batches: usize,
+    at: (usize, u32),
+    killed: bool,
+}
+
+impl Agents for KillBefore {
+    fn count(&self) -> usize {
+        self.inner.count()
+    }
+    fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> swarm_ppl_shared::Result<()> {
+        self.episode_batches += 1;
+        self.inner.begin(lanes)
+    }
+    fn send(
+        &mut self,
+        step: u32,
+        group: LaneGroup,
+        sensors: &[f64],
+    ) -> swarm_ppl_shared::Result<()> {
+        let now = (self.episode_batches, step);
+        if !self.killed && now == self.at && group.index == 1 {
+            swarm_ppl_tests::signal(self.inner.pids()[self.victim], libc::SIGKILL);
+            self.killed = true;
+        }
+        self.inner.send(step, group, sensors)
+    }
+    fn receive(
+        &mut self,
+        step: u32,
+        group: LaneGroup,
+        motors: &mut [f64],
+    ) -> swarm_ppl_shared::Result<()> {
+        self.inner.receive(step, group, motors)
+    }
+    fn end(&mut self) -> swarm_ppl_shared::Result<Vec<Vec<AgentScores>>> {
+        self.inner.end()
+    }
+    fn archive(&mut self, id: CandidateId) -> swarm_ppl_shared::Result<Vec<Mu>> {
+        self.inner.archive(id)
+    }
+    fn discard_pending(&mut self) -> swarm_ppl_shared::Result<()> {
+        self.inner.discard_pending()
+    }
+    fn set_weights(&mut self, slices: &[Vec<f64>]) -> swarm_ppl_shared::Result<()> {
+        self.inner.set_weights(slices)
+    }
+    fn checkpoint(&mut self) -> swarm_ppl_shared::Result<()> {
+        self.inner.checkpoint()
+    }
+}
+
+#[test]
+fn a_killed_agent_with_two_lane_groups_changes_nothing() {
+    let s = short_two_robot();
+    let (calls, archive, _) = ppl_files(&s, LocalAgents::new(s.robots, agent_config(&s)), 1);
+    let dir = tempfile::tempdir().unwrap();
+    let agents = KillBefore {
+        inner: processes(&s, dir.path()),
+        victim: 1,
+        episode_batches: 0,
+        // The third episode batch (after two expert calls' worth of
+        // journal), mid-episode.
+        at: (3, 70),
+        killed: false,
+    };
+    let (c, a, agents) = ppl_files(&s, agents, 2);
+    assert!(agents.killed, "the kill happened");
+    assert!(c == calls, "calls.csv differs after the crash");
+    assert!(a == archive, "archive.jsonl differs after the crash");
+    let restarts = agents.inner.restarts();
+    assert_eq!(restarts.len(), 1, "{restarts:?}");
+    assert_eq!(restarts[0].agent, 1);
+}
+
+#[test]
+fn lane_groups_out_of_order_are_clear_errors() {
+    let s = short_two_robot();
+    let theta = vec![0.1; swarm_ppl_shared::policy::THETA_LEN];
+    let lanes: Vec<(CandidateId, &[f64])> = (0..4).map(|i| (i, theta.as_slice())).collect();
+    let g0 = LaneGroup {
+        index: 0,
+        first: 0,
+        lanes: 2,
+    };
+    let g1 = LaneGroup {
+        index: 1,
+        first: 2,
+        lanes: 2,
+    };
+    let sensors = vec![0.5; s.robots * 2 * 8];
+    let mut motors = vec![0.0; s.robots * 2 * 2];
+    let dir = tempfile::tempdir().unwrap();
+    let mut procs = processes(&s, dir.path());
+    // The orchestrator's side: a receive of what was not sent.
+    procs.begin(&lanes).unwrap();
+    procs.send(0, g0, &sensors).unwrap();
+    let e = procs.receive(1, g0, &mut motors).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Protocol, "{e}");
+    assert!(e.message().contains("step 0"), "{e}");
+    let e = procs.send(0, g0, &sensors).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Protocol, "{e}");
+    procs.receive(0, g0, &mut motors).unwrap();
+    // The agents' side: group 1 of step 0 again, then group 0 of step 2.
+    procs.send(0, g1, &sensors).unwrap();
+    procs.receive(0, g1, &mut motors).unwrap();
+    procs.send(0, g1, &sensors).unwrap();
+    let e = procs.receive(0, g1, &mut motors).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Protocol, "{e}");
+    assert!(
+        e.message().contains("group 1") && e.message().contains("expected"),
+        "{e}"
+    );
+    assert!(procs.restarts().is_empty());
 }

@@ -32,10 +32,15 @@ pub struct WorldDemonstrator<A: Agents> {
 
 impl<A: Agents> WorldDemonstrator<A> {
     /// Demonstrate in `world` through `agents`, its lanes in
-    /// [`default_groups`] groups; episode start positions derive from
-    /// `seed` (DESIGN §11: one stream per episode).
+    /// [`default_groups`] groups when the agents compute beside the world
+    /// ([`Agents::overlaps`]), else in one; episode start positions derive
+    /// from `seed` (DESIGN §11: one stream per episode).
     pub fn new(world: World, agents: A, seed: u64) -> Result<Self> {
-        let groups = default_groups(world.lanes());
+        let groups = if agents.overlaps() {
+            default_groups(world.lanes())
+        } else {
+            1
+        };
         Self::with_groups(world, agents, seed, groups)
     }
 

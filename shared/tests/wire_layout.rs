@@ -45,6 +45,7 @@ fn requests() -> Vec<ToAgent> {
                 park_slice: Duration::from_micros(250),
                 spin_before_yield: Duration::from_micros(30),
                 always_notify: true,
+                observe: true,
             },
         },
         ToAgent::Begin {

@@ -1,43 +1,110 @@
-//! Side-by-side throughput of the transports on one workload (DESIGN §10:
-//! "the multi-process/in-process ratio is measured side by side; report the
+//! Side-by-side throughput of the transports (DESIGN §10: "the
+//! multi-process/in-process ratio is measured side by side; report the
 //! single-thread loop as a third column"), for `swarm-ppl bench`.
 //!
-//! Workload: the physics world ([`crate::world::World`]) with the shipped
-//! scenarios — the hard maze for 1 robot, the two-robot task for 2, the
-//! swarm for N — or the synthetic fake world of [`super::synthetic`]; one
-//! episode batch of `lanes` random policies and `steps` steps per
-//! measurement, robot-steps = robots × lanes × steps.
+//! Every column drives the production step loop, [`WorldDemonstrator`], in
+//! the physics world of a shipped scenario — the hard maze for 1 robot, the
+//! two-robot task for 2, the swarm for N — with its horizon set to the
+//! bench's steps. One measurement is one episode batch of `lanes` random
+//! policies (one `demonstrate` call); robot-steps = robots × lanes × steps.
+//! Columns: the single-thread loop (`local`, G = 1), agent threads
+//! (`threads`, default G), agent processes with G = 1 and G = 2
+//! (`processes_g1`, `processes_g2`), and optionally processes under each
+//! wait strategy of docs/TRANSPORT.md.
 
-use super::process::{
-    default_policy, find_agent_binary, online_cores, other_running_tasks, ProcessOptions,
-};
-use super::synthetic::{run_episode, FakeWorld, LockstepWorld, Workload};
-use super::{Agents, LocalAgents, ProcessAgents, ThreadAgents};
+use super::process::{default_policy, find_agent_binary, online_cores, other_running_tasks};
+use super::{Agents, LocalAgents, ProcessAgents, ProcessOptions, ThreadAgents};
+use crate::demonstrator::WorldDemonstrator;
+use crate::world::groups::default_groups;
 use crate::world::World;
 use serde_json::{json, Value};
-use std::time::Instant;
+use std::time::{Duration, Instant};
+use swarm_ppl_shared::demonstrator::Demonstrator;
+use swarm_ppl_shared::policy::random_theta;
+use swarm_ppl_shared::rng::{stream, Role};
 use swarm_ppl_shared::scenario::{parse, RobotScenario, MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};
+use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::wait::{WaitPolicy, SPIN_THEN_BLOCK_BUDGET};
-use swarm_ppl_shared::Result;
+use swarm_ppl_shared::{Error, Result};
 
-/// Timed repetitions per transport; the median is reported.
-const REPETITIONS: usize = 5;
+/// Timed repetitions per column; the median is reported.
+pub const REPETITIONS: usize = 5;
 
 /// Seed of the bench's candidates and start positions.
 const SEED: u64 = 2011;
 
-/// Steps of the untimed warm-up episode.
-const WARM_UP_STEPS: u32 = 200;
+/// The bench checkpoints between batches; this bounds the replay journal
+/// within one.
+const JOURNAL_LIMIT: usize = 256 << 20;
 
-fn column(rates: Result<Vec<f64>>, robot_lanes: usize) -> Value {
-    match rates {
+/// What one `bench` measures.
+#[derive(Debug, Clone)]
+pub struct BenchSpec {
+    /// Lanes (episodes side by side).
+    pub lanes: usize,
+    /// World steps per timed batch.
+    pub steps: u32,
+    /// Also measure processes under each wait strategy (spin, yield,
+    /// spin-then-yield, spin-then-block).
+    pub wait_strategies: bool,
+    /// How the agent processes are started (binary, environment).
+    pub process: ProcessOptions,
+}
+
+/// The scenario of `robots` robots: the maze (1), two-robot (2), swarm (N),
+/// with horizon `steps`.
+pub fn scenario_for(robots: usize, steps: u32) -> Result<RobotScenario> {
+    let mut s = match robots {
+        1 => parse(MAZE_TOML, "maze.toml")?,
+        2 => parse(TWO_ROBOT_TOML, "two-robot.toml")?,
+        n => parse(SWARM_TOML, "swarm.toml")?.with_robots(n, "swarm.toml")?,
+    };
+    s.horizon = steps;
+    Ok(s)
+}
+
+/// Process options for the bench: the `robot-agent` binary if there is
+/// one, else — when this is the `swarm-ppl` executable — itself in agent
+/// mode (the same fallback as `run`).
+pub fn bench_process_options(as_agent_env: &str) -> ProcessOptions {
+    let mut options = ProcessOptions {
+        journal_limit_bytes: Some(JOURNAL_LIMIT),
+        ..ProcessOptions::default()
+    };
+    if find_agent_binary(None).is_err() {
+        let exe = std::env::current_exe().ok();
+        let is_orchestrator = exe
+            .as_ref()
+            .and_then(|e| e.file_stem())
+            .is_some_and(|n| n == "swarm-ppl");
+        if let (Some(exe), true) = (exe, is_orchestrator) {
+            options.agent_bin = Some(exe);
+            options.env.push((as_agent_env.into(), "1".into()));
+        }
+    }
+    options
+}
+
+/// The step loop over any transport.
+type BenchDemo = WorldDemonstrator<Box<dyn Agents>>;
+
+/// One column: its name, G, and its agents (or why they could not start).
+struct Column {
+    name: String,
+    demo: Result<BenchDemo>,
+    rates: Vec<f64>,
+}
+
+fn column_json(c: &Column) -> Value {
+    match &c.demo {
         Err(e) => json!({ "error": e.to_string() }),
-        Ok(mut rates) => {
+        Ok(demo) => {
+            let mut rates = c.rates.clone();
             rates.sort_by(f64::total_cmp);
-            let median = rates[rates.len() / 2];
+            let median = rates.get(rates.len() / 2).copied();
             json!({
                 "robot_steps_per_s": median,
-                "us_per_step": 1e6 * robot_lanes as f64 / median,
+                "groups": demo.groups(),
                 "all_rates": rates,
             })
         }
@@ -48,203 +115,171 @@ fn rate(v: &Value) -> Option<f64> {
     v.get("robot_steps_per_s").and_then(Value::as_f64)
 }
 
-fn ratio(a: &Value, b: &Value) -> Value {
-    match (rate(a), rate(b)) {
+fn ratio(a: Option<f64>, b: Option<f64>) -> Value {
+    match (a, b) {
         (Some(a), Some(b)) if b > 0.0 => json!(a / b),
         _ => Value::Null,
     }
 }
 
-/// A transport under test, its own world, and its measured rates so far.
-struct Column {
-    name: String,
-    agents: Result<Box<dyn Agents>>,
-    world: Box<dyn LockstepWorld>,
-    rates: Vec<f64>,
+/// The wait strategies of docs/TRANSPORT.md's table, as process columns.
+/// `observing` is the default policy of the run (which observes).
+fn strategies(observing: WaitPolicy) -> Vec<(&'static str, WaitPolicy)> {
+    let mut spin = WaitPolicy::adaptive(1, 1);
+    spin.spin_before_yield = Duration::MAX;
+    spin.observe = false;
+    let mut yield_ = WaitPolicy::adaptive(usize::MAX, 1);
+    yield_.observe = false;
+    let mut spin_then_yield = WaitPolicy::adaptive(1, 1);
+    spin_then_yield.observe = false;
+    vec![
+        ("processes_spin", spin),
+        ("processes_yield", yield_),
+        ("processes_spin_then_yield", spin_then_yield),
+        ("processes_observing", observing),
+        (
+            "processes_spin_then_block",
+            WaitPolicy::spin_then_block(SPIN_THEN_BLOCK_BUDGET),
+        ),
+    ]
 }
 
-/// Which world the bench steps.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BenchWorld {
-    /// The physics world with the shipped scenarios.
-    Physics,
-    /// The synthetic fake world (no physics cost).
-    Synthetic,
-}
-
-/// The scenario of `robots` robots: the maze (1), two-robot (2), swarm (N).
-fn scenario_for(robots: usize) -> Result<RobotScenario> {
-    match robots {
-        1 => parse(MAZE_TOML, "maze.toml"),
-        2 => parse(TWO_ROBOT_TOML, "two-robot.toml"),
-        n => parse(SWARM_TOML, "swarm.toml")?.with_robots(n, "swarm.toml"),
+/// Measure `robots` robots: every column, interleaved (after an untimed warm-up
+/// batch, one timed batch of each in turn, [`REPETITIONS`] rounds), so a change of the machine's load
+/// hits all columns alike. `stop()` is asked between batches.
+pub fn bench_robots(spec: &BenchSpec, robots: usize, stop: &dyn Fn() -> bool) -> Value {
+    let scenario = match scenario_for(robots, spec.steps) {
+        Ok(s) => s,
+        Err(e) => return json!({ "robots": robots, "error": e.to_string() }),
+    };
+    let config = AgentConfig {
+        epsilon: scenario.learning.epsilon,
+        horizon: scenario.horizon,
+        knn: scenario.learning.knn,
+    };
+    let lanes = spec.lanes;
+    let others = other_running_tasks();
+    let policy = default_policy(robots + 1);
+    let demo = |agents: Result<Box<dyn Agents>>, groups: usize| {
+        let world = World::new(&scenario, lanes)?;
+        WorldDemonstrator::with_groups(world, agents?, SEED, groups)
+    };
+    let process = |wait: Option<WaitPolicy>| -> Result<Box<dyn Agents>> {
+        let mut options = spec.process.clone();
+        options.wait = wait;
+        Ok(Box::new(ProcessAgents::spawn(
+            robots, config, lanes, options,
+        )?))
+    };
+    let g = default_groups(lanes);
+    let mut named: Vec<(String, Result<BenchDemo>)> = vec![
+        (
+            "local".into(),
+            demo(Ok(Box::new(LocalAgents::new(robots, config))), 1),
+        ),
+        (
+            "threads".into(),
+            demo(
+                ThreadAgents::new(robots, config).map(|a| Box::new(a) as Box<dyn Agents>),
+                g,
+            ),
+        ),
+        ("processes_g1".into(), demo(process(None), 1)),
+    ];
+    if lanes >= 2 {
+        named.push(("processes_g2".into(), demo(process(None), 2)));
     }
-}
-
-fn make_world(
-    kind: BenchWorld,
-    scenario: Option<&RobotScenario>,
-    robots: usize,
-    lanes: usize,
-) -> Result<Box<dyn LockstepWorld>> {
-    match (kind, scenario) {
-        (BenchWorld::Physics, Some(s)) => Ok(Box::new(World::new(s, lanes)?)),
-        _ => Ok(Box::new(FakeWorld::new(robots, lanes))),
+    if spec.wait_strategies {
+        for (name, p) in strategies(policy) {
+            named.push((name.into(), demo(process(Some(p)), g)));
+        }
     }
-}
-
-/// Robot-steps per second of the single-thread loop, agent threads,
-/// agent processes (DESIGN §10 policy) and agent processes with
-/// spin-then-block, for each robot count, with their ratios.
-pub fn bench_transports(robots: &[usize], lanes: usize, steps: u32) -> Value {
-    bench_transports_with(robots, lanes, steps, BenchWorld::Physics, &[])
-}
-
-/// [`bench_transports`] plus agent-process columns of other wait policies.
-///
-/// The transports of one robot count are measured interleaved (one timed
-/// episode of each in turn, 5 rounds, medians reported), so a
-/// change of the machine's load hits all columns alike; idle agents park.
-pub fn bench_transports_with(
-    robots: &[usize],
-    lanes: usize,
-    steps: u32,
-    world: BenchWorld,
-    extra: &[(&str, WaitPolicy)],
-) -> Value {
-    let cores = online_cores();
-    let bin = find_agent_binary(None);
-    let runs: Vec<Value> = robots
-        .iter()
-        .map(|&n| {
-            let scenario = match world {
-                BenchWorld::Physics => match scenario_for(n) {
-                    Ok(s) => Some(s),
-                    Err(e) => return json!({ "robots": n, "error": e.to_string() }),
-                },
-                BenchWorld::Synthetic => None,
-            };
-            let workload = scenario
-                .as_ref()
-                .map_or("synthetic".to_string(), |s| s.name.clone());
-            let config = Workload {
-                robots: n,
-                lanes,
-                steps,
-                batches: 1,
-                seed: SEED,
-            }
-            .agent_config();
-            // Decided once, before anything of this run is busy, and used by
-            // the threads and the process column alike.
-            let policy = default_policy(n + 1);
-            let others = other_running_tasks();
-            let process = |wait: Option<WaitPolicy>| -> Result<Box<dyn Agents>> {
-                let bin = bin.as_ref().map_err(clone_error)?;
-                let options = ProcessOptions {
-                    agent_bin: Some(bin.clone()),
-                    wait,
-                    ..ProcessOptions::default()
-                };
-                Ok(Box::new(ProcessAgents::spawn(n, config, lanes, options)?))
-            };
-            let mut named = vec![
-                (
-                    "local".to_string(),
-                    Ok(Box::new(LocalAgents::new(n, config)) as Box<dyn Agents>),
-                ),
-                (
-                    "threads".to_string(),
-                    ThreadAgents::with_policy(n, config, policy)
-                        .map(|a| Box::new(a) as Box<dyn Agents>),
-                ),
-                ("process".to_string(), process(Some(policy))),
-                (
-                    "process_spin_then_block".to_string(),
-                    process(Some(WaitPolicy::spin_then_block(SPIN_THEN_BLOCK_BUDGET))),
-                ),
-            ];
-            named.extend(
-                extra
-                    .iter()
-                    .map(|(name, p)| (name.to_string(), process(Some(*p)))),
-            );
-            let mut columns: Vec<Column> = Vec::with_capacity(named.len());
-            for (name, agents) in named {
-                match make_world(world, scenario.as_ref(), n, lanes) {
-                    Ok(w) => columns.push(Column {
-                        name,
-                        agents,
-                        world: w,
-                        rates: Vec::new(),
-                    }),
-                    Err(e) => return json!({ "robots": n, "error": e.to_string() }),
-                }
-            }
-            for c in &mut columns {
-                if let Ok(a) = &mut c.agents {
-                    let warm = steps.min(WARM_UP_STEPS);
-                    if let Err(e) = run_episode(a.as_mut(), c.world.as_mut(), lanes, warm, SEED) {
-                        c.agents = Err(e);
-                    }
-                }
-            }
-            for rep in 0..REPETITIONS {
-                for c in &mut columns {
-                    let Ok(a) = &mut c.agents else { continue };
-                    // Untimed: keeps the process transport's replay journal short.
-                    let timed = a.checkpoint().and_then(|()| {
-                        let t = Instant::now();
-                        let seed = SEED + 1 + rep as u64;
-                        let done = run_episode(a.as_mut(), c.world.as_mut(), lanes, steps, seed)?;
-                        Ok(done as f64 / t.elapsed().as_secs_f64())
-                    });
-                    match timed {
-                        Ok(r) => c.rates.push(r),
-                        Err(e) => c.agents = Err(e),
-                    }
-                }
-            }
-            let mut out = serde_json::Map::new();
-            for c in columns {
-                let rates = match c.agents {
-                    Ok(_) => Ok(c.rates),
-                    Err(e) => Err(e),
-                };
-                out.insert(c.name, column(rates, n * lanes));
-            }
-            let mut ratios = serde_json::Map::new();
-            let local = out["local"].clone();
-            for (name, v) in &out {
-                if name != "local" {
-                    ratios.insert(format!("{name}_vs_local"), ratio(v, &local));
-                }
-            }
-            ratios.insert(
-                "process_vs_threads".into(),
-                ratio(&out["process"], &out["threads"]),
-            );
-            out.insert("robots".into(), json!(n));
-            out.insert("workload".into(), json!(workload));
-            out.insert("busy_processes".into(), json!(n + 1));
-            out.insert("other_running_tasks".into(), json!(others));
-            out.insert("poll".into(), json!(format!("{:?}", policy.poll)));
-            out.insert("ratios".into(), Value::Object(ratios));
-            Value::Object(out)
+    let mut columns: Vec<Column> = named
+        .into_iter()
+        .map(|(name, demo)| Column {
+            name,
+            demo,
+            rates: Vec::new(),
         })
         .collect();
-    json!({
-        "world": format!("{world:?}"),
-        "lanes": lanes,
-        "steps": steps,
-        "cores": cores,
-        "repetitions": REPETITIONS,
-        "runs": runs,
-    })
+    let mut rng = stream(SEED, Role::Es, robots as u64);
+    let mut thetas =
+        |n: usize| -> Vec<Vec<f64>> { (0..n).map(|_| random_theta(&mut rng)).collect() };
+    let warm = thetas(lanes);
+    for c in &mut columns {
+        if let Ok(d) = &mut c.demo {
+            if let Err(e) = batch(d, &warm) {
+                c.demo = Err(e);
+            }
+        }
+    }
+    let mut interrupted = false;
+    'rounds: for _ in 0..REPETITIONS {
+        let candidates = thetas(lanes);
+        for c in &mut columns {
+            if stop() {
+                interrupted = true;
+                break 'rounds;
+            }
+            let Ok(d) = &mut c.demo else { continue };
+            match batch(d, &candidates) {
+                Ok(r) => c.rates.push(r),
+                Err(e) => c.demo = Err(e),
+            }
+        }
+    }
+    let mut out = serde_json::Map::new();
+    let mut cols = serde_json::Map::new();
+    for c in &columns {
+        cols.insert(c.name.clone(), column_json(c));
+    }
+    let r = |name: &str| cols.get(name).and_then(rate);
+    let (g1, g2) = (r("processes_g1"), r("processes_g2"));
+    let (best_groups, best) = match (g1, g2) {
+        (Some(a), Some(b)) if b > a => (Some(2), Some(b)),
+        (Some(a), _) => (Some(1), Some(a)),
+        (None, Some(b)) => (Some(2), Some(b)),
+        (None, None) => (None, None),
+    };
+    let mut ratios = serde_json::Map::new();
+    ratios.insert("process_vs_local".into(), ratio(best, r("local")));
+    ratios.insert("process_vs_threads".into(), ratio(best, r("threads")));
+    ratios.insert("threads_vs_local".into(), ratio(r("threads"), r("local")));
+    ratios.insert("g2_vs_g1".into(), ratio(g2, g1));
+    for (name, v) in &cols {
+        if name.starts_with("processes_") {
+            ratios.insert(format!("{name}_vs_local"), ratio(rate(v), r("local")));
+        }
+    }
+    out.insert("robots".into(), json!(robots));
+    out.insert("workload".into(), json!(scenario.name));
+    out.insert("lanes".into(), json!(lanes));
+    out.insert("steps".into(), json!(spec.steps));
+    out.insert("cores".into(), json!(online_cores()));
+    out.insert("other_running_tasks".into(), json!(others));
+    out.insert("poll".into(), json!(format!("{:?}", policy.poll)));
+    out.insert("groups".into(), json!(best_groups));
+    out.insert("columns".into(), Value::Object(cols));
+    out.insert("ratios".into(), Value::Object(ratios));
+    if interrupted {
+        out.insert("interrupted".into(), json!(true));
+    }
+    Value::Object(out)
 }
 
-fn clone_error(e: &swarm_ppl_shared::Error) -> swarm_ppl_shared::Error {
-    swarm_ppl_shared::Error::new(e.kind(), e.message())
+/// One batch of `thetas` through `demo`, then the PPL loop's bookkeeping
+/// (untimed: checkpoint, discard); robot-steps per second of the batch.
+fn batch(demo: &mut WorldDemonstrator<Box<dyn Agents>>, thetas: &[Vec<f64>]) -> Result<f64> {
+    let before = demo.robot_steps();
+    let t = Instant::now();
+    let shown = demo.demonstrate(thetas)?;
+    let elapsed = t.elapsed().as_secs_f64();
+    if shown.len() != thetas.len() {
+        return Err(Error::agent("the bench batch lost candidates"));
+    }
+    demo.checkpoint()?;
+    demo.discard_pending()?;
+    Ok((demo.robot_steps() - before) as f64 / elapsed.max(1e-9))
 }
 
 #[cfg(test)]
@@ -253,82 +288,42 @@ mod tests {
 
     #[test]
     fn reports_every_column_even_without_the_agent_binary() {
-        let v = bench_transports(&[1], 2, 20);
-        let run = &v["runs"][0];
-        assert!(rate(&run["local"]).is_some_and(|r| r > 0.0));
-        assert!(rate(&run["threads"]).is_some_and(|r| r > 0.0));
-        // The unit tests run without robot-agent next to them: the process
-        // columns then carry an error rather than a number.
-        for col in ["process", "process_spin_then_block"] {
-            assert!(
-                rate(&run[col]).is_some() || run[col]["error"].is_string(),
-                "{col}: {}",
-                run[col]
-            );
+        let spec = BenchSpec {
+            lanes: 2,
+            steps: 20,
+            wait_strategies: false,
+            process: ProcessOptions {
+                agent_bin: Some("/nonexistent/robot-agent".into()),
+                ..ProcessOptions::default()
+            },
+        };
+        let run = bench_robots(&spec, 1, &|| false);
+        let cols = &run["columns"];
+        assert!(rate(&cols["local"]).is_some_and(|r| r > 0.0), "{run}");
+        assert!(rate(&cols["threads"]).is_some_and(|r| r > 0.0), "{run}");
+        for col in ["processes_g1", "processes_g2"] {
+            assert!(cols[col]["error"].is_string(), "{col}: {}", cols[col]);
         }
         assert!(run["ratios"]["threads_vs_local"].is_f64());
+        assert!(run["ratios"]["process_vs_local"].is_null());
         assert_eq!(
-            run["local"]["all_rates"].as_array().unwrap().len(),
+            cols["local"]["all_rates"].as_array().unwrap().len(),
             REPETITIONS
         );
     }
 
-    /// `cargo test --release -p orchestrator --lib -- --ignored --nocapture
-    /// print_bench` (after `cargo build --release -p robot-agent`); robot
-    /// counts, lanes and steps from `BENCH_ROBOTS` (e.g. "1,2,8"),
-    /// `BENCH_LANES`, `BENCH_STEPS`; `BENCH_WORLD=synthetic` for the fake
-    /// world; extra process columns: `BENCH_BUDGETS_US` (yield, then park
-    /// after that budget), `BENCH_BLOCK_US` (the same, every message
-    /// notified) and `BENCH_SPIN_US` (spin that long, then yield).
     #[test]
-    #[ignore = "a measurement, not a test"]
-    fn print_bench() {
-        let env = |k: &str, d: &str| std::env::var(k).unwrap_or_else(|_| d.to_string());
-        let robots: Vec<usize> = env("BENCH_ROBOTS", "1,2,8")
-            .split(',')
-            .map(|s| s.trim().parse().expect("BENCH_ROBOTS"))
-            .collect();
-        let lanes = env("BENCH_LANES", "7").parse().expect("BENCH_LANES");
-        let steps = env("BENCH_STEPS", "2000").parse().expect("BENCH_STEPS");
-        let budgets: Vec<u64> = env("BENCH_BUDGETS_US", "")
-            .split(',')
-            .filter(|s| !s.trim().is_empty())
-            .map(|s| s.trim().parse().expect("BENCH_BUDGETS_US"))
-            .collect();
-        let extra: Vec<(String, WaitPolicy)> = budgets
-            .iter()
-            .map(|&us| {
-                let mut p = WaitPolicy::adaptive(usize::MAX, 1);
-                p.busy_budget = std::time::Duration::from_micros(us);
-                (format!("process_yield_{us}us"), p)
-            })
-            .collect();
-        let mut extra = extra;
-        for us in env("BENCH_BLOCK_US", "")
-            .split(',')
-            .filter(|s| !s.trim().is_empty())
-            .map(|s| s.trim().parse::<u64>().expect("BENCH_BLOCK_US"))
-        {
-            let mut p = WaitPolicy::adaptive(usize::MAX, 1);
-            p.busy_budget = std::time::Duration::from_micros(us);
-            p.always_notify = true;
-            extra.push((format!("process_yield_then_block_{us}us"), p));
-        }
-        for us in env("BENCH_SPIN_US", "")
-            .split(',')
-            .filter(|s| !s.trim().is_empty())
-            .map(|s| s.trim().parse::<u64>().expect("BENCH_SPIN_US"))
-        {
-            let mut p = WaitPolicy::adaptive(1, 1);
-            p.spin_before_yield = std::time::Duration::from_micros(us);
-            extra.push((format!("process_spin_{us}us_then_yield"), p));
-        }
-        let extra: Vec<(&str, WaitPolicy)> = extra.iter().map(|(n, p)| (n.as_str(), *p)).collect();
-        let kind = match env("BENCH_WORLD", "physics").as_str() {
-            "synthetic" => BenchWorld::Synthetic,
-            _ => BenchWorld::Physics,
+    fn a_stop_request_ends_the_rounds() {
+        let spec = BenchSpec {
+            lanes: 1,
+            steps: 10,
+            wait_strategies: false,
+            process: ProcessOptions {
+                agent_bin: Some("/nonexistent/robot-agent".into()),
+                ..ProcessOptions::default()
+            },
         };
-        let v = bench_transports_with(&robots, lanes, steps, kind, &extra);
-        println!("{}", serde_json::to_string_pretty(&v).unwrap());
+        let run = bench_robots(&spec, 1, &|| true);
+        assert_eq!(run["interrupted"], json!(true));
     }
 }

@@ -52,6 +52,13 @@ pub trait Agents {
     /// Number of agents (robots per lane).
     fn count(&self) -> usize;
 
+    /// Whether the agents compute while the caller steps the world (then
+    /// lane groups pay: DESIGN §10 pipelining). The single-thread loop does
+    /// not.
+    fn overlaps(&self) -> bool {
+        true
+    }
+
     /// Start an episode batch: lane l runs candidate `lanes[l]` on every agent.
     fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()>;
 
@@ -97,6 +104,40 @@ pub trait Agents {
     }
 }
 
+/// Any boxed transport (the bench picks one per column).
+impl<A: Agents + ?Sized> Agents for Box<A> {
+    fn count(&self) -> usize {
+        (**self).count()
+    }
+    fn overlaps(&self) -> bool {
+        (**self).overlaps()
+    }
+    fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()> {
+        (**self).begin(lanes)
+    }
+    fn send(&mut self, step: u32, group: LaneGroup, sensors: &[f64]) -> Result<()> {
+        (**self).send(step, group, sensors)
+    }
+    fn receive(&mut self, step: u32, group: LaneGroup, motors: &mut [f64]) -> Result<()> {
+        (**self).receive(step, group, motors)
+    }
+    fn end(&mut self) -> Result<Vec<Vec<AgentScores>>> {
+        (**self).end()
+    }
+    fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
+        (**self).archive(id)
+    }
+    fn discard_pending(&mut self) -> Result<()> {
+        (**self).discard_pending()
+    }
+    fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
+        (**self).set_weights(slices)
+    }
+    fn checkpoint(&mut self) -> Result<()> {
+        (**self).checkpoint()
+    }
+}
+
 /// The single-thread loop: agents are plain values called in order.
 #[derive(Debug, Clone)]
 pub struct LocalAgents {
@@ -128,6 +169,10 @@ impl LocalAgents {
 impl Agents for LocalAgents {
     fn count(&self) -> usize {
         self.cores.len()
+    }
+
+    fn overlaps(&self) -> bool {
+        false
     }
 
     fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()> {

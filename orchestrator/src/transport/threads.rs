@@ -21,7 +21,7 @@ use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::ToOrchestrator;
-use swarm_ppl_shared::wire::wait::{Phase, Poller, WaitPolicy};
+use swarm_ppl_shared::wire::wait::{Observed, Phase, WaitPolicy};
 use swarm_ppl_shared::{Error, Result};
 
 /// Polls between two checks that the agent threads are still running.
@@ -124,6 +124,7 @@ pub struct ThreadAgents {
     shared: Arc<Shared>,
     /// Requests posted to every mailbox so far.
     posted: u64,
+    observed: Observed,
     lanes: usize,
     /// Per lane group in flight: its step, the group, and its request's
     /// ordinal.
@@ -161,6 +162,7 @@ impl ThreadAgents {
             handles,
             shared,
             posted: 0,
+            observed: Observed::new(&policy),
             lanes: 0,
             in_flight: Default::default(),
         })
@@ -189,15 +191,17 @@ impl ThreadAgents {
     }
 
     /// Wait until every agent served request `ordinal`.
-    fn await_all(&self, ordinal: u64, phase: Phase) -> Result<()> {
+    fn await_all(&mut self, ordinal: u64, phase: Phase) -> Result<()> {
         let done = |mb: &Arc<Mailbox>| mb.served.load(Ordering::SeqCst) >= ordinal;
-        let mut poller = Poller::new(&self.shared.policy, phase);
+        let policy = self.shared.policy;
+        let mut poller = self.observed.poller(&policy, phase);
         let mut first = 0;
         loop {
             while first < self.mailboxes.len() && done(&self.mailboxes[first]) {
                 first += 1;
             }
             if first == self.mailboxes.len() {
+                self.observed.record(&policy, phase, &poller);
                 return Ok(());
             }
             if poller.polls().is_multiple_of(LIVENESS_EVERY_POLLS) {
@@ -209,7 +213,7 @@ impl ThreadAgents {
                     .orchestrator
                     .park(self.shared.policy.park_slice, || pending.iter().all(done));
                 self.check_alive()?;
-                poller = Poller::new(&self.shared.policy, phase);
+                poller = self.observed.poller(&policy, phase);
             }
         }
     }
@@ -334,7 +338,7 @@ impl Agents for ThreadAgents {
                 self.mailboxes.len() * m
             )));
         }
-        self.await_all(ordinal, Phase::Busy)?;
+        self.await_all(ordinal, Phase::Step)?;
         for (agent, out) in motors.chunks_exact_mut(m.max(1)).enumerate() {
             match self.next_reply(agent)? {
                 Reply::Motors(b) if b.step == step && b.group == group.index => {
@@ -417,8 +421,10 @@ fn serve(agent: usize, config: AgentConfig, mb: &Arc<Mailbox>, shared: &Shared) 
     let mut seen = 0u64;
     let mut phase = Phase::Idle;
     let policy = shared.policy;
+    let mut observed = Observed::new(&policy);
     loop {
-        let mut poller = Poller::new(&policy, phase);
+        let mut poller = observed.poller(&policy, phase);
+        let mut parked = false;
         while mb.posted.load(Ordering::SeqCst) == seen {
             if !poller.pause() {
                 if Arc::strong_count(mb) == 1 {
@@ -427,8 +433,18 @@ fn serve(agent: usize, config: AgentConfig, mb: &Arc<Mailbox>, shared: &Shared) 
                 mb.agent.park(policy.park_slice, || {
                     mb.posted.load(Ordering::SeqCst) != seen
                 });
-                poller = Poller::new(&policy, phase);
+                parked = true;
+                poller = observed.poller(&policy, phase);
             }
+        }
+        if !parked {
+            // Inside an episode the next request is a sensor batch.
+            let waited = if phase == Phase::Busy {
+                Phase::Step
+            } else {
+                phase
+            };
+            observed.record(&policy, waited, &poller);
         }
         seen += 1;
         let Some(request) = lock(&mb.inbox).pop_front() else {

@@ -38,7 +38,11 @@ use serde::{Deserialize, Serialize};
 /// under version 1; `AgentConfig` and the snapshot became wire-owned plain
 /// data (the snapshot: opaque
 /// agent-encoded bytes); the hot batches' type names carry `/v2`.
-pub const PROTOCOL_VERSION: u32 = 2;
+///
+/// 3: `Configure`'s `WaitPolicy` gained `observe` (waiters re-decide spin
+/// or yield during the run); sensor batches of lane groups 1.. are served
+/// (DESIGN §10 pipelining: groups in lane order, steps in order).
+pub const PROTOCOL_VERSION: u32 = 3;
 
 /// Most lanes one hot-path message carries (the payload is fixed-size).
 pub const MAX_LANES: usize = 16;

@@ -49,6 +49,9 @@ pub enum PollMode {
 pub enum Phase {
     /// Inside an episode or awaiting a reply: the peer answers within µs.
     Busy,
+    /// Awaiting a per-step reply (a motor batch): as [`Phase::Busy`], and
+    /// the waits an [`Observed`] learns from.
+    Step,
     /// Between episode batches: the next request may be far away.
     Idle,
 }
@@ -70,6 +73,9 @@ pub struct WaitPolicy {
     /// after a short spin (spin-then-block); otherwise only control
     /// messages and messages to a peer that said it parked are notified.
     pub always_notify: bool,
+    /// Re-decide spin or yield during the run from what the waiter
+    /// observes ([`Observed`]); `poll` is only where it starts.
+    pub observe: bool,
 }
 
 impl WaitPolicy {
@@ -94,6 +100,18 @@ impl WaitPolicy {
             park_slice: DEFAULT_PARK_SLICE,
             spin_before_yield: SPIN_BEFORE_YIELD,
             always_notify: false,
+            observe: false,
+        }
+    }
+
+    /// The default of every run: start as [`WaitPolicy::adaptive`] says
+    /// for `busy_processes` on `cores`, then let each waiter re-decide from
+    /// its own waits ([`Observed`]): load that comes later (or goes) is
+    /// seen in the replies' latency, not in a count taken at spawn.
+    pub fn observing(busy_processes: usize, cores: usize) -> Self {
+        WaitPolicy {
+            observe: true,
+            ..WaitPolicy::adaptive(busy_processes, cores)
         }
     }
 
@@ -107,13 +125,14 @@ impl WaitPolicy {
             park_slice: DEFAULT_PARK_SLICE,
             spin_before_yield: spin,
             always_notify: true,
+            observe: false,
         }
     }
 
     /// The budget of `phase`.
     pub fn budget(&self, phase: Phase) -> Duration {
         match phase {
-            Phase::Busy => self.busy_budget,
+            Phase::Busy | Phase::Step => self.busy_budget,
             Phase::Idle => self.idle_budget,
         }
     }
@@ -131,10 +150,102 @@ pub const SPIN_BEFORE_YIELD: Duration = Duration::from_micros(50);
 /// Polls between two clock reads while yielding (a yield is ≥ 0.3 µs).
 const YIELD_POLLS_PER_CLOCK: u32 = 4;
 
+/// Waits in one observation window.
+const WINDOW_WAITS: u32 = 64;
+
+/// Waits of a window (of [`WINDOW_WAITS`]) that may outlast the spin before
+/// a spinning waiter switches to yielding: replies that keep missing the
+/// spin budget mean the peer is not running on a core of its own.
+const MISSES_TO_YIELD: u32 = 8;
+
+/// Windows a yielding waiter stays so before it tries spinning again (the
+/// load may have gone).
+const YIELD_WINDOWS_BEFORE_PROBE: u32 = 4;
+
+/// What one waiter learned from its recent waits, for a policy with
+/// [`WaitPolicy::observe`]: whether replies arrive within the spin budget.
+/// Spinning waiters whose replies keep missing it switch to `sched_yield()`;
+/// yielding ones try spinning again every few windows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Observed {
+    mode: PollMode,
+    waits: u32,
+    misses: u32,
+    yield_windows: u32,
+    switches: u32,
+}
+
+impl Observed {
+    /// Start where `policy` says.
+    pub fn new(policy: &WaitPolicy) -> Self {
+        Observed {
+            mode: policy.poll,
+            waits: 0,
+            misses: 0,
+            yield_windows: 0,
+            switches: 0,
+        }
+    }
+
+    /// The poll mode the next wait uses.
+    pub fn mode(&self) -> PollMode {
+        self.mode
+    }
+
+    /// Times the mode changed so far.
+    pub fn switches(&self) -> u32 {
+        self.switches
+    }
+
+    /// A wait in `phase` under `policy`, in the observed mode.
+    pub fn poller(&self, policy: &WaitPolicy, phase: Phase) -> Poller {
+        let mut p = Poller::new(policy, phase);
+        if policy.observe {
+            p.set_mode(self.mode);
+        }
+        p
+    }
+
+    /// Learn from a finished wait of [`Phase::Step`] (others are ignored:
+    /// a control reply may take long for reasons of its own).
+    pub fn record(&mut self, policy: &WaitPolicy, phase: Phase, wait: &Poller) {
+        if !policy.observe || phase != Phase::Step {
+            return;
+        }
+        self.waits += 1;
+        if self.mode == PollMode::Spin && wait.outlasted_spin() {
+            self.misses += 1;
+        }
+        if self.waits < WINDOW_WAITS {
+            return;
+        }
+        let next = match self.mode {
+            PollMode::Spin if self.misses >= MISSES_TO_YIELD => PollMode::Yield,
+            PollMode::Yield => {
+                self.yield_windows += 1;
+                if self.yield_windows >= YIELD_WINDOWS_BEFORE_PROBE {
+                    PollMode::Spin
+                } else {
+                    PollMode::Yield
+                }
+            }
+            m => m,
+        };
+        if next != self.mode {
+            self.mode = next;
+            self.switches += 1;
+            self.yield_windows = 0;
+        }
+        self.waits = 0;
+        self.misses = 0;
+    }
+}
+
 /// One wait: pause between polls until the budget is spent.
 #[derive(Debug, Clone)]
 pub struct Poller {
     spinning: bool,
+    started_spinning: bool,
     spin_for: Duration,
     budget: Duration,
     start: Option<Instant>,
@@ -151,6 +262,7 @@ impl Poller {
         };
         Poller {
             spinning: policy.poll == PollMode::Spin,
+            started_spinning: policy.poll == PollMode::Spin,
             spin_for: policy.spin_before_yield,
             budget: policy.budget(phase),
             start: None,
@@ -182,6 +294,21 @@ impl Poller {
         elapsed < self.budget
     }
 
+    fn set_mode(&mut self, mode: PollMode) {
+        self.spinning = mode == PollMode::Spin;
+        self.started_spinning = self.spinning;
+        self.per_clock = match mode {
+            PollMode::Spin => SPIN_POLLS_PER_CLOCK,
+            PollMode::Yield => YIELD_POLLS_PER_CLOCK,
+        };
+    }
+
+    /// True if this wait spun its whole spin budget and had to go on
+    /// (the reply did not come while the waiter spun).
+    pub fn outlasted_spin(&self) -> bool {
+        self.started_spinning && !self.spinning
+    }
+
     /// Polls so far (for callers that check something every n polls).
     pub fn polls(&self) -> u32 {
         self.polls
@@ -204,6 +331,44 @@ mod tests {
         assert!(p.idle_budget >= MIN_PARK_BUDGET);
         assert!(!p.always_notify);
         assert!(WaitPolicy::spin_then_block(SPIN_THEN_BLOCK_BUDGET).always_notify);
+    }
+
+    #[test]
+    fn observed_waits_move_between_spin_and_yield() {
+        let policy = WaitPolicy::observing(1, 2);
+        let mut o = Observed::new(&policy);
+        assert_eq!(o.mode(), PollMode::Spin);
+        // Replies within the spin budget: stays spinning.
+        let quick = o.poller(&policy, Phase::Busy);
+        for _ in 0..WINDOW_WAITS * 3 {
+            o.record(&policy, Phase::Step, &quick);
+        }
+        assert_eq!(o.mode(), PollMode::Spin);
+        // Replies that keep outlasting the spin: yield.
+        let mut slow = o.poller(&policy, Phase::Busy);
+        slow.spinning = false;
+        for _ in 0..WINDOW_WAITS {
+            o.record(&policy, Phase::Step, &slow);
+        }
+        assert_eq!(o.mode(), PollMode::Yield);
+        assert!(!o.poller(&policy, Phase::Busy).outlasted_spin());
+        // After a few windows it tries spinning again.
+        for _ in 0..WINDOW_WAITS * YIELD_WINDOWS_BEFORE_PROBE {
+            o.record(&policy, Phase::Step, &quick);
+        }
+        assert_eq!(o.mode(), PollMode::Spin);
+        assert_eq!(o.switches(), 2);
+        // A policy that does not observe never switches.
+        let fixed = WaitPolicy::adaptive(1, 2);
+        let mut f = Observed::new(&fixed);
+        for _ in 0..WINDOW_WAITS * 4 {
+            f.record(&fixed, Phase::Step, &slow);
+        }
+        assert_eq!(f.mode(), PollMode::Spin);
+        // Control waits teach nothing.
+        let before = o;
+        o.record(&policy, Phase::Busy, &slow);
+        assert_eq!(o, before);
     }
 
     #[test]

@@ -9,7 +9,7 @@ use swarm_ppl_shared::codec;
 use swarm_ppl_shared::wire::hot::MotorBatch;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::ToOrchestrator;
-use swarm_ppl_shared::wire::wait::{Phase, Poller};
+use swarm_ppl_shared::wire::wait::Phase;
 use swarm_ppl_shared::wire::{
     decode_frame, frame_version, Envelope, FRAME_HEADER_LEN, PROTOCOL_VERSION,
 };
@@ -147,13 +147,16 @@ impl ProcessAgents {
         scope: Scope,
         done: impl Fn(&[Peer]) -> bool,
     ) -> Exchange<()> {
-        let mut poller = Poller::new(&self.policy, phase);
+        let mut poller = self.observed.poller(&self.policy, phase);
         let mut checked = Instant::now();
         let mut parking = false;
         loop {
             let replies = parking || poller.polls().is_multiple_of(REPLIES_EVERY_POLLS);
             self.pump(replies)?;
             if done(&self.peers) {
+                if !parking {
+                    self.observed.record(&self.policy, phase, &poller);
+                }
                 return Ok(());
             }
             if parking {

@@ -46,7 +46,7 @@ use swarm_ppl_shared::wire::hot::SensorBatch;
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::AgentSnapshot;
-use swarm_ppl_shared::wire::wait::{Phase, WaitPolicy};
+use swarm_ppl_shared::wire::wait::{Observed, Phase, WaitPolicy};
 use swarm_ppl_shared::wire::MAX_LANES;
 use swarm_ppl_shared::{Error, Result};
 
@@ -79,8 +79,12 @@ pub fn other_running_tasks() -> usize {
 /// orchestrator), counting as busy also whatever else runs on the machine
 /// now: on a shared machine, spinning on a core another process needs is
 /// what "collapses" (measured in docs/TRANSPORT.md).
+///
+/// That count only decides where each waiter starts: the policy observes
+/// ([`WaitPolicy::observing`]), so load that comes or goes during the run
+/// moves a waiter between spinning and yielding.
 pub fn default_policy(ours: usize) -> WaitPolicy {
-    WaitPolicy::adaptive(ours + other_running_tasks(), online_cores())
+    WaitPolicy::observing(ours + other_running_tasks(), online_cores())
 }
 
 /// Snapshots taken while candidates were pending: they become the base
@@ -112,6 +116,7 @@ pub struct ProcessAgents {
     max_lanes: usize,
     config: AgentConfig,
     policy: WaitPolicy,
+    observed: Observed,
     options: ProcessOptions,
     bin: PathBuf,
     journal: Journal,
@@ -163,6 +168,7 @@ impl ProcessAgents {
             max_lanes: lanes,
             config: agent_config,
             policy,
+            observed: Observed::new(&policy),
             journal: Journal::new(options.journal_limit()),
             options,
             bin,
@@ -195,6 +201,11 @@ impl ProcessAgents {
     /// The wait policy of the run.
     pub fn policy(&self) -> &WaitPolicy {
         &self.policy
+    }
+
+    /// What the orchestrator's waits observed (the poll mode it is in now).
+    pub fn observed(&self) -> &Observed {
+        &self.observed
     }
 
     /// The run's iceoryx2 prefix (its shared-memory segments start so).
@@ -372,7 +383,7 @@ impl Agents for ProcessAgents {
             )));
         }
         loop {
-            match self.wait(Phase::Busy, Scope::All, |peers| {
+            match self.wait(Phase::Step, Scope::All, |peers| {
                 peers.iter().all(|p| p.hot[g].answered())
             }) {
                 Ok(()) => break,
