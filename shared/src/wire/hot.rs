@@ -17,7 +17,7 @@ pub const MOTORS: usize = 2;
 /// Sensors of every lane of one agent for one step (orchestrator → agent).
 #[derive(Debug, Clone, Copy, ZeroCopySend)]
 #[repr(C)]
-#[type_name("swarm_ppl::wire::SensorBatch/v2")]
+#[type_name("swarm_ppl::wire::SensorBatch/v3")]
 pub struct SensorBatch {
     /// Request sequence number (shared with control requests).
     pub seq: u64,
@@ -40,7 +40,7 @@ pub struct SensorBatch {
 /// Motors of every lane of one agent for one step (agent → orchestrator).
 #[derive(Debug, Clone, Copy, ZeroCopySend)]
 #[repr(C)]
-#[type_name("swarm_ppl::wire::MotorBatch/v2")]
+#[type_name("swarm_ppl::wire::MotorBatch/v3")]
 pub struct MotorBatch {
     /// Sequence number of the sensor batch answered.
     pub seq: u64,
