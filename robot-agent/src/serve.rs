@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use swarm_ppl_shared::wire::hot::SensorBatch;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::{FailureKind, ToOrchestrator};
-use swarm_ppl_shared::wire::wait::{Phase, Poller, WaitPolicy};
+use swarm_ppl_shared::wire::wait::{Observed, Phase, WaitPolicy};
 use swarm_ppl_shared::wire::{decode_frame, encode_frame, Envelope, PROTOCOL_VERSION};
 
 /// Polls between two checks of the parent and of the shutdown flag.
@@ -39,6 +39,9 @@ struct Agent<'a> {
     hot: Option<HotPorts>,
     server: Option<AgentServer>,
     policy: WaitPolicy,
+    /// What this agent's waits for sensor batches observed (DESIGN §10
+    /// wait policy, re-decided during the run).
+    observed: Observed,
     expected: u64,
     phase: Phase,
     scratch: Vec<u8>,
@@ -68,6 +71,7 @@ pub fn run(config: &RunConfig, shutdown: &AtomicBool) -> Result<()> {
         hot: None,
         server: None,
         policy: startup_policy(),
+        observed: Observed::new(&startup_policy()),
         expected: 0,
         phase: Phase::Idle,
         scratch: Vec::new(),
@@ -138,7 +142,9 @@ impl Agent<'_> {
 
     fn serve(&mut self) -> Result<()> {
         loop {
-            let mut poller = Poller::new(&self.policy, self.phase);
+            let waiting_in = self.phase;
+            let mut poller = self.observed.poller(&self.policy, waiting_in);
+            let mut parked = false;
             let flow = loop {
                 if let Some(flow) = self.poll_once()? {
                     break flow;
@@ -152,9 +158,14 @@ impl Agent<'_> {
                         tracing::warn!("the orchestrator is gone: leaving");
                         return Ok(());
                     }
-                    poller = Poller::new(&self.policy, self.phase);
+                    parked = true;
+                    poller = self.observed.poller(&self.policy, self.phase);
                 }
             };
+            if !parked && waiting_in == Phase::Busy {
+                // Inside an episode the next message is a sensor batch.
+                self.observed.record(&self.policy, Phase::Step, &poller);
+            }
             if let Flow::Stop = flow {
                 return Ok(());
             }
@@ -267,6 +278,7 @@ impl Agent<'_> {
                 self.hot = Some(HotPorts::open(&self.node, self.config.agent as usize)?);
                 self.server = Some(AgentServer::new(config));
                 self.policy = wait;
+                self.observed = Observed::new(&wait);
                 tracing::debug!(poll = ?wait.poll, "configured");
                 ToOrchestrator::Ready
             }
