@@ -183,3 +183,62 @@ impl<A: Agents> Demonstrator for WorldDemonstrator<A> {
         self.robot_steps
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::transport::LocalAgents;
+    use swarm_ppl_shared::policy::random_theta;
+    use swarm_ppl_shared::rng::stream;
+    use swarm_ppl_shared::scenario::{parse, TWO_ROBOT_TOML};
+    use swarm_ppl_shared::wire::to_agent::AgentConfig;
+
+    /// The same candidates in 1 and in 2 lane groups, also in batches that
+    /// leave group 1 empty or short: the same scores and outcomes.
+    #[test]
+    fn lane_groups_change_no_number() {
+        let text = TWO_ROBOT_TOML.replace("horizon = 2000", "horizon = 60");
+        let s = parse(&text, "two-robot.toml").unwrap();
+        let config = AgentConfig {
+            epsilon: s.learning.epsilon,
+            horizon: s.horizon,
+            knn: s.learning.knn,
+        };
+        let mut rng = stream(3, Role::Es, 0);
+        let thetas: Vec<Vec<f64>> = (0..s.lanes + 2).map(|_| random_theta(&mut rng)).collect();
+        let run = |groups: usize| {
+            let world = World::new(&s, s.lanes).unwrap();
+            let agents = LocalAgents::new(s.robots, config);
+            let mut demo = WorldDemonstrator::with_groups(world, agents, 9, groups).unwrap();
+            let mut out = Vec::new();
+            for n in [1, 3, thetas.len()] {
+                out.extend(demo.demonstrate(&thetas[..n]).unwrap());
+            }
+            (out, demo.robot_steps())
+        };
+        let (one, steps) = run(1);
+        assert_eq!(one.len(), 1 + 3 + s.lanes + 2);
+        assert_eq!(run(2), (one, steps));
+    }
+
+    #[test]
+    fn bad_group_counts_and_agent_counts_are_refused() {
+        let s = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();
+        let config = AgentConfig {
+            epsilon: s.learning.epsilon,
+            horizon: s.horizon,
+            knn: s.learning.knn,
+        };
+        let demo = |groups: usize, agents: usize| {
+            let world = World::new(&s, 3).unwrap();
+            WorldDemonstrator::with_groups(world, LocalAgents::new(agents, config), 1, groups)
+                .map(|_| ())
+        };
+        assert!(demo(1, s.robots).is_ok());
+        assert!(demo(2, s.robots).is_ok());
+        for (groups, agents) in [(0, s.robots), (3, s.robots), (1, s.robots + 1)] {
+            let e = demo(groups, agents).unwrap_err();
+            assert_eq!(e.kind(), swarm_ppl_shared::ErrorKind::Input, "{e}");
+        }
+    }
+}
