@@ -8,7 +8,7 @@
 use orchestrator::commands::run::expert_for;
 use orchestrator::demonstrator::WorldDemonstrator;
 use orchestrator::results::RunFiles;
-use orchestrator::transport::synthetic::{run_workload, run_workload_in, Trace, Workload};
+use orchestrator::test_support::synthetic::{run_workload, run_workload_in, Trace, Workload};
 use orchestrator::transport::{Agents, LaneGroup};
 use orchestrator::transport::{LocalAgents, ProcessAgents, ThreadAgents};
 use orchestrator::world::World;

@@ -3,7 +3,7 @@
 //! undisturbed run; an agent that cannot come back, speaks another version,
 //! sends garbage or hangs is an error naming it — never a panic or a hang.
 
-use orchestrator::transport::synthetic::{run_episode, run_workload, FakeWorld, Workload};
+use orchestrator::test_support::synthetic::{run_episode, run_workload, FakeWorld, Workload};
 use orchestrator::transport::{Agents, LocalAgents, ProcessAgents};
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::ErrorKind;

@@ -1,8 +1,8 @@
 //! Agents log through tracing with their id in every line, to the file and
 //! in the format the orchestrator asks for, filtered by `RUST_LOG`.
 
+use orchestrator::test_support::synthetic::{run_episode, FakeWorld, Workload};
 use orchestrator::transport::process::LogFormat;
-use orchestrator::transport::synthetic::{run_episode, FakeWorld, Workload};
 use orchestrator::transport::ProcessAgents;
 use swarm_ppl_tests::process_options;
 

@@ -9,8 +9,8 @@
 //! `cargo bench -p orchestrator --bench transport`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use orchestrator::test_support::synthetic::LockstepWorld;
 use orchestrator::transport::process::{default_policy, find_agent_binary, ProcessOptions};
-use orchestrator::transport::synthetic::LockstepWorld;
 use orchestrator::transport::{Agents, LocalAgents, ProcessAgents, ThreadAgents};
 use orchestrator::world::World;
 use std::time::Duration;

@@ -12,6 +12,7 @@ pub mod logging;
 pub mod plotting;
 pub mod results;
 pub mod shutdown;
+pub mod test_support;
 pub mod transport;
 pub mod world;
 

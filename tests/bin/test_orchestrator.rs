@@ -5,8 +5,9 @@
 //! iceoryx2 domain behind, as a crashed run would) or waits for SIGINT /
 //! SIGTERM and tears everything down.
 
-use orchestrator::transport::process::{signals, ProcessOptions};
-use orchestrator::transport::synthetic::{run_episode, FakeWorld};
+use orchestrator::test_support::signals;
+use orchestrator::test_support::synthetic::{run_episode, FakeWorld};
+use orchestrator::transport::process::ProcessOptions;
 use orchestrator::transport::ProcessAgents;
 use std::io::Write;
 use std::path::PathBuf;

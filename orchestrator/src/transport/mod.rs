@@ -9,7 +9,6 @@
 pub mod bench;
 pub mod process;
 mod replies;
-pub mod synthetic;
 pub mod threads;
 
 pub use process::{ProcessAgents, ProcessOptions};

@@ -11,7 +11,7 @@
 //!   checkpoint and replayed ([`journal`]), so a run with a crash gives the
 //!   numbers of a run without.
 //! - **Teardown**: on drop (also after an error or a Ctrl-C routed through
-//!   [`signals`]) agents are stopped, then killed, and the domain's files
+//!   `crate::test_support::signals`) agents are stopped, then killed, and the domain's files
 //!   and shared memory removed.
 //!
 //! `ProcessAgents` holds single-threaded iceoryx2 ports, so it stays on the
@@ -24,7 +24,6 @@ pub mod journal;
 pub mod options;
 mod peer;
 mod services;
-pub mod signals;
 mod spawn;
 mod supervisor;
 

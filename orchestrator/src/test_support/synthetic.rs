@@ -4,7 +4,7 @@
 //! outputs feed back into their inputs, as in the real world, and any
 //! divergence between transports shows up at once.
 
-use super::Agents;
+use crate::transport::Agents;
 use swarm_ppl_shared::bvr::{Mu, DEFAULT_EPSILON};
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
 use swarm_ppl_shared::policy::{random_theta, MOTORS, SENSORS};

@@ -4,7 +4,8 @@
 //! their own, so a terminal's Ctrl-C reaches only the orchestrator.)
 //!
 //! ```no_run
-//! use orchestrator::transport::process::{signals, ProcessOptions};
+//! use orchestrator::test_support::signals;
+//! use orchestrator::transport::ProcessOptions;
 //! let options = ProcessOptions {
 //!     shutdown: Some(signals::install_shutdown_flag()),
 //!     ..ProcessOptions::default()
