@@ -1,7 +1,15 @@
 //! [`WorldDemonstrator`]: runs candidates in the physics world, lanes in
-//! parallel, with the robots' agents behind any [`Agents`] transport.
+//! parallel, with the robots' agents behind any [`Agents`] transport — the
+//! one step loop of the project (runs, sweeps, the bench and the transport
+//! tests all drive it).
+//!
+//! With G lane groups (DESIGN §10) the loop is pipelined: once the agents
+//! answered group g of step t, the world steps and senses group g and sends
+//! it for step t + 1, while the agents compute group g + 1 of step t. G = 1
+//! is the plain lockstep loop (sense, act, step).
 
-use crate::transport::Agents;
+use crate::transport::{Agents, LaneGroup};
+use crate::world::groups::{default_groups, LaneGroups};
 use crate::world::World;
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{CandidateId, Demonstration, Demonstrator};
@@ -11,36 +19,61 @@ use swarm_ppl_shared::Result;
 
 /// The world plus the agents: one [`Demonstrator`] for every transport.
 pub struct WorldDemonstrator<A: Agents> {
-    world: World,
+    world: LaneGroups,
     agents: A,
     seed: u64,
     next_episode: u64,
     next_id: CandidateId,
     robot_steps: u64,
-    sensors: Vec<f64>,
-    motors: Vec<f64>,
+    /// Per group: its sensors and motors, robot-major over its lanes.
+    sensors: Vec<Vec<f64>>,
+    motors: Vec<Vec<f64>>,
 }
 
 impl<A: Agents> WorldDemonstrator<A> {
-    /// Demonstrate in `world` through `agents`; episode start positions
-    /// derive from `seed` (DESIGN §11: one stream per episode).
-    pub fn new(world: World, agents: A, seed: u64) -> Self {
-        assert_eq!(world.robots(), agents.count(), "one agent per robot");
-        WorldDemonstrator {
-            world,
+    /// Demonstrate in `world` through `agents`, its lanes in
+    /// [`default_groups`] groups when the agents compute beside the world
+    /// ([`Agents::overlaps`]), else in one; episode start positions derive
+    /// from `seed` (DESIGN §11: one stream per episode).
+    pub fn new(world: World, agents: A, seed: u64) -> Result<Self> {
+        let groups = if agents.overlaps() {
+            default_groups(world.lanes())
+        } else {
+            1
+        };
+        Self::with_groups(world, agents, seed, groups)
+    }
+
+    /// [`WorldDemonstrator::new`] with `groups` lane groups (1: no
+    /// pipelining). The numbers are the same for every G.
+    pub fn with_groups(world: World, agents: A, seed: u64, groups: usize) -> Result<Self> {
+        if world.robots() != agents.count() {
+            return Err(swarm_ppl_shared::Error::input(format!(
+                "{} agents for {} robots per lane: one agent per robot",
+                agents.count(),
+                world.robots()
+            )));
+        }
+        Ok(WorldDemonstrator {
+            world: LaneGroups::from_world(world, groups)?,
             agents,
             seed,
             next_episode: 0,
             next_id: 0,
             robot_steps: 0,
-            sensors: Vec::new(),
-            motors: Vec::new(),
-        }
+            sensors: vec![Vec::new(); groups],
+            motors: vec![Vec::new(); groups],
+        })
     }
 
-    /// The world.
-    pub fn world(&self) -> &World {
+    /// The world's lanes, in their groups.
+    pub fn world(&self) -> &LaneGroups {
         &self.world
+    }
+
+    /// Lane groups G.
+    pub fn groups(&self) -> usize {
+        self.world.count()
     }
 
     /// The agents.
@@ -64,20 +97,44 @@ impl<A: Agents> WorldDemonstrator<A> {
         let ids: Vec<CandidateId> = (0..active as u64).map(|l| self.next_id + l).collect();
         self.next_episode += active as u64;
         self.next_id += active as u64;
-        self.world.reset(&seeds);
+        self.world.reset(&seeds)?;
         let lanes: Vec<(CandidateId, &[f64])> = ids
             .iter()
             .copied()
             .zip(thetas.iter().map(Vec::as_slice))
             .collect();
         self.agents.begin(&lanes)?;
-        self.sensors.resize(robots * active * SENSORS, 0.0);
-        self.motors.resize(robots * active * MOTORS, 0.0);
+        // A short batch may leave a group empty: it takes no part.
+        let groups: Vec<LaneGroup> = (0..self.world.count())
+            .map(|g| {
+                let (first, lanes) = self.world.range(g);
+                LaneGroup {
+                    index: g as u32,
+                    first,
+                    lanes,
+                }
+            })
+            .filter(|g| g.lanes > 0)
+            .collect();
         let horizon = self.world.horizon();
+        for g in groups.iter().filter(|_| horizon > 0) {
+            let i = g.index as usize;
+            self.sensors[i].resize(robots * g.lanes * SENSORS, 0.0);
+            self.motors[i].resize(robots * g.lanes * MOTORS, 0.0);
+            self.world.world_mut(i).sense(&mut self.sensors[i]);
+            self.agents.send(0, *g, &self.sensors[i])?;
+        }
         for step in 0..horizon {
-            self.world.sense(&mut self.sensors);
-            self.agents.act(step, &self.sensors, &mut self.motors)?;
-            self.world.step(&self.motors);
+            for g in &groups {
+                let i = g.index as usize;
+                self.agents.receive(step, *g, &mut self.motors[i])?;
+                let world = self.world.world_mut(i);
+                world.step(&self.motors[i]);
+                if step + 1 < horizon {
+                    world.sense(&mut self.sensors[i]);
+                    self.agents.send(step + 1, *g, &self.sensors[i])?;
+                }
+            }
         }
         self.robot_steps += u64::from(horizon) * (robots * active) as u64;
         let scores = self.agents.end()?;
@@ -124,5 +181,64 @@ impl<A: Agents> Demonstrator for WorldDemonstrator<A> {
 
     fn robot_steps(&self) -> u64 {
         self.robot_steps
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::transport::LocalAgents;
+    use swarm_ppl_shared::policy::random_theta;
+    use swarm_ppl_shared::rng::stream;
+    use swarm_ppl_shared::scenario::{parse, TWO_ROBOT_TOML};
+    use swarm_ppl_shared::wire::to_agent::AgentConfig;
+
+    /// The same candidates in 1 and in 2 lane groups, also in batches that
+    /// leave group 1 empty or short: the same scores and outcomes.
+    #[test]
+    fn lane_groups_change_no_number() {
+        let text = TWO_ROBOT_TOML.replace("horizon = 2000", "horizon = 60");
+        let s = parse(&text, "two-robot.toml").unwrap();
+        let config = AgentConfig {
+            epsilon: s.learning.epsilon,
+            horizon: s.horizon,
+            knn: s.learning.knn,
+        };
+        let mut rng = stream(3, Role::Es, 0);
+        let thetas: Vec<Vec<f64>> = (0..s.lanes + 2).map(|_| random_theta(&mut rng)).collect();
+        let run = |groups: usize| {
+            let world = World::new(&s, s.lanes).unwrap();
+            let agents = LocalAgents::new(s.robots, config);
+            let mut demo = WorldDemonstrator::with_groups(world, agents, 9, groups).unwrap();
+            let mut out = Vec::new();
+            for n in [1, 3, thetas.len()] {
+                out.extend(demo.demonstrate(&thetas[..n]).unwrap());
+            }
+            (out, demo.robot_steps())
+        };
+        let (one, steps) = run(1);
+        assert_eq!(one.len(), 1 + 3 + s.lanes + 2);
+        assert_eq!(run(2), (one, steps));
+    }
+
+    #[test]
+    fn bad_group_counts_and_agent_counts_are_refused() {
+        let s = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();
+        let config = AgentConfig {
+            epsilon: s.learning.epsilon,
+            horizon: s.horizon,
+            knn: s.learning.knn,
+        };
+        let demo = |groups: usize, agents: usize| {
+            let world = World::new(&s, 3).unwrap();
+            WorldDemonstrator::with_groups(world, LocalAgents::new(agents, config), 1, groups)
+                .map(|_| ())
+        };
+        assert!(demo(1, s.robots).is_ok());
+        assert!(demo(2, s.robots).is_ok());
+        for (groups, agents) in [(0, s.robots), (3, s.robots), (1, s.robots + 1)] {
+            let e = demo(groups, agents).unwrap_err();
+            assert_eq!(e.kind(), swarm_ppl_shared::ErrorKind::Input, "{e}");
+        }
     }
 }

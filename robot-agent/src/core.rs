@@ -64,8 +64,10 @@ pub struct AgentCore {
     /// The last step's (sensor, motor) pair per lane, lane-major, until
     /// [`AgentCore::settle`] clusters it.
     unsettled: Vec<f64>,
-    /// Whether `unsettled` holds a step not yet clustered.
-    has_unsettled: bool,
+    /// The lanes `first..end` of `unsettled` waiting for
+    /// [`AgentCore::settle`] (one lane group's step, or all lanes'); empty
+    /// when none waits.
+    unsettled_lanes: std::ops::Range<usize>,
 }
 
 /// Values of one lane's (sensor, motor) pair.
@@ -83,7 +85,7 @@ impl AgentCore {
             active: 0,
             pending: Vec::new(),
             unsettled: Vec::new(),
-            has_unsettled: false,
+            unsettled_lanes: 0..0,
         }
     }
 
@@ -129,45 +131,63 @@ impl AgentCore {
     /// the table grows in that order, so every transport must keep it.
     /// The same as [`AgentCore::respond`] then [`AgentCore::settle`].
     pub fn act(&mut self, sensors: &[f64], motors: &mut [f64]) {
-        self.respond(sensors, motors);
+        debug_assert_eq!(sensors.len(), self.active * SENSORS);
+        self.act_lanes(0, sensors, motors);
+    }
+
+    /// One step of the active lanes `first..first + n` (one lane group,
+    /// DESIGN §10): `sensors` holds n × 8 readings, `motors` receives n × 2
+    /// outputs. Callers keep lane order within a step (group after group).
+    /// The same as [`AgentCore::respond_lanes`] then [`AgentCore::settle`].
+    pub fn act_lanes(&mut self, first: usize, sensors: &[f64], motors: &mut [f64]) {
+        self.respond_lanes(first, sensors, motors);
         self.settle();
     }
 
-    /// The reply half of a step (issue 9, "reply first"): run the net of
-    /// every active lane and keep the (sensor, motor) pairs for
-    /// [`AgentCore::settle`], so the caller can send the motors before the
-    /// clustering. A step still unsettled is settled first, and every
-    /// method that reads the table or the counts settles too, so the table
-    /// grows in the same order (lanes in order, steps in order) whenever
-    /// the caller settles.
+    /// The reply half of a step of every active lane; see
+    /// [`AgentCore::respond_lanes`].
     pub fn respond(&mut self, sensors: &[f64], motors: &mut [f64]) {
         debug_assert_eq!(sensors.len(), self.active * SENSORS);
-        debug_assert_eq!(motors.len(), self.active * MOTORS);
+        self.respond_lanes(0, sensors, motors);
+    }
+
+    /// The reply half of one step of the active lanes `first..first + n`
+    /// (issue 9, "reply first"): run their nets and keep the (sensor,
+    /// motor) pairs for [`AgentCore::settle`], so the caller can send the
+    /// motors before the clustering. A step still unsettled (an earlier
+    /// group, or the previous step) is settled first, and every method that
+    /// reads the table or the counts settles too, so the table grows in the
+    /// same order (lanes in order, groups in order, steps in order) whenever
+    /// the caller settles.
+    pub fn respond_lanes(&mut self, first: usize, sensors: &[f64], motors: &mut [f64]) {
+        let n = sensors.len() / SENSORS;
+        debug_assert!(first + n <= self.active);
+        debug_assert_eq!(motors.len(), n * MOTORS);
         self.settle();
-        self.unsettled.resize(self.active * PAIR, 0.0);
-        for (((lane, s), m), x) in self.lanes[..self.active]
+        if self.unsettled.len() < self.active * PAIR {
+            self.unsettled.resize(self.active * PAIR, 0.0);
+        }
+        for (((lane, s), m), x) in self.lanes[first..first + n]
             .iter()
             .zip(sensors.chunks_exact(SENSORS))
             .zip(motors.chunks_exact_mut(MOTORS))
-            .zip(self.unsettled.chunks_exact_mut(PAIR))
+            .zip(self.unsettled[first * PAIR..(first + n) * PAIR].chunks_exact_mut(PAIR))
         {
             forward(&lane.theta, s, m);
             x[..SENSORS].copy_from_slice(s);
             x[SENSORS..].copy_from_slice(m);
         }
-        self.has_unsettled = true;
+        self.unsettled_lanes = first..first + n;
     }
 
-    /// The learning half of a step: cluster the pairs [`AgentCore::respond`]
-    /// kept into the table and the lanes' counts, lanes in lane order. Does
-    /// nothing when no step is waiting.
+    /// The learning half of a step: cluster the pairs
+    /// [`AgentCore::respond_lanes`] kept into the table and the lanes'
+    /// counts, lanes in lane order. Does nothing when no step is waiting.
     pub fn settle(&mut self) {
-        if !std::mem::take(&mut self.has_unsettled) {
-            return;
-        }
-        for (lane, x) in self.lanes[..self.active]
+        let lanes = std::mem::replace(&mut self.unsettled_lanes, 0..0);
+        for (lane, x) in self.lanes[lanes.clone()]
             .iter_mut()
-            .zip(self.unsettled.chunks_exact(PAIR))
+            .zip(self.unsettled[lanes.start * PAIR..lanes.end * PAIR].chunks_exact(PAIR))
         {
             self.table.observe(x, &mut lane.counts);
         }
@@ -246,7 +266,7 @@ impl AgentCore {
         self.weights = state.weights;
         self.pending.clear();
         self.active = 0;
-        self.has_unsettled = false;
+        self.unsettled_lanes = 0..0;
     }
 }
 
