@@ -101,7 +101,9 @@ impl ProcessOptions {
             .unwrap_or(DEFAULT_JOURNAL_LIMIT_BYTES)
     }
 
-    pub(super) fn ipc_dir(&self) -> PathBuf {
+    /// Where run domains live: `ipc_dir`, else [`IPC_DIR_ENV`], else
+    /// `<temp dir>/swarm-ppl-iox2` (telemetry domains live there too).
+    pub fn ipc_dir(&self) -> PathBuf {
         self.ipc_dir
             .clone()
             .or_else(|| std::env::var_os(IPC_DIR_ENV).map(PathBuf::from))
