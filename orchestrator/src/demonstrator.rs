@@ -9,6 +9,10 @@ use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::rng::{derive_seed, Role};
 use swarm_ppl_shared::Result;
 
+/// Sees the world after each step of the step loop (telemetry's poses).
+/// It must not block: it runs on the step loop's thread.
+pub type StepHook = Box<dyn FnMut(u32, &World)>;
+
 /// The world plus the agents: one [`Demonstrator`] for every transport.
 pub struct WorldDemonstrator<A: Agents> {
     world: World,
@@ -19,6 +23,7 @@ pub struct WorldDemonstrator<A: Agents> {
     robot_steps: u64,
     sensors: Vec<f64>,
     motors: Vec<f64>,
+    step_hook: Option<StepHook>,
 }
 
 impl<A: Agents> WorldDemonstrator<A> {
@@ -35,12 +40,18 @@ impl<A: Agents> WorldDemonstrator<A> {
             robot_steps: 0,
             sensors: Vec::new(),
             motors: Vec::new(),
+            step_hook: None,
         }
     }
 
     /// The world.
     pub fn world(&self) -> &World {
         &self.world
+    }
+
+    /// Call `hook` after every world step from now on.
+    pub fn set_step_hook(&mut self, hook: StepHook) {
+        self.step_hook = Some(hook);
     }
 
     /// The agents.
@@ -78,6 +89,9 @@ impl<A: Agents> WorldDemonstrator<A> {
             self.world.sense(&mut self.sensors);
             self.agents.act(step, &self.sensors, &mut self.motors)?;
             self.world.step(&self.motors);
+            if let Some(hook) = &mut self.step_hook {
+                hook(step, &self.world);
+            }
         }
         self.robot_steps += u64::from(horizon) * (robots * active) as u64;
         let scores = self.agents.end()?;
