@@ -12,6 +12,7 @@ pub mod logging;
 pub mod plotting;
 pub mod results;
 pub mod shutdown;
+pub mod telemetry;
 pub mod transport;
 pub mod world;
 
