@@ -54,6 +54,7 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
         dir: dir.clone(),
         transport: TransportKind::Processes,
         calls: None,
+        telemetry: Default::default(),
     };
     eprintln!(
         "swarm-ppl: PPL_BvR on the two-robot task ({} expert calls, one robot-agent process per robot)",

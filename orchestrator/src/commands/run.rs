@@ -107,6 +107,8 @@ pub struct RunRequest<'a> {
     pub transport: TransportKind,
     /// Counts expert calls as they happen (sweep progress), if given.
     pub calls: Option<std::sync::Arc<std::sync::atomic::AtomicU64>>,
+    /// Live telemetry (on unless `--no-telemetry`).
+    pub telemetry: crate::telemetry::TelemetryFlags,
 }
 
 /// Seed of run `index` of a batch started with `seed` (a single run uses
@@ -173,6 +175,22 @@ fn drive<A: Agents>(
         seed: req.seed,
         expert: expert_for(scenario.task),
     };
+    let init_calls = matches!(
+        req.algorithm,
+        Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit
+    )
+    .then_some(2);
+    let telemetry = crate::telemetry::RunTelemetry::start(
+        &req.telemetry,
+        &req.dir,
+        demo.world(),
+        req.queries,
+        init_calls,
+    )?;
+    if let Some(t) = &telemetry {
+        let mut hook = t.pose_hook();
+        demo.set_step_hook(Box::new(move |step, world| hook.after_step(step, world)));
+    }
     let run_json = serde_json::json!({
         "swarm_ppl_version": env!("CARGO_PKG_VERSION"),
         "seed": req.seed,
@@ -181,6 +199,7 @@ fn drive<A: Agents>(
         "scenario_name": scenario.name,
         "scenario": req.loaded.text,
         "robots": demo.world().robots(),
+        "telemetry": telemetry.as_ref().map(|t| t.info()),
     });
     let mut files = RunFiles::create(&req.dir, &run_json)?;
     let started = std::time::Instant::now();
@@ -205,6 +224,9 @@ fn drive<A: Agents>(
                      going on with its last iterate (counted in summary.json)"
                 );
             }
+            if let Some(t) = &telemetry {
+                t.on_call(r);
+            }
             if let Some(calls) = &req.calls {
                 calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             }
@@ -220,7 +242,11 @@ fn drive<A: Agents>(
             }
             Ok(())
         };
-    let result = ppl::run(&mut demo, &spec, &mut observer)?;
+    let result = ppl::run(&mut demo, &spec, &mut observer);
+    if let (Some(t), Err(_)) = (&telemetry, &result) {
+        t.ended(false);
+    }
+    let result = result?;
     let wall = started.elapsed().as_secs_f64();
     let last = result.records.last();
     let summary = RunSummary {
@@ -260,6 +286,9 @@ fn drive<A: Agents>(
         );
     }
     files.finish(&summary)?;
+    if let Some(t) = &telemetry {
+        t.ended(true);
+    }
     tracing::info!(
         best = summary.final_best_return,
         wall_s = wall,

@@ -29,6 +29,9 @@ pub struct RunArgs {
     /// Where the agents run, and how many robots.
     #[command(flatten)]
     pub agents: AgentFlags,
+    /// Live telemetry.
+    #[command(flatten)]
+    pub telemetry: crate::telemetry::TelemetryFlags,
     /// riverswim2d only: the learner's settings.
     #[command(flatten, next_help_heading = "riverswim2d only")]
     pub riverswim: RiverSwimOptions,
@@ -58,6 +61,7 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
             dir,
             transport: args.agents.transport_kind(),
             calls: None,
+            telemetry: args.telemetry.clone(),
         };
         let summary = run_one(&req, shutdown)?;
         println!(

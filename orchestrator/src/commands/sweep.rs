@@ -52,6 +52,9 @@ pub struct SweepArgs {
     /// Where the agents run, and how many robots.
     #[command(flatten)]
     pub agents: AgentFlags,
+    /// Live telemetry of every run.
+    #[command(flatten)]
+    pub telemetry: crate::telemetry::TelemetryFlags,
 }
 
 /// One (algorithm, run) job.
@@ -153,6 +156,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                     dir: partial(&job.dir),
                     transport,
                     calls: Some(progress.calls.clone()),
+                    telemetry: args.telemetry.clone(),
                 };
                 let outcome = run_one(&req, &stop).and_then(|_| {
                     std::fs::rename(&req.dir, &job.dir).with_context(|| {
