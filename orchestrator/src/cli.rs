@@ -44,6 +44,8 @@ pub enum Command {
     Plot(commands::plot::PlotArgs),
     /// Robot-steps/s in-process vs multi-process on the same workload.
     Bench(commands::bench::BenchArgs),
+    /// Follow a running run live (or list running runs).
+    Watch(commands::watch::WatchArgs),
 }
 
 /// `swarm-ppl rank …`

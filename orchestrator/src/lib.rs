@@ -37,6 +37,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Sweep(args)) => commands::sweep::execute(&args, &shutdown),
         Some(Command::Plot(args)) => commands::plot::execute(&args),
         Some(Command::Bench(args)) => commands::bench::execute(&args),
+        Some(Command::Watch(args)) => commands::watch::execute(&args),
     }
 }
 

@@ -1,0 +1,324 @@
+//! `swarm-ppl watch [RUN_DIR]`: follow a running run live in the terminal
+//! (its telemetry, docs/TELEMETRY.md): best-so-far and α curves, the
+//! current call's numbers and the robots moving; q detaches. Without
+//! RUN_DIR, lists the runs that publish telemetry on this machine.
+
+use crate::telemetry::discover::running_runs;
+use crate::telemetry::reader::{Drained, Reader};
+use anyhow::{bail, Context, Result};
+use ratatui::crossterm::event::{self, Event, KeyCode, KeyEventKind, KeyModifiers};
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Color, Style};
+use ratatui::symbols::Marker;
+use ratatui::text::Line;
+use ratatui::widgets::canvas::{Canvas, Points, Rectangle};
+use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph};
+use ratatui::Frame;
+use std::path::PathBuf;
+use std::time::Duration;
+use swarm_ppl_shared::telemetry::{CallSample, EventKind, PoseSample, RunEvent, TelemetryInfo};
+
+/// Arguments of `watch`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct WatchArgs {
+    /// The run's directory (its run.json names the services); omit to list
+    /// the running runs.
+    pub run_dir: Option<PathBuf>,
+    /// Redraws per second.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=30))]
+    pub fps: u32,
+}
+
+/// Execute `watch`.
+pub fn execute(args: &WatchArgs) -> Result<()> {
+    swarm_ppl_shared::wire::ipc::quiet_iceoryx_logs();
+    let Some(dir) = &args.run_dir else {
+        return list();
+    };
+    let info = TelemetryInfo::from_run_dir(dir)?;
+    if !info.root.exists() {
+        bail!(
+            "the run in {} is not running (its telemetry domain {} is gone); \
+             `swarm-ppl watch` without a directory lists running runs",
+            dir.display(),
+            info.domain
+        );
+    }
+    let reader = Reader::open(&info)
+        .with_context(|| format!("attaching to the run in {}", dir.display()))?;
+    let mut terminal = ratatui::try_init().context("watch needs a terminal")?;
+    let result = follow(&mut terminal, &reader, &info, args.fps);
+    ratatui::restore();
+    result
+}
+
+fn list() -> Result<()> {
+    let ipc_dir = crate::transport::ProcessOptions::default().ipc_dir();
+    let runs = running_runs(&ipc_dir);
+    if runs.is_empty() {
+        println!(
+            "no running run publishes telemetry under {}",
+            ipc_dir.display()
+        );
+        return Ok(());
+    }
+    for run in runs {
+        println!("{}\t{}", run.domain, run.run_dir.display());
+    }
+    Ok(())
+}
+
+/// What the screen shows, accumulated from the feed.
+#[derive(Default)]
+struct View {
+    calls: Vec<CallSample>,
+    frame: Option<RunEvent>,
+    last_event: Option<EventKind>,
+    poses: Option<Box<PoseSample>>,
+    pose_samples: u64,
+    poses_lost: u64,
+    next_seq: Option<u64>,
+    gone: bool,
+}
+
+impl View {
+    fn absorb(&mut self, d: Drained) {
+        self.calls.extend(d.calls);
+        for e in d.events {
+            self.last_event = EventKind::from_u32(e.kind);
+            self.frame = Some(e);
+        }
+        for (seq, _) in &d.pose_calls {
+            if let Some(next) = self.next_seq {
+                self.poses_lost += seq.saturating_sub(next);
+            }
+            self.next_seq = Some(seq + 1);
+            self.pose_samples += 1;
+        }
+        if d.latest_poses.is_some() {
+            self.poses = d.latest_poses;
+        }
+    }
+}
+
+fn follow(
+    terminal: &mut ratatui::DefaultTerminal,
+    reader: &Reader,
+    info: &TelemetryInfo,
+    fps: u32,
+) -> Result<()> {
+    let mut view = View::default();
+    let tick = Duration::from_millis(1000 / u64::from(fps));
+    loop {
+        if !view.gone {
+            match reader.drain() {
+                Ok(d) => view.absorb(d),
+                Err(_) => view.gone = true,
+            }
+            view.gone |= !info.root.exists();
+        }
+        terminal.draw(|f| draw(f, &view, info))?;
+        if event::poll(tick)? {
+            if let Event::Key(k) = event::read()? {
+                let ctrl_c =
+                    k.code == KeyCode::Char('c') && k.modifiers.contains(KeyModifiers::CONTROL);
+                if k.kind == KeyEventKind::Press
+                    && (matches!(k.code, KeyCode::Char('q') | KeyCode::Esc) || ctrl_c)
+                {
+                    return Ok(());
+                }
+            }
+        }
+    }
+}
+
+fn draw(f: &mut Frame, view: &View, info: &TelemetryInfo) {
+    let [top, middle, bottom] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Min(8),
+        Constraint::Length(8),
+    ])
+    .areas(f.area());
+    let [curve, arena] =
+        Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(middle);
+    let [alpha, numbers] =
+        Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(bottom);
+    f.render_widget(Paragraph::new(status_line(view, info)), top);
+    draw_returns(f, curve, &view.calls);
+    draw_alpha(f, alpha, &view.calls);
+    draw_arena(f, arena, view);
+    f.render_widget(
+        Paragraph::new(numbers_text(view)).block(Block::bordered().title(" current call ")),
+        numbers,
+    );
+}
+
+fn status_line(view: &View, info: &TelemetryInfo) -> String {
+    let state = if view.gone {
+        "ended"
+    } else {
+        view.last_event.map_or("waiting", |k| match k {
+            EventKind::Finished => "finished",
+            EventKind::Failed => "FAILED",
+            _ => "running",
+        })
+    };
+    let (calls, queries) = view.frame.map_or((0, 0), |e| (e.calls, e.queries));
+    let dir = info.run_dir.file_name().map_or_else(
+        || info.run_dir.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    format!("swarm-ppl watch  {dir}  [{state}]  call {calls}/{queries}  (q: detach)")
+}
+
+fn bounds(values: impl Iterator<Item = f64>) -> [f64; 2] {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+            (l.min(v), h.max(v))
+        });
+    if !lo.is_finite() {
+        return [0.0, 1.0];
+    }
+    if hi - lo < 1e-9 {
+        return [lo - 0.5, hi + 0.5];
+    }
+    [lo, hi]
+}
+
+fn axis_labels(b: [f64; 2]) -> Vec<Line<'static>> {
+    vec![
+        Line::from(format!("{:.3}", b[0])),
+        Line::from(format!("{:.3}", b[1])),
+    ]
+}
+
+fn x_axis(calls: &[CallSample]) -> Axis<'static> {
+    let n = calls.last().map_or(1, |c| c.call.max(1)) as f64;
+    Axis::default()
+        .bounds([1.0, n.max(2.0)])
+        .labels(vec![Line::from("1"), Line::from(format!("{n}"))])
+}
+
+fn draw_returns(f: &mut Frame, area: Rect, calls: &[CallSample]) {
+    let best: Vec<(f64, f64)> = calls
+        .iter()
+        .map(|c| (c.call as f64, c.best_so_far))
+        .collect();
+    let shown: Vec<(f64, f64)> = calls
+        .iter()
+        .map(|c| (c.call as f64, c.true_return))
+        .collect();
+    let y = bounds(best.iter().chain(&shown).map(|p| p.1));
+    let chart = Chart::new(vec![
+        Dataset::default()
+            .name("best so far")
+            .marker(Marker::Braille)
+            .graph_type(GraphType::Line)
+            .style(Style::default().fg(Color::Green))
+            .data(&best),
+        Dataset::default()
+            .name("shown")
+            .marker(Marker::Dot)
+            .graph_type(GraphType::Scatter)
+            .style(Style::default().fg(Color::Yellow))
+            .data(&shown),
+    ])
+    .block(Block::bordered().title(" true return by expert call "))
+    .x_axis(x_axis(calls))
+    .y_axis(Axis::default().bounds(y).labels(axis_labels(y)));
+    f.render_widget(chart, area);
+}
+
+fn draw_alpha(f: &mut Frame, area: Rect, calls: &[CallSample]) {
+    let points: Vec<(f64, f64)> = calls
+        .iter()
+        .filter(|c| c.alpha.is_finite() && c.alpha > 0.0)
+        .map(|c| (c.call as f64, c.alpha.log10()))
+        .collect();
+    let y = bounds(points.iter().map(|p| p.1));
+    let chart = Chart::new(vec![Dataset::default()
+        .marker(Marker::Braille)
+        .graph_type(GraphType::Line)
+        .style(Style::default().fg(Color::Cyan))
+        .data(&points)])
+    .block(Block::bordered().title(" log10 α "))
+    .x_axis(x_axis(calls))
+    .y_axis(Axis::default().bounds(y).labels(axis_labels(y)));
+    f.render_widget(chart, area);
+}
+
+/// One colour per robot (lanes share their robot's colour).
+const ROBOT_COLOURS: [Color; 6] = [
+    Color::LightRed,
+    Color::LightBlue,
+    Color::LightGreen,
+    Color::LightMagenta,
+    Color::LightYellow,
+    Color::LightCyan,
+];
+
+fn draw_arena(f: &mut Frame, area: Rect, view: &View) {
+    let size = view.frame.map_or(100.0, |e| e.arena_size);
+    let mut by_robot: Vec<Vec<(f64, f64)>> = vec![Vec::new(); ROBOT_COLOURS.len()];
+    if let Some(p) = &view.poses {
+        let robots = (p.robots as usize).max(1);
+        for (i, pose) in p.filled().iter().enumerate() {
+            by_robot[(i % robots) % ROBOT_COLOURS.len()]
+                .push((f64::from(pose.x), f64::from(pose.y)));
+        }
+    }
+    let title = match &view.poses {
+        Some(p) => format!(" arena: {} lanes, step {} ", p.lanes, p.step),
+        None => " arena ".to_string(),
+    };
+    let canvas = Canvas::default()
+        .block(Block::bordered().title(title))
+        .marker(Marker::Braille)
+        .x_bounds([0.0, size])
+        .y_bounds([0.0, size])
+        .paint(move |ctx| {
+            ctx.draw(&Rectangle {
+                x: 0.0,
+                y: 0.0,
+                width: size,
+                height: size,
+                color: Color::DarkGray,
+            });
+            for (coords, colour) in by_robot.iter().zip(ROBOT_COLOURS) {
+                ctx.draw(&Points::new(coords, colour));
+            }
+        });
+    f.render_widget(canvas, area);
+}
+
+fn numbers_text(view: &View) -> Vec<Line<'static>> {
+    let Some(c) = view.calls.last() else {
+        return vec![Line::from("no expert call yet")];
+    };
+    let opt = |v: f64| {
+        if v.is_finite() {
+            format!("{v:.4}")
+        } else {
+            "-".into()
+        }
+    };
+    vec![
+        Line::from(format!(
+            "call {:>5}   return {}",
+            c.call,
+            opt(c.true_return)
+        )),
+        Line::from(format!("best  {}   α {}", opt(c.best_so_far), opt(c.alpha))),
+        Line::from(format!("σ {}   BvR states {}", opt(c.sigma), c.bvr_states)),
+        Line::from(format!("pairs {}   fit {}", c.pairs, opt(c.fit_objective))),
+        Line::from(format!(
+            "robot-steps {}   {:.1} s",
+            c.robot_steps, c.wall_seconds
+        )),
+        Line::from(format!(
+            "poses {} seen, {} lost",
+            view.pose_samples, view.poses_lost
+        )),
+    ]
+}
