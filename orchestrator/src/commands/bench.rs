@@ -28,5 +28,6 @@ pub fn execute(args: &BenchArgs) -> Result<()> {
     ensure!((1..=16).contains(&args.lanes), "--lanes must be in 1..=16");
     let report = crate::transport::bench::bench_transports(&args.robots, args.lanes, args.steps);
     println!("{report}");
+    println!("{}", crate::telemetry::bench::step_loop_cost(args.lanes)?);
     Ok(())
 }
