@@ -15,7 +15,7 @@ use swarm_ppl_shared::policy::random_theta;
 use swarm_ppl_shared::rng::{stream, Role};
 
 /// Rounds of (off, default, every step), interleaved.
-const ROUNDS: usize = 5;
+const ROUNDS: usize = 10;
 
 /// Seed of the bench's candidates and start positions.
 const SEED: u64 = 7;
@@ -39,13 +39,22 @@ pub fn step_loop_cost(lanes: usize) -> Result<serde_json::Value> {
             }),
         ),
     ];
+    // One demonstrator per mode, set up and warmed up before timing: the
+    // bench measures the step loop, not creating a domain or first touches.
+    let mut benches = modes
+        .iter()
+        .map(|(_, flags)| ModeBench::new(&scenario, flags.as_ref(), &dir))
+        .collect::<Result<Vec<_>>>()?;
+    for b in &mut benches {
+        b.rate(&thetas)?;
+    }
     let mut best = [0.0f64; 3];
     for _ in 0..ROUNDS {
-        for (m, (_, flags)) in modes.iter().enumerate() {
-            let rate = episode_rate(&scenario, &thetas, flags.as_ref(), &dir)?;
-            best[m] = best[m].max(rate);
+        for (m, b) in benches.iter_mut().enumerate() {
+            best[m] = best[m].max(b.rate(&thetas)?);
         }
     }
+    drop(benches);
     let _ = std::fs::remove_dir_all(&dir);
     Ok(serde_json::json!({
         "telemetry_step_loop": {
@@ -60,35 +69,49 @@ pub fn step_loop_cost(lanes: usize) -> Result<serde_json::Value> {
     }))
 }
 
-/// Robot-steps per second of one batch of `thetas` (the best of its
-/// episodes is taken by the caller).
-fn episode_rate(
-    scenario: &swarm_ppl_shared::scenario::RobotScenario,
-    thetas: &[Vec<f64>],
-    flags: Option<&TelemetryFlags>,
-    dir: &std::path::Path,
-) -> Result<f64> {
-    let world = World::new(scenario, scenario.lanes)?;
-    let config = AgentConfig {
-        epsilon: scenario.learning.epsilon,
-        horizon: scenario.horizon,
-        knn: scenario.learning.knn,
-    };
-    let agents = LocalAgents::new(world.robots(), config);
-    let telemetry = match flags {
-        Some(f) => RunTelemetry::start(f, dir, &world, 1, None)?,
-        None => None,
-    };
-    let mut demo = WorldDemonstrator::new(world, agents, SEED);
-    if let Some(t) = &telemetry {
-        let mut hook = t.pose_hook();
-        demo.set_step_hook(Box::new(move |step, world| hook.after_step(step, world)));
+/// One mode's demonstrator (and its telemetry, if on).
+struct ModeBench {
+    demo: WorldDemonstrator<LocalAgents>,
+    _telemetry: Option<RunTelemetry>,
+}
+
+impl ModeBench {
+    fn new(
+        scenario: &swarm_ppl_shared::scenario::RobotScenario,
+        flags: Option<&TelemetryFlags>,
+        dir: &std::path::Path,
+    ) -> Result<Self> {
+        let world = World::new(scenario, scenario.lanes)?;
+        let config = AgentConfig {
+            epsilon: scenario.learning.epsilon,
+            horizon: scenario.horizon,
+            knn: scenario.learning.knn,
+        };
+        let agents = LocalAgents::new(world.robots(), config);
+        let telemetry = match flags {
+            Some(f) => RunTelemetry::start(f, dir, &world, 1, None)?,
+            None => None,
+        };
+        let mut demo = WorldDemonstrator::new(world, agents, SEED);
+        if let Some(t) = &telemetry {
+            let mut hook = t.pose_hook();
+            demo.set_step_hook(Box::new(move |step, world| hook.after_step(step, world)));
+        }
+        Ok(ModeBench {
+            demo,
+            _telemetry: telemetry,
+        })
     }
-    let t0 = Instant::now();
-    demo.demonstrate(thetas)?;
-    let seconds = t0.elapsed().as_secs_f64();
-    demo.discard_pending()?;
-    Ok(demo.robot_steps() as f64 / seconds.max(1e-9))
+
+    /// Robot-steps per second of one batch of `thetas`.
+    fn rate(&mut self, thetas: &[Vec<f64>]) -> Result<f64> {
+        let before = self.demo.robot_steps();
+        let t0 = Instant::now();
+        self.demo.demonstrate(thetas)?;
+        let seconds = t0.elapsed().as_secs_f64();
+        self.demo.discard_pending()?;
+        Ok((self.demo.robot_steps() - before) as f64 / seconds.max(1e-9))
+    }
 }
 
 fn tempfile_dir() -> Result<std::path::PathBuf> {
