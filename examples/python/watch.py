@@ -166,7 +166,7 @@ def main():
             latest = (p.seq, p.call, p.step, p.robots, p.lanes,
                       [(q.x, q.y, q.heading) for q in p.poses[: min(p.count, MAX_POSES)]])
         now = time.monotonic()
-        if latest is not None and (now - last_pose_print > 1.0 or not curve):
+        if latest is not None and now - last_pose_print > 1.0:
             seq, call, step, robots, lanes, poses = latest
             first_lane = " ".join(f"({x:.1f}, {y:.1f}, {h:.2f})" for x, y, h in poses[:robots])
             print(f"poses #{seq} during call {call}, step {step}, {lanes} lanes: lane 0 {first_lane}",

@@ -154,14 +154,12 @@ fn draw(f: &mut Frame, view: &View, info: &TelemetryInfo) {
 }
 
 fn status_line(view: &View, info: &TelemetryInfo) -> String {
-    let state = if view.gone {
-        "ended"
-    } else {
-        view.last_event.map_or("waiting", |k| match k {
-            EventKind::Finished => "finished",
-            EventKind::Failed => "FAILED",
-            _ => "running",
-        })
+    let state = match view.last_event {
+        Some(EventKind::Finished) => "finished",
+        Some(EventKind::Failed) => "FAILED",
+        _ if view.gone => "ended",
+        Some(_) => "running",
+        None => "waiting",
     };
     let (calls, queries) = view.frame.map_or((0, 0), |e| (e.calls, e.queries));
     let dir = info.run_dir.file_name().map_or_else(
