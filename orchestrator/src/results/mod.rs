@@ -3,7 +3,7 @@
 //!
 //! | file | content | deterministic |
 //! |---|---|---|
-//! | `run.json` | seed, algorithm, mode, the scenario text; `telemetry`: where the live feed is | yes, but for `telemetry` (a per-process domain name) |
+//! | `run.json` | seed, algorithm, mode, the scenario text | yes |
 //! | `calls.csv` | one row per expert call (appended, flushed per call) | yes |
 //! | `archive.jsonl` | every shown policy: θ, μ per robot, outcome | yes |
 //! | `timing.csv` | wall time per call | no |
