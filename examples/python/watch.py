@@ -4,8 +4,8 @@ about once a second, the robots' poses.
 
     python watch.py RUN_DIR [--wait] [--plot FILE.png]
 
-RUN_DIR is the run's --out directory: its run.json names the run's iceoryx2
-domain and telemetry services (docs/TELEMETRY.md). --wait waits for the run
+RUN_DIR is the run's --out directory: its telemetry.json names the run's
+iceoryx2 domain and telemetry services (docs/TELEMETRY.md). --wait waits for the run
 to start; the script ends when the run finishes or fails. --plot writes the
 best-so-far curve with matplotlib (if installed) at the end.
 """
@@ -93,19 +93,19 @@ EVENTS = {1: "started", 2: "init done", 3: "call shown", 4: "finished", 5: "fail
 
 
 def telemetry_of(run_dir, wait):
-    """The `telemetry` entry of RUN_DIR/run.json (waiting for it if asked)."""
-    path = os.path.join(run_dir, "run.json")
+    """RUN_DIR/telemetry.json (waiting for it if asked)."""
+    path = os.path.join(run_dir, "telemetry.json")
     deadline = time.monotonic() + 300
     while True:
         try:
             with open(path, encoding="utf-8") as f:
-                entry = json.load(f).get("telemetry")
-            if entry is None:
-                sys.exit(f"{path}: no telemetry (the run was started with --no-telemetry)")
-            return entry
+                return json.load(f)
         except (FileNotFoundError, json.JSONDecodeError):
             if not wait or time.monotonic() > deadline:
-                sys.exit(f"{path}: no such run (start it first, or pass --wait)")
+                sys.exit(
+                    f"{path}: missing: the run has not started (pass --wait) "
+                    "or was started with --no-telemetry"
+                )
             time.sleep(0.005)
 
 

@@ -136,6 +136,7 @@ fn files_are_the_same_without_telemetry_unread_and_stalled() {
     let run_json: Value =
         serde_json::from_str(&std::fs::read_to_string(off.join("run.json")).unwrap()).unwrap();
     assert!(run_json["telemetry"].is_null());
+    assert!(!off.join("telemetry.json").exists());
     let unread = tmp.path().join("unread");
     run(&scenario, &unread, &ipc, &[]);
     assert_torn_down(&unread);

@@ -199,7 +199,7 @@ fn drive<A: Agents>(
         "scenario_name": scenario.name,
         "scenario": req.loaded.text,
         "robots": demo.world().robots(),
-        "telemetry": telemetry.as_ref().map(|t| t.info()),
+        "telemetry": telemetry.as_ref().map(|t| t.run_json()),
     });
     let mut files = RunFiles::create(&req.dir, &run_json)?;
     let started = std::time::Instant::now();

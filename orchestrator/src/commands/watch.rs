@@ -21,8 +21,8 @@ use swarm_ppl_shared::telemetry::{CallSample, EventKind, PoseSample, RunEvent, T
 /// Arguments of `watch`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct WatchArgs {
-    /// The run's directory (its run.json names the services); omit to list
-    /// the running runs.
+    /// The run's directory (its telemetry.json names the domain and
+    /// services); omit to list the running runs.
     pub run_dir: Option<PathBuf>,
     /// Redraws per second.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=30))]

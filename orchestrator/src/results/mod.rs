@@ -7,6 +7,7 @@
 //! | `calls.csv` | one row per expert call (appended, flushed per call) | yes |
 //! | `archive.jsonl` | every shown policy: θ, μ per robot, outcome | yes |
 //! | `timing.csv` | wall time per call | no |
+//! | `telemetry.json` | where the live feed is (docs/TELEMETRY.md); not with `--no-telemetry` | no (a per-process domain) |
 //! | `summary.json` | written last, atomically: marks the run finished | no (timing fields) |
 //!
 //! Timing lives in its own files so that the same seed gives byte-identical

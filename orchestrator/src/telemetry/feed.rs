@@ -62,7 +62,8 @@ macro_rules! iox {
 
 impl Feed {
     /// A new telemetry domain under `ipc_dir` with the three services of
-    /// the run in `run_dir`; writes [`TELEMETRY_FILE`] into the domain.
+    /// the run in `run_dir`; writes [`TELEMETRY_FILE`] into the domain's
+    /// root and into `run_dir`.
     pub fn create(
         ipc_dir: &Path,
         run_dir: &Path,
@@ -97,9 +98,12 @@ impl Feed {
             min_interval_ms,
             run_dir,
         };
-        let file = domain.root().join(TELEMETRY_FILE);
         let json = serde_json::to_vec_pretty(&info).map_err(|e| Error::input(e.to_string()))?;
-        std::fs::write(&file, json).map_err(|e| Error::io(&file, e))?;
+        for dir in [domain.root(), &info.run_dir] {
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+            crate::results::write_atomic(&dir.join(TELEMETRY_FILE), &json)
+                .map_err(|e| Error::input(format!("{e:#}")))?;
+        }
         Ok(Feed {
             calls,
             events,

@@ -18,7 +18,7 @@ use std::path::Path;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::ppl::CallRecord;
-use swarm_ppl_shared::telemetry::{CallSample, EventKind, TelemetryInfo};
+use swarm_ppl_shared::telemetry::{CallSample, EventKind, TelemetryInfo, TELEMETRY_FILE};
 use swarm_ppl_shared::Result;
 
 /// Least time between two pose samples when `--telemetry-every` is not
@@ -65,13 +65,22 @@ impl RunTelemetry {
             arena_size: world.arena().size,
         };
         let ipc_dir = crate::transport::ProcessOptions::default().ipc_dir();
-        let feed = Feed::create(
+        let created = Feed::create(
             &ipc_dir,
             run_dir,
             frame,
             every,
             MIN_POSE_INTERVAL.as_millis() as u32,
-        )?;
+        );
+        // The feed is for watching: a run is not lost because it cannot
+        // start (e.g. the ipc directory is not writable).
+        let feed = match created {
+            Ok(feed) => feed,
+            Err(e) => {
+                tracing::warn!(error = %e, ipc_dir = %ipc_dir.display(), "telemetry off: cannot start it; the run goes on");
+                return Ok(None);
+            }
+        };
         let info = feed.info();
         tracing::info!(
             domain = %info.domain,
@@ -88,9 +97,24 @@ impl RunTelemetry {
         }))
     }
 
-    /// Where the services are (for `run.json`).
+    /// Where the services are.
     pub fn info(&self) -> &TelemetryInfo {
         self.feed.info()
+    }
+
+    /// The `telemetry` entry of `run.json`: the service names and the
+    /// decimation, the same for identical runs; the per-process domain is
+    /// in the run directory's [`TELEMETRY_FILE`].
+    pub fn run_json(&self) -> serde_json::Value {
+        let i = self.info();
+        serde_json::json!({
+            "calls_service": i.calls_service,
+            "poses_service": i.poses_service,
+            "events_service": i.events_service,
+            "pose_every": i.pose_every,
+            "min_interval_ms": i.min_interval_ms,
+            "domain_in": TELEMETRY_FILE,
+        })
     }
 
     /// The hook that publishes poses from the step loop.

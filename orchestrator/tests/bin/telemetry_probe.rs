@@ -1,5 +1,5 @@
 //! A telemetry subscriber for the tests: attach to the run in RUN_DIR as
-//! soon as its run.json names the services, then either read everything
+//! soon as its telemetry.json names the services, then either read everything
 //! until the run's final event and print what arrived as one JSON object,
 //! or (`--stall`) hold its subscriptions without ever reading until the
 //! run is gone.

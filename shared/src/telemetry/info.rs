@@ -6,12 +6,13 @@ use iceoryx2::prelude::Config;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The file in a telemetry domain's root that names the run it belongs to
-/// (how `swarm-ppl watch` lists running runs).
+/// Where a run's [`TelemetryInfo`] is written: in the run's directory (how
+/// a subscriber finds the run's domain) and in the domain's root (how
+/// `swarm-ppl watch` lists running runs). It is not in `run.json`, which
+/// stays byte-identical across identical runs: the domain is per process.
 pub const TELEMETRY_FILE: &str = "telemetry.json";
 
-/// A run's telemetry: enough for a subscriber to open its services. Kept
-/// in `run.json` under `telemetry` and in the domain's [`TELEMETRY_FILE`].
+/// A run's telemetry: enough for a subscriber to open its services.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TelemetryInfo {
     /// The iceoryx2 domain's name (also the owner's pid and start time).
@@ -41,20 +42,22 @@ impl TelemetryInfo {
         ipc::config(&self.prefix, &self.root)
     }
 
-    /// The `telemetry` entry of `run_dir/run.json`. Errs naming the file
-    /// when it is missing, not JSON, or was written without telemetry.
+    /// The [`TELEMETRY_FILE`] of the run in `run_dir`. Errs naming the
+    /// file when it is missing (telemetry off, or the run has not started)
+    /// or not a telemetry description.
     pub fn from_run_dir(run_dir: &Path) -> Result<Self> {
-        let path = run_dir.join("run.json");
-        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-        let json: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|e| Error::input(format!("{}: not JSON: {e}", path.display())))?;
-        let entry = json.get("telemetry").filter(|t| !t.is_null()).ok_or_else(|| {
+        let path = run_dir.join(TELEMETRY_FILE);
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            Error::io(&path, e).with_hint(
+                "the run has not started yet, or was started with --no-telemetry \
+                 (see telemetry in its run.json)",
+            )
+        })?;
+        serde_json::from_str(&text).map_err(|e| {
             Error::input(format!(
-                "{}: no telemetry (the run was started with --no-telemetry, or by an older swarm-ppl)",
+                "{}: not a telemetry description: {e}",
                 path.display()
             ))
-        })?;
-        serde_json::from_value(entry.clone())
-            .map_err(|e| Error::input(format!("{}: field telemetry: {e}", path.display())))
+        })
     }
 }

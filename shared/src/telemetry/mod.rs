@@ -18,7 +18,8 @@
 //! offset so a change breaks the build rather than the readers.
 //!
 //! [`TelemetryInfo`] is how a subscriber finds a run's services: it is
-//! written into `run.json` (key `telemetry`) and next to the domain.
+//! written as [`TELEMETRY_FILE`] into the run's directory and the domain's
+//! root; `run.json` records the service names (key `telemetry`).
 
 mod info;
 mod records;
