@@ -320,3 +320,120 @@ fn numbers_text(view: &View) -> Vec<Line<'static>> {
         )),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ratatui::backend::TestBackend;
+    use swarm_ppl_shared::telemetry::{Pose, MAX_POSES};
+
+    fn call(n: u64, best: f64) -> CallSample {
+        CallSample {
+            call: n,
+            true_return: best - 1.0,
+            best_so_far: best,
+            alpha: 0.5,
+            sigma: 0.3,
+            bvr_states: 10 * n,
+            pairs: n,
+            fit_objective: 1.5,
+            robot_steps: 1000 * n,
+            wall_seconds: n as f64,
+            queries: 6,
+            fit_at_pass_limit: 0,
+        }
+    }
+
+    fn event(kind: EventKind, calls: u64) -> RunEvent {
+        RunEvent {
+            kind: kind as u32,
+            robots: 2,
+            calls,
+            queries: 6,
+            wall_seconds: 1.0,
+            best_so_far: 2.0,
+            arena_size: 250.0,
+            lanes: 7,
+            reserved: 0,
+        }
+    }
+
+    fn info() -> TelemetryInfo {
+        TelemetryInfo {
+            domain: "sp1t2n0".into(),
+            prefix: "sp1t2n0_".into(),
+            root: "/nonexistent/sp1t2n0".into(),
+            calls_service: String::new(),
+            poses_service: String::new(),
+            events_service: String::new(),
+            pose_every: 0,
+            min_interval_ms: 10,
+            run_dir: "/results/live".into(),
+        }
+    }
+
+    #[test]
+    fn absorb_counts_lost_pose_samples_and_keeps_the_last_event() {
+        let mut view = View::default();
+        let mut poses = Box::new(PoseSample::zeroed());
+        poses.robots = 2;
+        view.absorb(Drained {
+            calls: vec![call(1, 1.0), call(2, 2.0)],
+            latest_poses: Some(poses),
+            pose_calls: vec![(0, 1), (1, 1), (5, 2)],
+            events: vec![event(EventKind::Started, 0), event(EventKind::CallShown, 2)],
+        });
+        assert_eq!(view.calls.len(), 2);
+        assert_eq!((view.pose_samples, view.poses_lost), (3, 3));
+        assert_eq!(view.last_event, Some(EventKind::CallShown));
+        view.absorb(Drained {
+            pose_calls: vec![(6, 3)],
+            events: vec![event(EventKind::Finished, 6)],
+            ..Drained::default()
+        });
+        assert_eq!((view.pose_samples, view.poses_lost), (4, 3));
+        view.gone = true;
+        assert!(status_line(&view, &info()).contains("[finished]"));
+    }
+
+    #[test]
+    fn a_view_fits_80_by_24() {
+        let mut view = View::default();
+        view.calls = (1..=3).map(|n| call(n, n as f64)).collect();
+        view.frame = Some(event(EventKind::CallShown, 3));
+        view.last_event = Some(EventKind::CallShown);
+        let mut p = Box::new(PoseSample::zeroed());
+        (p.robots, p.lanes, p.count, p.step) = (2, 7, 14, 42);
+        for (i, pose) in p.poses.iter_mut().take(14).enumerate() {
+            *pose = Pose {
+                x: 10.0 * i as f32,
+                y: 200.0 - 10.0 * i as f32,
+                heading: 0.0,
+            };
+        }
+        assert!(MAX_POSES >= 14);
+        view.poses = Some(p);
+        let mut terminal = ratatui::Terminal::new(TestBackend::new(80, 24)).unwrap();
+        terminal.draw(|f| draw(f, &view, &info())).unwrap();
+        let text: String = terminal
+            .backend()
+            .buffer()
+            .content()
+            .iter()
+            .map(|c| c.symbol())
+            .collect();
+        for want in [
+            "[running]",
+            "call 3/6",
+            "current call",
+            "arena: 7 lanes, step 42",
+            "log10 α",
+            "BvR states 30",
+        ] {
+            assert!(
+                text.contains(want),
+                "{want:?} not on the 80x24 screen:\n{text}"
+            );
+        }
+    }
+}
