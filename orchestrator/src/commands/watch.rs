@@ -325,7 +325,7 @@ fn numbers_text(view: &View) -> Vec<Line<'static>> {
 mod tests {
     use super::*;
     use ratatui::backend::TestBackend;
-    use swarm_ppl_shared::telemetry::{Pose, MAX_POSES};
+    use swarm_ppl_shared::telemetry::Pose;
 
     fn call(n: u64, best: f64) -> CallSample {
         CallSample {
@@ -398,10 +398,6 @@ mod tests {
 
     #[test]
     fn a_view_fits_80_by_24() {
-        let mut view = View::default();
-        view.calls = (1..=3).map(|n| call(n, n as f64)).collect();
-        view.frame = Some(event(EventKind::CallShown, 3));
-        view.last_event = Some(EventKind::CallShown);
         let mut p = Box::new(PoseSample::zeroed());
         (p.robots, p.lanes, p.count, p.step) = (2, 7, 14, 42);
         for (i, pose) in p.poses.iter_mut().take(14).enumerate() {
@@ -411,8 +407,13 @@ mod tests {
                 heading: 0.0,
             };
         }
-        assert!(MAX_POSES >= 14);
-        view.poses = Some(p);
+        let view = View {
+            calls: (1..=3).map(|n| call(n, n as f64)).collect(),
+            frame: Some(event(EventKind::CallShown, 3)),
+            last_event: Some(EventKind::CallShown),
+            poses: Some(p),
+            ..View::default()
+        };
         let mut terminal = ratatui::Terminal::new(TestBackend::new(80, 24)).unwrap();
         terminal.draw(|f| draw(f, &view, &info())).unwrap();
         let text: String = terminal
