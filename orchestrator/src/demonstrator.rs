@@ -17,6 +17,11 @@ use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::rng::{derive_seed, Role};
 use swarm_ppl_shared::Result;
 
+/// Sees the world after each step of the step loop, once every lane group
+/// has stepped (telemetry's poses). It must not block: it runs on the step
+/// loop's thread.
+pub type StepHook = Box<dyn FnMut(u32, &LaneGroups)>;
+
 /// The world plus the agents: one [`Demonstrator`] for every transport.
 pub struct WorldDemonstrator<A: Agents> {
     world: LaneGroups,
@@ -28,6 +33,7 @@ pub struct WorldDemonstrator<A: Agents> {
     /// Per group: its sensors and motors, robot-major over its lanes.
     sensors: Vec<Vec<f64>>,
     motors: Vec<Vec<f64>>,
+    step_hook: Option<StepHook>,
 }
 
 impl<A: Agents> WorldDemonstrator<A> {
@@ -63,6 +69,7 @@ impl<A: Agents> WorldDemonstrator<A> {
             robot_steps: 0,
             sensors: vec![Vec::new(); groups],
             motors: vec![Vec::new(); groups],
+            step_hook: None,
         })
     }
 
@@ -74,6 +81,11 @@ impl<A: Agents> WorldDemonstrator<A> {
     /// Lane groups G.
     pub fn groups(&self) -> usize {
         self.world.count()
+    }
+
+    /// Call `hook` after every world step from now on.
+    pub fn set_step_hook(&mut self, hook: StepHook) {
+        self.step_hook = Some(hook);
     }
 
     /// The agents.
@@ -134,6 +146,9 @@ impl<A: Agents> WorldDemonstrator<A> {
                     world.sense(&mut self.sensors[i]);
                     self.agents.send(step + 1, *g, &self.sensors[i])?;
                 }
+            }
+            if let Some(hook) = &mut self.step_hook {
+                hook(step, &self.world);
             }
         }
         self.robot_steps += u64::from(horizon) * (robots * active) as u64;

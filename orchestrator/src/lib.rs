@@ -13,6 +13,7 @@ pub mod plotting;
 pub mod results;
 pub mod runner;
 pub mod shutdown;
+pub mod telemetry;
 pub mod test_support;
 pub mod transport;
 pub mod world;
@@ -54,6 +55,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Merge(args)) => commands::merge::execute(&args),
         Some(Command::Plot(args)) => commands::plot::execute(&args),
         Some(Command::Bench(args)) => commands::bench::execute(&args, &shutdown),
+        Some(Command::Watch(args)) => commands::watch::execute(&args),
     }
 }
 
@@ -72,6 +74,7 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
         dir: dir.clone(),
         transport: TransportKind::Processes,
         calls: None,
+        telemetry: Default::default(),
     };
     eprintln!(
         "swarm-ppl: PPL_BvR on the two-robot task ({} expert calls, one robot-agent process per robot)",

@@ -22,6 +22,7 @@
 //! | [`riverswim`] | the 1-D and 2-D RiverSwim problems |
 //! | [`limits`] | every bound on a run's inputs, defined once |
 //! | [`scenario`] | the TOML scenario: schema, validation, source spans |
+//! | [`telemetry`] | the live feed of a run: fixed-layout records, service names |
 //! | [`wire`] | messages between orchestrator and agents, by direction: plain data |
 //! | [`codec`] | the one encode/decode seam for variable-size messages |
 //! | [`error`] | the error type: kinds and hints |
@@ -41,6 +42,7 @@ pub mod rank;
 pub mod riverswim;
 pub mod rng;
 pub mod scenario;
+pub mod telemetry;
 pub mod wire;
 
 pub use error::{Error, ErrorKind, Result};

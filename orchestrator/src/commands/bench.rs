@@ -54,7 +54,7 @@ pub fn execute(args: &BenchArgs, shutdown: &Shutdown) -> Result<()> {
         lanes: args.lanes,
         steps: args.steps,
         wait_strategies: args.wait_strategies,
-        process: bench_process_options(super::run::AS_AGENT_ENV),
+        process: bench_process_options(crate::runner::AS_AGENT_ENV),
     };
     let load = BusyLoad::start(args.load)?;
     let stop = || shutdown.is_requested();
@@ -70,6 +70,15 @@ pub fn execute(args: &BenchArgs, shutdown: &Shutdown) -> Result<()> {
             // `swarm-ppl bench | head -1`: the reader is gone; so are we.
             Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => break,
             Err(e) => return Err(e).context("cannot write the report"),
+        }
+    }
+    if !stop() {
+        // The step loop's cost of live telemetry, on vs off (docs/TELEMETRY.md).
+        let cost = crate::telemetry::bench::step_loop_cost(args.lanes)?;
+        if let Err(e) = writeln!(out, "{cost}").and_then(|()| out.flush()) {
+            if e.kind() != std::io::ErrorKind::BrokenPipe {
+                return Err(e).context("cannot write the report");
+            }
         }
     }
     drop(load);

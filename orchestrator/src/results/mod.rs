@@ -7,6 +7,7 @@
 //! | `calls.csv` | [`CallRecord`] | one row per expert call (appended, flushed per call) | yes |
 //! | `archive.jsonl` | [`Archived`] | every shown policy: θ, μ per robot, outcome | yes |
 //! | `timing.csv` | [`TimingRecord`] | wall time per call | no |
+//! | `telemetry.json` | — | where the live feed is (docs/TELEMETRY.md); not with `--no-telemetry` | no (a per-process domain) |
 //! | `summary.json` | [`RunSummary`] | written last, atomically: marks the run finished | no (timing fields) |
 //!
 //! The 2-D RiverSwim experiment writes `ALG/run-XXX.csv`, rows of
@@ -30,7 +31,7 @@ pub use archive::read_archive;
 pub use atomic::{create_dir, write_atomic};
 pub use calls::{read_calls, read_timing, CallRecord, TimingRecord};
 pub use riverswim::{read_riverswim_calls, riverswim_csv, RiverSwimCallRecord};
-pub use run_info::RunInfo;
+pub use run_info::{RunInfo, TelemetryEntry};
 pub use run_summary::RunSummary;
 pub use run_writer::RunFiles;
 pub use schema::SCHEMA_VERSION;

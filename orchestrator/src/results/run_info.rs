@@ -26,6 +26,29 @@ pub struct RunInfo {
     /// Robots of the run (differs from the scenario's when `--robots`
     /// overrode it).
     pub robots: usize,
+    /// Where the run's live telemetry is published (absent with
+    /// `--no-telemetry`, and in runs made before telemetry existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub telemetry: Option<TelemetryEntry>,
+}
+
+/// The `telemetry` entry of `run.json`: the service names and the
+/// decimation, the same for identical runs; the per-process domain is in
+/// the run directory's file named by `domain_in` (docs/TELEMETRY.md).
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct TelemetryEntry {
+    /// Per-call records.
+    pub calls_service: String,
+    /// Decimated poses.
+    pub poses_service: String,
+    /// Run events.
+    pub events_service: String,
+    /// A pose sample every this many world steps.
+    pub pose_every: u32,
+    /// At least this many ms between pose samples.
+    pub min_interval_ms: u32,
+    /// The file of the run directory that names the domain.
+    pub domain_in: String,
 }
 
 impl RunInfo {
@@ -47,6 +70,7 @@ impl RunInfo {
             scenario_name: scenario_name.to_string(),
             scenario: scenario.to_string(),
             robots,
+            telemetry: None,
         }
     }
 

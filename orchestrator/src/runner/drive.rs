@@ -8,7 +8,7 @@ use crate::shutdown::Shutdown;
 use crate::transport::Agents;
 use anyhow::Result;
 use swarm_ppl_shared::expert::Outcome;
-use swarm_ppl_shared::ppl::{self, RunResult, RunSpec};
+use swarm_ppl_shared::ppl::{self, Algorithm, RunResult, RunSpec};
 
 /// Run `req` on `demo` and write its files.
 pub(super) fn drive<A: Agents>(
@@ -24,7 +24,23 @@ pub(super) fn drive<A: Agents>(
         seed: req.seed,
         expert: expert_for(scenario.task),
     };
-    let info = RunInfo::new(
+    let init_calls = matches!(
+        req.algorithm,
+        Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit
+    )
+    .then_some(2);
+    let telemetry = crate::telemetry::RunTelemetry::start(
+        &req.telemetry,
+        &req.dir,
+        demo.world(),
+        req.queries,
+        init_calls,
+    )?;
+    if let Some(t) = &telemetry {
+        let mut hook = t.pose_hook();
+        demo.set_step_hook(Box::new(move |step, world| hook.after_step(step, world)));
+    }
+    let mut info = RunInfo::new(
         req.seed,
         req.algorithm.name(),
         req.queries,
@@ -32,11 +48,15 @@ pub(super) fn drive<A: Agents>(
         &req.loaded.text,
         demo.world().robots(),
     );
+    info.telemetry = telemetry.as_ref().map(|t| t.run_json());
     let mut files = RunFiles::create(&req.dir, &info)?;
     let started = std::time::Instant::now();
     let mut observer =
         |r: &ppl::CallRecord, shown: &ppl::Archived| -> swarm_ppl_shared::Result<()> {
             log_call(r);
+            if let Some(t) = &telemetry {
+                t.on_call(r);
+            }
             if let Some(calls) = &req.calls {
                 calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             }
@@ -50,7 +70,11 @@ pub(super) fn drive<A: Agents>(
             }
             Ok(())
         };
-    let result = ppl::run(&mut demo, &spec, &mut observer)?;
+    let result = ppl::run(&mut demo, &spec, &mut observer);
+    if let (Some(t), Err(_)) = (&telemetry, &result) {
+        t.ended(false);
+    }
+    let result = result?;
     let summary = summarize(req, &result, started.elapsed().as_secs_f64());
     if let Some(why) = &result.stopped_early {
         tracing::warn!(
@@ -60,6 +84,9 @@ pub(super) fn drive<A: Agents>(
         );
     }
     files.finish(&summary)?;
+    if let Some(t) = &telemetry {
+        t.ended(true);
+    }
     tracing::info!(
         best = summary.final_best_return,
         wall_s = summary.wall_seconds,

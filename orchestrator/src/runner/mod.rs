@@ -53,6 +53,8 @@ pub struct RunRequest<'a> {
     pub transport: TransportKind,
     /// Counts expert calls as they happen (sweep progress), if given.
     pub calls: Option<std::sync::Arc<std::sync::atomic::AtomicU64>>,
+    /// Live telemetry (on unless `--no-telemetry`).
+    pub telemetry: crate::telemetry::TelemetryFlags,
 }
 
 /// Make one run on the transport it asks for and write its files.
