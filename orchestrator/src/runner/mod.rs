@@ -23,10 +23,10 @@ use crate::transport::LocalAgents;
 use crate::world::World;
 use anyhow::Result;
 use std::path::PathBuf;
-use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::expert::{Expert, EXACT, MAZE_TIE};
 use swarm_ppl_shared::ppl::Algorithm;
 use swarm_ppl_shared::scenario::Task;
+use swarm_ppl_shared::wire::to_agent::AgentConfig;
 
 /// The scripted expert of a task (DESIGN §6).
 pub fn expert_for(task: Task) -> Expert {

@@ -183,8 +183,8 @@ impl Feed {
             let mut count = 0;
             // Lanes in batch order: group after group, each group's lanes
             // local to its own world.
-            let batch_lanes = (0..world.count())
-                .flat_map(|g| (0..world.range(g).1).map(move |lane| (g, lane)));
+            let batch_lanes =
+                (0..world.count()).flat_map(|g| (0..world.range(g).1).map(move |lane| (g, lane)));
             'fill: for (g, lane) in batch_lanes {
                 for robot in 0..robots {
                     if count == MAX_POSES {
