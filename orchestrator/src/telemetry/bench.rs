@@ -9,10 +9,10 @@ use crate::transport::LocalAgents;
 use crate::world::World;
 use anyhow::Result;
 use std::time::Instant;
-use swarm_ppl_shared::agent::AgentConfig;
 use swarm_ppl_shared::demonstrator::Demonstrator;
 use swarm_ppl_shared::policy::random_theta;
 use swarm_ppl_shared::rng::{stream, Role};
+use swarm_ppl_shared::wire::to_agent::AgentConfig;
 
 /// Rounds of (off, default, every step), interleaved.
 const ROUNDS: usize = 10;

@@ -6,13 +6,13 @@
 //! Numbers that do not exist for a call (α of a baseline, the fit objective
 //! of Expert-Only) are NaN rather than an extra flag.
 
+use crate::limits::{ROBOTS, WORLD_LANES};
 use crate::ppl::CallRecord;
-use crate::scenario::{MAX_LANES, MAX_SWARM};
 use iceoryx2::prelude::ZeroCopySend;
 
 /// Poses one [`PoseSample`] holds: every robot of every lane of the
 /// largest batch a scenario allows.
-pub const MAX_POSES: usize = MAX_SWARM * MAX_LANES;
+pub const MAX_POSES: usize = ROBOTS.max * WORLD_LANES;
 
 /// One expert call, as [`CallRecord`] reports it.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
