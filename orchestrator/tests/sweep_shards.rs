@@ -48,7 +48,9 @@ fn sweep(scenario: &Path, out: &Path, seed: &str, extra: &[&str]) -> Command {
             "--seed",
             seed,
         ])
-        .args(["--transport", "local", "--out"])
+        // No live feed: its telemetry.json names a per-process domain, and
+        // this test compares the shards' files with the unsharded sweep's.
+        .args(["--transport", "local", "--no-telemetry", "--out"])
         .arg(out)
         .args(extra)
         .env("RUST_LOG", "warn")
