@@ -52,6 +52,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Sweep(args)) => commands::sweep::execute(&args, &shutdown),
         Some(Command::Merge(args)) => commands::merge::execute(&args),
         Some(Command::Plot(args)) => commands::plot::execute(&args),
+        Some(Command::Export(args)) => commands::export::execute(&args),
         Some(Command::Bench(args)) => commands::bench::execute(&args),
     }
 }
@@ -61,7 +62,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
 fn default_experiment(shutdown: &Shutdown) -> Result<()> {
     use cli::values::TransportKind;
     use runner::{load_scenario, run_one, RunRequest};
-    let loaded = load_scenario(None, None)?;
+    let loaded = load_scenario(None, None, &[])?;
     let dir = std::path::PathBuf::from("results/default");
     let req = RunRequest {
         loaded: &loaded,

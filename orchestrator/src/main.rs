@@ -11,6 +11,7 @@ fn main() -> ExitCode {
         let args = <robot_agent::Args as clap::Parser>::parse();
         return robot_agent::main_with(args, robot_agent::signals::install_shutdown_flag());
     }
+    quiet_broken_pipe();
     let cli = orchestrator::cli::Cli::parse();
     let shutdown = orchestrator::Shutdown::new();
     if let Err(e) = shutdown.install_signal_handlers() {
@@ -18,6 +19,7 @@ fn main() -> ExitCode {
     }
     match orchestrator::run(cli, shutdown) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
             if orchestrator::is_interrupted(&e) {
@@ -27,4 +29,35 @@ fn main() -> ExitCode {
             }
         }
     }
+}
+
+/// Did `e` come from writing to a closed pipe (`swarm-ppl … | head -1`)?
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// A reader that stops reading (`| head -1`) is not an error: the output
+/// it wanted was written. Rust ignores SIGPIPE, so `println!` then panics
+/// ("failed printing to stdout: Broken pipe"); that panic ends the
+/// process quietly with status 0 instead, for every command. The standard
+/// library gives the panic no error kind to test, only its message: the
+/// check is on `print!`'s fixed prefix and EPIPE's OS error number.
+fn quiet_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        let epipe = format!("(os error {})", libc::EPIPE);
+        if message.starts_with("failed printing to stdout") && message.contains(&epipe) {
+            std::process::exit(0);
+        }
+        default(info);
+    }));
 }

@@ -87,3 +87,45 @@ const PALETTE: [plotters::style::RGBColor; 6] = [
 pub fn series_color(i: usize) -> plotters::style::RGBColor {
     PALETTE[i % PALETTE.len()]
 }
+
+/// The colour of an algorithm, the same in every picture: its place in
+/// [`Algorithm::ALL`](swarm_ppl_shared::ppl::Algorithm::ALL) (a name that is
+/// no algorithm, e.g. an old directory's, gets the sixth colour).
+pub fn algorithm_color(name: &str) -> plotters::style::RGBColor {
+    let index = swarm_ppl_shared::ppl::Algorithm::ALL
+        .iter()
+        .position(|a| a.name() == name)
+        .unwrap_or(PALETTE.len() - 1);
+    PALETTE[index]
+}
+
+/// The colour of robot `i` of a run (a colour per robot in `render`).
+pub fn robot_color(i: usize) -> plotters::style::RGBColor {
+    series_color(i)
+}
+
+/// A value rounded for a legend: at most `digits` decimals, no trailing
+/// zeros (`-97.45978895220892` → `-97.46`, `12.0` → `12`).
+pub fn legend_number(x: f64, digits: usize) -> String {
+    let s = format!("{x:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn colours_are_fixed_per_algorithm_and_legends_rounded() {
+        assert_eq!(algorithm_color("novelty"), PALETTE[3]);
+        assert_eq!(algorithm_color("ppl-bvr"), PALETTE[0]);
+        assert_eq!(algorithm_color("??"), PALETTE[5]);
+        assert_eq!(legend_number(-97.45978895220892, 2), "-97.46");
+        assert_eq!(legend_number(12.0, 2), "12");
+        assert_eq!(legend_number(0.5, 2), "0.5");
+    }
+}

@@ -46,8 +46,10 @@ pub enum Command {
     Sweep(commands::sweep::SweepArgs),
     /// Join the shards of one sweep (`sweep --shard I/N`) into one directory.
     Merge(commands::merge::MergeArgs),
-    /// Curves and summary.csv of a sweep directory.
+    /// Curves and summary.csv of results directories (any level, overlaid).
     Plot(commands::plot::PlotArgs),
+    /// One long, tidy CSV of every run under results directories.
+    Export(commands::export::ExportArgs),
     /// Robot-steps/s in-process vs multi-process on the same workload.
     Bench(commands::bench::BenchArgs),
 }

@@ -18,6 +18,17 @@ pub enum TransportKind {
     Processes,
 }
 
+impl TransportKind {
+    /// The name on the command line and in run.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            TransportKind::Local => "local",
+            TransportKind::Threads => "threads",
+            TransportKind::Processes => "processes",
+        }
+    }
+}
+
 /// The agent flags `run` and `sweep` share.
 #[derive(Debug, Clone, clap::Args)]
 pub struct AgentFlags {
@@ -34,6 +45,22 @@ pub struct AgentFlags {
 }
 
 impl AgentFlags {
+    /// The flags given on the command line (for refusing them where they
+    /// do not apply).
+    pub fn given(&self) -> Vec<&'static str> {
+        let mut given = Vec::new();
+        if self.in_process {
+            given.push("--in-process");
+        }
+        if self.transport.is_some() {
+            given.push("--transport");
+        }
+        if self.robots.is_some() {
+            given.push("--robots");
+        }
+        given
+    }
+
     /// What `--transport` and `--in-process` ask for together: an explicit
     /// transport wins; `--in-process` means agent threads; the default is
     /// one process per robot.
@@ -44,6 +71,16 @@ impl AgentFlags {
             (None, false) => TransportKind::Processes,
         }
     }
+}
+
+/// `--set KEY=VALUE`, repeatable: scenario overrides (`run`, `sweep`,
+/// `scenario check`).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct SetFlags {
+    /// Override a scenario field, validated like the file and recorded in
+    /// run.json, e.g. `--set learning.epsilon=0.3` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<crate::runner::Override>,
 }
 
 /// How C of problem (P) is scaled, as the command line spells it (DESIGN §4).

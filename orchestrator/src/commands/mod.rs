@@ -2,8 +2,10 @@
 //! a [`crate::results`] read, output printed.
 
 pub mod bench;
+pub mod export;
 pub mod merge;
 pub mod plot;
+pub mod plot_draw;
 pub mod rank;
 pub mod render;
 pub mod riverswim;

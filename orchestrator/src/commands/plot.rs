@@ -1,9 +1,15 @@
-//! `swarm-ppl plot DIR -o curves.svg|png`: mean ± sd of the best true
-//! return so far vs expert calls, one line per algorithm, and α_t; plus
-//! `DIR/summary.csv`.
+//! `swarm-ppl plot DIR… -o curves.svg|png`: mean ± sd of the best true
+//! return so far vs expert calls, one line per algorithm (several
+//! directories overlaid, labelled by directory), and α_t; plus
+//! `summary.csv` (in DIR, or beside the picture for several directories).
+//! DIR is any level of the results layout: a run, an algorithm, an
+//! experiment. The drawing is `plot_draw.rs`.
 
-use crate::plotting::{ensure_font, format_of, plot_err, series_color, ImageFormat};
-use crate::results::{read_calls, read_riverswim_calls, RunSummary};
+use super::plot_draw::{Picture, Seen};
+use crate::plotting::{ensure_font, format_of, ImageFormat};
+use crate::results::{
+    find_runs, read_calls, read_riverswim_calls, FoundRun, RunInfo, RunKind, RunSummary,
+};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::collections::BTreeMap;
@@ -12,9 +18,10 @@ use std::path::{Path, PathBuf};
 /// Arguments of `plot`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct PlotArgs {
-    /// A sweep's output directory (ALG/run-XXX/calls.csv inside, or the
-    /// 2-D RiverSwim experiment's ALG/run-XXX.csv).
-    pub dir: PathBuf,
+    /// Results directories (OUT, OUT/ALG or OUT/ALG/run-XXX); several are
+    /// overlaid, each line labelled by its directory.
+    #[arg(required = true, num_args = 1..)]
+    pub dirs: Vec<PathBuf>,
     /// The picture to write (.svg or .png).
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
@@ -31,49 +38,97 @@ pub struct Trace {
     pub calls_to_goal: Option<usize>,
 }
 
-/// Every finished run of every algorithm under `dir`.
+/// Every finished run of every algorithm under `dir` (any level), by
+/// algorithm.
 pub fn read_sweep(dir: &Path) -> Result<BTreeMap<String, Vec<Trace>>> {
-    let mut out = BTreeMap::new();
-    let entries = std::fs::read_dir(dir).map_err(|e| swarm_ppl_shared::Error::io(dir, e))?;
-    for alg in entries {
-        let alg = alg?;
-        if !alg.file_type()?.is_dir() {
-            continue;
-        }
-        let name = alg.file_name().to_string_lossy().to_string();
-        // A robot run is a directory run-XXX/ with calls.csv and
-        // summary.json; a 2-D RiverSwim run is one file run-XXX.csv.
-        let mut runs: Vec<PathBuf> = std::fs::read_dir(alg.path())?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| RunSummary::exists(p) || is_riverswim_run(p))
-            .collect();
-        runs.sort();
-        let traces: Vec<Trace> = runs
-            .iter()
-            .map(|r| {
-                if r.is_dir() {
-                    read_robot_run(r)
-                } else {
-                    read_riverswim_run(r)
-                }
-            })
-            .collect::<Result<_>>()?;
-        if !traces.is_empty() {
-            out.insert(name, traces);
-        }
-    }
-    if out.is_empty() {
-        anyhow::bail!(
-            "{}: no finished runs (ALG/run-XXX/summary.json) found",
-            dir.display()
-        );
+    read_labelled(dir, None, &mut Seen::default())
+}
+
+/// The runs under `dir` by series label: the algorithm, prefixed with
+/// `prefix: ` when given; notes scenarios and task in `seen`.
+fn read_labelled(
+    dir: &Path,
+    prefix: Option<&str>,
+    seen: &mut Seen,
+) -> Result<BTreeMap<String, Vec<Trace>>> {
+    let mut out: BTreeMap<String, Vec<Trace>> = BTreeMap::new();
+    for run in find_runs(dir)? {
+        let trace = read_run(&run, seen)?;
+        seen.algorithms.insert(run.algorithm.clone());
+        let label = match prefix {
+            Some(p) => format!("{p}: {}", run.algorithm),
+            None => run.algorithm.clone(),
+        };
+        out.entry(label).or_default().push(trace);
     }
     Ok(out)
 }
 
-fn is_riverswim_run(path: &Path) -> bool {
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string());
-    path.is_file() && name.is_some_and(|n| n.starts_with("run-") && n.ends_with(".csv"))
+/// Several directories, overlaid: series labelled by directory when there
+/// are more than one.
+pub fn read_dirs(dirs: &[PathBuf]) -> Result<(BTreeMap<String, Vec<Trace>>, Seen)> {
+    let mut seen = Seen::default();
+    let mut all = BTreeMap::new();
+    for dir in dirs {
+        let prefix = (dirs.len() > 1).then(|| dir_label(dir));
+        all.extend(read_labelled(dir, prefix.as_deref(), &mut seen)?);
+    }
+    Ok((all, seen))
+}
+
+/// A directory's label: its path as given, without a trailing slash.
+pub fn dir_label(dir: &Path) -> String {
+    dir.display().to_string().trim_end_matches('/').to_string()
+}
+
+fn read_run(run: &FoundRun, seen: &mut Seen) -> Result<Trace> {
+    match run.kind {
+        RunKind::Robot => {
+            let summary = RunSummary::read(&run.dir)?;
+            // run.json names the scenario; published copies without it
+            // fall back to summary.json's name, then the experiment's
+            // directory name.
+            let info = RunInfo::read(&run.dir).ok();
+            let name = info
+                .as_ref()
+                .map(|i| i.scenario_name.clone())
+                .or(summary.scenario_name.clone())
+                .unwrap_or_else(|| experiment_name(&run.dir));
+            if seen.task.is_none() {
+                let origin = RunInfo::path(&run.dir).display().to_string();
+                let text = match &info {
+                    Some(i) => Some(i.scenario.clone()),
+                    None => crate::runner::embedded_text(&name).map(str::to_string),
+                };
+                seen.task = text
+                    .and_then(|t| {
+                        crate::runner::scenario::parse_with_robots(&t, &origin, None).ok()
+                    })
+                    .map(|s| s.task);
+            }
+            seen.scenarios.insert(name);
+            read_robot_run(&run.dir)
+        }
+        RunKind::RiverSwim => {
+            seen.scenarios.insert("riverswim2d".to_string());
+            read_riverswim_run(&run.calls)
+        }
+    }
+}
+
+/// The name of the experiment directory a run directory is in
+/// (OUT/ALG/run-XXX → OUT's name).
+fn experiment_name(run: &Path) -> String {
+    run.canonicalize()
+        .ok()
+        .and_then(|d| {
+            d.ancestors()
+                .nth(2)
+                .and_then(|p| p.file_name())
+                .map(|n| n.to_owned())
+        })
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
 }
 
 /// A robot run: its calls.csv, and its calls to goal from summary.json.
@@ -133,26 +188,26 @@ pub fn calls_to_level(curve: &[(f64, f64)], level: f64) -> Option<usize> {
 }
 
 /// Execute `plot`.
+/// Execute `plot`.
 pub fn execute(args: &PlotArgs) -> Result<()> {
-    let sweep = read_sweep(&args.dir)?;
-    let summary = summary_csv(&sweep);
-    crate::results::write_atomic(&args.dir.join("summary.csv"), summary.as_bytes())?;
-    let text = ensure_font();
+    let (sweep, seen) = read_dirs(&args.dirs)?;
+    let summary_path = match args.dirs.as_slice() {
+        [one] => one.join("summary.csv"),
+        _ => args.output.with_extension("summary.csv"),
+    };
+    crate::results::write_atomic(&summary_path, summary_csv(&sweep).as_bytes())?;
+    let picture = Picture::new(&sweep, &seen, ensure_font());
     match format_of(&args.output)? {
-        ImageFormat::Svg => draw(
-            SVGBackend::new(&args.output, (1000, 800)).into_drawing_area(),
-            &sweep,
-            text,
-        )?,
-        ImageFormat::Png => draw(
-            BitMapBackend::new(&args.output, (1000, 800)).into_drawing_area(),
-            &sweep,
-            text,
-        )?,
+        ImageFormat::Svg => {
+            picture.draw(SVGBackend::new(&args.output, (1000, 800)).into_drawing_area())?
+        }
+        ImageFormat::Png => {
+            picture.draw(BitMapBackend::new(&args.output, (1000, 800)).into_drawing_area())?
+        }
     }
     println!(
         "{}",
-        serde_json::json!({ "plot": args.output, "summary_csv": args.dir.join("summary.csv") })
+        serde_json::json!({ "plot": args.output, "summary_csv": summary_path })
     );
     Ok(())
 }
@@ -160,7 +215,8 @@ pub fn execute(args: &PlotArgs) -> Result<()> {
 /// Check-points k of "return after k calls".
 const REPORT_CALLS: [usize; 6] = [10, 20, 30, 40, 50, 100];
 
-/// `summary.csv`: per algorithm, calls to goal and return after k calls,
+/// `summary.csv`: per algorithm, calls to goal, return after k calls (k
+/// up to the longest run) and at the algorithm's budget,
 /// and the speed-up vs Expert-Only as the paper computes it — the calls
 /// Expert-Only's mean curve needs to reach a level over the calls this
 /// algorithm's mean curve needs for the same level; the level is the lower
@@ -175,10 +231,14 @@ pub fn summary_csv(sweep: &BTreeMap<String, Vec<Trace>>) -> String {
             )
         })
         .collect();
+    // Check-points past every run's budget would be empty columns.
+    let budget = curves.values().map(Vec::len).max().unwrap_or(0);
+    let checkpoints: Vec<usize> = REPORT_CALLS.into_iter().filter(|&k| k <= budget).collect();
     let mut out = String::from("algorithm,runs,reached_goal,calls_to_goal_mean,calls_to_goal_sd");
-    for k in REPORT_CALLS {
+    for &k in &checkpoints {
         out.push_str(&format!(",return_after_{k}_mean,return_after_{k}_sd"));
     }
+    out.push_str(",budget_calls,return_at_budget_mean,return_at_budget_sd");
     out.push_str(",speedup_level,speedup_vs_expert_only\n");
     let eo = curves.get("expert-only");
     for (name, runs) in sweep {
@@ -195,10 +255,15 @@ pub fn summary_csv(sweep: &BTreeMap<String, Vec<Trace>>) -> String {
             fmt(gs)
         ));
         let curve = &curves[name.as_str()];
-        for k in REPORT_CALLS {
+        for &k in &checkpoints {
             let (m, s) = curve.get(k - 1).copied().unwrap_or((f64::NAN, f64::NAN));
             out.push_str(&format!(",{},{}", fmt(m), fmt(s)));
         }
+        // At budget: each run's last best-so-far, whatever its length.
+        let finals: Vec<f64> = runs.iter().filter_map(|t| t.best.last().copied()).collect();
+        let (fm, fs) = mean_and_sd(&finals);
+        let own_budget = runs.iter().map(|t| t.best.len()).max().unwrap_or(0);
+        out.push_str(&format!(",{own_budget},{},{}", fmt(fm), fmt(fs)));
         let (level, speedup) = match eo {
             Some(eo) if name != "expert-only" => {
                 let level = eo
@@ -224,144 +289,6 @@ fn fmt(x: f64) -> String {
     } else {
         String::new()
     }
-}
-
-/// One algorithm's name, best-so-far curve and α curve (mean, sd per call).
-type Curves<'a> = (&'a str, Vec<(f64, f64)>, Vec<(f64, f64)>);
-
-fn draw<DB: DrawingBackend>(
-    root: DrawingArea<DB, plotters::coord::Shift>,
-    sweep: &BTreeMap<String, Vec<Trace>>,
-    text: bool,
-) -> Result<()> {
-    root.fill(&WHITE).map_err(plot_err)?;
-    let (top, bottom) = root.split_vertically(520);
-    let curves: Vec<Curves<'_>> = sweep
-        .iter()
-        .map(|(n, runs)| {
-            (
-                n.as_str(),
-                mean_sd(&runs.iter().map(|t| t.best.as_slice()).collect::<Vec<_>>()),
-                mean_sd(&runs.iter().map(|t| t.alpha.as_slice()).collect::<Vec<_>>()),
-            )
-        })
-        .collect();
-    let calls = curves.iter().map(|c| c.1.len()).max().unwrap_or(1).max(2) as f64;
-    let (lo, hi) = curves
-        .iter()
-        .flat_map(|c| c.1.iter())
-        .filter(|p| p.0.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(m, s)| {
-            (lo.min(m - s), hi.max(m + s))
-        });
-    let (lo, hi) = if lo.is_finite() && hi > lo {
-        (lo, hi)
-    } else {
-        (lo.min(0.0), lo.max(0.0) + 1.0)
-    };
-    let pad = 0.05 * (hi - lo);
-    let mut builder = ChartBuilder::on(&top);
-    builder.margin(15);
-    if text {
-        builder
-            .caption(
-                "best true return so far (mean ± sd over runs)",
-                ("sans-serif", 20),
-            )
-            .x_label_area_size(35)
-            .y_label_area_size(60);
-    }
-    let mut chart = builder
-        .build_cartesian_2d(1f64..calls, (lo - pad)..(hi + pad))
-        .map_err(plot_err)?;
-    let mut mesh = chart.configure_mesh();
-    if text {
-        mesh.x_desc("expert calls").y_desc("best true return");
-    } else {
-        mesh.disable_x_axis().disable_y_axis();
-    }
-    mesh.draw().map_err(plot_err)?;
-    for (i, (name, best, _)) in curves.iter().enumerate() {
-        let color = series_color(i);
-        let band: Vec<(f64, f64)> = best
-            .iter()
-            .enumerate()
-            .map(|(k, &(m, s))| ((k + 1) as f64, m + s))
-            .chain(
-                best.iter()
-                    .enumerate()
-                    .rev()
-                    .map(|(k, &(m, s))| ((k + 1) as f64, m - s)),
-            )
-            .filter(|p| p.1.is_finite())
-            .collect();
-        chart
-            .draw_series(std::iter::once(Polygon::new(band, color.mix(0.15))))
-            .map_err(plot_err)?;
-        let series = chart
-            .draw_series(LineSeries::new(
-                best.iter()
-                    .enumerate()
-                    .map(|(k, &(m, _))| ((k + 1) as f64, m)),
-                color.stroke_width(2),
-            ))
-            .map_err(plot_err)?;
-        if text {
-            series.label(*name).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-        }
-    }
-    if text {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_err)?;
-    }
-    let amax = curves
-        .iter()
-        .flat_map(|c| c.2.iter())
-        .filter(|p| p.0.is_finite())
-        .map(|p| p.0)
-        .fold(0.0f64, f64::max)
-        .max(1.0);
-    let mut builder = ChartBuilder::on(&bottom);
-    builder.margin(15);
-    if text {
-        builder
-            .caption("α_t (mean over runs)", ("sans-serif", 18))
-            .x_label_area_size(35)
-            .y_label_area_size(60);
-    }
-    let mut chart = builder
-        .build_cartesian_2d(1f64..calls, 0f64..amax * 1.05)
-        .map_err(plot_err)?;
-    let mut mesh = chart.configure_mesh();
-    if text {
-        mesh.x_desc("expert calls").y_desc("α");
-    } else {
-        mesh.disable_x_axis().disable_y_axis();
-    }
-    mesh.draw().map_err(plot_err)?;
-    for (i, (_, _, alpha)) in curves.iter().enumerate() {
-        let color = series_color(i);
-        let pts: Vec<(f64, f64)> = alpha
-            .iter()
-            .enumerate()
-            .filter(|(_, p)| p.0.is_finite())
-            .map(|(k, p)| ((k + 1) as f64, p.0))
-            .collect();
-        if !pts.is_empty() {
-            chart
-                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                .map_err(plot_err)?;
-        }
-    }
-    root.present().map_err(plot_err)?;
-    Ok(())
 }
 
 #[cfg(test)]

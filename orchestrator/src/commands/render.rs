@@ -7,7 +7,7 @@
 //! time from the usual places (`fonts-dejavu-core`); without it the picture
 //! is drawn without text.
 
-use crate::plotting::series_color;
+use crate::plotting::{legend_number, robot_color, series_color};
 use crate::results::{read_archive, RunInfo};
 use crate::runner::load_scenario;
 use crate::runner::scenario::parse_with_robots;
@@ -32,9 +32,18 @@ pub struct RenderArgs {
     #[arg(required_unless_present = "run")]
     pub file: Option<PathBuf>,
     /// A run directory (run.json, archive.jsonl): replay its best 3
-    /// policies by true return and draw their paths.
+    /// policies by true return and draw their paths. An algorithm or
+    /// experiment directory stands for its first run (run-000).
     #[arg(long)]
     pub run: Option<PathBuf>,
+    /// With --run: the policy the learner itself prefers at the end (the
+    /// archive's best by the expert at the last call), not the best by
+    /// true return.
+    #[arg(long = "final", requires = "run", conflicts_with = "call")]
+    pub final_policy: bool,
+    /// With --run: the policy shown at expert call N.
+    #[arg(long, requires = "run", value_name = "N")]
+    pub call: Option<usize>,
     /// Output picture; the extension picks the format: .svg or .png.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -74,14 +83,15 @@ struct Scene {
 /// `render`: draw the picture.
 pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     // A run's own scenario is what produced its archive: it wins over FILE.
-    let (scenario, origin) = match (&args.run, &args.file) {
+    let run_dir = args.run.as_deref().map(resolve_run).transpose()?;
+    let (scenario, origin) = match (&run_dir, &args.file) {
         (Some(dir), file) => {
             let info = RunInfo::read(dir)?;
             let origin = RunInfo::path(dir).display().to_string();
             let robots = args.robots.unwrap_or(info.robots);
             let s = parse_with_robots(&info.scenario, &origin, Some(robots))?;
             if let Some(file) = file {
-                if load_scenario(Some(file), args.robots)?.scenario != s {
+                if load_scenario(Some(file), args.robots, &[])?.scenario != s {
                     eprintln!(
                         "warning: {} differs from the run's scenario; drawing the run's",
                         file.display()
@@ -91,7 +101,7 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
             (s, origin)
         }
         (None, Some(file)) => (
-            load_scenario(Some(file), args.robots)?.scenario,
+            load_scenario(Some(file), args.robots, &[])?.scenario,
             file.display().to_string(),
         ),
         (None, None) => bail!("render needs a scenario FILE or --run DIR"),
@@ -102,8 +112,13 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
         tracks: Vec::new(),
         counted: Vec::new(),
     };
-    if let Some(dir) = &args.run {
-        add_run(&mut scene, dir)?;
+    if let Some(dir) = &run_dir {
+        let pick = match (args.final_policy, args.call) {
+            (true, _) => Pick::Final,
+            (false, Some(n)) => Pick::Call(n),
+            (false, None) => Pick::BestThree,
+        };
+        add_run(&mut scene, dir, pick)?;
     }
     if (args.oracle || args.wall_follower) && scene.scenario.task != Task::Maze {
         bail!(
@@ -135,20 +150,91 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     draw_to(&args.output, args.width, &scene)
 }
 
-/// Replay the best 3 archived policies of run `dir` into `scene`.
-fn add_run(scene: &mut Scene, dir: &Path) -> anyhow::Result<()> {
+/// Which archived policies of a run to replay.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pick {
+    /// The best 3 by true return (what the run reached).
+    BestThree,
+    /// The learner's own choice at the end: the archive's best by the
+    /// expert after the last call (what it would hand over).
+    Final,
+    /// The policy shown at this expert call.
+    Call(usize),
+}
+
+/// The run directory `dir` stands for: itself, or the first run under an
+/// algorithm or experiment directory (noted on stderr).
+fn resolve_run(dir: &Path) -> anyhow::Result<PathBuf> {
+    if RunInfo::path(dir).is_file() {
+        return Ok(dir.to_path_buf());
+    }
+    let runs: Vec<_> = crate::results::find_runs(dir)?
+        .into_iter()
+        .filter(|r| r.kind == crate::results::RunKind::Robot)
+        .collect();
+    let Some(first) = runs.first() else {
+        bail!(
+            "{}: no robot run to render (2-D RiverSwim runs have no arena)",
+            dir.display()
+        );
+    };
+    if runs.len() > 1 {
+        eprintln!(
+            "note: {} holds {} runs; rendering {} (give a run-XXX directory for another)",
+            dir.display(),
+            runs.len(),
+            first.dir.display()
+        );
+    }
+    Ok(first.dir.clone())
+}
+
+/// Replay the archived policies `pick` names of run `dir` into `scene`.
+fn add_run(scene: &mut Scene, dir: &Path, pick: Pick) -> anyhow::Result<()> {
     let info = RunInfo::read(dir)?;
     let path = dir.join("archive.jsonl");
     let mut archive = read_archive(&path)?;
     if archive.is_empty() {
         bail!("{}: the archive is empty", path.display());
     }
-    archive.sort_by(|a, b| {
-        b.true_return
-            .total_cmp(&a.true_return)
-            .then(a.call.cmp(&b.call))
-    });
-    for (rank, p) in archive.iter().take(3).enumerate() {
+    let total = archive.len();
+    let (chosen, what): (Vec<_>, String) = match pick {
+        Pick::BestThree => {
+            archive.sort_by(|a, b| {
+                b.true_return
+                    .total_cmp(&a.true_return)
+                    .then(a.call.cmp(&b.call))
+            });
+            archive.truncate(3);
+            (
+                archive,
+                format!("best 3 of {total} archived by true return"),
+            )
+        }
+        Pick::Final => {
+            let expert = crate::runner::expert_for(scene.scenario.task);
+            // The learner's own rule (its next parent): ppl::Archive::best.
+            let mut shown = swarm_ppl_shared::ppl::Archive::default();
+            for a in &archive {
+                shown.push(a.clone());
+            }
+            let best = shown.best(&expert).context("the archive's expert-best")?;
+            let p = archive[best].clone();
+            let what =
+                format!("the learner's choice after call {total} (expert-best of the archive)");
+            (vec![p], what)
+        }
+        Pick::Call(n) => {
+            let Some(p) = archive.iter().find(|a| a.call == n).cloned() else {
+                bail!(
+                    "{}: no policy shown at call {n}; calls 1..={total} were made",
+                    path.display()
+                );
+            };
+            (vec![p], format!("the policy shown at call {n}"))
+        }
+    };
+    for (rank, p) in chosen.iter().enumerate() {
         let seed = derive_seed(info.seed, Role::Starts, p.episode);
         let replay: Replay = replay_policy(&scene.scenario, &p.theta, seed)
             .with_context(|| format!("{}: call {}", path.display(), p.call))?;
@@ -162,12 +248,16 @@ fn add_run(scene: &mut Scene, dir: &Path) -> anyhow::Result<()> {
         if rank == 0 && scene.scenario.task != Task::Maze {
             scene.counted = counted_tiles(&scene.scenario, &replay.paths);
         }
+        let prefix = if chosen.len() > 1 {
+            format!("#{} ", rank + 1)
+        } else {
+            String::new()
+        };
         scene.tracks.push(Track {
             label: format!(
-                "#{} call {}: return {} ({})",
-                rank + 1,
+                "{prefix}call {}: return {} ({})",
                 p.call,
-                p.true_return,
+                legend_number(p.true_return, 2),
                 describe(&replay.outcome)
             ),
             paths: replay.paths,
@@ -175,12 +265,23 @@ fn add_run(scene: &mut Scene, dir: &Path) -> anyhow::Result<()> {
         });
     }
     scene.title = format!(
-        "{} — run seed {}, best 3 of {} archived",
+        "{} — {}, run seed {}: {what}",
         scene.title,
-        info.seed,
-        archive.len()
+        info.algorithm,
+        short_seed(info.seed)
     );
     Ok(())
+}
+
+/// A seed short enough for a title: its last 6 digits after an ellipsis
+/// when longer (the full seed is in run.json).
+fn short_seed(seed: u64) -> String {
+    let s = seed.to_string();
+    if s.len() > 8 {
+        format!("…{}", &s[s.len() - 6..])
+    } else {
+        s
+    }
 }
 
 /// The tiles the proximity rule counted along `paths`.
@@ -221,7 +322,8 @@ fn describe(outcome: &Outcome) -> String {
 
 fn draw_to(output: &Path, width: u32, scene: &Scene) -> anyhow::Result<()> {
     let text = crate::plotting::ensure_font();
-    let legend_lines = if text { 1 + scene.tracks.len() } else { 0 };
+    // Title, one line per track, then the scale bar's line.
+    let legend_lines = if text { 2 + scene.tracks.len() } else { 0 };
     let band = (legend_lines as u32) * 20 + if text { 10 } else { 0 };
     let size = (width.max(200), width.max(200) + band);
     let ext = output
@@ -351,30 +453,37 @@ fn draw<DB: DrawingBackend>(
         }
     }
 
-    // Trajectories.
+    // Trajectories: one colour per track, or, with several robots, one
+    // colour per robot and the tracks told apart by opacity.
+    let per_robot = s.robots > 1;
     for (i, track) in scene.tracks.iter().enumerate() {
-        let color = series_color(i);
-        let style = if track.reference {
-            RGBColor(44, 160, 44).stroke_width(2)
-        } else {
-            color.mix(0.85).stroke_width(2)
-        };
-        for path in &track.paths {
+        for (robot, path) in track.paths.iter().enumerate() {
+            let color = path_color(track, i, robot, per_robot);
+            let style = if track.reference {
+                RGBColor(44, 160, 44).stroke_width(2)
+            } else {
+                color.stroke_width(2)
+            };
             chart
                 .draw_series(std::iter::once(PathElement::new(path.clone(), style)))
                 .map_err(err)?;
             if !track.reference {
                 if let (Some(&a), Some(&b)) = (path.first(), path.last()) {
+                    let solid = series_or_robot(i, robot, per_robot);
                     if s.starts.mode == StartMode::Random {
-                        draw_robot(&mut chart, a, None, s.robot.radius, color)?;
+                        draw_robot(&mut chart, a, None, s.robot.radius, solid)?;
                     }
                     chart
-                        .draw_series(std::iter::once(Cross::new(b, 5, color.stroke_width(2))))
+                        .draw_series(std::iter::once(Cross::new(b, 5, solid.stroke_width(2))))
                         .map_err(err)?;
                 }
             }
         }
     }
+    // Scale: 50 cm at the arena's scale, top right of the legend band.
+    let (x0, _) = chart.backend_coord(&(0.0, 0.0));
+    let (x1, _) = chart.backend_coord(&(50.0, 0.0));
+    let bar = (x1 - x0).max(1);
 
     if text {
         let font = ("sans-serif", 16).into_font();
@@ -382,21 +491,70 @@ fn draw<DB: DrawingBackend>(
             .draw(&Text::new(scene.title.clone(), (10, 6), font.clone()))
             .map_err(err)?;
         for (i, track) in scene.tracks.iter().enumerate() {
-            let color = if track.reference {
-                RGBColor(44, 160, 44)
-            } else {
-                series_color(i)
-            };
             let y = 26 + 20 * i as i32;
-            legend
-                .draw(&Rectangle::new([(10, y + 3), (30, y + 13)], color.filled()))
-                .map_err(err)?;
+            let swatches = if track.reference || !per_robot {
+                1
+            } else {
+                track.paths.len().clamp(1, 4)
+            };
+            let w = 20 / swatches as i32;
+            for robot in 0..swatches {
+                let color = if track.reference {
+                    RGBColor(44, 160, 44).to_rgba()
+                } else {
+                    path_color(track, i, robot, per_robot)
+                };
+                let x = 10 + w * robot as i32;
+                legend
+                    .draw(&Rectangle::new(
+                        [(x, y + 3), (x + w, y + 13)],
+                        color.filled(),
+                    ))
+                    .map_err(err)?;
+            }
             legend
                 .draw(&Text::new(track.label.clone(), (38, y), font.clone()))
                 .map_err(err)?;
         }
+        let y = 26 + 20 * scene.tracks.len() as i32;
+        legend
+            .draw(&PathElement::new(
+                vec![(10, y + 8), (10 + bar, y + 8)],
+                BLACK.stroke_width(3),
+            ))
+            .map_err(err)?;
+        let note = if per_robot {
+            "50 cm   colours: robot 1, 2, …; fainter: lower rank"
+        } else {
+            "50 cm"
+        };
+        legend
+            .draw(&Text::new(note.to_string(), (18 + bar, y), font.clone()))
+            .map_err(err)?;
     }
     Ok(())
+}
+
+/// The solid colour of robot `robot` of track `i`.
+fn series_or_robot(i: usize, robot: usize, per_robot: bool) -> RGBColor {
+    if per_robot {
+        robot_color(robot)
+    } else {
+        series_color(i)
+    }
+}
+
+/// The colour a path of track `i` is drawn in.
+fn path_color(track: &Track, i: usize, robot: usize, per_robot: bool) -> RGBAColor {
+    if track.reference {
+        return RGBColor(44, 160, 44).to_rgba();
+    }
+    let fade = if per_robot {
+        [0.9, 0.55, 0.3][i.min(2)]
+    } else {
+        0.85
+    };
+    series_or_robot(i, robot, per_robot).mix(fade)
 }
 
 type Chart<'a, DB> = ChartContext<

@@ -22,30 +22,49 @@ pub struct EnumerateArgs {
     pub horizon: usize,
 }
 
-/// The 2-D RiverSwim learner's flags of `run riverswim2d`.
-#[derive(Debug, Clone, clap::Args)]
+/// The 2-D RiverSwim learner's flags of `run riverswim2d`. They are
+/// options (defaults applied in [`RiverSwimOptions::request`]) so that a
+/// flag given for a robot scenario, where it means nothing, is seen and
+/// refused.
+#[derive(Debug, Clone, Default, clap::Args)]
 pub struct RiverSwimOptions {
     /// PPL with α ≡ 0: F = J only.
     #[arg(long)]
     pub no_exploration: bool,
-    /// When α grows.
-    #[arg(long, value_enum, default_value = "beats-all")]
-    pub alpha_rule: AlphaRuleArg,
-    /// How C is scaled.
-    #[arg(long, value_enum, default_value = "svmrank")]
-    pub c_convention: CConventionArg,
-    /// C of problem (P) (DESIGN §4: 1).
-    #[arg(long, default_value_t = DEFAULT_C)]
-    pub c: f64,
-    /// Relative duality gap at which each RankSVM fit stops.
-    #[arg(long, default_value_t = DEFAULT_TOLERANCE)]
-    pub rank_tolerance: f64,
-    /// Worker threads (runs are independent: the output does not depend on it).
-    #[arg(long, default_value_t = 1)]
-    pub threads: usize,
+    /// When α grows [default: beats-all].
+    #[arg(long, value_enum)]
+    pub alpha_rule: Option<AlphaRuleArg>,
+    /// How C is scaled [default: svmrank].
+    #[arg(long, value_enum)]
+    pub c_convention: Option<CConventionArg>,
+    /// C of problem (P) (DESIGN §4) [default: 1].
+    #[arg(long)]
+    pub c: Option<f64>,
+    /// Relative duality gap at which each RankSVM fit stops [default: 1e-9].
+    #[arg(long)]
+    pub rank_tolerance: Option<f64>,
+    /// Worker threads (runs are independent: the output does not depend on
+    /// it) [default: 1].
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 impl RiverSwimOptions {
+    /// The flags given on the command line.
+    pub fn given(&self) -> Vec<&'static str> {
+        [
+            (self.no_exploration, "--no-exploration"),
+            (self.alpha_rule.is_some(), "--alpha-rule"),
+            (self.c_convention.is_some(), "--c-convention"),
+            (self.c.is_some(), "--c"),
+            (self.rank_tolerance.is_some(), "--rank-tolerance"),
+            (self.threads.is_some(), "--threads"),
+        ]
+        .into_iter()
+        .filter_map(|(given, name)| given.then_some(name))
+        .collect()
+    }
+
     /// The experiment of `algorithm` with these settings.
     pub fn request(
         &self,
@@ -58,15 +77,15 @@ impl RiverSwimOptions {
         let mut config = RunConfig::new(algorithm);
         config.exploration = !self.no_exploration;
         config.queries = queries;
-        config.learning.alpha_rule = self.alpha_rule.into();
-        config.rank.c = self.c;
-        config.rank.tolerance = self.rank_tolerance;
-        config.rank.convention = self.c_convention.into();
+        config.learning.alpha_rule = self.alpha_rule.unwrap_or(AlphaRuleArg::BeatsAll).into();
+        config.rank.c = self.c.unwrap_or(DEFAULT_C);
+        config.rank.tolerance = self.rank_tolerance.unwrap_or(DEFAULT_TOLERANCE);
+        config.rank.convention = self.c_convention.unwrap_or(CConventionArg::Svmrank).into();
         RiverSwimRequest {
             config,
             runs,
             seed,
-            threads: self.threads,
+            threads: self.threads.unwrap_or(1),
             out,
         }
     }
@@ -141,7 +160,11 @@ mod tests {
                 let e = e.unwrap();
                 (
                     e.file_name().to_string_lossy().into_owned(),
-                    std::fs::read(e.path()).unwrap(),
+                    if e.path().is_dir() {
+                        Vec::new()
+                    } else {
+                        std::fs::read(e.path()).unwrap()
+                    },
                 )
             })
             .collect();
@@ -161,12 +184,16 @@ mod tests {
         let fa = read_dir_bytes(&a.path().join("ppl-bvr"));
         let fb = read_dir_bytes(&b.path().join("ppl-bvr"));
         let names: Vec<&str> = fa.iter().map(|(n, _)| n.as_str()).collect();
-        assert_eq!(
-            names,
-            ["run-000.csv", "run-001.csv", "run-002.csv", "summary.json"]
-        );
+        assert_eq!(names, ["run-000", "run-001", "run-002", "summary.json"]);
         assert_eq!(fa, fb);
-        let csv = String::from_utf8(fa[0].1.clone()).unwrap();
+        for k in 0..3 {
+            let run = format!("run-{k:03}");
+            assert_eq!(
+                read_dir_bytes(&a.path().join("ppl-bvr").join(&run)),
+                read_dir_bytes(&b.path().join("ppl-bvr").join(&run))
+            );
+        }
+        let csv = std::fs::read_to_string(a.path().join("ppl-bvr/run-000/calls.csv")).unwrap();
         assert_eq!(csv.lines().count(), 13);
         assert!(csv.starts_with("call,true_return,best_so_far,alpha,optimal_a,optimal_b\n1,"));
         let summary: serde_json::Value = serde_json::from_slice(&fa[3].1).unwrap();
@@ -196,7 +223,8 @@ mod tests {
         assert_eq!(c.rank.convention, CConvention::Dlib);
         run(&request(&["--algorithm", "novelty"], d.path())).unwrap();
         let rows =
-            crate::results::read_riverswim_calls(&d.path().join("novelty/run-000.csv")).unwrap();
+            crate::results::read_riverswim_calls(&d.path().join("novelty/run-000/calls.csv"))
+                .unwrap();
         assert_eq!(rows.len(), 12);
         assert!(rows.iter().all(|r| r.alpha.is_none()));
     }

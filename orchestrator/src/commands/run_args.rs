@@ -1,18 +1,23 @@
-//! `swarm-ppl run TARGET …`: TARGET is a scenario file, or `riverswim2d`.
+//! `swarm-ppl run TARGET …`: TARGET is a scenario file, the bare name of an
+//! embedded scenario (`maze`), or `riverswim2d`. Every run goes to
+//! `OUT/ALG/run-XXX/`, whatever `--runs` is.
 
 use super::riverswim::RiverSwimOptions;
-use crate::cli::values::{parse_algorithm, AgentFlags};
+use crate::cli::values::{parse_algorithm, AgentFlags, SetFlags};
+use crate::results::run_dir;
 use crate::runner::riverswim::RiverSwimRequest;
 use crate::runner::{load_scenario, run_one, run_seed, RunRequest, RunTarget};
 use crate::shutdown::Shutdown;
 use anyhow::Result;
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::ppl::Algorithm;
+use swarm_ppl_shared::Error;
 
 /// Arguments of `run`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RunArgs {
-    /// A scenario TOML file, or `riverswim2d`.
+    /// A scenario TOML file, an embedded scenario's name (maze, two-robot,
+    /// swarm), or `riverswim2d`.
     pub target: RunTarget,
     /// ppl-bvr, ppl-param, expert-only, novelty or ppl-noinit.
     #[arg(long, default_value = "ppl-bvr", value_parser = parse_algorithm)]
@@ -20,18 +25,22 @@ pub struct RunArgs {
     /// The seed: same seed, same numbers.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Expert calls per run (default: 40 on a scenario, 100 on riverswim2d).
+    /// Expert calls per run, at least 1 (default: 40 on a scenario, 100 on
+    /// riverswim2d).
     #[arg(long)]
     pub queries: Option<usize>,
-    /// Independent runs (seeds derived from --seed).
+    /// Independent runs, at least 1 (seeds derived from --seed).
     #[arg(long, default_value_t = 1)]
     pub runs: usize,
-    /// Output directory.
+    /// Output directory: runs go to OUT/ALG/run-XXX/.
     #[arg(long, default_value = "results/run")]
     pub out: PathBuf,
-    /// Where the agents run, and how many robots.
+    /// Where the agents run, and how many robots (robot scenarios only).
     #[command(flatten)]
     pub agents: AgentFlags,
+    /// Scenario overrides (robot scenarios only).
+    #[command(flatten)]
+    pub sets: SetFlags,
     /// riverswim2d only: the learner's settings.
     #[command(flatten, next_help_heading = "riverswim2d only")]
     pub riverswim: RiverSwimOptions,
@@ -40,8 +49,54 @@ pub struct RunArgs {
 /// Expert calls of a robot run when `--queries` is not given.
 pub const DEFAULT_ROBOT_QUERIES: usize = 40;
 
+/// Refuse what cannot run: no runs, no calls, or flags of the other kind
+/// of target (they would be silently ignored).
+fn check(args: &RunArgs) -> Result<()> {
+    if args.runs == 0 {
+        return Err(Error::input("--runs 0: a run needs at least 1 run").into());
+    }
+    if args.queries == Some(0) {
+        return Err(Error::input(
+            "--queries 0: a run needs at least 1 expert call (the learner shows a policy per call)",
+        )
+        .into());
+    }
+    let (ignored, why) = match &args.target {
+        RunTarget::RiverSwim2d => {
+            let mut given = args.agents.given();
+            if !args.sets.set.is_empty() {
+                given.push("--set");
+            }
+            (
+                given,
+                "riverswim2d is solved in-process by enumeration: it has no agents, robots or \
+                 scenario file",
+            )
+        }
+        RunTarget::Scenario(_) => (
+            args.riverswim.given(),
+            "these set the 2-D RiverSwim learner; a robot scenario's learner is set in its file \
+             or with --set learning.…",
+        ),
+    };
+    if !ignored.is_empty() {
+        return Err(Error::input(format!(
+            "{} do{} not apply to {}: {why}",
+            ignored.join(", "),
+            if ignored.len() == 1 { "es" } else { "" },
+            match &args.target {
+                RunTarget::RiverSwim2d => RunTarget::RIVERSWIM2D.to_string(),
+                RunTarget::Scenario(p) => p.display().to_string(),
+            }
+        ))
+        .into());
+    }
+    Ok(())
+}
+
 /// Execute `run`.
 pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
+    check(args)?;
     match &args.target {
         RunTarget::RiverSwim2d => super::riverswim::run(&riverswim_request(args)),
         RunTarget::Scenario(path) => run_scenario(args, path, shutdown),
@@ -50,19 +105,14 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
 
 /// `--runs` runs of a robot scenario, one line of JSON per run.
 fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> {
-    let loaded = load_scenario(Some(path), args.agents.robots)?;
+    let loaded = load_scenario(Some(path), args.agents.robots, &args.sets.set)?;
     for index in 0..args.runs {
-        let dir = if args.runs == 1 {
-            args.out.clone()
-        } else {
-            args.out.join(format!("run-{index:03}"))
-        };
         let req = RunRequest {
             loaded: &loaded,
             algorithm: args.algorithm,
             seed: run_seed(args.seed, index, args.runs),
             queries: args.queries.unwrap_or(DEFAULT_ROBOT_QUERIES),
-            dir,
+            dir: run_dir(&args.out, args.algorithm.name(), index),
             transport: args.agents.transport_kind(),
             calls: None,
         };
@@ -85,4 +135,51 @@ pub fn riverswim_request(args: &RunArgs) -> RiverSwimRequest {
         args.seed,
         args.out.clone(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: RunArgs,
+    }
+
+    fn refusal(argv: &[&str]) -> String {
+        let mut full = vec!["test"];
+        full.extend_from_slice(argv);
+        let args = Cli::try_parse_from(full).unwrap().args;
+        let e = check(&args).unwrap_err();
+        let kind = e.downcast_ref::<Error>().map(|e| e.kind());
+        assert_eq!(kind, Some(swarm_ppl_shared::ErrorKind::Input), "{e:#}");
+        e.to_string()
+    }
+
+    #[test]
+    fn inapplicable_options_are_refused_with_the_reason() {
+        let e = refusal(&["scenarios/maze.toml", "--c", "5"]);
+        assert!(
+            e.contains("--c does not apply to scenarios/maze.toml"),
+            "{e}"
+        );
+        let e = refusal(&["maze", "--threads", "2", "--no-exploration"]);
+        assert!(
+            e.contains("--no-exploration, --threads do not apply"),
+            "{e}"
+        );
+        let e = refusal(&["riverswim2d", "--robots", "3"]);
+        assert!(e.contains("--robots does not apply to riverswim2d"), "{e}");
+        assert!(e.contains("no agents"), "{e}");
+        let e = refusal(&["riverswim2d", "--set", "learning.epsilon=0.3"]);
+        assert!(e.contains("--set"), "{e}");
+        assert!(refusal(&["maze", "--queries", "0"]).contains("--queries 0"));
+        assert!(refusal(&["riverswim2d", "--runs", "0"]).contains("--runs 0"));
+        let ok = Cli::try_parse_from(["t", "riverswim2d", "--c", "5", "--threads", "2"]).unwrap();
+        check(&ok.args).unwrap();
+        let ok = Cli::try_parse_from(["t", "maze", "--robots", "1", "--set", "a=1"]).unwrap();
+        check(&ok.args).unwrap();
+    }
 }

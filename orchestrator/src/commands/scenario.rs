@@ -16,11 +16,14 @@ use swarm_ppl_shared::scenario::{RobotScenario, Task};
 /// Arguments of `scenario check`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ScenarioCheckArgs {
-    /// The scenario TOML file.
+    /// The scenario TOML file (or an embedded scenario's name).
     pub file: PathBuf,
     /// Override the number of robots (swarm: 2..=64).
     #[arg(long)]
     pub robots: Option<usize>,
+    /// Scenario overrides, checked like `run` checks them.
+    #[command(flatten)]
+    pub sets: crate::cli::values::SetFlags,
 }
 
 /// The JSON summary of `scenario` (what `scenario check` prints).
@@ -83,7 +86,7 @@ fn round2(x: f64) -> f64 {
 /// `scenario check`: print the summary as one JSON line.
 pub fn check(args: ScenarioCheckArgs) -> anyhow::Result<()> {
     // The same loading as `run`, so both accept and refuse the same files.
-    let scenario = load_scenario(Some(&args.file), args.robots)?.scenario;
+    let scenario = load_scenario(Some(&args.file), args.robots, &args.sets.set)?.scenario;
     let out = summary(&scenario)
         .with_context(|| format!("{}: the scenario does not build", args.file.display()))?;
     println!("{}", serde_json::to_string(&out)?);

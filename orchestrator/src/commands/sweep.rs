@@ -14,7 +14,7 @@
 
 use super::shard::Shard;
 use super::sweep_manifest::{check_or_write, Manifest};
-use crate::cli::values::{parse_algorithm, AgentFlags};
+use crate::cli::values::{parse_algorithm, AgentFlags, SetFlags};
 use crate::results::{create_dir, RunSummary};
 use crate::runner::{load_scenario, run_one, run_seed, RunRequest};
 use crate::shutdown::Shutdown;
@@ -61,6 +61,9 @@ pub struct SweepArgs {
     /// Where the agents run, and how many robots.
     #[command(flatten)]
     pub agents: AgentFlags,
+    /// Scenario overrides (recorded in each run.json).
+    #[command(flatten)]
+    pub sets: SetFlags,
 }
 
 /// One (algorithm, run) job.
@@ -73,7 +76,7 @@ struct Job {
 
 /// Directory of run `index` of `algorithm` under `out`.
 pub fn run_dir(out: &Path, algorithm: Algorithm, index: usize) -> PathBuf {
-    out.join(algorithm.name()).join(format!("run-{index:03}"))
+    crate::results::run_dir(out, algorithm.name(), index)
 }
 
 fn partial(dir: &Path) -> PathBuf {
@@ -89,7 +92,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         .split(',')
         .map(|s| parse_algorithm(s.trim()).map_err(anyhow::Error::msg))
         .collect::<Result<_>>()?;
-    let loaded = load_scenario(Some(&args.scenario), args.agents.robots)?;
+    let loaded = load_scenario(Some(&args.scenario), args.agents.robots, &args.sets.set)?;
     let transport = args.agents.transport_kind();
     create_dir(&args.out)?;
     let scenario = serde_json::to_value(&loaded.scenario)?;

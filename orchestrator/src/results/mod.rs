@@ -9,8 +9,10 @@
 //! | `timing.csv` | [`TimingRecord`] | wall time per call | no |
 //! | `summary.json` | [`RunSummary`] | written last, atomically: marks the run finished | no (timing fields) |
 //!
-//! The 2-D RiverSwim experiment writes `ALG/run-XXX.csv`, rows of
-//! [`RiverSwimCallRecord`].
+//! Every run lives in `OUT/ALG/run-XXX/` ([`layout`]), whoever wrote it;
+//! a 2-D RiverSwim run's directory holds its `calls.csv` of
+//! [`RiverSwimCallRecord`] rows (and `ALG/summary.json` the experiment's
+//! summary). Units of every column: docs/RESULTS-FORMAT.md.
 //!
 //! Timing lives in its own files so that the same seed gives byte-identical
 //! `calls.csv` and `archive.jsonl` in every mode. The JSON files carry a
@@ -20,6 +22,9 @@ mod archive;
 mod atomic;
 mod calls;
 mod csv_fields;
+pub mod export;
+pub mod layout;
+mod provenance;
 mod riverswim;
 mod run_info;
 mod run_summary;
@@ -29,7 +34,11 @@ mod schema;
 pub use archive::read_archive;
 pub use atomic::{create_dir, write_atomic};
 pub use calls::{read_calls, read_timing, CallRecord, TimingRecord};
-pub use riverswim::{read_riverswim_calls, riverswim_csv, RiverSwimCallRecord};
+pub use layout::{find_runs, run_dir, FoundRun, RunKind};
+pub use provenance::Provenance;
+pub use riverswim::{
+    read_riverswim_calls, riverswim_csv, RiverSwimCallRecord, RiverSwimExperimentHead,
+};
 pub use run_info::RunInfo;
 pub use run_summary::RunSummary;
 pub use run_writer::RunFiles;

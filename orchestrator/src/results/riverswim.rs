@@ -69,3 +69,29 @@ pub fn riverswim_csv(record: &experiment::RunRecord) -> Result<Vec<u8>> {
 pub fn read_riverswim_calls(path: &Path) -> Result<Vec<RiverSwimCallRecord>> {
     read_rows(path)
 }
+
+/// The fields of a 2-D RiverSwim experiment's `ALG/summary.json` a reader
+/// needs to know each run's seed (the file is written from
+/// `experiment::Summary`; the other fields are ignored here).
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+pub struct RiverSwimExperimentHead {
+    /// The experiment's seed.
+    pub seed: u64,
+    /// Its runs; run k's seed is `run_seed(seed, k, runs)`.
+    pub runs: usize,
+}
+
+impl RiverSwimExperimentHead {
+    /// Read `ALG/summary.json`.
+    pub fn read(alg_dir: &Path) -> Result<Self> {
+        let path = alg_dir.join("summary.json");
+        let bytes = std::fs::read(&path).map_err(|e| swarm_ppl_shared::Error::io(&path, e))?;
+        serde_json::from_slice(&bytes)
+            .map_err(|e| anyhow::anyhow!("{}: not a 2-D RiverSwim summary: {e}", path.display()))
+    }
+
+    /// The seed of run `index`.
+    pub fn run_seed(&self, index: usize) -> u64 {
+        swarm_ppl_shared::rng::run_seed(self.seed, index, self.runs)
+    }
+}

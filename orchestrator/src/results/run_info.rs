@@ -1,12 +1,13 @@
 //! `run.json`: what a run was asked to do, enough to replay it.
 
+use super::provenance::Provenance;
 use super::schema::{read_json, to_json_bytes, unversioned, SCHEMA_VERSION};
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// A run's `run.json`.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunInfo {
     /// Version of this file's fields ([`SCHEMA_VERSION`]).
     #[serde(default = "unversioned")]
@@ -21,11 +22,19 @@ pub struct RunInfo {
     pub queries: usize,
     /// The scenario's name.
     pub scenario_name: String,
-    /// The scenario's TOML text, as given.
+    /// The scenario's TOML text, as given (after `--set` overrides: the
+    /// text the run parsed).
     pub scenario: String,
     /// Robots of the run (differs from the scenario's when `--robots`
     /// overrode it).
     pub robots: usize,
+    /// The scenario as the run used it, every parameter resolved (defaults
+    /// filled in, `--set` and `--robots` applied); null in older files.
+    #[serde(default)]
+    pub parameters: Option<serde_json::Value>,
+    /// Build, machine and command line; null in files before schema 2.
+    #[serde(default)]
+    pub provenance: Option<Provenance>,
 }
 
 impl RunInfo {
@@ -47,7 +56,20 @@ impl RunInfo {
             scenario_name: scenario_name.to_string(),
             scenario: scenario.to_string(),
             robots,
+            parameters: None,
+            provenance: None,
         }
+    }
+
+    /// This run.json with the resolved `parameters` and `provenance`.
+    pub fn with_provenance(
+        mut self,
+        parameters: serde_json::Value,
+        provenance: Provenance,
+    ) -> Self {
+        self.parameters = Some(parameters);
+        self.provenance = Some(provenance);
+        self
     }
 
     /// `DIR/run.json`.

@@ -14,6 +14,9 @@ pub struct RunSummary {
     pub schema_version: u32,
     /// Algorithm name.
     pub algorithm: String,
+    /// The scenario's name (absent before schema 2).
+    #[serde(default)]
+    pub scenario_name: Option<String>,
     /// Run seed.
     pub seed: u64,
     /// Expert calls made.

@@ -7,7 +7,9 @@ use std::path::Path;
 /// Version of `run.json` and `summary.json`. Raise it when a field changes
 /// meaning or goes away (adding an optional field does not need it).
 /// Files written before the field existed read as version 0: same fields.
-pub const SCHEMA_VERSION: u32 = 1;
+/// 2: run.json gained `parameters` and `provenance`, summary.json
+/// `scenario_name` (older files read with those absent).
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// The `schema_version` of a file written before it had one.
 pub(super) fn unversioned() -> u32 {

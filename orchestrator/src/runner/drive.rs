@@ -3,7 +3,7 @@
 
 use super::{expert_for, RunRequest};
 use crate::demonstrator::WorldDemonstrator;
-use crate::results::{RunFiles, RunInfo, RunSummary};
+use crate::results::{Provenance, RunFiles, RunInfo, RunSummary};
 use crate::shutdown::Shutdown;
 use crate::transport::Agents;
 use anyhow::Result;
@@ -31,6 +31,10 @@ pub(super) fn drive<A: Agents>(
         &scenario.name,
         &req.loaded.text,
         demo.world().robots(),
+    )
+    .with_provenance(
+        serde_json::to_value(scenario)?,
+        Provenance::here(req.transport.name(), &req.loaded.overrides),
     );
     let mut files = RunFiles::create(&req.dir, &info)?;
     let started = std::time::Instant::now();
@@ -96,6 +100,7 @@ fn summarize(req: &RunRequest<'_>, result: &RunResult, wall: f64) -> RunSummary 
     RunSummary {
         schema_version: crate::results::SCHEMA_VERSION,
         algorithm: req.algorithm.name().to_string(),
+        scenario_name: Some(req.loaded.scenario.name.clone()),
         seed: req.seed,
         expert_calls: result.records.len(),
         expert_calls_to_goal: result

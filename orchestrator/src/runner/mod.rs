@@ -6,12 +6,14 @@
 
 mod agent_mode;
 mod drive;
+pub mod overrides;
 pub mod riverswim;
 pub(crate) mod scenario;
 mod target;
 
 pub use agent_mode::{process_options, AS_AGENT_ENV};
-pub use scenario::{load_scenario, LoadedScenario};
+pub use overrides::Override;
+pub use scenario::{embedded_names, embedded_text, load_scenario, LoadedScenario};
 pub use swarm_ppl_shared::rng::run_seed;
 pub use target::RunTarget;
 
@@ -23,10 +25,10 @@ use crate::transport::LocalAgents;
 use crate::world::World;
 use anyhow::Result;
 use std::path::PathBuf;
-use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::expert::{Expert, EXACT, MAZE_TIE};
 use swarm_ppl_shared::ppl::Algorithm;
 use swarm_ppl_shared::scenario::Task;
+use swarm_ppl_shared::wire::to_agent::AgentConfig;
 
 /// The scripted expert of a task (DESIGN §6).
 pub fn expert_for(task: Task) -> Expert {

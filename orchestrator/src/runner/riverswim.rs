@@ -1,12 +1,13 @@
 //! The 2-D RiverSwim experiment solved in-process (DESIGN §7): many
 //! independent runs of one enumerative variant, written as
-//! `OUT/<algorithm>/run-XXX.csv` ([`crate::results::RiverSwimCallRecord`]
-//! rows) and `OUT/<algorithm>/summary.json`, each written atomically. The
+//! `OUT/<algorithm>/run-XXX/calls.csv` ([`crate::results::RiverSwimCallRecord`]
+//! rows; the layout of every run) and `OUT/<algorithm>/summary.json`, each written atomically. The
 //! files hold no timing, so the same seed gives the same bytes whatever the
 //! thread count.
 
 use super::run_seed;
-use crate::results::{riverswim_csv, write_atomic};
+use crate::results::layout::calls_path;
+use crate::results::{riverswim_csv, run_dir, write_atomic};
 use anyhow::{Context as _, Result};
 use std::path::PathBuf;
 use swarm_ppl_shared::riverswim::enumerate::{self as bvr_enum, BvrSpace};
@@ -47,7 +48,9 @@ pub fn run(req: &RiverSwimRequest) -> Result<RiverSwimOutcome> {
     let dir = req.out.join(req.config.algorithm.name());
     crate::results::create_dir(&dir)?;
     for (k, r) in records.iter().enumerate() {
-        write_atomic(&dir.join(format!("run-{k:03}.csv")), &riverswim_csv(r)?)?;
+        let run = run_dir(&req.out, req.config.algorithm.name(), k);
+        crate::results::create_dir(&run)?;
+        write_atomic(&calls_path(&run), &riverswim_csv(r)?)?;
     }
     let summary = experiment::summarize(&req.config, req.seed, &space, &records);
     let mut json_bytes = serde_json::to_vec_pretty(&summary)?;

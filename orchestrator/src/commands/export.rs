@@ -1,0 +1,50 @@
+//! `swarm-ppl export DIR… -o runs.csv`: every run under the directories
+//! (any level of the layout) as one long, tidy CSV
+//! ([`crate::results::export`]); `-o -` writes to stdout.
+
+use crate::results::export::{export_csv, Labelled};
+use crate::results::find_runs;
+use anyhow::Result;
+use std::io::Write as _;
+use std::path::PathBuf;
+
+/// Arguments of `export`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ExportArgs {
+    /// Results directories (OUT, OUT/ALG or OUT/ALG/run-XXX); each is one
+    /// `experiment` value, its path as given.
+    #[arg(required = true, num_args = 1..)]
+    pub dirs: Vec<PathBuf>,
+    /// The CSV to write (`-`: stdout).
+    #[arg(short = 'o', long = "output")]
+    pub output: PathBuf,
+}
+
+/// Execute `export`.
+pub fn execute(args: &ExportArgs) -> Result<()> {
+    let mut runs = Vec::new();
+    for dir in &args.dirs {
+        let experiment = super::plot::dir_label(dir);
+        runs.extend(find_runs(dir)?.into_iter().map(|run| Labelled {
+            experiment: experiment.clone(),
+            run,
+        }));
+    }
+    let bytes = export_csv(&runs)?;
+    if args.output.as_os_str() == "-" {
+        std::io::stdout().lock().write_all(&bytes)?;
+    } else {
+        crate::results::write_atomic(&args.output, &bytes)?;
+        eprintln!(
+            "{}: {} runs, {} rows",
+            args.output.display(),
+            runs.len(),
+            bytes
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count()
+                .saturating_sub(1)
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,263 @@
+//! The picture `plot` draws: best true return so far (mean ± sd) over
+//! expert calls and α_t, one colour per algorithm fixed across pictures
+//! ([`algorithm_color`]), several directories told apart by dashes; the
+//! title names scenario, algorithms and runs, the y axis its unit, and the
+//! call axis has integer ticks.
+
+use super::plot::{mean_sd, Trace};
+use crate::plotting::{algorithm_color, plot_err};
+use anyhow::Result;
+use plotters::prelude::*;
+use std::collections::{BTreeMap, BTreeSet};
+use swarm_ppl_shared::scenario::Task;
+
+/// What the runs read said about themselves (for the title and unit).
+#[derive(Debug, Clone, Default)]
+pub struct Seen {
+    /// Scenario names (`riverswim2d` for the 2-D RiverSwim).
+    pub scenarios: BTreeSet<String>,
+    /// Algorithms.
+    pub algorithms: BTreeSet<String>,
+    /// The task of the first robot run read.
+    pub task: Option<Task>,
+}
+
+/// The unit of the true return (DESIGN §6): maze H − arrival steps (or −
+/// the distance missed, cm), tiles for exploration, reward for RiverSwim.
+pub fn return_unit(seen: &Seen) -> &'static str {
+    match seen.task {
+        Some(Task::Maze) => "steps to spare; < 0: cm missed",
+        Some(Task::TwoRobot | Task::Swarm) => "tiles",
+        None => "reward",
+    }
+}
+
+/// A series label `DIR: ALG` or `ALG`, split.
+fn split_label(label: &str) -> (Option<&str>, &str) {
+    match label.rsplit_once(": ") {
+        Some((dir, alg)) => (Some(dir), alg),
+        None => (None, label),
+    }
+}
+
+/// One series: label, colour, dashed, best curve, α curve.
+struct Series<'a> {
+    label: &'a str,
+    color: RGBColor,
+    dashed: bool,
+    best: Vec<(f64, f64)>,
+    alpha: Vec<(f64, f64)>,
+}
+
+/// A plot to draw.
+pub struct Picture<'a> {
+    series: Vec<Series<'a>>,
+    title: String,
+    unit: &'static str,
+    text: bool,
+}
+
+impl<'a> Picture<'a> {
+    /// The picture of `sweep` (series by label); `text` when a font exists.
+    pub fn new(sweep: &'a BTreeMap<String, Vec<Trace>>, seen: &Seen, text: bool) -> Self {
+        let dirs: Vec<&str> = {
+            let mut d: Vec<&str> = sweep.keys().filter_map(|l| split_label(l).0).collect();
+            d.dedup();
+            d
+        };
+        let series = sweep
+            .iter()
+            .map(|(label, runs)| {
+                let (dir, alg) = split_label(label);
+                Series {
+                    label,
+                    color: algorithm_color(alg),
+                    dashed: dir.is_some_and(|d| dirs.first() != Some(&d)),
+                    best: mean_sd(&runs.iter().map(|t| t.best.as_slice()).collect::<Vec<_>>()),
+                    alpha: mean_sd(&runs.iter().map(|t| t.alpha.as_slice()).collect::<Vec<_>>()),
+                }
+            })
+            .collect();
+        let counts: BTreeSet<usize> = sweep.values().map(Vec::len).collect();
+        let runs = match (counts.first(), counts.last()) {
+            (Some(a), Some(b)) if a == b => format!("{a} run{}", if *a == 1 { "" } else { "s" }),
+            (Some(a), Some(b)) => format!("{a}–{b} runs"),
+            _ => "no runs".to_string(),
+        };
+        let scenarios: Vec<&str> = seen.scenarios.iter().map(String::as_str).collect();
+        let algorithms: Vec<&str> = seen.algorithms.iter().map(String::as_str).collect();
+        Picture {
+            series,
+            title: format!(
+                "{} — {} — {runs} each",
+                scenarios.join(", "),
+                algorithms.join(", ")
+            ),
+            unit: return_unit(seen),
+            text,
+        }
+    }
+
+    /// Draw onto `root`.
+    pub fn draw<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<()> {
+        root.fill(&WHITE).map_err(plot_err)?;
+        let root = if self.text {
+            root.titled(&self.title, ("sans-serif", 20))
+                .map_err(plot_err)?
+        } else {
+            root
+        };
+        let (top, bottom) = root.split_vertically(480);
+        let calls = self
+            .series
+            .iter()
+            .map(|c| c.best.len())
+            .max()
+            .unwrap_or(1)
+            .max(2) as i32;
+        let (lo, hi) = self
+            .series
+            .iter()
+            .flat_map(|c| c.best.iter())
+            .filter(|p| p.0.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(m, s)| {
+                (lo.min(m - s), hi.max(m + s))
+            });
+        let (lo, hi) = if lo.is_finite() && hi > lo {
+            (lo, hi)
+        } else {
+            (lo.min(0.0), lo.max(0.0) + 1.0)
+        };
+        let pad = 0.05 * (hi - lo);
+        let best_desc = format!("best true return so far ({})", self.unit);
+        let mut chart = self.chart(&top, "mean ± sd over runs", calls, (lo - pad)..(hi + pad))?;
+        self.mesh(&mut chart, &best_desc)?;
+        for s in &self.series {
+            let band: Vec<(i32, f64)> = s
+                .best
+                .iter()
+                .enumerate()
+                .map(|(k, &(m, sd))| (k as i32 + 1, m + sd))
+                .chain(
+                    s.best
+                        .iter()
+                        .enumerate()
+                        .rev()
+                        .map(|(k, &(m, sd))| (k as i32 + 1, m - sd)),
+                )
+                .filter(|p| p.1.is_finite())
+                .collect();
+            chart
+                .draw_series(std::iter::once(Polygon::new(band, s.color.mix(0.12))))
+                .map_err(plot_err)?;
+            let points: Vec<(i32, f64)> = s
+                .best
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.0.is_finite())
+                .map(|(k, &(m, _))| (k as i32 + 1, m))
+                .collect();
+            self.line(&mut chart, s, points, true)?;
+        }
+        if self.text {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 15))
+                .draw()
+                .map_err(plot_err)?;
+        }
+        let amax = self
+            .series
+            .iter()
+            .flat_map(|c| c.alpha.iter())
+            .filter(|p| p.0.is_finite())
+            .map(|p| p.0)
+            .fold(0.0f64, f64::max)
+            .max(1.0);
+        let mut chart = self.chart(&bottom, "α_t (mean over runs)", calls, 0f64..amax * 1.05)?;
+        self.mesh(&mut chart, "α (dimensionless)")?;
+        for s in &self.series {
+            let pts: Vec<(i32, f64)> = s
+                .alpha
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.0.is_finite())
+                .map(|(k, p)| (k as i32 + 1, p.0))
+                .collect();
+            if !pts.is_empty() {
+                self.line(&mut chart, s, pts, false)?;
+            }
+        }
+        root.present().map_err(plot_err)?;
+        Ok(())
+    }
+
+    fn chart<'b, DB: DrawingBackend>(
+        &self,
+        area: &'b DrawingArea<DB, plotters::coord::Shift>,
+        caption: &str,
+        calls: i32,
+        y: std::ops::Range<f64>,
+    ) -> Result<Chart<'b, DB>> {
+        let mut builder = ChartBuilder::on(area);
+        builder.margin(15);
+        if self.text {
+            builder
+                .caption(caption, ("sans-serif", 16))
+                .x_label_area_size(40)
+                .y_label_area_size(70);
+        }
+        builder.build_cartesian_2d(1..calls, y).map_err(plot_err)
+    }
+
+    fn mesh<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>, y_desc: &str) -> Result<()> {
+        let mut mesh = chart.configure_mesh();
+        if self.text {
+            // An i32 call axis: plotters puts its ticks on whole calls.
+            mesh.x_desc("expert calls").y_desc(y_desc);
+        } else {
+            mesh.disable_x_axis().disable_y_axis();
+        }
+        mesh.draw().map_err(plot_err)
+    }
+
+    /// A series' line, solid or dashed, labelled once (in the upper chart).
+    fn line<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart<'_, DB>,
+        s: &Series<'_>,
+        points: Vec<(i32, f64)>,
+        legend: bool,
+    ) -> Result<()> {
+        let (color, dashed) = (s.color, s.dashed);
+        let style = color.stroke_width(2);
+        let anno = if dashed {
+            chart
+                .draw_series(DashedLineSeries::new(points, 8, 5, style))
+                .map_err(plot_err)?
+        } else {
+            chart
+                .draw_series(LineSeries::new(points, style))
+                .map_err(plot_err)?
+        };
+        if legend && self.text {
+            anno.label(s.label).legend(move |(x, y)| {
+                let end = if dashed { x + 10 } else { x + 20 };
+                PathElement::new(vec![(x, y), (end, y)], color.stroke_width(2))
+            });
+        }
+        Ok(())
+    }
+}
+
+type Chart<'b, DB> = ChartContext<
+    'b,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordi32, plotters::coord::types::RangedCoordf64>,
+>;
