@@ -18,6 +18,7 @@ fn write_run(dir: &Path, best: &[f64], goal: Option<usize>) {
     std::fs::write(dir.join("calls.csv"), csv).unwrap();
     RunSummary {
         schema_version: SCHEMA_VERSION,
+        scenario_name: None,
         algorithm: "made-up".into(),
         seed: 1,
         expert_calls: best.len(),

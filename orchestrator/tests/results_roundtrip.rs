@@ -18,6 +18,7 @@ fn info() -> RunInfo {
 fn summary(best: Option<f64>) -> RunSummary {
     RunSummary {
         schema_version: SCHEMA_VERSION,
+        scenario_name: None,
         algorithm: "ppl-bvr".into(),
         seed: 7,
         expert_calls: 2,

@@ -57,19 +57,19 @@ fn a_run_leaves_its_files() {
     let out = tmp.path().join("maze");
     let o = run(&scenario, "ppl-bvr", "local", &out, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let calls = String::from_utf8(read(&out.join("calls.csv"))).unwrap();
+    let calls = String::from_utf8(read(&out.join("ppl-bvr/run-000/calls.csv"))).unwrap();
     let mut lines = calls.lines();
     assert_eq!(
         lines.next().unwrap(),
         "call,true_return,best_so_far,alpha,sigma,bvr_states,robot_steps,fit_objective,pairs"
     );
     assert_eq!(lines.count(), 4, "one row per expert call");
-    let archive = String::from_utf8(read(&out.join("archive.jsonl"))).unwrap();
+    let archive = String::from_utf8(read(&out.join("ppl-bvr/run-000/archive.jsonl"))).unwrap();
     assert_eq!(archive.lines().count(), 4);
     let first: serde_json::Value = serde_json::from_str(archive.lines().next().unwrap()).unwrap();
     assert_eq!(first["theta"].as_array().unwrap().len(), 112);
     let summary: serde_json::Value =
-        serde_json::from_slice(&read(&out.join("summary.json"))).unwrap();
+        serde_json::from_slice(&read(&out.join("ppl-bvr/run-000/summary.json"))).unwrap();
     for key in [
         "expert_calls_to_goal",
         "final_best_return",
@@ -99,8 +99,8 @@ fn same_seed_same_bytes_in_every_transport() {
             String::from_utf8_lossy(&o.stderr)
         );
         outputs.push((
-            read(&out.join("calls.csv")),
-            read(&out.join("archive.jsonl")),
+            read(&out.join("ppl-noinit/run-000/calls.csv")),
+            read(&out.join("ppl-noinit/run-000/archive.jsonl")),
         ));
     }
     assert_eq!(outputs[0], outputs[2], "same seed, same bytes");
@@ -157,7 +157,7 @@ fn ctrl_c_stops_between_calls_keeps_them_and_exits_130() {
         .spawn()
         .unwrap();
     let rows = || {
-        std::fs::read_to_string(out.join("calls.csv"))
+        std::fs::read_to_string(out.join("expert-only/run-000/calls.csv"))
             .map(|t| t.lines().count().saturating_sub(1))
             .unwrap_or(0)
     };
@@ -173,10 +173,15 @@ fn ctrl_c_stops_between_calls_keeps_them_and_exits_130() {
     assert_eq!(o.status.code(), Some(130), "{err}");
     assert!(err.contains("interrupted after expert call"), "{err}");
     // Every call made is kept, whole; the run is not marked finished.
-    let calls = orchestrator::results::read_calls(&out.join("calls.csv")).unwrap();
+    let calls =
+        orchestrator::results::read_calls(&out.join("expert-only/run-000/calls.csv")).unwrap();
     assert!(calls.len() >= 2);
     assert!(calls.iter().enumerate().all(|(k, c)| c.call == k + 1));
-    let archive = orchestrator::results::read_archive(&out.join("archive.jsonl")).unwrap();
+    let archive =
+        orchestrator::results::read_archive(&out.join("expert-only/run-000/archive.jsonl"))
+            .unwrap();
     assert_eq!(archive.len(), calls.len());
-    assert!(!orchestrator::results::RunSummary::exists(&out));
+    assert!(!orchestrator::results::RunSummary::exists(
+        &out.join("expert-only/run-000")
+    ));
 }

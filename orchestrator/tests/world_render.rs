@@ -13,6 +13,8 @@ fn args(file: Option<PathBuf>, run: Option<PathBuf>, output: PathBuf) -> RenderA
     RenderArgs {
         file,
         run,
+        final_policy: false,
+        call: None,
         output,
         robots: None,
         oracle: false,

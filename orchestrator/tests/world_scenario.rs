@@ -144,9 +144,9 @@ fn a_missing_file_is_an_io_error_naming_it() {
 fn robots_override() {
     let dir = tempfile::tempdir().unwrap();
     let path = write(&dir, "swarm.toml", SWARM_TOML);
-    let loaded = load_scenario(Some(&path), Some(64)).unwrap();
+    let loaded = load_scenario(Some(&path), Some(64), &[]).unwrap();
     assert_eq!(loaded.scenario.robots, 64);
-    let e = load_scenario(Some(&path), Some(100)).unwrap_err();
+    let e = load_scenario(Some(&path), Some(100), &[]).unwrap_err();
     assert!(
         e.message()
             .contains("swarm.toml: --robots: 100 robots in a swarm: accepted 2..=64"),
