@@ -49,7 +49,15 @@ fn deterministic_files(out: &Path) -> Vec<(String, Vec<u8>)> {
         for run in 0..3 {
             for name in ["calls.csv", "archive.jsonl", "run.json"] {
                 let rel = format!("{alg}/run-{run:03}/{name}");
-                let bytes = std::fs::read(out.join(&rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+                let mut bytes =
+                    std::fs::read(out.join(&rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+                if name == "run.json" {
+                    // Provenance names the command line (its --out) and
+                    // the machine: everything else must match.
+                    let mut info: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+                    info.as_object_mut().unwrap().remove("provenance");
+                    bytes = serde_json::to_vec(&info).unwrap();
+                }
                 files.push((rel, bytes));
             }
         }

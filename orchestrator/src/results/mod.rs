@@ -3,7 +3,7 @@
 //!
 //! | file | type | content | deterministic |
 //! |---|---|---|---|
-//! | `run.json` | [`RunInfo`] | seed, algorithm, queries, the scenario text | yes |
+//! | `run.json` | [`RunInfo`] | seed, algorithm, queries, the scenario text, parameters; provenance | yes, but for `provenance` (command line, host) |
 //! | `calls.csv` | [`CallRecord`] | one row per expert call (appended, flushed per call) | yes |
 //! | `archive.jsonl` | [`Archived`] | every shown policy: θ, μ per robot, outcome | yes |
 //! | `timing.csv` | [`TimingRecord`] | wall time per call | no |
