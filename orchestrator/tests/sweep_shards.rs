@@ -158,6 +158,15 @@ fn assert_same_sweep(merged: &Path, whole: &Path) {
                 deterministic_summary(expected),
                 "{rel}"
             );
+        } else if rel.ends_with("run.json") {
+            // Provenance names the command line (--shard, --out) and the
+            // machine: everything else must match.
+            let without = |b: &[u8]| {
+                let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
+                v.as_object_mut().unwrap().remove("provenance");
+                v
+            };
+            assert_eq!(without(bytes), without(expected), "{rel}");
         } else {
             assert!(bytes == expected, "{rel} differs from the unsharded sweep");
         }
