@@ -56,6 +56,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Plot(args)) => commands::plot::execute(&args),
         Some(Command::Bench(args)) => commands::bench::execute(&args, &shutdown),
         Some(Command::Watch(args)) => commands::watch::execute(&args),
+        Some(Command::Export(args)) => commands::export::execute(&args),
     }
 }
 
@@ -64,7 +65,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
 fn default_experiment(shutdown: &Shutdown) -> Result<()> {
     use cli::values::TransportKind;
     use runner::{load_scenario, run_one, RunRequest};
-    let loaded = load_scenario(None, None)?;
+    let loaded = load_scenario(None, None, &[])?;
     let dir = std::path::PathBuf::from("results/default");
     let req = RunRequest {
         loaded: &loaded,

@@ -6,12 +6,14 @@
 
 mod agent_mode;
 mod drive;
+pub mod overrides;
 pub mod riverswim;
 pub(crate) mod scenario;
 mod target;
 
 pub use agent_mode::{process_options, AS_AGENT_ENV};
-pub use scenario::{load_scenario, LoadedScenario};
+pub use overrides::Override;
+pub use scenario::{embedded_names, embedded_text, load_scenario, LoadedScenario};
 pub use swarm_ppl_shared::rng::run_seed;
 pub use target::RunTarget;
 
