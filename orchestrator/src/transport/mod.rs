@@ -41,6 +41,50 @@ impl LaneGroup {
             lanes,
         }
     }
+
+    /// The group's index, after checking that it names one of the
+    /// `MAX_LANE_GROUPS` slots and its lanes lie inside a batch of
+    /// `batch_lanes` lanes (every transport's `send` checks this first).
+    pub fn checked_index(&self, batch_lanes: usize) -> Result<usize> {
+        let g = self.index as usize;
+        if g >= MAX_LANE_GROUPS || self.first + self.lanes > batch_lanes {
+            return Err(Error::input(format!(
+                "lane group {g} (lanes {}..{}) of a batch of {batch_lanes} lanes; at most {MAX_LANE_GROUPS} groups",
+                self.first,
+                self.first + self.lanes,
+            )));
+        }
+        Ok(g)
+    }
+
+    /// The sensor values one agent gets for this group, after checking that
+    /// `sensors` holds exactly that many for each of `agents` agents.
+    pub fn agent_sensors(&self, agents: usize, sensors: &[f64]) -> Result<usize> {
+        let s = self.lanes * SENSORS;
+        if sensors.len() != agents * s {
+            return Err(Error::input(format!(
+                "send: {} sensor values for {agents} agents × {} lanes",
+                sensors.len(),
+                self.lanes
+            )));
+        }
+        Ok(s)
+    }
+
+    /// The motor values one agent answers for this group, after checking
+    /// that `motors` has room for exactly that many for each of `agents`.
+    pub fn agent_motors(&self, agents: usize, motors: &[f64]) -> Result<usize> {
+        let m = self.lanes * MOTORS;
+        if motors.len() != agents * m {
+            return Err(Error::input(format!(
+                "receive: room for {} motor values, {agents} agents × {} lanes need {}",
+                motors.len(),
+                self.lanes,
+                agents * m
+            )));
+        }
+        Ok(m)
+    }
 }
 
 /// The robots' agents, as the orchestrator drives them in lockstep.
@@ -181,29 +225,14 @@ impl Agents for LocalAgents {
     }
 
     fn send(&mut self, step: u32, group: LaneGroup, sensors: &[f64]) -> Result<()> {
-        let g = group.index as usize;
-        if g >= MAX_LANE_GROUPS || group.first + group.lanes > self.lanes {
-            return Err(Error::input(format!(
-                "lane group {g} (lanes {}..{}) of a batch of {} lanes; at most {MAX_LANE_GROUPS} groups",
-                group.first,
-                group.first + group.lanes,
-                self.lanes
-            )));
-        }
+        let g = group.checked_index(self.lanes)?;
         if let Some((s, _)) = self.sent[g] {
             return Err(Error::protocol(format!(
                 "lane group {g} sent for step {step} while step {s} is still in flight"
             )));
         }
-        let (s, m) = (group.lanes * SENSORS, group.lanes * MOTORS);
-        if sensors.len() != self.cores.len() * s {
-            return Err(Error::input(format!(
-                "send: {} sensor values for {} agents × {} lanes",
-                sensors.len(),
-                self.cores.len(),
-                group.lanes
-            )));
-        }
+        let s = group.agent_sensors(self.cores.len(), sensors)?;
+        let m = group.lanes * MOTORS;
         let out = &mut self.motors[g];
         out.resize(self.cores.len() * m, 0.0);
         for ((core, sens), mot) in self

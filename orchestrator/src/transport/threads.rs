@@ -16,7 +16,6 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::{self, JoinHandle, Thread};
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
-use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
@@ -277,28 +276,13 @@ impl Agents for ThreadAgents {
 
     fn send(&mut self, step: u32, group: LaneGroup, sensors: &[f64]) -> Result<()> {
         let n = self.mailboxes.len();
-        let g = group.index as usize;
-        if g >= MAX_LANE_GROUPS || group.first + group.lanes > self.lanes {
-            return Err(Error::input(format!(
-                "lane group {g} (lanes {}..{}) of a batch of {} lanes; at most {MAX_LANE_GROUPS} groups",
-                group.first,
-                group.first + group.lanes,
-                self.lanes
-            )));
-        }
+        let g = group.checked_index(self.lanes)?;
         if self.in_flight[g].is_some() {
             return Err(Error::protocol(format!(
                 "lane group {g} sent for step {step} while it is still in flight"
             )));
         }
-        let s = group.lanes * SENSORS;
-        if sensors.len() != n * s {
-            return Err(Error::input(format!(
-                "send: {} sensor values for {n} agents × {} lanes",
-                sensors.len(),
-                group.lanes
-            )));
-        }
+        let s = group.agent_sensors(n, sensors)?;
         let lanes = group.lanes as u32;
         self.posted += 1;
         for agent in 0..n {
@@ -328,16 +312,7 @@ impl Agents for ThreadAgents {
                 )))
             }
         };
-        let m = group.lanes * MOTORS;
-        if motors.len() != self.mailboxes.len() * m {
-            return Err(Error::input(format!(
-                "receive: room for {} motor values, {} agents × {} lanes need {}",
-                motors.len(),
-                self.mailboxes.len(),
-                group.lanes,
-                self.mailboxes.len() * m
-            )));
-        }
+        let m = group.agent_motors(self.mailboxes.len(), motors)?;
         self.await_all(ordinal, Phase::Step)?;
         for (agent, out) in motors.chunks_exact_mut(m.max(1)).enumerate() {
             match self.next_reply(agent)? {

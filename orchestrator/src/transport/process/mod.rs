@@ -40,7 +40,7 @@ use services::MAX_LANE_GROUPS;
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
-use swarm_ppl_shared::policy::{MOTORS, SENSORS};
+use swarm_ppl_shared::policy::SENSORS;
 use swarm_ppl_shared::wire::hot::SensorBatch;
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
@@ -315,29 +315,14 @@ impl Agents for ProcessAgents {
 
     fn send(&mut self, step: u32, group: LaneGroup, sensors: &[f64]) -> Result<()> {
         let n = self.peers.len();
-        let g = group.index as usize;
-        if g >= MAX_LANE_GROUPS || group.first + group.lanes > self.lanes {
-            return Err(Error::input(format!(
-                "lane group {g} (lanes {}..{}) of a batch of {} lanes; at most {MAX_LANE_GROUPS} groups",
-                group.first,
-                group.first + group.lanes,
-                self.lanes
-            )));
-        }
+        let g = group.checked_index(self.lanes)?;
         if let Some(sent) = &self.in_flight[g] {
             return Err(Error::protocol(format!(
                 "lane group {g} sent for step {step} while step {} is still in flight",
                 sent.step
             )));
         }
-        let s = group.lanes * SENSORS;
-        if sensors.len() != n * s {
-            return Err(Error::input(format!(
-                "send: {} sensor values for {n} agents × {} lanes",
-                sensors.len(),
-                group.lanes
-            )));
-        }
+        let s = group.agent_sensors(n, sensors)?;
         let mut kept = std::mem::take(&mut self.spare_sensors[g]);
         kept.clear();
         kept.extend_from_slice(sensors);
@@ -371,16 +356,7 @@ impl Agents for ProcessAgents {
                 )))
             }
         }
-        let m = group.lanes * MOTORS;
-        if motors.len() != self.peers.len() * m {
-            return Err(Error::input(format!(
-                "receive: room for {} motor values, {} agents × {} lanes need {}",
-                motors.len(),
-                self.peers.len(),
-                group.lanes,
-                self.peers.len() * m
-            )));
-        }
+        let m = group.agent_motors(self.peers.len(), motors)?;
         loop {
             match self.wait(Phase::Step, Scope::All, |peers| {
                 peers.iter().all(|p| p.hot[g].answered())
