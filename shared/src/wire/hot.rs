@@ -60,59 +60,56 @@ pub struct MotorBatch {
     pub motors: [f64; MAX_LANES * MOTORS],
 }
 
-impl SensorBatch {
-    /// An empty batch (all zeros).
-    pub const fn zeroed() -> Self {
-        SensorBatch {
-            seq: 0,
-            agent: 0,
-            incarnation: 0,
-            step: 0,
-            group: 0,
-            lanes: 0,
-            reserved: 0,
-            sensors: [0.0; MAX_LANES * SENSORS],
+/// The methods both batches share, written once: they differ only in the
+/// name of the per-lane array, its width per lane and what the accessor is
+/// called (a header struct would move the fields the wire pins by name).
+macro_rules! batch_methods {
+    ($batch:ident, $values:ident, $width:expr, $accessor:ident, $what:literal, $doc:literal) => {
+        impl $batch {
+            /// An empty batch (all zeros).
+            pub const fn zeroed() -> Self {
+                $batch {
+                    seq: 0,
+                    agent: 0,
+                    incarnation: 0,
+                    step: 0,
+                    group: 0,
+                    lanes: 0,
+                    reserved: 0,
+                    $values: [0.0; MAX_LANES * $width],
+                }
+            }
+
+            #[doc = $doc]
+            pub fn $accessor(&self) -> Result<&[f64]> {
+                Ok(&self.$values[..checked_lanes(self.lanes, $what)? * $width])
+            }
         }
-    }
 
-    /// The readings of the lanes carried, after checking `lanes`.
-    pub fn readings(&self) -> Result<&[f64]> {
-        Ok(&self.sensors[..checked_lanes(self.lanes, "sensor batch")? * SENSORS])
-    }
-}
-
-impl MotorBatch {
-    /// An empty batch (all zeros).
-    pub const fn zeroed() -> Self {
-        MotorBatch {
-            seq: 0,
-            agent: 0,
-            incarnation: 0,
-            step: 0,
-            group: 0,
-            lanes: 0,
-            reserved: 0,
-            motors: [0.0; MAX_LANES * MOTORS],
+        impl Default for $batch {
+            fn default() -> Self {
+                Self::zeroed()
+            }
         }
-    }
-
-    /// The outputs of the lanes carried, after checking `lanes`.
-    pub fn outputs(&self) -> Result<&[f64]> {
-        Ok(&self.motors[..checked_lanes(self.lanes, "motor batch")? * MOTORS])
-    }
+    };
 }
 
-impl Default for SensorBatch {
-    fn default() -> Self {
-        Self::zeroed()
-    }
-}
-
-impl Default for MotorBatch {
-    fn default() -> Self {
-        Self::zeroed()
-    }
-}
+batch_methods!(
+    SensorBatch,
+    sensors,
+    SENSORS,
+    readings,
+    "sensor batch",
+    "The readings of the lanes carried, after checking `lanes`."
+);
+batch_methods!(
+    MotorBatch,
+    motors,
+    MOTORS,
+    outputs,
+    "motor batch",
+    "The outputs of the lanes carried, after checking `lanes`."
+);
 
 fn checked_lanes(lanes: u32, what: &str) -> Result<usize> {
     let lanes = lanes as usize;
