@@ -37,6 +37,21 @@ fn count(path: &str, bound: Count, n: usize) -> Checked {
     bound.check(n).map_err(|m| field_err(path, m))
 }
 
+/// Each `(path, bound, value)` in order, as [`real`]: the first field out
+/// of bounds is the one reported.
+fn reals(fields: &[(&str, Real, f64)]) -> Checked {
+    fields
+        .iter()
+        .try_for_each(|&(path, bound, value)| real(path, bound, value))
+}
+
+/// Each `(path, bound, n)` in order, as [`count`].
+fn counts(fields: &[(&str, Count, usize)]) -> Checked {
+    fields
+        .iter()
+        .try_for_each(|&(path, bound, n)| count(path, bound, n))
+}
+
 /// A point inside the arena of side `size`, at least `margin` from its edge.
 fn point(path: &str, p: [f64; 2], size: f64, margin: f64) -> Checked {
     let inside = p
@@ -98,8 +113,10 @@ impl RobotScenario {
         self.check_goal()?;
         self.check_starts()?;
         let size = self.arena.size;
-        real("tiles.size", limits::tile_size(size), self.tiles.size)?;
-        real("tiles.proximity", limits::PROXIMITY, self.tiles.proximity)?;
+        reals(&[
+            ("tiles.size", limits::tile_size(size), self.tiles.size),
+            ("tiles.proximity", limits::PROXIMITY, self.tiles.proximity),
+        ])?;
         self.check_learning()
     }
 
@@ -126,12 +143,14 @@ impl RobotScenario {
 
     fn check_arena(&self) -> Checked {
         let a = &self.arena;
-        real("arena.size", limits::ARENA_SIZE, a.size)?;
-        real(
-            "arena.wall_thickness",
-            limits::WALL_THICKNESS,
-            a.wall_thickness,
-        )?;
+        reals(&[
+            ("arena.size", limits::ARENA_SIZE, a.size),
+            (
+                "arena.wall_thickness",
+                limits::WALL_THICKNESS,
+                a.wall_thickness,
+            ),
+        ])?;
         for (i, w) in a.walls.iter().enumerate() {
             let p = format!("arena.walls[{i}]");
             point(&format!("{p}.from"), w.from, a.size, 0.0)?;
@@ -165,10 +184,12 @@ impl RobotScenario {
 
     fn check_robot(&self) -> Checked {
         let r = &self.robot;
-        real("robot.radius", limits::ROBOT_RADIUS, r.radius)?;
-        real("robot.v_max", limits::V_MAX, r.v_max)?;
-        real("robot.omega_max", limits::OMEGA_MAX, r.omega_max)?;
-        real("robot.ir.range", limits::IR_RANGE, r.ir.range)?;
+        reals(&[
+            ("robot.radius", limits::ROBOT_RADIUS, r.radius),
+            ("robot.v_max", limits::V_MAX, r.v_max),
+            ("robot.omega_max", limits::OMEGA_MAX, r.omega_max),
+            ("robot.ir.range", limits::IR_RANGE, r.ir.range),
+        ])?;
         if r.ir.headings_deg.len() != SENSORS {
             return Err(field_err(
                 "robot.ir.headings_deg",
@@ -255,33 +276,39 @@ impl RobotScenario {
 
     fn check_learning(&self) -> Checked {
         let l = &self.learning;
-        real("learning.epsilon", limits::EPSILON, l.epsilon)?;
-        real("learning.c", limits::RANK_C, l.c)?;
-        real("learning.alpha0", limits::ALPHA0, l.alpha0)?;
-        real(
-            "learning.alpha_factor",
-            limits::ALPHA_FACTOR,
-            l.alpha_factor,
-        )?;
-        real("learning.alpha_p", limits::ALPHA_P, l.alpha_p)?;
-        count("learning.generations", limits::GENERATIONS, l.generations)?;
-        count(
-            "learning.init_generations",
-            limits::INIT_GENERATIONS,
-            l.init_generations,
-        )?;
-        count("learning.knn", limits::KNN, l.knn as usize)?;
-        count("learning.es.lambda", limits::ES_LAMBDA, l.es.lambda)?;
-        real("learning.es.sigma0", limits::ES_SIGMA0, l.es.sigma0)?;
-        real(
-            "learning.es.sigma_factor",
-            limits::ES_SIGMA_FACTOR,
-            l.es.sigma_factor,
-        )?;
-        real(
-            "learning.es.failure_root",
-            limits::ES_FAILURE_ROOT,
-            l.es.failure_root,
-        )
+        reals(&[
+            ("learning.epsilon", limits::EPSILON, l.epsilon),
+            ("learning.c", limits::RANK_C, l.c),
+            ("learning.alpha0", limits::ALPHA0, l.alpha0),
+            (
+                "learning.alpha_factor",
+                limits::ALPHA_FACTOR,
+                l.alpha_factor,
+            ),
+            ("learning.alpha_p", limits::ALPHA_P, l.alpha_p),
+        ])?;
+        counts(&[
+            ("learning.generations", limits::GENERATIONS, l.generations),
+            (
+                "learning.init_generations",
+                limits::INIT_GENERATIONS,
+                l.init_generations,
+            ),
+            ("learning.knn", limits::KNN, l.knn as usize),
+            ("learning.es.lambda", limits::ES_LAMBDA, l.es.lambda),
+        ])?;
+        reals(&[
+            ("learning.es.sigma0", limits::ES_SIGMA0, l.es.sigma0),
+            (
+                "learning.es.sigma_factor",
+                limits::ES_SIGMA_FACTOR,
+                l.es.sigma_factor,
+            ),
+            (
+                "learning.es.failure_root",
+                limits::ES_FAILURE_ROOT,
+                l.es.failure_root,
+            ),
+        ])
     }
 }
