@@ -280,22 +280,33 @@ fn wake_parked(link: &Link, peers: &mut [Peer]) -> Exchange<()> {
     Ok(())
 }
 
-fn accept_motors(peers: &mut [Peer], b: &MotorBatch) -> Exchange<()> {
-    let agent = b.agent as usize;
+/// The peer a `what` (motor batch or message) from `agent` of
+/// `incarnation` is for: an error when the run has no such agent, `None`
+/// (logged, dropped) when it comes from an incarnation that died since.
+fn live_peer<'a>(
+    peers: &'a mut [Peer],
+    agent: usize,
+    incarnation: u32,
+    what: &str,
+) -> Exchange<Option<&'a mut Peer>> {
+    let count = peers.len();
     let Some(p) = peers.get_mut(agent) else {
         return Err(Fault::Fatal(Error::protocol(format!(
-            "a motor batch from agent {agent}, but the run has {} agents",
-            peers.len()
+            "a {what} from agent {agent}, but the run has {count} agents"
         ))));
     };
-    if b.incarnation != p.incarnation {
-        tracing::debug!(
-            agent,
-            incarnation = b.incarnation,
-            "dropped a motor batch of a dead agent"
-        );
-        return Ok(());
+    if incarnation != p.incarnation {
+        tracing::debug!(agent, incarnation, "dropped a {what} of a dead agent");
+        return Ok(None);
     }
+    Ok(Some(p))
+}
+
+fn accept_motors(peers: &mut [Peer], b: &MotorBatch) -> Exchange<()> {
+    let agent = b.agent as usize;
+    let Some(p) = live_peer(peers, agent, b.incarnation, "motor batch")? else {
+        return Ok(());
+    };
     let group = b.group as usize;
     let in_flight = p.hot.get(group).filter(|s| s.outstanding());
     let Some(slot) = in_flight.filter(|s| s.seq == Some(b.seq)) else {
@@ -353,20 +364,9 @@ fn accept_reply(peers: &mut [Peer], bytes: &[u8]) -> Exchange<bool> {
         Err(e) => return Err(Fault::Fatal(name_the_sender(bytes).unwrap_or(e))),
     };
     let agent = envelope.agent as usize;
-    let Some(p) = peers.get_mut(agent) else {
-        return Err(Fault::Fatal(Error::protocol(format!(
-            "a message from agent {agent}, but the run has {} agents",
-            peers.len()
-        ))));
-    };
-    if envelope.incarnation != p.incarnation {
-        tracing::debug!(
-            agent,
-            incarnation = envelope.incarnation,
-            "dropped a message of a dead agent"
-        );
+    let Some(p) = live_peer(peers, agent, envelope.incarnation, "message")? else {
         return Ok(false);
-    }
+    };
     match envelope.body {
         ToOrchestrator::Register { version, pid, .. } => {
             if version != PROTOCOL_VERSION {
