@@ -11,15 +11,27 @@ extern "C" fn on_signal(_: libc::c_int) {
 
 /// Route SIGTERM and SIGINT to a flag and return it.
 pub fn install_shutdown_flag() -> &'static AtomicBool {
+    // SAFETY: the handler only stores to an atomic (async-signal-safe).
+    unsafe { route_sigint_sigterm(on_signal) };
+    &SHUTDOWN
+}
+
+/// Install `handler` for SIGINT and SIGTERM (instead of the default, which
+/// kills the process). The one `sigaction` setup of the workspace: the
+/// orchestrator's test support routes its own flag through it too.
+///
+/// # Safety
+/// `handler` runs in signal context: it must do only async-signal-safe
+/// things (atomic loads and stores, no allocation, no locks).
+pub unsafe fn route_sigint_sigterm(handler: extern "C" fn(libc::c_int)) {
     for sig in [libc::SIGINT, libc::SIGTERM] {
-        // SAFETY: the handler only stores to an atomic (async-signal-safe);
-        // the sigaction struct is zeroed and then filled.
+        // SAFETY: the sigaction struct is zeroed and then filled; the
+        // caller vouches for the handler.
         unsafe {
             let mut action: libc::sigaction = std::mem::zeroed();
-            action.sa_sigaction = on_signal as extern "C" fn(libc::c_int) as usize;
+            action.sa_sigaction = handler as usize;
             libc::sigemptyset(&mut action.sa_mask);
             libc::sigaction(sig, &action, std::ptr::null_mut());
         }
     }
-    &SHUTDOWN
 }

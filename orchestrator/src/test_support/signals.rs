@@ -30,17 +30,9 @@ pub fn install_shutdown_flag() -> Arc<AtomicBool> {
     let flag = FLAG
         .get_or_init(|| Arc::new(AtomicBool::new(false)))
         .clone();
-    for sig in [libc::SIGINT, libc::SIGTERM] {
-        // SAFETY: the handler only loads a OnceLock and stores to an
-        // atomic, both async-signal-safe; sigaction gets a zeroed, filled
-        // struct.
-        unsafe {
-            let mut action: libc::sigaction = std::mem::zeroed();
-            action.sa_sigaction = on_signal as extern "C" fn(libc::c_int) as usize;
-            libc::sigemptyset(&mut action.sa_mask);
-            libc::sigaction(sig, &action, std::ptr::null_mut());
-        }
-    }
+    // SAFETY: the handler only loads a OnceLock and stores to an atomic,
+    // both async-signal-safe.
+    unsafe { robot_agent::signals::route_sigint_sigterm(on_signal) };
     flag
 }
 
