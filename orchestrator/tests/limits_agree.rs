@@ -162,5 +162,5 @@ fn the_most_lanes_check_accepts_run_over_agent_processes() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    assert!(out.join("calls.csv").exists());
+    assert!(out.join("ppl-bvr/run-000/calls.csv").exists());
 }

@@ -35,8 +35,13 @@ fn two_robot(dir: &Path, horizon: u32) -> PathBuf {
     path
 }
 
-/// `swarm-ppl run` of the short scenario into `out`, with `extra` flags,
-/// its domains under `ipc`.
+/// The run directory of a one-run `--out BASE/name` (OUT/ALG/run-XXX).
+fn run_dir(base: &Path, name: &str) -> PathBuf {
+    base.join(name).join("ppl-bvr").join("run-000")
+}
+
+/// `swarm-ppl run` of the short scenario into the run directory `out` (made
+/// by [`run_dir`]), with `extra` flags, its domains under `ipc`.
 fn run(scenario: &Path, out: &Path, ipc: &Path, extra: &[&str]) {
     let o = Command::new(SWARM_PPL)
         .arg("run")
@@ -51,7 +56,7 @@ fn run(scenario: &Path, out: &Path, ipc: &Path, extra: &[&str]) {
         ])
         .args(["--queries", &QUERIES.to_string()])
         .arg("--out")
-        .arg(out)
+        .arg(out.ancestors().nth(2).expect("a run directory of run_dir"))
         .args(extra)
         .env("SWARM_PPL_IPC_DIR", ipc)
         .env("RUST_LOG", "warn")
@@ -90,7 +95,7 @@ fn assert_torn_down(out: &Path) {
 fn a_subscriber_gets_every_call_in_order_and_poses_during_each() {
     let tmp = tempfile::tempdir().unwrap();
     let (scenario, ipc) = (two_robot(tmp.path(), 1000), tmp.path().join("ipc"));
-    let out = tmp.path().join("run");
+    let out = run_dir(tmp.path(), "run");
     let child = probe(&out, &[]);
     run(&scenario, &out, &ipc, &["--telemetry-every", "10"]);
     let r = report(child);
@@ -131,16 +136,16 @@ fn a_subscriber_gets_every_call_in_order_and_poses_during_each() {
 fn files_are_the_same_without_telemetry_unread_and_stalled() {
     let tmp = tempfile::tempdir().unwrap();
     let (scenario, ipc) = (two_robot(tmp.path(), 100), tmp.path().join("ipc"));
-    let off = tmp.path().join("off");
+    let off = run_dir(tmp.path(), "off");
     run(&scenario, &off, &ipc, &["--no-telemetry"]);
     let run_json: Value =
         serde_json::from_str(&std::fs::read_to_string(off.join("run.json")).unwrap()).unwrap();
     assert!(run_json["telemetry"].is_null());
     assert!(!off.join("telemetry.json").exists());
-    let unread = tmp.path().join("unread");
+    let unread = run_dir(tmp.path(), "unread");
     run(&scenario, &unread, &ipc, &[]);
     assert_torn_down(&unread);
-    let stalled = tmp.path().join("stalled");
+    let stalled = run_dir(tmp.path(), "stalled");
     let child = probe(&stalled, &["--stall"]);
     run(&scenario, &stalled, &ipc, &["--telemetry-every", "1"]);
     assert_eq!(report(child)["stalled"], Value::Bool(true));
@@ -170,7 +175,7 @@ fn the_python_example_reads_a_live_run() {
     };
     let tmp = tempfile::tempdir().unwrap();
     let (scenario, ipc) = (two_robot(tmp.path(), 1000), tmp.path().join("ipc"));
-    let out = tmp.path().join("run");
+    let out = run_dir(tmp.path(), "run");
     let child = Command::new(python)
         .arg(repo_root().join("examples/python/watch.py"))
         .arg(&out)
