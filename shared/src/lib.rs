@@ -21,6 +21,7 @@
 //! | [`baselines`] | PPL_param, Expert-Only, Novelty-Search, PPL w/o init |
 //! | [`riverswim`] | the 1-D and 2-D RiverSwim problems |
 //! | [`scenario`] | the TOML scenario schema |
+//! | [`teacher`] | the expert seam: protocols (all-pairs, insertion) and answerers |
 //! | [`wire`] | messages between orchestrator and agents, by direction |
 //! | [`codec`] | the one encode/decode seam for variable-size messages |
 //! | [`error`] | the error type: kinds and hints |
@@ -40,6 +41,7 @@ pub mod rank;
 pub mod riverswim;
 pub mod rng;
 pub mod scenario;
+pub mod teacher;
 pub mod wire;
 
 pub use error::{Error, ErrorKind, Result};

@@ -1,0 +1,208 @@
+//! The expert seam: how the loop asks an expert about a newly shown
+//! demonstration, whoever the expert is.
+//!
+//! Two things meet here and stay apart:
+//!
+//! - the **answerer** ([`Answerer`]) answers one comparison — "is the new
+//!   demonstration better than this one?" — with better, worse, about the
+//!   same or skip. The scripted experts of [`crate::expert`] answer from the
+//!   outcomes; a person answers through a web page (the orchestrator's
+//!   `teach`).
+//! - the **protocol** ([`Protocol`]) decides which comparisons a call asks
+//!   and which preference pairs the answers give the RankSVM: every archived
+//!   demonstration (all-pairs), or a binary insertion into the archive's
+//!   current order (insertion). It works with any answerer.
+//!
+//! The loop holds a [`Teacher`] (protocol + answerer) and never knows which
+//! kind of answerer it has.
+//!
+//! **Skip** ends the call's questions. All-pairs: the comparisons not asked
+//! give no pair. Insertion: the answers given still bound the new
+//! demonstration (pairs with the tiers they separate it from), but it stays
+//! out of the order — it is never a parent and later calls give no pair
+//! with it.
+
+mod answer;
+mod insertion;
+mod protocol;
+
+pub use answer::{Answer, Answerer, Question, Shown};
+pub use protocol::{ExpertSettings, Protocol};
+
+use crate::expert::Expert;
+use crate::ppl::Archived;
+use crate::{Error, Result};
+use insertion::{Placement, Ranking};
+use std::cmp::Ordering;
+
+/// A protocol and an answerer: what the loop asks (DESIGN §5 "show").
+pub struct Teacher {
+    protocol: Protocol,
+    answerer: Box<dyn Answerer>,
+    /// `relations[i][k]`: how demonstration i was judged against k < i
+    /// (`Greater`: i is better; `Equal`: tie or not known).
+    relations: Vec<Vec<Ordering>>,
+    /// The insertion protocol's order.
+    ranking: Ranking,
+    /// Comparisons asked at each call.
+    asked: Vec<usize>,
+}
+
+impl std::fmt::Debug for Teacher {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Teacher")
+            .field("protocol", &self.protocol)
+            .field("calls", &self.relations.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Archived {
+    /// This archived policy as one side of a comparison.
+    pub fn shown(&self) -> Shown<'_> {
+        Shown {
+            call: self.call,
+            theta: &self.theta,
+            episode: self.episode,
+            outcome: self.outcome,
+        }
+    }
+}
+
+impl Teacher {
+    /// `answerer` asked by `protocol`.
+    pub fn new(protocol: Protocol, answerer: Box<dyn Answerer>) -> Self {
+        Teacher {
+            protocol,
+            answerer,
+            relations: Vec::new(),
+            ranking: Ranking::default(),
+            asked: Vec::new(),
+        }
+    }
+
+    /// The scripted expert asked by `protocol`.
+    pub fn scripted(expert: Expert, protocol: Protocol) -> Self {
+        Self::new(protocol, Box::new(expert))
+    }
+
+    /// The protocol.
+    pub fn protocol(&self) -> Protocol {
+        self.protocol
+    }
+
+    /// Comparisons asked at each call so far.
+    pub fn asked(&self) -> &[usize] {
+        &self.asked
+    }
+
+    /// Rank `new` against `archive` (every demonstration shown before it,
+    /// in call order): for each archived one, `Greater` when the expert
+    /// prefers `new`, `Less` when it prefers the archived one, `Equal` for
+    /// a tie or no answer. `alpha` is shown to a person.
+    pub fn judge(
+        &mut self,
+        archive: &[Archived],
+        new: Shown<'_>,
+        alpha: Option<f64>,
+    ) -> Result<Vec<Ordering>> {
+        if archive.len() != self.relations.len() {
+            return Err(Error::input(format!(
+                "the teacher has judged {} demonstrations but the archive holds {}: \
+                 one teacher per run, fed every shown demonstration",
+                self.relations.len(),
+                archive.len()
+            )));
+        }
+        let (against, asked) = match self.protocol {
+            Protocol::AllPairs => self.all_pairs(archive, new, alpha)?,
+            Protocol::Insertion => self.insertion(archive, new, alpha)?,
+        };
+        self.relations.push(against.clone());
+        self.asked.push(asked);
+        Ok(against)
+    }
+
+    fn all_pairs(
+        &mut self,
+        archive: &[Archived],
+        new: Shown<'_>,
+        alpha: Option<f64>,
+    ) -> Result<(Vec<Ordering>, usize)> {
+        let mut against = vec![Ordering::Equal; archive.len()];
+        for (k, other) in archive.iter().enumerate() {
+            let question = Question {
+                alpha,
+                index: k,
+                new,
+                other: other.shown(),
+            };
+            match self.answerer.answer(&question)? {
+                Answer::Better => against[k] = Ordering::Greater,
+                Answer::Worse => against[k] = Ordering::Less,
+                Answer::Same => {}
+                Answer::Skip => return Ok((against, k + 1)),
+            }
+        }
+        Ok((against, archive.len()))
+    }
+
+    fn insertion(
+        &mut self,
+        archive: &[Archived],
+        new: Shown<'_>,
+        alpha: Option<f64>,
+    ) -> Result<(Vec<Ordering>, usize)> {
+        let (mut lo, mut hi) = (0, self.ranking.tiers());
+        let mut asked = 0;
+        let placement = loop {
+            if lo >= hi {
+                break Placement::NewTier { at: lo };
+            }
+            let mid = (lo + hi) / 2;
+            let question = Question {
+                alpha,
+                index: asked,
+                new,
+                other: archive[self.ranking.representative(mid)].shown(),
+            };
+            asked += 1;
+            match self.answerer.answer(&question)? {
+                Answer::Better => hi = mid,
+                Answer::Worse => lo = mid + 1,
+                Answer::Same => break Placement::Join { tier: mid },
+                Answer::Skip => break Placement::Unranked { lo, hi },
+            }
+        };
+        let n = archive.len();
+        let against = self.ranking.verdict(n, placement);
+        self.ranking.place(n, placement);
+        Ok((against, asked))
+    }
+
+    /// The archive's best demonstration by the expert (the parent of the
+    /// next self-training phase). All-pairs: the first one no later
+    /// demonstration beat (ties keep the earlier). Insertion: the earliest
+    /// of the best tier; the first shown when nothing is ranked.
+    pub fn best(&self) -> Option<usize> {
+        match self.protocol {
+            Protocol::AllPairs => {
+                let mut best: Option<usize> = None;
+                for (i, row) in self.relations.iter().enumerate() {
+                    best = match best {
+                        Some(b) if row[b] != Ordering::Greater => Some(b),
+                        _ => Some(i),
+                    };
+                }
+                best
+            }
+            Protocol::Insertion => self
+                .ranking
+                .best()
+                .or((!self.relations.is_empty()).then_some(0)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,50 @@
+//! How the expert is asked: the scenario's `[expert]` table.
+
+use serde::{Deserialize, Serialize};
+
+/// Which comparisons a call asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Protocol {
+    /// The new demonstration against every archived one, in call order
+    /// (t − 1 comparisons at call t). The default: the paper's setting and
+    /// the numbers the project has always produced.
+    #[default]
+    AllPairs,
+    /// Binary insertion of the new demonstration into the archive's current
+    /// order (⌈log₂(tiers + 1)⌉ comparisons at most); every pair the order
+    /// then implies goes to the RankSVM. Meant for a person.
+    Insertion,
+}
+
+impl Protocol {
+    /// Every protocol.
+    pub const ALL: [Protocol; 2] = [Protocol::AllPairs, Protocol::Insertion];
+
+    /// The kebab-case name used in scenarios, on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Protocol::AllPairs => "all-pairs",
+            Protocol::Insertion => "insertion",
+        }
+    }
+
+    /// Parse a kebab-case name.
+    pub fn parse(s: &str) -> Option<Protocol> {
+        Self::ALL.into_iter().find(|p| p.name() == s)
+    }
+}
+
+impl std::fmt::Display for Protocol {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A scenario's `[expert]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExpertSettings {
+    /// How the expert is asked (default: all-pairs).
+    pub protocol: Protocol,
+}

@@ -1,0 +1,168 @@
+use super::*;
+use crate::expert::{Outcome, EXACT, MAZE_TIE};
+use crate::ppl::Archive;
+
+fn reach(d: f64) -> Outcome {
+    Outcome::Reach {
+        arrival: None,
+        min_distance: d,
+        horizon: 2000,
+    }
+}
+
+fn item(call: usize, outcome: Outcome) -> Archived {
+    Archived {
+        call,
+        theta: vec![],
+        episode: call as u64,
+        mu: vec![],
+        outcome,
+        true_return: outcome.true_return(),
+    }
+}
+
+/// Feed `outcomes` to `teacher` in order; returns the verdicts and the archive.
+fn feed(teacher: &mut Teacher, outcomes: &[Outcome]) -> (Vec<Vec<Ordering>>, Vec<Archived>) {
+    let mut archive: Vec<Archived> = Vec::new();
+    let mut verdicts = Vec::new();
+    for (i, &o) in outcomes.iter().enumerate() {
+        let new = item(i + 1, o);
+        verdicts.push(teacher.judge(&archive, new.shown(), None).unwrap());
+        archive.push(new);
+    }
+    (verdicts, archive)
+}
+
+fn distances(n: usize, seed: u64) -> Vec<f64> {
+    // A fixed pseudo-random sequence (no RNG crate needed for a test).
+    let mut x = seed;
+    (0..n)
+        .map(|_| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((x >> 33) % 1000) as f64
+        })
+        .collect()
+}
+
+#[test]
+fn scripted_all_pairs_is_the_archives_judge_and_best() {
+    let outcomes: Vec<Outcome> = distances(30, 7).into_iter().map(reach).collect();
+    let mut teacher = Teacher::scripted(MAZE_TIE, Protocol::AllPairs);
+    let mut archive = Archive::default();
+    for (i, &o) in outcomes.iter().enumerate() {
+        let expected = archive.judge(&MAZE_TIE, &o).against;
+        let new = item(i + 1, o);
+        let got = teacher.judge(archive.items(), new.shown(), None).unwrap();
+        assert_eq!(got, expected, "call {}", i + 1);
+        archive.push(new);
+        assert_eq!(teacher.best(), archive.best(&MAZE_TIE), "call {}", i + 1);
+        assert_eq!(teacher.asked()[i], i);
+    }
+}
+
+#[test]
+fn insertion_sorts_a_total_order_in_log_comparisons() {
+    let d = distances(40, 3);
+    let outcomes: Vec<Outcome> = d.iter().copied().map(reach).collect();
+    let mut teacher = Teacher::scripted(EXACT, Protocol::Insertion);
+    let (verdicts, _) = feed(&mut teacher, &outcomes);
+    for (i, v) in verdicts.iter().enumerate() {
+        for (k, &o) in v.iter().enumerate() {
+            // Closer is better: the implied pair is the true one.
+            assert_eq!(
+                o,
+                d[k].partial_cmp(&d[i]).unwrap(),
+                "call {} vs {}",
+                i + 1,
+                k + 1
+            );
+        }
+    }
+    for (i, &asked) in teacher.asked().iter().enumerate() {
+        let tiers = i; // at most i tiers before call i+1
+        let bound = (usize::BITS - tiers.leading_zeros()) as usize; // ⌈log₂(tiers+1)⌉
+        assert!(asked <= bound, "call {}: {asked} > {bound}", i + 1);
+    }
+    let best = teacher.best().unwrap();
+    let min = d.iter().copied().fold(f64::INFINITY, f64::min);
+    assert_eq!(d[best], min);
+    assert_eq!(
+        d.iter().position(|&x| x == min),
+        Some(best),
+        "ties keep the earliest"
+    );
+}
+
+/// Answers from a list, then panics: the test says exactly what is asked.
+struct Listed(Vec<Answer>, Vec<usize>);
+
+impl Answerer for Listed {
+    fn answer(&mut self, q: &Question<'_>) -> Result<Answer> {
+        self.1.push(q.other.call);
+        Ok(self.0.remove(0))
+    }
+}
+
+#[test]
+fn insertion_same_joins_and_skip_stays_out() {
+    let o = reach(1.0);
+    let answers = vec![
+        // call 2 vs 1: better → order [2] [1]
+        Answer::Better,
+        // call 3: mid = tier 1 (call 1): same → joins [2] [1,3]
+        Answer::Same,
+        // call 4: 3 tiers? no, 2 tiers: mid = 1 (call 1): worse → lo = 2 → [2] [1,3] [4]
+        Answer::Worse,
+        // call 5: 3 tiers, mid = 1 (call 1): better → hi = 1; mid = 0 (call 2): skip
+        Answer::Better,
+        Answer::Skip,
+    ];
+    let mut teacher = Teacher::new(Protocol::Insertion, Box::new(Listed(answers, vec![])));
+    let (v, _) = feed(&mut teacher, &[o; 5]);
+    use Ordering::*;
+    assert_eq!(v[0], Vec::<Ordering>::new());
+    assert_eq!(v[1], vec![Greater]);
+    assert_eq!(v[2], vec![Equal, Less]);
+    assert_eq!(v[3], vec![Less, Less, Less]);
+    // Call 5 beat tier 1 ({1, 3}) and so tier 2 ({4}); tier 0 unknown.
+    assert_eq!(v[4], vec![Greater, Equal, Greater, Greater]);
+    assert_eq!(teacher.asked(), &[0, 1, 1, 1, 2]);
+    assert_eq!(teacher.best(), Some(1));
+}
+
+#[test]
+fn all_pairs_skip_ends_the_call() {
+    let answers = vec![Answer::Worse, Answer::Better, Answer::Skip];
+    let mut teacher = Teacher::new(Protocol::AllPairs, Box::new(Listed(answers, vec![])));
+    let (v, _) = feed(&mut teacher, &[reach(1.0); 3]);
+    assert_eq!(v[2], vec![Ordering::Greater, Ordering::Equal]);
+    assert_eq!(teacher.asked(), &[0, 1, 2]);
+    // Call 3 beat call 1, the best so far (call 2 lost to call 1).
+    assert_eq!(teacher.best(), Some(2));
+}
+
+#[test]
+fn a_teacher_fed_out_of_step_is_refused() {
+    let mut teacher = Teacher::scripted(EXACT, Protocol::Insertion);
+    let archive = vec![item(1, reach(1.0))];
+    let new = item(2, reach(2.0));
+    let err = teacher.judge(&archive, new.shown(), None).unwrap_err();
+    assert_eq!(err.kind(), crate::ErrorKind::Input);
+}
+
+#[test]
+fn protocol_and_answer_names_round_trip() {
+    for p in Protocol::ALL {
+        assert_eq!(Protocol::parse(p.name()), Some(p));
+        assert_eq!(
+            serde_json::to_string(&p).unwrap(),
+            format!("\"{}\"", p.name())
+        );
+    }
+    for a in Answer::ALL {
+        assert_eq!(Answer::parse(a.name()), Some(a));
+    }
+    assert_eq!(Protocol::default(), Protocol::AllPairs);
+}
