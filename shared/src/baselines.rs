@@ -24,24 +24,27 @@ pub fn expert_only<D: Demonstrator>(l: &mut Learner<'_, D>) -> Result<()> {
     let demos = l.demo.demonstrate(&start)?;
     l.show(&start[0], &demos[0])?;
     l.demo.discard_pending()?;
-    let mut parent = (start[0].clone(), demos[0].outcome);
+    // The parent as (θ, archive index): the expert's verdicts on a new
+    // candidate name archived policies by index.
+    let mut parent = (start[0].clone(), 0);
     while l.calls() < queries {
         let thetas = l.es.offspring(&parent.0, &mut l.rng_es);
         let demos = l.demo.demonstrate(&thetas)?;
-        let mut winner: Option<usize> = None;
+        let mut winner: Option<(usize, usize)> = None;
         for (k, d) in demos.iter().enumerate() {
             if l.calls() >= queries {
                 break;
             }
-            l.show(&thetas[k], d)?;
-            let bar = winner.map_or(&parent.1, |w| &demos[w].outcome);
-            if l.spec.expert.compare(&d.outcome, bar) == Ordering::Greater {
-                winner = Some(k);
+            let bar = winner.map_or(parent.1, |(_, at)| at);
+            let at = l.calls();
+            let verdict = l.show(&thetas[k], d)?;
+            if verdict.against[bar] == Ordering::Greater {
+                winner = Some((k, at));
             }
         }
         l.es.update(winner.is_some());
-        if let Some(w) = winner {
-            parent = (thetas[w].clone(), demos[w].outcome);
+        if let Some((w, at)) = winner {
+            parent = (thetas[w].clone(), at);
         }
         l.demo.discard_pending()?;
     }

@@ -127,6 +127,7 @@ fn spec(algorithm: Algorithm, seed: u64) -> RunSpec {
         queries: 12,
         seed,
         expert,
+        protocol: Default::default(),
     }
 }
 

@@ -14,6 +14,7 @@ use crate::expert::Expert;
 use crate::policy::random_theta;
 use crate::rank::{fit_within_limit, Fitted, RankModel, RankParams, RankProblem};
 use crate::rng::{argmax_ties, stream, Rng, Role};
+use crate::teacher::{Protocol, Teacher};
 use crate::{Error, ErrorKind, Result};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -31,6 +32,9 @@ pub struct RunSpec {
     pub seed: u64,
     /// The scripted expert.
     pub expert: Expert,
+    /// How the expert is asked (the scenario's `expert.protocol`).
+    #[serde(default)]
+    pub protocol: Protocol,
 }
 
 /// One row of a run's trace: one expert call.
@@ -119,6 +123,7 @@ pub struct Learner<'a, D: Demonstrator> {
     pub(crate) demo: &'a mut D,
     pub(crate) spec: RunSpec,
     pub(crate) archive: Archive,
+    teacher: &'a mut Teacher,
     problem: RankProblem,
     model: Option<RankModel>,
     pub(crate) alpha: AlphaSchedule,
@@ -133,13 +138,26 @@ pub struct Learner<'a, D: Demonstrator> {
     diverged: Option<String>,
 }
 
-/// Run `spec` on `demo`, reporting each call to `observer`.
+/// Run `spec` on `demo` with its scripted expert, reporting each call to
+/// `observer`.
 pub fn run<D: Demonstrator>(
     demo: &mut D,
     spec: &RunSpec,
     observer: &mut dyn RunObserver,
 ) -> Result<RunResult> {
-    let mut learner = Learner::new(demo, spec.clone(), observer);
+    let mut teacher = Teacher::scripted(spec.expert, spec.protocol);
+    run_with(demo, spec, &mut teacher, observer)
+}
+
+/// Run `spec` on `demo` asking `teacher` (a fresh one, of `spec.protocol`)
+/// at every expert call, reporting each call to `observer`.
+pub fn run_with<D: Demonstrator>(
+    demo: &mut D,
+    spec: &RunSpec,
+    teacher: &mut Teacher,
+    observer: &mut dyn RunObserver,
+) -> Result<RunResult> {
+    let mut learner = Learner::new(demo, spec.clone(), teacher, observer);
     match spec.algorithm {
         Algorithm::ExpertOnly => crate::baselines::expert_only(&mut learner)?,
         Algorithm::Novelty => crate::baselines::novelty_search(&mut learner)?,
@@ -163,10 +181,16 @@ pub fn run<D: Demonstrator>(
 }
 
 impl<'a, D: Demonstrator> Learner<'a, D> {
-    fn new(demo: &'a mut D, spec: RunSpec, observer: &'a mut dyn RunObserver) -> Self {
+    fn new(
+        demo: &'a mut D,
+        spec: RunSpec,
+        teacher: &'a mut Teacher,
+        observer: &'a mut dyn RunObserver,
+    ) -> Self {
         let seed = spec.seed;
         Learner {
             demo,
+            teacher,
             archive: Archive::default(),
             problem: RankProblem::new(),
             model: None,
@@ -239,8 +263,8 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
     /// One PPL iteration: self-train from the archive's best, show, learn.
     fn ppl_iteration(&mut self) -> Result<()> {
         let best = self
-            .archive
-            .best(&self.spec.expert)
+            .teacher
+            .best()
             .expect("PPL starts with two shown policies");
         let parent = &self.archive.items()[best];
         // An archived μ has E_t = −1 (Prop. 1: Δ(μ, μ) = −1).
@@ -366,7 +390,16 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
     /// Show a policy to the expert: rank it against the archive, archive
     /// it on the agents, refit J_t (PPL variants), report the call.
     pub(crate) fn show(&mut self, theta: &[f64], d: &Demonstration) -> Result<Verdict> {
-        let verdict = self.archive.judge(&self.spec.expert, &d.outcome);
+        let new = crate::teacher::Shown {
+            call: self.calls() + 1,
+            theta,
+            episode: d.episode,
+            outcome: d.outcome,
+        };
+        let alpha = self.uses_alpha().then_some(self.alpha.alpha);
+        let verdict = Verdict {
+            against: self.teacher.judge(self.archive.items(), new, alpha)?,
+        };
         let mu = self.demo.archive(d.id)?;
         let item = archived(self.calls() + 1, theta, d, mu);
         let (mut fit_objective, mut fit_seconds) = (None, 0.0);
