@@ -146,6 +146,10 @@ pub struct RobotScenario {
     /// file does not set it.
     #[serde(default)]
     pub learning: PplParams,
+    /// How the expert is asked (`[expert]`: `protocol = "all-pairs" |
+    /// "insertion"`, default all-pairs).
+    #[serde(default)]
+    pub expert: crate::teacher::ExpertSettings,
 }
 
 fn default_lanes() -> usize {
@@ -954,6 +958,27 @@ mod tests {
         assert!(m.message().contains("2..=64"), "{}", m.message());
         let maze = parse(MAZE_TOML, "maze.toml").unwrap();
         assert!(maze.with_robots(2, "maze.toml").is_err());
+    }
+
+    #[test]
+    fn expert_protocol_is_read_and_a_bad_one_is_refused_by_name() {
+        use crate::teacher::Protocol;
+        assert_eq!(
+            parse(MAZE_TOML, "maze").unwrap().expert.protocol,
+            Protocol::AllPairs
+        );
+        let text = format!("{MAZE_TOML}\n[expert]\nprotocol = \"insertion\"\n");
+        assert_eq!(
+            parse(&text, "t").unwrap().expert.protocol,
+            Protocol::Insertion
+        );
+        let text = format!("{MAZE_TOML}\n[expert]\nprotocol = \"pairwise\"\n");
+        let err = parse(&text, "t").unwrap_err().to_string();
+        assert!(err.contains("expert.protocol"), "{err}");
+        assert!(
+            err.contains("all-pairs") && err.contains("insertion"),
+            "{err}"
+        );
     }
 
     #[test]
