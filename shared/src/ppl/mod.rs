@@ -10,5 +10,5 @@ mod params;
 
 pub use alpha::AlphaSchedule;
 pub use archive::{Archive, Archived};
-pub use learner::{run, CallRecord, RunObserver, RunResult, RunSpec};
+pub use learner::{run, run_with, CallRecord, RunObserver, RunResult, RunSpec};
 pub use params::{Algorithm, AlphaRule, CConvention, PplParams};
