@@ -13,6 +13,7 @@ use swarm_ppl_shared::expert::{Expert, Outcome, EXACT, MAZE_TIE};
 use swarm_ppl_shared::ppl::{self, Algorithm, RunSpec};
 use swarm_ppl_shared::rng::{derive_seed, Role};
 use swarm_ppl_shared::scenario::{RobotScenario, Task};
+use swarm_ppl_shared::teacher::Teacher;
 
 /// How the orchestrator reaches the agents.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
@@ -121,6 +122,16 @@ pub fn run_seed(seed: u64, index: usize, runs: usize) -> u64 {
 
 /// Make one run and write its files.
 pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> {
+    run_one_with(req, shutdown, None)
+}
+
+/// [`run_one`] asking `teacher` (a person, say) instead of the task's
+/// scripted expert when one is given.
+pub fn run_one_with(
+    req: &RunRequest<'_>,
+    shutdown: &Shutdown,
+    teacher: Option<&mut Teacher>,
+) -> Result<RunSummary> {
     let scenario = &req.loaded.scenario;
     let span = tracing::info_span!("run", scenario = %scenario.name, algorithm = %req.algorithm, seed = req.seed);
     let _enter = span.enter();
@@ -136,6 +147,7 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
             WorldDemonstrator::new(world, LocalAgents::new(robots, config), req.seed),
             req,
             shutdown,
+            teacher,
         ),
         TransportKind::Threads => {
             let agents = crate::transport::ThreadAgents::new(robots, config)?;
@@ -143,6 +155,7 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
                 WorldDemonstrator::new(world, agents, req.seed),
                 req,
                 shutdown,
+                teacher,
             )
         }
         TransportKind::Processes => {
@@ -155,6 +168,7 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
                 WorldDemonstrator::new(world, agents, req.seed),
                 req,
                 shutdown,
+                teacher,
             )
         }
     }
@@ -164,6 +178,7 @@ fn drive<A: Agents>(
     mut demo: WorldDemonstrator<A>,
     req: &RunRequest<'_>,
     shutdown: &Shutdown,
+    teacher: Option<&mut Teacher>,
 ) -> Result<RunSummary> {
     let scenario = &req.loaded.scenario;
     let spec = RunSpec {
@@ -172,12 +187,22 @@ fn drive<A: Agents>(
         queries: req.queries,
         seed: req.seed,
         expert: expert_for(scenario.task),
+        protocol: scenario.expert.protocol,
+    };
+    let mut scripted;
+    let teacher = match teacher {
+        Some(t) => t,
+        None => {
+            scripted = Teacher::scripted(spec.expert, spec.protocol);
+            &mut scripted
+        }
     };
     let run_json = serde_json::json!({
         "swarm_ppl_version": env!("CARGO_PKG_VERSION"),
         "seed": req.seed,
         "algorithm": req.algorithm.name(),
         "queries": req.queries,
+        "protocol": spec.protocol.name(),
         "scenario_name": scenario.name,
         "scenario": req.loaded.text,
         "robots": demo.world().robots(),
@@ -220,7 +245,7 @@ fn drive<A: Agents>(
             }
             Ok(())
         };
-    let result = ppl::run(&mut demo, &spec, &mut observer)?;
+    let result = ppl::run_with(&mut demo, &spec, teacher, &mut observer)?;
     let wall = started.elapsed().as_secs_f64();
     let last = result.records.last();
     let summary = RunSummary {
