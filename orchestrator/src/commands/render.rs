@@ -233,7 +233,7 @@ fn add_run(scene: &mut Scene, dir: &Path) -> anyhow::Result<()> {
 }
 
 /// The tiles the proximity rule counted along `paths`.
-fn counted_tiles(scenario: &RobotScenario, paths: &[Vec<P2>]) -> Vec<bool> {
+pub(crate) fn counted_tiles(scenario: &RobotScenario, paths: &[Vec<P2>]) -> Vec<bool> {
     let mut tracker = TileTracker::new(
         &scenario.tiles,
         scenario.arena.size,
