@@ -44,6 +44,8 @@ pub enum Command {
     Plot(commands::plot::PlotArgs),
     /// Robot-steps/s in-process vs multi-process on the same workload.
     Bench(commands::bench::BenchArgs),
+    /// A person as the expert: rank the robot's demonstrations in a browser.
+    Teach(commands::teach::TeachArgs),
 }
 
 /// `swarm-ppl rank …`

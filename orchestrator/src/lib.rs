@@ -12,6 +12,7 @@ pub mod logging;
 pub mod plotting;
 pub mod results;
 pub mod shutdown;
+pub mod teach;
 pub mod transport;
 pub mod world;
 
@@ -36,6 +37,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Sweep(args)) => commands::sweep::execute(&args, &shutdown),
         Some(Command::Plot(args)) => commands::plot::execute(&args),
         Some(Command::Bench(args)) => commands::bench::execute(&args),
+        Some(Command::Teach(args)) => commands::teach::execute(&args, &shutdown),
     }
 }
 

@@ -10,5 +10,6 @@ pub mod run_args;
 pub mod scenario;
 pub mod sweep;
 pub mod sweep_manifest;
+pub mod teach;
 
 pub use run_args::RunArgs;
