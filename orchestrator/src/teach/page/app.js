@@ -1,0 +1,211 @@
+"use strict";
+// The teach page: polls the pending comparison, replays both
+// demonstrations in motion, posts the answer. It never decides anything.
+const token = new URLSearchParams(location.search).get("token") || "";
+const auth = { "x-teach-token": token };
+const COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2", "#bcbd22", "#7f7f7f"];
+const $ = (id) => document.getElementById(id);
+const SVGNS = "http://www.w3.org/2000/svg";
+let mode = "teach", reviewIndex = 0, reviewCount = 0;
+let current = null, arena = null, busy = false;
+let step = 0, playing = true, horizon = 1;
+
+function el(name, attrs, parent) {
+  const e = document.createElementNS(SVGNS, name);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (parent) parent.appendChild(e);
+  return e;
+}
+
+function setStatus(s, text) {
+  const st = $("status");
+  st.dataset.status = s;
+  st.textContent = text || s;
+}
+
+function message(text) { $("message").textContent = text || ""; }
+
+async function poll() {
+  try {
+    const url = mode === "review" ? `api/state?item=${reviewIndex}` : "api/state";
+    const r = await fetch(url, { headers: auth, cache: "no-store" });
+    const s = await r.json();
+    if (!r.ok) { message(s.error || r.statusText); setStatus("refused", "refused"); return; }
+    render(s);
+  } catch (e) {
+    setStatus("disconnected", "disconnected: teach has ended or is restarting");
+  }
+}
+
+function render(s) {
+  mode = s.mode;
+  arena = s.arena;
+  $("scenario").textContent = `${arena.name} (${arena.task})`;
+  const statusText = { computing: "the robot is learning…", waiting: "your answer, please", finished: mode === "review" ? "review of a finished run" : "finished: thank you", stopped: "stopped" };
+  setStatus(s.status, statusText[s.status] || s.status);
+  if (mode === "review") {
+    reviewCount = s.review.count;
+    $("review-nav").hidden = false;
+    $("review-pos").textContent = reviewCount ? `comparison ${reviewIndex + 1} of ${reviewCount}` : "no comparisons";
+  }
+  const p = s.pending;
+  if (p && (!current || current.id !== p.id || current.call !== p.call)) show(p);
+  if (!p && current && mode === "teach") {
+    $("question").dataset.id = "";
+    current = null;
+    enableAnswers(false);
+  }
+  plot(s.given || []);
+}
+
+function show(p) {
+  current = p;
+  const q = $("question");
+  q.dataset.id = p.id;
+  q.dataset.call = p.call;
+  q.dataset.question = p.question;
+  q.dataset.newOutcome = JSON.stringify(p.new.outcome);
+  q.dataset.otherOutcome = JSON.stringify(p.other.outcome);
+  q.dataset.replayMatches = String(p.new.replay_matches && p.other.replay_matches);
+  q.dataset.answered = "";
+  $("call").textContent = p.call;
+  $("qnum").textContent = p.question + 1;
+  $("alpha").textContent = p.alpha == null ? "–" : Number(p.alpha).toPrecision(4);
+  $("protocol").textContent = p.protocol;
+  $("new-call").textContent = p.new.call;
+  $("other-call").textContent = p.other.call;
+  $("new-desc").textContent = p.new.describe + (p.new.replay_matches ? "" : " (replay differs!)");
+  $("other-desc").textContent = p.other.describe + (p.other.replay_matches ? "" : " (replay differs!)");
+  horizon = Math.max(1, p.new.paths[0].length - 1, p.other.paths[0].length - 1);
+  $("scrub").max = horizon;
+  step = 0;
+  draw($("new-svg"), p.new);
+  draw($("other-svg"), p.other);
+  for (const b of document.querySelectorAll("#answer-buttons button")) {
+    b.classList.toggle("given", mode === "review" && b.dataset.answer === p.answer);
+  }
+  enableAnswers(mode === "teach");
+  message(mode === "review" ? `answer given: ${p.answer}` : "");
+}
+
+function enableAnswers(on) {
+  for (const b of document.querySelectorAll("#answer-buttons button")) b.disabled = !on;
+}
+
+function draw(svg, demo) {
+  const size = arena.size;
+  svg.replaceChildren();
+  svg.setAttribute("viewBox", `0 0 ${size} ${size}`);
+  const g = el("g", { transform: `translate(0 ${size}) scale(1 -1)` }, svg);
+  const tile = arena.tile_size;
+  const per = Math.max(1, Math.ceil(size / tile));
+  for (const i of demo.counted_tiles) {
+    const row = Math.floor(i / per), col = i % per;
+    el("rect", { x: col * tile, y: row * tile, width: Math.min(tile, size - col * tile), height: Math.min(tile, size - row * tile), fill: "#ffe9a8", class: "counted" }, g);
+  }
+  for (let k = 1; k < per; k++) {
+    el("line", { x1: k * tile, y1: 0, x2: k * tile, y2: size, stroke: "#eee", "stroke-width": 0.5 }, g);
+    el("line", { x1: 0, y1: k * tile, x2: size, y2: k * tile, stroke: "#eee", "stroke-width": 0.5 }, g);
+  }
+  el("rect", { x: 0, y: 0, width: size, height: size, fill: "none", stroke: "#333", "stroke-width": 2 }, g);
+  for (const w of arena.walls) {
+    el("line", { x1: w.from[0], y1: w.from[1], x2: w.to[0], y2: w.to[1], stroke: "#333", "stroke-width": w.thickness || arena.wall_thickness, "stroke-linecap": "square" }, g);
+  }
+  for (const b of arena.boxes) {
+    el("rect", { x: b.min[0], y: b.min[1], width: b.max[0] - b.min[0], height: b.max[1] - b.min[1], fill: "#555" }, g);
+  }
+  if (arena.goal) {
+    el("circle", { cx: arena.goal.center[0], cy: arena.goal.center[1], r: arena.goal.radius, fill: "#9be39b", stroke: "#2a7" }, g);
+  }
+  demo.trails = demo.paths.map((path, r) => el("polyline", { fill: "none", stroke: COLORS[r % COLORS.length], "stroke-width": 1.2, "stroke-opacity": 0.6, points: "" }, g));
+  demo.bodies = demo.paths.map((path, r) => el("circle", { r: arena.robot_radius, fill: COLORS[r % COLORS.length], stroke: "#000", "stroke-width": 0.5 }, g));
+  demo.drawnTo = -1;
+  pose(demo, 0);
+}
+
+function pose(demo, h) {
+  demo.paths.forEach((path, r) => {
+    const k = Math.min(h, path.length - 1);
+    const [x, y] = path[k];
+    demo.bodies[r].setAttribute("cx", x);
+    demo.bodies[r].setAttribute("cy", y);
+    demo.trails[r].setAttribute("points", path.slice(0, k + 1).map((p) => p.join(",")).join(" "));
+  });
+}
+
+function frame() {
+  if (current && playing) {
+    step += Number($("speed").value);
+    if (step > horizon) step = 0;
+  }
+  if (current) {
+    pose(current.new, step);
+    pose(current.other, step);
+    $("scrub").value = step;
+    $("step").textContent = step;
+  }
+  requestAnimationFrame(frame);
+}
+
+async function answer(a) {
+  if (mode !== "teach" || !current || busy) return;
+  busy = true;
+  enableAnswers(false);
+  const id = current.id;
+  try {
+    const r = await fetch("api/answer", { method: "POST", headers: { ...auth, "content-type": "application/json" }, body: JSON.stringify({ id, answer: a }) });
+    const j = await r.json();
+    if (r.ok) {
+      $("question").dataset.answered = String(id);
+      message(`saved: ${a}`);
+    } else {
+      message(j.error || r.statusText);
+      current = null;
+    }
+  } catch (e) {
+    message("could not reach teach: the answer was not saved");
+    enableAnswers(true);
+  }
+  busy = false;
+  poll();
+}
+
+function plot(given) {
+  const svg = $("plot");
+  svg.replaceChildren();
+  const W = 1000, Hh = 130;
+  svg.setAttribute("viewBox", `0 0 ${W} ${Hh}`);
+  if (!given.length) return;
+  const maxCall = Math.max(...given.map((g) => g.call), 2);
+  const maxQ = Math.max(...given.map((g) => g.question), 3) + 1;
+  const x = (c) => 30 + (c - 1) * (W - 50) / Math.max(1, maxCall - 1);
+  const y = (q) => Hh - 18 - q * (Hh - 30) / maxQ;
+  el("line", { x1: 30, y1: Hh - 12, x2: W - 10, y2: Hh - 12, stroke: "#999" }, svg);
+  const label = el("text", { x: 30, y: Hh - 1, "font-size": 10, fill: "#555" }, svg);
+  label.textContent = `call → (1 … ${maxCall}); up: question within the call`;
+  const fill = { better: "#2a7", worse: "#c33", same: "#888", skip: "none" };
+  for (const g of given) {
+    const c = el("circle", { cx: x(g.call), cy: y(g.question), r: 4, fill: fill[g.answer], stroke: g.answer === "skip" ? "#555" : "none" }, svg);
+    const t = el("title", {}, c);
+    t.textContent = `call ${g.call}, question ${g.question + 1}: ${g.answer}` + (g.alpha == null ? "" : `, α = ${Number(g.alpha).toPrecision(4)}`);
+  }
+}
+
+document.addEventListener("keydown", (e) => {
+  if (e.target && e.target.tagName === "SELECT") return;
+  if (mode === "review") {
+    if (e.key === "ArrowLeft") { $("prev").click(); e.preventDefault(); }
+    if (e.key === "ArrowRight") { $("next").click(); e.preventDefault(); }
+    return;
+  }
+  const keys = { ArrowLeft: "better", ArrowRight: "worse", " ": "same", s: "skip", S: "skip" };
+  if (keys[e.key]) { e.preventDefault(); answer(keys[e.key]); }
+});
+for (const b of document.querySelectorAll("#answer-buttons button")) b.addEventListener("click", () => answer(b.dataset.answer));
+$("play").addEventListener("click", () => { playing = !playing; $("play").textContent = playing ? "pause" : "play"; });
+$("scrub").addEventListener("input", () => { step = Number($("scrub").value); playing = false; $("play").textContent = "play"; });
+$("prev").addEventListener("click", () => { if (reviewIndex > 0) { reviewIndex--; current = null; poll(); } });
+$("next").addEventListener("click", () => { if (reviewIndex + 1 < reviewCount) { reviewIndex++; current = null; poll(); } });
+requestAnimationFrame(frame);
+poll();
+setInterval(() => { if (mode === "teach") poll(); }, 300);

@@ -1,0 +1,226 @@
+//! `teach --review DIR`: a finished run (scripted or taught) on the same
+//! page, read-only — each comparison the expert was asked, both
+//! demonstrations replayed, and the answer given.
+//!
+//! The questions are found again by running the run's protocol over its
+//! archive: with the answers of `answers.jsonl` for a taught run, with the
+//! task's scripted expert for a scripted one.
+
+use super::answers::{read_answers, LoggedAnswer};
+use super::view::Replayer;
+use crate::commands::run::expert_for;
+use anyhow::{bail, Context, Result};
+use serde_json::{json, Value};
+use std::cell::RefCell;
+use std::path::Path;
+use std::rc::Rc;
+use swarm_ppl_shared::expert::Expert;
+use swarm_ppl_shared::ppl::Archived;
+use swarm_ppl_shared::scenario::RobotScenario;
+use swarm_ppl_shared::teacher::{Answer, Answerer, Protocol, Question, Teacher};
+
+/// A finished run's comparisons, ready for the page.
+pub struct Review {
+    items: Vec<Value>,
+    given: Vec<Value>,
+}
+
+/// What `run.json` says about a run (the fields review needs).
+pub struct RunInfo {
+    /// Run seed.
+    pub seed: u64,
+    /// Protocol (all-pairs when run.json predates protocols).
+    pub protocol: Protocol,
+    /// The scenario, with the run's robot count.
+    pub scenario: RobotScenario,
+}
+
+/// Read `dir/run.json`.
+pub fn run_info(dir: &Path) -> Result<RunInfo> {
+    let path = dir.join("run.json");
+    let text =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let v: Value =
+        serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
+    let field = |name: &str| {
+        v.get(name)
+            .with_context(|| format!("{}: no field {name:?}", path.display()))
+    };
+    let seed = field("seed")?
+        .as_u64()
+        .with_context(|| format!("{}: seed is not an integer", path.display()))?;
+    let scenario_text = field("scenario")?
+        .as_str()
+        .with_context(|| format!("{}: scenario is not the scenario's text", path.display()))?;
+    let mut scenario =
+        swarm_ppl_shared::scenario::parse(scenario_text, &path.display().to_string())?;
+    if let Some(robots) = v.get("robots").and_then(Value::as_u64) {
+        if robots as usize != scenario.robots {
+            scenario = scenario.with_robots(robots as usize, &path.display().to_string())?;
+        }
+    }
+    let protocol = match v.get("protocol").and_then(Value::as_str) {
+        None => Protocol::AllPairs,
+        Some(name) => Protocol::parse(name)
+            .with_context(|| format!("{}: unknown protocol {name:?}", path.display()))?,
+    };
+    Ok(RunInfo {
+        seed,
+        protocol,
+        scenario,
+    })
+}
+
+/// One question as asked, with its answer.
+#[derive(Debug, Clone, Copy)]
+struct Asked {
+    new: usize,
+    other: usize,
+    index: usize,
+    answer: Answer,
+}
+
+/// Answers from a list (a taught run) or from the scripted expert, each
+/// recorded.
+struct Recorder {
+    from_log: Option<std::vec::IntoIter<LoggedAnswer>>,
+    expert: Expert,
+    asked: Rc<RefCell<Vec<Asked>>>,
+}
+
+impl Answerer for Recorder {
+    fn answer(&mut self, q: &Question<'_>) -> swarm_ppl_shared::Result<Answer> {
+        let answer = match &mut self.from_log {
+            None => self.expert.answer(q)?,
+            Some(log) => {
+                let Some(l) = log.next() else {
+                    return Err(swarm_ppl_shared::Error::input(format!(
+                        "answers.jsonl ends before call {} question {}: the run was interrupted there",
+                        q.new.call,
+                        q.index + 1
+                    )));
+                };
+                if (l.call, l.question, l.other) != (q.new.call, q.index, q.other.call) {
+                    return Err(swarm_ppl_shared::Error::input(format!(
+                        "answers.jsonl answers call {} question {} (against call {}) where the archive asks call {} question {} (against call {})",
+                        l.call, l.question, l.other, q.new.call, q.index, q.other.call
+                    )));
+                }
+                l.answer
+            }
+        };
+        self.asked.borrow_mut().push(Asked {
+            new: q.new.call,
+            other: q.other.call,
+            index: q.index,
+            answer,
+        });
+        Ok(answer)
+    }
+}
+
+/// α after each call, from calls.csv (empty cells: none).
+fn alphas(dir: &Path) -> Result<Vec<Option<f64>>> {
+    let path = dir.join("calls.csv");
+    let text =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    Ok(text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).and_then(|a| a.parse().ok()))
+        .collect())
+}
+
+impl Review {
+    /// Load the run in `dir`.
+    pub fn load(dir: &Path) -> Result<(Review, RunInfo)> {
+        let info = run_info(dir)?;
+        let path = dir.join("archive.jsonl");
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("reading {}", path.display()))?;
+        let archive: Vec<Archived> = text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| {
+                serde_json::from_str(l).with_context(|| {
+                    format!("{}:{}: not an archived policy", path.display(), i + 1)
+                })
+            })
+            .collect::<Result<_>>()?;
+        if archive.is_empty() {
+            bail!("{}: no expert call was made in this run", path.display());
+        }
+        let answers = read_answers(dir)?;
+        let asked = Rc::new(RefCell::new(Vec::new()));
+        let recorder = Recorder {
+            from_log: answers.map(|(_, a)| a.into_iter()),
+            expert: expert_for(info.scenario.task),
+            asked: asked.clone(),
+        };
+        let mut teacher = Teacher::new(info.protocol, Box::new(recorder));
+        for (k, item) in archive.iter().enumerate() {
+            if let Err(e) = teacher.judge(&archive[..k], item.shown(), None) {
+                tracing::warn!("review stops at call {}: {e}", item.call);
+                break;
+            }
+        }
+        let alphas = alphas(dir).unwrap_or_default();
+        let alpha_at = |call: usize| -> Option<f64> {
+            call.checked_sub(2)
+                .and_then(|i| alphas.get(i).copied().flatten())
+        };
+        let mut replayer = Replayer::new(info.scenario.clone(), info.seed);
+        let mut items = Vec::new();
+        let mut given = Vec::new();
+        let asked = asked.borrow().clone();
+        for (id, a) in asked.iter().enumerate() {
+            let new = replayer.view(&archive[a.new - 1].shown())?;
+            let other = replayer.view(&archive[a.other - 1].shown())?;
+            items.push(json!({
+                "id": id,
+                "call": a.new,
+                "question": a.index,
+                "alpha": alpha_at(a.new),
+                "protocol": info.protocol.name(),
+                "new": new,
+                "other": other,
+                "answer": a.answer,
+            }));
+            given.push(json!({
+                "call": a.new,
+                "question": a.index,
+                "answer": a.answer,
+                "alpha": alpha_at(a.new),
+            }));
+        }
+        Ok((Review { items, given }, info))
+    }
+
+    /// Comparisons in the run.
+    pub fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    /// True when the run asked nothing (one call only).
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    /// The page's view of comparison `index`.
+    pub fn snapshot(&self, index: usize) -> Option<Value> {
+        if self.items.is_empty() && index == 0 {
+            return Some(json!({
+                "mode": "review", "status": "finished", "pending": null,
+                "given": [], "review": { "index": 0, "count": 0 },
+            }));
+        }
+        let item = self.items.get(index)?;
+        Some(json!({
+            "mode": "review",
+            "status": "finished",
+            "pending": item,
+            "given": self.given,
+            "review": { "index": index, "count": self.items.len() },
+        }))
+    }
+}

@@ -1,0 +1,149 @@
+//! One teach session: the answers log, the board, the server and the
+//! learning loop with the person as its expert; or a review.
+
+use super::answers::{AnswerLog, RunIdentity};
+use super::board::{Board, Status};
+use super::human::HumanAnswerer;
+use super::review::Review;
+use super::server::{new_token, Server, Source};
+use super::view::{arena, Replayer};
+use crate::commands::run::{load_scenario, run_one_with, AgentFlags, RunRequest};
+use crate::shutdown::Shutdown;
+use anyhow::{bail, Result};
+use std::io::Write;
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use swarm_ppl_shared::ppl::Algorithm;
+use swarm_ppl_shared::teacher::{Protocol, Teacher};
+
+/// What a teach session runs.
+#[derive(Debug, Clone)]
+pub struct SessionPlan {
+    /// The scenario file.
+    pub scenario: PathBuf,
+    /// The algorithm.
+    pub algorithm: Algorithm,
+    /// The run seed.
+    pub seed: u64,
+    /// Expert calls.
+    pub queries: usize,
+    /// The run directory.
+    pub out: PathBuf,
+    /// The protocol, when not the scenario's.
+    pub protocol: Option<Protocol>,
+    /// Where the page is served.
+    pub listen: SocketAddr,
+    /// Where the agents run.
+    pub agents: AgentFlags,
+}
+
+fn announce(server: &Server, token: &str, what: &str) -> Result<()> {
+    let addr = server.addr();
+    if !addr.ip().is_loopback() {
+        tracing::warn!(%addr, "the teach page is reachable from other machines (--listen): anyone with the token can answer");
+    }
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "teach: {what} — open http://{addr}/?token={token}")?;
+    out.flush()?;
+    Ok(())
+}
+
+/// Run a teach session to its end (or to Ctrl-C, which leaves it resumable).
+pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
+    let mut loaded = load_scenario(Some(&plan.scenario), plan.agents.robots)?;
+    if let Some(p) = plan.protocol {
+        loaded.scenario.expert.protocol = p;
+    }
+    let scenario = loaded.scenario.clone();
+    let protocol = scenario.expert.protocol;
+    crate::results::create_dir(&plan.out)?;
+    let identity = RunIdentity {
+        seed: plan.seed,
+        algorithm: plan.algorithm.name().to_string(),
+        protocol: protocol.name().to_string(),
+        robots: scenario.robots,
+        scenario: loaded.text.clone(),
+    };
+    let (log, logged) = AnswerLog::open(&plan.out, &identity)?;
+    if !logged.is_empty() {
+        eprintln!(
+            "teach: resuming: {} answers in {} are replayed first",
+            logged.len(),
+            plan.out.join(super::answers::ANSWERS_FILE).display()
+        );
+    }
+    let board = Arc::new(Board::new(Some(log)));
+    let token = new_token()?;
+    let server = Server::start(
+        plan.listen,
+        token.clone(),
+        Source::Teach(board.clone()),
+        arena(&scenario),
+    )?;
+    announce(&server, &token, "rank the robot's demonstrations")?;
+    let answerer = HumanAnswerer::new(
+        board.clone(),
+        Replayer::new(scenario.clone(), plan.seed),
+        logged,
+        protocol.name(),
+        shutdown.clone(),
+    );
+    let mut teacher = Teacher::new(protocol, Box::new(answerer));
+    let req = RunRequest {
+        loaded: &loaded,
+        algorithm: plan.algorithm,
+        seed: plan.seed,
+        queries: plan.queries,
+        dir: plan.out.clone(),
+        transport: plan.agents.transport_kind(),
+        calls: None,
+    };
+    let result = run_one_with(&req, shutdown, Some(&mut teacher));
+    board.set_status(if result.is_ok() {
+        Status::Finished
+    } else {
+        Status::Stopped
+    });
+    server.stop();
+    match result {
+        Ok(summary) => {
+            println!(
+                "{}",
+                serde_json::to_string(&serde_json::json!({ "dir": plan.out, "summary": summary }))?
+            );
+            Ok(())
+        }
+        Err(e) if shutdown.is_requested() => bail!(
+            "teach stopped ({e:#}); every answer given is in {}: run the same command again to resume",
+            plan.out.join(super::answers::ANSWERS_FILE).display()
+        ),
+        Err(e) => Err(e),
+    }
+}
+
+/// Serve a finished run read-only until Ctrl-C.
+pub fn review(dir: &Path, listen: SocketAddr, shutdown: &Shutdown) -> Result<()> {
+    let (review, info) = Review::load(dir)?;
+    let token = new_token()?;
+    let count = review.len();
+    let server = Server::start(
+        listen,
+        token.clone(),
+        Source::Review(Arc::new(review)),
+        arena(&info.scenario),
+    )?;
+    announce(
+        &server,
+        &token,
+        &format!(
+            "review of {} ({count} comparisons; Ctrl-C ends)",
+            dir.display()
+        ),
+    )?;
+    while !shutdown.is_requested() {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    server.stop();
+    Ok(())
+}

@@ -1,0 +1,125 @@
+//! What the page draws: the arena, and each shown demonstration replayed
+//! from its policy and episode seed (the very episode whose outcome the
+//! expert judges — replayed alone in a one-lane world, which gives the same
+//! poses as its lane of the learning world).
+
+use crate::world::replay::{replay_policy, Replay};
+use anyhow::Result;
+use serde_json::{json, Value};
+use std::collections::HashMap;
+use swarm_ppl_shared::expert::Outcome;
+use swarm_ppl_shared::rng::{derive_seed, Role};
+use swarm_ppl_shared::scenario::RobotScenario;
+use swarm_ppl_shared::teacher::Shown;
+
+/// The arena as the page draws it (cm).
+pub fn arena(scenario: &RobotScenario) -> Value {
+    json!({
+        "name": scenario.name,
+        "task": scenario.task.name(),
+        "size": scenario.arena.size,
+        "wall_thickness": scenario.arena.wall_thickness,
+        "walls": scenario.arena.walls,
+        "boxes": scenario.arena.boxes,
+        "goal": scenario.goal,
+        "tile_size": scenario.tiles.size,
+        "robot_radius": scenario.robot.radius,
+        "horizon": scenario.horizon,
+    })
+}
+
+/// Replays shown demonstrations, each once.
+pub struct Replayer {
+    scenario: RobotScenario,
+    seed: u64,
+    cache: HashMap<usize, Value>,
+}
+
+impl Replayer {
+    /// Replays of `scenario`'s episodes under run seed `seed`.
+    pub fn new(scenario: RobotScenario, seed: u64) -> Replayer {
+        Replayer {
+            scenario,
+            seed,
+            cache: HashMap::new(),
+        }
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &RobotScenario {
+        &self.scenario
+    }
+
+    /// Replay `shown` (the episode seed its demonstration used).
+    pub fn replay(&self, shown: &Shown<'_>) -> Result<Replay> {
+        let episode_seed = derive_seed(self.seed, Role::Starts, shown.episode);
+        Ok(replay_policy(&self.scenario, shown.theta, episode_seed)?)
+    }
+
+    /// The page's view of `shown`: paths per robot (cm, 0.1 cm), counted
+    /// tiles, its outcome, and whether the replay gave that outcome.
+    pub fn view(&mut self, shown: &Shown<'_>) -> Result<Value> {
+        if let Some(v) = self.cache.get(&shown.call) {
+            return Ok(v.clone());
+        }
+        let replay = self.replay(shown)?;
+        let matches = replay.outcome == shown.outcome;
+        if !matches {
+            tracing::warn!(
+                call = shown.call,
+                recorded = ?shown.outcome,
+                replayed = ?replay.outcome,
+                "the replay of this demonstration differs from what the expert judged"
+            );
+        }
+        let paths: Vec<Vec<[f64; 2]>> = replay
+            .paths
+            .iter()
+            .map(|p| p.iter().map(|&(x, y)| [round1(x), round1(y)]).collect())
+            .collect();
+        let view = json!({
+            "call": shown.call,
+            "episode": shown.episode,
+            "outcome": shown.outcome,
+            "describe": describe(&shown.outcome),
+            "replay_matches": matches,
+            "replayed_outcome": replay.outcome,
+            "paths": paths,
+            "counted_tiles": counted_tiles(&self.scenario, &replay),
+        });
+        self.cache.insert(shown.call, view.clone());
+        Ok(view)
+    }
+}
+
+fn round1(x: f64) -> f64 {
+    (x * 10.0).round() / 10.0
+}
+
+/// Indices (row · per_side + col) of the tiles the proximity rule counted
+/// (exploration tasks; none for a single robot).
+fn counted_tiles(scenario: &RobotScenario, replay: &Replay) -> Vec<usize> {
+    if replay.paths.len() < 2 || !matches!(replay.outcome, Outcome::Tiles { .. }) {
+        return Vec::new();
+    }
+    crate::commands::render::counted_tiles(scenario, &replay.paths)
+        .into_iter()
+        .enumerate()
+        .filter_map(|(i, counted)| counted.then_some(i))
+        .collect()
+}
+
+/// The outcome in words, as a person reads it.
+pub fn describe(outcome: &Outcome) -> String {
+    match *outcome {
+        Outcome::Reach {
+            arrival: Some(t), ..
+        } => format!("reaches the goal at step {t}"),
+        Outcome::Reach {
+            arrival: None,
+            min_distance,
+            ..
+        } => format!("comes within {min_distance:.1} cm of the goal"),
+        Outcome::Tiles { tiles } => format!("explores {tiles} tiles together"),
+    }
+}
