@@ -73,7 +73,7 @@ impl Driver {
                     "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                     "--no-first-run", "--disable-background-networking",
                     "--disable-component-update", "--disable-sync",
-                    "--disable-dev-shm-usage", "--window-size=1280,1000",
+                    "--disable-dev-shm-usage", "--window-size=1280,1150",
                     format!("--user-data-dir={}", self.profile.path().display()),
                 ],
             }),
@@ -102,6 +102,7 @@ struct OnPage {
     other: String,
     replay: String,
     answered: String,
+    acks: String,
 }
 
 async fn read_page(c: &Client) -> OnPage {
@@ -110,7 +111,7 @@ async fn read_page(c: &Client) -> OnPage {
             "const q = document.getElementById('question').dataset; \
              return { id: q.id, status: document.getElementById('status').dataset.status, \
                       new: q.newOutcome, other: q.otherOutcome, replay: q.replayMatches, \
-                      answered: q.answered };",
+                      answered: q.answered, acks: document.body.dataset.acks || '0' };",
             vec![],
         )
         .await
@@ -165,12 +166,21 @@ async fn answer_as(
         }
         // Wait for the acknowledgement (the answer is on disk by then).
         let t1 = Instant::now();
-        while read_page(c).await.answered != page.id {
-            assert!(
-                t1.elapsed() < Duration::from_secs(20),
-                "answer {} not acknowledged",
-                page.id
-            );
+        while read_page(c).await.acks != (given + 1).to_string() {
+            if t1.elapsed() > Duration::from_secs(20) {
+                let said = c
+                    .execute(
+                        "return [document.getElementById('message').textContent, \
+                                 document.activeElement.id, document.hasFocus()]",
+                        vec![],
+                    )
+                    .await
+                    .unwrap();
+                panic!(
+                    "answer {} ({key:?}) not acknowledged; the page: {said}",
+                    page.id
+                );
+            }
             tokio::time::sleep(Duration::from_millis(20)).await;
         }
         last = page.id;
@@ -184,6 +194,14 @@ fn expert_of(task: Task) -> Expert {
 
 async fn open(c: &Client, teach: &Teach) {
     c.goto(&teach.url).await.unwrap();
+    // Focus the document (as a person clicking into the page), so the
+    // first key press reaches it.
+    c.find(Locator::Css("h1"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
 }
 
 fn screenshot_to() -> Option<std::path::PathBuf> {

@@ -9,6 +9,9 @@ const SVGNS = "http://www.w3.org/2000/svg";
 let mode = "teach", reviewIndex = 0, reviewCount = 0;
 let current = null, arena = null, busy = false;
 let step = 0, playing = true, horizon = 1;
+// Answers this page saw acknowledged (never reset: a reader that polls
+// slower than the next comparison arrives still sees every one).
+let acks = 0;
 
 function el(name, attrs, parent) {
   const e = document.createElementNS(SVGNS, name);
@@ -157,6 +160,8 @@ async function answer(a) {
     const j = await r.json();
     if (r.ok) {
       $("question").dataset.answered = String(id);
+      acks += 1;
+      document.body.dataset.acks = String(acks);
       message(`saved: ${a}`);
     } else {
       message(j.error || r.statusText);
@@ -201,7 +206,8 @@ document.addEventListener("keydown", (e) => {
   const keys = { ArrowLeft: "better", ArrowRight: "worse", " ": "same", s: "skip", S: "skip" };
   if (keys[e.key]) { e.preventDefault(); answer(keys[e.key]); }
 });
-for (const b of document.querySelectorAll("#answer-buttons button")) b.addEventListener("click", () => answer(b.dataset.answer));
+// Blur after a click: a focused button would answer again on space.
+for (const b of document.querySelectorAll("#answer-buttons button")) b.addEventListener("click", () => { b.blur(); answer(b.dataset.answer); });
 $("play").addEventListener("click", () => { playing = !playing; $("play").textContent = playing ? "pause" : "play"; });
 $("scrub").addEventListener("input", () => { step = Number($("scrub").value); playing = false; $("play").textContent = "play"; });
 $("prev").addEventListener("click", () => { if (reviewIndex > 0) { reviewIndex--; current = null; poll(); } });
