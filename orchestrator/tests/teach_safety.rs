@@ -191,3 +191,34 @@ fn answers_of_another_run_are_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn a_shutdown_ends_the_wait_for_an_answer_cleanly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenario(tmp.path(), "maze.toml", 100, "insertion");
+    let out = tmp.path().join("teach");
+    let mut t = Teach::start(&sc, 2, 4, &out);
+    pending_id(&t);
+    // SIGTERM, as Ctrl-C would: the waiting loop sees the shutdown flag.
+    let pid = t.child.id() as libc::pid_t;
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGTERM) }, 0);
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(s) = t.child.try_wait().unwrap() {
+            break s;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(20),
+            "teach still waits after SIGTERM"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    // An orderly exit with an error (the run is unfinished), not death by signal.
+    assert_eq!(status.code(), Some(1), "{status:?}");
+    assert!(
+        !out.join("summary.json").exists(),
+        "an unfinished run has no end marker"
+    );
+    let log = std::fs::read_to_string(out.join("answers.jsonl")).unwrap();
+    assert_eq!(log.lines().count(), 1, "only the header: {log}");
+}
