@@ -203,6 +203,7 @@ fn ppl_files<A: Agents>(s: &RobotScenario, agents: A, groups: usize) -> (Vec<u8>
         queries: 3,
         seed: 8,
         expert: expert_for(s.task),
+        protocol: Default::default(),
     };
     let dir = tempfile::tempdir().unwrap();
     let mut files = RunFiles::create(dir.path(), &serde_json::json!({})).unwrap();

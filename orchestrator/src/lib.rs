@@ -13,6 +13,7 @@ pub mod plotting;
 pub mod results;
 pub mod runner;
 pub mod shutdown;
+pub mod teach;
 pub mod test_support;
 pub mod transport;
 pub mod world;
@@ -54,6 +55,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Merge(args)) => commands::merge::execute(&args),
         Some(Command::Plot(args)) => commands::plot::execute(&args),
         Some(Command::Bench(args)) => commands::bench::execute(&args, &shutdown),
+        Some(Command::Teach(args)) => commands::teach::execute(&args, &shutdown),
     }
 }
 

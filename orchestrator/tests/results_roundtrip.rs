@@ -10,6 +10,7 @@ use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::ppl;
 use swarm_ppl_shared::riverswim::experiment;
+use swarm_ppl_shared::teacher::Protocol;
 
 fn info() -> RunInfo {
     RunInfo::new(7, "ppl-bvr", 3, "two-robot", "name = \"x\"\n", 2)
@@ -81,6 +82,26 @@ fn run_info_round_trips() {
     let back = RunInfo::read(dir.path()).unwrap();
     assert_eq!(back, info());
     assert_eq!(back.schema_version, SCHEMA_VERSION);
+}
+
+#[test]
+fn run_info_keeps_its_protocol_and_an_older_file_reads_as_all_pairs() {
+    let dir = tempfile::tempdir().unwrap();
+    let taught = RunInfo {
+        protocol: Protocol::Insertion,
+        ..info()
+    };
+    taught.write(dir.path()).unwrap();
+    assert_eq!(RunInfo::read(dir.path()).unwrap(), taught);
+    // A run.json written before protocols existed has no such field.
+    let mut old: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(RunInfo::path(dir.path())).unwrap()).unwrap();
+    assert!(old.as_object_mut().unwrap().remove("protocol").is_some());
+    std::fs::write(RunInfo::path(dir.path()), old.to_string()).unwrap();
+    assert_eq!(
+        RunInfo::read(dir.path()).unwrap().protocol,
+        Protocol::AllPairs
+    );
 }
 
 #[test]

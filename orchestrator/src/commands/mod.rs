@@ -12,5 +12,6 @@ pub mod scenario;
 pub mod shard;
 pub mod sweep;
 pub mod sweep_manifest;
+pub mod teach;
 
 pub use run_args::RunArgs;

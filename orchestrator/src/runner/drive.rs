@@ -9,12 +9,16 @@ use crate::transport::Agents;
 use anyhow::Result;
 use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::ppl::{self, RunResult, RunSpec};
+use swarm_ppl_shared::teacher::Teacher;
 
-/// Run `req` on `demo` and write its files.
+/// Run `req` on `demo` and write its files, asking `teacher` or, when none
+/// is given, the task's scripted expert under the scenario's
+/// `expert.protocol`.
 pub(super) fn drive<A: Agents>(
     mut demo: WorldDemonstrator<A>,
     req: &RunRequest<'_>,
     shutdown: &Shutdown,
+    teacher: Option<&mut Teacher>,
 ) -> Result<RunSummary> {
     let scenario = &req.loaded.scenario;
     let spec = RunSpec {
@@ -23,15 +27,27 @@ pub(super) fn drive<A: Agents>(
         queries: req.queries,
         seed: req.seed,
         expert: expert_for(scenario.task),
+        protocol: scenario.expert.protocol,
     };
-    let info = RunInfo::new(
-        req.seed,
-        req.algorithm.name(),
-        req.queries,
-        &scenario.name,
-        &req.loaded.text,
-        demo.world().robots(),
-    );
+    let mut scripted;
+    let teacher = match teacher {
+        Some(t) => t,
+        None => {
+            scripted = Teacher::scripted(spec.expert, spec.protocol);
+            &mut scripted
+        }
+    };
+    let info = RunInfo {
+        protocol: spec.protocol,
+        ..RunInfo::new(
+            req.seed,
+            req.algorithm.name(),
+            req.queries,
+            &scenario.name,
+            &req.loaded.text,
+            demo.world().robots(),
+        )
+    };
     let mut files = RunFiles::create(&req.dir, &info)?;
     let started = std::time::Instant::now();
     let mut observer =
@@ -50,7 +66,7 @@ pub(super) fn drive<A: Agents>(
             }
             Ok(())
         };
-    let result = ppl::run(&mut demo, &spec, &mut observer)?;
+    let result = ppl::run_with(&mut demo, &spec, teacher, &mut observer)?;
     let summary = summarize(req, &result, started.elapsed().as_secs_f64());
     if let Some(why) = &result.stopped_early {
         tracing::warn!(

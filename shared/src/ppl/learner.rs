@@ -3,8 +3,9 @@
 //! on a fitness, show a policy to the expert, and keep the run's records.
 //!
 //! A [`Learner`] owns what every algorithm shares: the demonstrator, the
-//! archive Π_t, the run's ES, the random streams (init, ES, ties) and the
-//! records. What an algorithm learns from the expert (PPL's RankSVM and α)
+//! archive Π_t, the teacher that judges each shown policy
+//! ([`crate::teacher`]), the run's ES, the random streams (init, ES, ties)
+//! and the records. What an algorithm learns from the expert (PPL's RankSVM and α)
 //! stays with the algorithm and is plugged into [`Learner::show_learning`].
 
 use super::archive::{archived, Archive, Archived, Verdict};
@@ -13,6 +14,7 @@ use crate::demonstrator::{Demonstration, Demonstrator};
 use crate::es::Es;
 use crate::policy;
 use crate::rng::{argmax_ties, stream, Rng, Role};
+use crate::teacher::{self, Teacher};
 use crate::{Error, ErrorKind, Result};
 use std::time::Instant;
 
@@ -68,6 +70,7 @@ pub struct Learner<'a, D: Demonstrator> {
     demo: &'a mut D,
     spec: RunSpec,
     archive: Archive,
+    teacher: &'a mut Teacher,
     es: Es,
     rng_es: Rng,
     rng_init: Rng,
@@ -81,12 +84,19 @@ pub struct Learner<'a, D: Demonstrator> {
 
 impl<'a, D: Demonstrator> Learner<'a, D> {
     /// A learner at the start of `spec`'s run: empty archive, ES at σ₀,
-    /// streams derived from the run seed.
-    pub fn new(demo: &'a mut D, spec: RunSpec, observer: &'a mut dyn RunObserver) -> Self {
+    /// streams derived from the run seed; `teacher` (fresh, of
+    /// `spec.protocol`) judges every shown policy.
+    pub fn new(
+        demo: &'a mut D,
+        spec: RunSpec,
+        teacher: &'a mut Teacher,
+        observer: &'a mut dyn RunObserver,
+    ) -> Self {
         let seed = spec.seed;
         Learner {
             demo,
             archive: Archive::default(),
+            teacher,
             es: Es::new(spec.params.es),
             rng_es: stream(seed, Role::Es, 0),
             rng_init: stream(seed, Role::Init, 0),
@@ -107,6 +117,12 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
     /// The policies shown so far.
     pub fn archive(&self) -> &Archive {
         &self.archive
+    }
+
+    /// Index of the archive's best policy by the expert (the parent of the
+    /// next self-training phase; see [`Teacher::best`]).
+    pub fn best(&self) -> Option<usize> {
+        self.teacher.best()
     }
 
     /// Expert calls so far.
@@ -228,21 +244,31 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
     /// Show a policy to the expert without learning from it (the
     /// baselines): see [`Learner::show_learning`].
     pub fn show(&mut self, theta: &[f64], d: &Demonstration) -> Result<Verdict> {
-        self.show_learning(theta, d, |_, _, _| Ok(Learned::default()))
+        self.show_learning(theta, d, None, |_, _, _| Ok(Learned::default()))
     }
 
-    /// Show a policy to the expert: the expert ranks it against the
-    /// archive, the agents archive its μ, `learn` sees the new item and
-    /// the verdict (and may install weights on the demonstrator) before it
-    /// joins the archive; then the agents checkpoint and the call is
-    /// recorded and reported to the observer.
+    /// Show a policy to the expert: the teacher ranks it against the
+    /// archive (a person is shown `alpha`, the α_t it was chosen with), the
+    /// agents archive its μ, `learn` sees the new item and the verdict (and
+    /// may install weights on the demonstrator) before it joins the
+    /// archive; then the agents checkpoint and the call is recorded and
+    /// reported to the observer.
     pub fn show_learning(
         &mut self,
         theta: &[f64],
         d: &Demonstration,
+        alpha: Option<f64>,
         learn: impl FnOnce(&mut D, &Archived, &Verdict) -> Result<Learned>,
     ) -> Result<Verdict> {
-        let verdict = self.archive.judge(&self.spec.expert, &d.outcome);
+        let new = teacher::Shown {
+            call: self.calls() + 1,
+            theta,
+            episode: d.episode,
+            outcome: d.outcome,
+        };
+        let verdict = Verdict {
+            against: self.teacher.judge(self.archive.items(), new, alpha)?,
+        };
         let mu = self.demo.archive(d.id)?;
         let item = archived(self.calls() + 1, theta, d, mu);
         let learned = learn(self.demo, &item, &verdict)?;

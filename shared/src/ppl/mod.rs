@@ -8,7 +8,8 @@
 //! - `alpha`: the α_t schedule;
 //! - [`learner`]: the toolkit the algorithms are written with (demonstrate,
 //!   evolve, show, records); [`fitness`]: the criteria the ES maximises;
-//! - [`algorithms`]: one file per algorithm behind one dispatch, [`run`].
+//! - [`algorithms`]: one file per algorithm behind one dispatch, [`run`]
+//!   (the scripted expert) or [`run_with`] (any [`Teacher`](crate::teacher::Teacher)).
 //!
 //! [`run`] drives any [`Demonstrator`](crate::demonstrator::Demonstrator):
 //! the loop never depends on what runs the episodes.
@@ -21,7 +22,7 @@ pub mod learner;
 pub mod params;
 pub mod record;
 
-pub use algorithms::run;
+pub use algorithms::{run, run_with};
 pub use alpha::AlphaSchedule;
 pub use archive::{Archive, Archived, Shown, Verdict};
 pub use params::{Algorithm, AlphaRule, CConvention, PplParams};

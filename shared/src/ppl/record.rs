@@ -5,6 +5,7 @@
 use super::archive::Archived;
 use super::params::{Algorithm, PplParams};
 use crate::expert::Expert;
+use crate::teacher::Protocol;
 use crate::Result;
 use serde::{Deserialize, Serialize};
 
@@ -21,6 +22,9 @@ pub struct RunSpec {
     pub seed: u64,
     /// The scripted expert.
     pub expert: Expert,
+    /// How the expert is asked (the scenario's `expert.protocol`).
+    #[serde(default)]
+    pub protocol: Protocol,
 }
 
 /// One row of a run's trace: one expert call.
