@@ -5,9 +5,9 @@
 //! archive.jsonl for every transport and lane-group count, also when an
 //! agent is killed with two lane groups in flight.
 
-use orchestrator::commands::run::expert_for;
 use orchestrator::demonstrator::WorldDemonstrator;
 use orchestrator::results::RunFiles;
+use orchestrator::runner::expert_for;
 use orchestrator::test_support::synthetic::{run_workload, run_workload_in, Trace, Workload};
 use orchestrator::transport::{Agents, LaneGroup};
 use orchestrator::transport::{LocalAgents, ProcessAgents, ThreadAgents};
@@ -206,7 +206,8 @@ fn ppl_files<A: Agents>(s: &RobotScenario, agents: A, groups: usize) -> (Vec<u8>
         protocol: Default::default(),
     };
     let dir = tempfile::tempdir().unwrap();
-    let mut files = RunFiles::create(dir.path(), &serde_json::json!({})).unwrap();
+    let info = orchestrator::results::RunInfo::new(8, "ppl-bvr", 3, &s.name, "", s.robots);
+    let mut files = RunFiles::create(dir.path(), &info).unwrap();
     let mut observer = |r: &ppl::CallRecord, shown: &ppl::Archived| {
         files
             .record(r, shown)

@@ -54,7 +54,7 @@ pub fn execute(args: &BenchArgs, shutdown: &Shutdown) -> Result<()> {
         lanes: args.lanes,
         steps: args.steps,
         wait_strategies: args.wait_strategies,
-        process: bench_process_options(super::run::AS_AGENT_ENV),
+        process: bench_process_options(crate::runner::AS_AGENT_ENV),
     };
     let load = BusyLoad::start(args.load)?;
     let stop = || shutdown.is_requested();
