@@ -5,8 +5,9 @@
 //! A [`Learner`] owns what every algorithm shares: the demonstrator, the
 //! archive Π_t, the teacher that judges each shown policy
 //! ([`crate::teacher`]), the run's ES, the random streams (init, ES, ties)
-//! and the records. What an algorithm learns from the expert (PPL's RankSVM and α)
-//! stays with the algorithm and is plugged into [`Learner::show_learning`].
+//! and the records. What an algorithm learns from the expert (PPL's
+//! RankSVM and α) stays with the algorithm and is plugged into
+//! [`Learner::show_learning`].
 
 use super::archive::{archived, Archive, Archived, Verdict};
 use super::record::{CallRecord, RunObserver, RunResult, RunSpec};
