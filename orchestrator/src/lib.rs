@@ -13,6 +13,7 @@ pub mod plotting;
 pub mod results;
 pub mod runner;
 pub mod shutdown;
+pub mod teach;
 pub mod telemetry;
 pub mod test_support;
 pub mod transport;
@@ -57,6 +58,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Bench(args)) => commands::bench::execute(&args, &shutdown),
         Some(Command::Watch(args)) => commands::watch::execute(&args),
         Some(Command::Export(args)) => commands::export::execute(&args),
+        Some(Command::Teach(args)) => commands::teach::execute(&args, &shutdown),
     }
 }
 

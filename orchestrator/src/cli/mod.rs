@@ -54,6 +54,8 @@ pub enum Command {
     Bench(commands::bench::BenchArgs),
     /// Follow a running run live (or list running runs).
     Watch(commands::watch::WatchArgs),
+    /// A person as the expert: rank the robot's demonstrations in a browser.
+    Teach(commands::teach::TeachArgs),
 }
 
 /// `swarm-ppl rank …`

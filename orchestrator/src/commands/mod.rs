@@ -14,6 +14,7 @@ pub mod scenario;
 pub mod shard;
 pub mod sweep;
 pub mod sweep_manifest;
+pub mod teach;
 pub mod watch;
 
 pub use run_args::RunArgs;

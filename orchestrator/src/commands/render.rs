@@ -285,7 +285,7 @@ fn short_seed(seed: u64) -> String {
 }
 
 /// The tiles the proximity rule counted along `paths`.
-fn counted_tiles(scenario: &RobotScenario, paths: &[Vec<P2>]) -> Vec<bool> {
+pub(crate) fn counted_tiles(scenario: &RobotScenario, paths: &[Vec<P2>]) -> Vec<bool> {
     let mut tracker = TileTracker::new(
         &scenario.tiles,
         scenario.arena.size,

@@ -5,6 +5,7 @@ use super::schema::{read_json, to_json_bytes, unversioned, SCHEMA_VERSION};
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+use swarm_ppl_shared::teacher::Protocol;
 
 /// A run's `run.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -20,6 +21,10 @@ pub struct RunInfo {
     pub algorithm: String,
     /// Expert calls asked for.
     pub queries: usize,
+    /// How the expert was asked (all-pairs when the file predates
+    /// protocols).
+    #[serde(default)]
+    pub protocol: Protocol,
     /// The scenario's name.
     pub scenario_name: String,
     /// The scenario's TOML text, as given (after `--set` overrides: the
@@ -61,7 +66,8 @@ pub struct TelemetryEntry {
 }
 
 impl RunInfo {
-    /// A `run.json` of this build's schema.
+    /// A `run.json` of this build's schema (all-pairs: set `protocol` for
+    /// another).
     pub fn new(
         seed: u64,
         algorithm: &str,
@@ -76,6 +82,7 @@ impl RunInfo {
             seed,
             algorithm: algorithm.to_string(),
             queries,
+            protocol: Protocol::default(),
             scenario_name: scenario_name.to_string(),
             scenario: scenario.to_string(),
             robots,

@@ -9,12 +9,16 @@ use crate::transport::Agents;
 use anyhow::Result;
 use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::ppl::{self, Algorithm, RunResult, RunSpec};
+use swarm_ppl_shared::teacher::Teacher;
 
-/// Run `req` on `demo` and write its files.
+/// Run `req` on `demo` and write its files, asking `teacher` or, when none
+/// is given, the task's scripted expert under the scenario's
+/// `expert.protocol`.
 pub(super) fn drive<A: Agents>(
     mut demo: WorldDemonstrator<A>,
     req: &RunRequest<'_>,
     shutdown: &Shutdown,
+    teacher: Option<&mut Teacher>,
 ) -> Result<RunSummary> {
     let scenario = &req.loaded.scenario;
     let spec = RunSpec {
@@ -23,6 +27,15 @@ pub(super) fn drive<A: Agents>(
         queries: req.queries,
         seed: req.seed,
         expert: expert_for(scenario.task),
+        protocol: scenario.expert.protocol,
+    };
+    let mut scripted;
+    let teacher = match teacher {
+        Some(t) => t,
+        None => {
+            scripted = Teacher::scripted(spec.expert, spec.protocol);
+            &mut scripted
+        }
     };
     let init_calls = matches!(
         req.algorithm,
@@ -53,6 +66,7 @@ pub(super) fn drive<A: Agents>(
         Provenance::here(req.transport.name(), &req.loaded.overrides),
     );
     info.telemetry = telemetry.as_ref().map(|t| t.run_json());
+    info.protocol = spec.protocol;
     let mut files = RunFiles::create(&req.dir, &info)?;
     let started = std::time::Instant::now();
     let mut observer =
@@ -74,7 +88,7 @@ pub(super) fn drive<A: Agents>(
             }
             Ok(())
         };
-    let result = ppl::run(&mut demo, &spec, &mut observer);
+    let result = ppl::run_with(&mut demo, &spec, teacher, &mut observer);
     if let (Some(t), Err(_)) = (&telemetry, &result) {
         t.ended(false);
     }

@@ -1,6 +1,6 @@
 //! The application layer: what a command asks for, done. Load a scenario
-//! once, choose the transport and the expert of its task, drive the PPL
-//! loop and write the run's files through [`crate::results`]; or run the
+//! once, choose the transport and the expert of its task (or the teacher
+//! given, `teach`'s person), drive the PPL loop and write the run's files through [`crate::results`]; or run the
 //! 2-D RiverSwim experiment. The `commands/` turn arguments into these
 //! requests and print what comes back.
 
@@ -28,6 +28,7 @@ use std::path::PathBuf;
 use swarm_ppl_shared::expert::{Expert, EXACT, MAZE_TIE};
 use swarm_ppl_shared::ppl::Algorithm;
 use swarm_ppl_shared::scenario::Task;
+use swarm_ppl_shared::teacher::Teacher;
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 
 /// The scripted expert of a task (DESIGN §6).
@@ -61,6 +62,16 @@ pub struct RunRequest<'a> {
 
 /// Make one run on the transport it asks for and write its files.
 pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> {
+    run_one_with(req, shutdown, None)
+}
+
+/// [`run_one`] asking `teacher` (a person, say) instead of the task's
+/// scripted expert when one is given.
+pub fn run_one_with(
+    req: &RunRequest<'_>,
+    shutdown: &Shutdown,
+    teacher: Option<&mut Teacher>,
+) -> Result<RunSummary> {
     let scenario = &req.loaded.scenario;
     let span = tracing::info_span!("run", scenario = %scenario.name, algorithm = %req.algorithm, seed = req.seed);
     let _enter = span.enter();
@@ -76,6 +87,7 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
             WorldDemonstrator::new(world, LocalAgents::new(robots, config), req.seed)?,
             req,
             shutdown,
+            teacher,
         ),
         TransportKind::Threads => {
             let agents = crate::transport::ThreadAgents::new(robots, config)?;
@@ -83,6 +95,7 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
                 WorldDemonstrator::new(world, agents, req.seed)?,
                 req,
                 shutdown,
+                teacher,
             )
         }
         TransportKind::Processes => {
@@ -95,6 +108,7 @@ pub fn run_one(req: &RunRequest<'_>, shutdown: &Shutdown) -> Result<RunSummary> 
                 WorldDemonstrator::new(world, agents, req.seed)?,
                 req,
                 shutdown,
+                teacher,
             )
         }
     }

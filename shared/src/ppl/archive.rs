@@ -6,6 +6,7 @@
 use crate::bvr::Mu;
 use crate::demonstrator::Demonstration;
 use crate::expert::{Expert, Outcome};
+use crate::teacher;
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 
@@ -41,6 +42,19 @@ impl Shown for Archived {
     }
     fn true_return(&self) -> f64 {
         self.true_return
+    }
+}
+
+/// An archived policy as one side of the teacher's comparisons (its θ and
+/// episode replay it for a person).
+impl teacher::Showable for Archived {
+    fn shown(&self) -> teacher::Shown<'_> {
+        teacher::Shown {
+            call: self.call,
+            theta: &self.theta,
+            episode: self.episode,
+            outcome: self.outcome,
+        }
     }
 }
 
@@ -208,6 +222,44 @@ mod tests {
             });
         }
         assert_eq!(a.best(&MAZE_TIE), Some(1));
+    }
+
+    /// The default protocol keeps the numbers: the scripted all-pairs
+    /// teacher gives the archive's own judge and best at every call.
+    #[test]
+    fn scripted_all_pairs_teacher_is_the_archives_judge_and_best() {
+        use crate::expert::MAZE_TIE;
+        use crate::teacher::{Protocol, Teacher};
+        let mut scripted = Teacher::scripted(MAZE_TIE, Protocol::AllPairs);
+        let mut archive = Archive::default();
+        // A fixed pseudo-random sequence of distances, with repeats (ties).
+        let mut x = 7u64;
+        for call in 1..=30 {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let outcome = Outcome::Reach {
+                arrival: None,
+                min_distance: ((x >> 33) % 1000) as f64,
+                horizon: 2000,
+            };
+            let expected = archive.judge(&MAZE_TIE, &outcome).against;
+            let new = Archived {
+                call,
+                theta: vec![],
+                episode: call as u64,
+                mu: vec![],
+                outcome,
+                true_return: outcome.true_return(),
+            };
+            let got = scripted
+                .judge(archive.items(), teacher::Showable::shown(&new), None)
+                .unwrap();
+            assert_eq!(got, expected, "call {call}");
+            archive.push(new);
+            assert_eq!(scripted.best(), archive.best(&MAZE_TIE), "call {call}");
+            assert_eq!(scripted.asked()[call - 1], call - 1);
+        }
     }
 
     #[test]

@@ -5,6 +5,7 @@
 use crate::limits::{self, Count};
 use crate::policy::SENSORS;
 use crate::ppl::PplParams;
+use crate::teacher::ExpertSettings;
 use serde::{Deserialize, Serialize};
 
 /// The hard maze (DESIGN §9), as shipped in `scenarios/maze.toml`.
@@ -127,6 +128,10 @@ pub struct RobotScenario {
     /// file does not set it.
     #[serde(default)]
     pub learning: PplParams,
+    /// How the expert is asked (`[expert]`: `protocol = "all-pairs" |
+    /// "insertion"`, default all-pairs).
+    #[serde(default)]
+    pub expert: ExpertSettings,
 }
 
 fn default_lanes() -> usize {

@@ -92,6 +92,36 @@ fn robots_override_is_checked() {
 }
 
 #[test]
+fn expert_protocol_is_read_and_a_bad_one_is_refused_by_name() {
+    use crate::teacher::Protocol;
+    assert_eq!(
+        parse(MAZE_TOML, "maze").unwrap().expert.protocol,
+        Protocol::AllPairs
+    );
+    let text = format!("{MAZE_TOML}\n[expert]\nprotocol = \"insertion\"\n");
+    assert_eq!(
+        parse(&text, "t").unwrap().expert.protocol,
+        Protocol::Insertion
+    );
+    let text = format!("{MAZE_TOML}\n[expert]\nprotocol = \"pairwise\"\n");
+    let m = err(&text);
+    assert!(
+        m.contains(": expert.protocol: unknown variant `pairwise`"),
+        "{m}"
+    );
+    assert!(
+        m.contains("`all-pairs`") && m.contains("`insertion`"),
+        "{m}"
+    );
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("protocol"))
+        .unwrap()
+        + 1;
+    assert!(m.starts_with(&format!("t.toml:{line}:")), "{m}");
+}
+
+#[test]
 fn learning_generations_can_be_overridden() {
     let text = format!("{TWO_ROBOT_TOML}\n");
     let text = text.replace("generations = 5", "generations = 7");

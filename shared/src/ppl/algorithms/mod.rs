@@ -1,5 +1,5 @@
 //! The algorithm family of paper §4.1, one file each, behind one dispatch
-//! ([`run`]): [`ppl`] (PPL_BvR and its variants PPL_param and PPL w/o
+//! ([`run`], [`run_with`]): [`ppl`] (PPL_BvR and its variants PPL_param and PPL w/o
 //! init), [`expert_only`] and [`novelty`]. Each is written with the
 //! learner toolkit ([`super::learner`]) alone.
 
@@ -11,15 +11,29 @@ use super::learner::Learner;
 use super::params::Algorithm;
 use super::record::{RunObserver, RunResult, RunSpec};
 use crate::demonstrator::Demonstrator;
+use crate::teacher::Teacher;
 use crate::Result;
 
-/// Run `spec` on `demo`, reporting each call to `observer`.
+/// Run `spec` on `demo` with its scripted expert (`spec.expert` asked by
+/// `spec.protocol`), reporting each call to `observer`.
 pub fn run<D: Demonstrator>(
     demo: &mut D,
     spec: &RunSpec,
     observer: &mut dyn RunObserver,
 ) -> Result<RunResult> {
-    let mut learner = Learner::new(demo, spec.clone(), observer);
+    let mut teacher = Teacher::scripted(spec.expert, spec.protocol);
+    run_with(demo, spec, &mut teacher, observer)
+}
+
+/// Run `spec` on `demo` asking `teacher` (a fresh one, of `spec.protocol`)
+/// at every expert call, reporting each call to `observer`.
+pub fn run_with<D: Demonstrator>(
+    demo: &mut D,
+    spec: &RunSpec,
+    teacher: &mut Teacher,
+    observer: &mut dyn RunObserver,
+) -> Result<RunResult> {
+    let mut learner = Learner::new(demo, spec.clone(), teacher, observer);
     match spec.algorithm {
         Algorithm::ExpertOnly => expert_only::run(&mut learner)?,
         Algorithm::Novelty => novelty::run(&mut learner)?,

@@ -121,7 +121,8 @@ fn show<D: Demonstrator>(
     theta: &[f64],
     d: &Demonstration,
 ) -> Result<Verdict> {
-    l.show_learning(theta, d, |demo, item, verdict| {
+    let alpha = Some(prefs.alpha.alpha);
+    l.show_learning(theta, d, alpha, |demo, item, verdict| {
         prefs.learn(demo, item, verdict)
     })
 }
@@ -157,10 +158,7 @@ fn initialise<D: Demonstrator>(l: &mut Learner<'_, D>, prefs: &mut Preferences) 
 
 /// One PPL iteration: self-train from the archive's best, show, learn, α.
 fn iterate<D: Demonstrator>(l: &mut Learner<'_, D>, prefs: &mut Preferences) -> Result<()> {
-    let best = l
-        .archive()
-        .best(&l.spec().expert)
-        .expect("PPL starts with two shown policies");
+    let best = l.best().expect("PPL starts with two shown policies");
     let parent = &l.archive().items()[best];
     // An archived μ has E_t = −1 (Prop. 1: Δ(μ, μ) = −1).
     let parent = Held::archived(parent, prefs.j_archived(parent) - prefs.alpha.alpha);
