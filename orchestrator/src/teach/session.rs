@@ -52,7 +52,7 @@ fn announce(server: &Server, token: &str, what: &str) -> Result<()> {
 
 /// Run a teach session to its end (or to Ctrl-C, which leaves it resumable).
 pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
-    let mut loaded = load_scenario(Some(&plan.scenario), plan.agents.robots)?;
+    let mut loaded = load_scenario(Some(&plan.scenario), plan.agents.robots, &[])?;
     if let Some(p) = plan.protocol {
         loaded.scenario.expert.protocol = p;
     }
@@ -99,6 +99,7 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
         dir: plan.out.clone(),
         transport: plan.agents.transport_kind(),
         calls: None,
+        telemetry: crate::telemetry::TelemetryFlags::default(),
     };
     let result = run_one_with(&req, shutdown, Some(&mut teacher));
     board.set_status(if result.is_ok() {

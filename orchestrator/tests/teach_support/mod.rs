@@ -33,8 +33,11 @@ pub fn scenario(dir: &Path, name: &str, horizon: u32, protocol: &str) -> PathBuf
     path
 }
 
-/// `swarm-ppl run SCENARIO --seed S --queries Q --transport local --out OUT`.
+/// `swarm-ppl run SCENARIO --seed S --queries Q --transport local`, its one
+/// run directory (`OUT/ppl-bvr/run-000/` of the one results layout) moved
+/// to `out`, where `teach --out` writes its run.
 pub fn scripted_run(scenario: &Path, seed: u64, queries: usize, out: &Path) {
+    let base = out.with_extension("layout");
     let o = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
         .arg("run")
         .arg(scenario)
@@ -45,7 +48,7 @@ pub fn scripted_run(scenario: &Path, seed: u64, queries: usize, out: &Path) {
             &queries.to_string(),
         ])
         .args(["--transport", "local", "--out"])
-        .arg(out)
+        .arg(&base)
         .env("RUST_LOG", "warn")
         .output()
         .unwrap();
@@ -54,6 +57,7 @@ pub fn scripted_run(scenario: &Path, seed: u64, queries: usize, out: &Path) {
         "swarm-ppl run: {}",
         String::from_utf8_lossy(&o.stderr)
     );
+    std::fs::rename(base.join("ppl-bvr").join("run-000"), out).unwrap();
 }
 
 /// A running `swarm-ppl teach`: the child and the URL it printed.
