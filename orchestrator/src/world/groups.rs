@@ -17,14 +17,14 @@ use swarm_ppl_shared::{Error, Result};
 /// hot-path services buffer `MAX_LANE_GROUPS + 1` samples.
 pub const MAX_LANE_GROUPS: usize = 2;
 
-/// Lane groups a run uses when not told otherwise: 2 once there are at
-/// least 4 lanes (DESIGN §10), else 1 (the plain lockstep path).
-pub fn default_groups(lanes: usize) -> usize {
-    if lanes >= 4 {
-        2
-    } else {
-        1
-    }
+/// Lane groups a run uses when not told otherwise: 1, the plain lockstep
+/// path. DESIGN §10's prototype gained 1.22–1.34× from 2 pipelined groups,
+/// but on this code 2 groups measured slower than 1 in every `swarm-ppl
+/// bench` column (1, 2 and 8 robots, quiet 2-core machine: G=2/G=1 between
+/// 0.60 and 0.99; docs/PERFORMANCE.md), so the measurement decides; `bench`
+/// keeps measuring both.
+pub fn default_groups(_lanes: usize) -> usize {
+    1
 }
 
 /// The lanes of a world, in G groups of their own rapier world each.
