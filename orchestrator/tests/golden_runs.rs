@@ -5,6 +5,9 @@
 //! `SWARM_PPL_BLESS=1 cargo test --release -p orchestrator --test golden_runs`
 //! and says so in its commit message.
 
+mod common;
+
+use common::short_scenario;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -16,28 +19,8 @@ const ALGORITHMS: [&str; 5] = [
     "ppl-noinit",
 ];
 
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
 fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
-}
-
-/// A scenario file like `name` but with a shorter horizon, so the test is quick.
-fn short_scenario(dir: &Path, name: &str, horizon: u32) -> PathBuf {
-    let text = std::fs::read_to_string(repo_root().join("scenarios").join(name)).unwrap();
-    assert!(text.contains("horizon = 2000"), "{name} states its horizon");
-    let path = dir.join(name);
-    std::fs::write(
-        &path,
-        text.replace("horizon = 2000", &format!("horizon = {horizon}")),
-    )
-    .unwrap();
-    path
 }
 
 fn swarm_ppl(args: &[&str], out: &Path) {

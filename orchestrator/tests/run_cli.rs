@@ -1,28 +1,11 @@
 //! `swarm-ppl run` end to end on the real world: the files a run leaves,
 //! the same seed giving the same bytes in every transport, and errors.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::short_scenario;
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-/// A scenario file like `name` but with a shorter horizon, so tests are quick.
-fn short_scenario(dir: &Path, name: &str, horizon: u32) -> PathBuf {
-    let text = std::fs::read_to_string(repo_root().join("scenarios").join(name)).unwrap();
-    assert!(text.contains("horizon = 2000"), "{name} states its horizon");
-    let path = dir.join(name);
-    std::fs::write(
-        &path,
-        text.replace("horizon = 2000", &format!("horizon = {horizon}")),
-    )
-    .unwrap();
-    path
-}
 
 fn run(scenario: &Path, algorithm: &str, transport: &str, out: &Path, extra: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
