@@ -14,7 +14,7 @@
 
 use super::process::{default_policy, find_agent_binary, online_cores, other_running_tasks};
 use super::{Agents, LocalAgents, ProcessAgents, ProcessOptions, ThreadAgents};
-use crate::demonstrator::WorldDemonstrator;
+use crate::demonstrator::{StepSplit, WorldDemonstrator};
 use crate::world::groups::default_groups;
 use crate::world::World;
 use serde_json::{json, Value};
@@ -93,6 +93,8 @@ struct Column {
     name: String,
     demo: Result<BenchDemo>,
     rates: Vec<f64>,
+    /// Where the timed batches' step time went, summed.
+    split: StepSplit,
 }
 
 fn column_json(c: &Column) -> Value {
@@ -102,10 +104,14 @@ fn column_json(c: &Column) -> Value {
             let mut rates = c.rates.clone();
             rates.sort_by(f64::total_cmp);
             let median = rates.get(rates.len() / 2).copied();
+            let (wait, world, send) = c.split.per_step_us();
             json!({
                 "robot_steps_per_s": median,
                 "groups": demo.groups(),
                 "all_rates": rates,
+                // Mean µs per world step over the timed batches (all G
+                // groups of a step together): see `StepSplit`.
+                "us_per_step": { "wait": wait, "world": world, "send": send },
             })
         }
     }
@@ -200,6 +206,7 @@ pub fn bench_robots(spec: &BenchSpec, robots: usize, stop: &dyn Fn() -> bool) ->
             name,
             demo,
             rates: Vec::new(),
+            split: StepSplit::default(),
         })
         .collect();
     let mut rng = stream(SEED, Role::Es, robots as u64);
@@ -208,8 +215,10 @@ pub fn bench_robots(spec: &BenchSpec, robots: usize, stop: &dyn Fn() -> bool) ->
     let warm = thetas(lanes);
     for c in &mut columns {
         if let Ok(d) = &mut c.demo {
-            if let Err(e) = batch(d, &warm) {
-                c.demo = Err(e);
+            // The warm-up batch is not split: measuring starts after it.
+            match batch(d, &warm) {
+                Ok(_) => d.measure_split(),
+                Err(e) => c.demo = Err(e),
             }
         }
     }
@@ -223,7 +232,10 @@ pub fn bench_robots(spec: &BenchSpec, robots: usize, stop: &dyn Fn() -> bool) ->
             }
             let Ok(d) = &mut c.demo else { continue };
             match batch(d, &candidates) {
-                Ok(r) => c.rates.push(r),
+                Ok(r) => {
+                    c.rates.push(r);
+                    c.split += d.take_split().unwrap_or_default();
+                }
                 Err(e) => c.demo = Err(e),
             }
         }
@@ -305,6 +317,12 @@ mod tests {
             assert!(cols[col]["error"].is_string(), "{col}: {}", cols[col]);
         }
         assert!(run["ratios"]["threads_vs_local"].is_f64());
+        // Where the step time went: the world always takes some; local
+        // agents never wait, threads do.
+        let split = |col: &str, part: &str| cols[col]["us_per_step"][part].as_f64().unwrap();
+        assert!(split("local", "world") > 0.0, "{run}");
+        assert!(split("local", "send") > 0.0, "{run}");
+        assert!(split("threads", "wait") > 0.0, "{run}");
         assert!(run["ratios"]["process_vs_local"].is_null());
         assert_eq!(
             cols["local"]["all_rates"].as_array().unwrap().len(),

@@ -158,20 +158,41 @@ const WINDOW_WAITS: u32 = 64;
 /// spin budget mean the peer is not running on a core of its own.
 const MISSES_TO_YIELD: u32 = 8;
 
-/// Windows a yielding waiter stays so before it tries spinning again (the
-/// load may have gone).
-const YIELD_WINDOWS_BEFORE_PROBE: u32 = 4;
+/// Misses that end a probe at once: a probe is a yielding waiter trying
+/// whether spinning pays again, and every miss costs a whole spin budget
+/// (50 µs, several world steps), so it gives up on the fourth one (not the
+/// first: a stray descheduling of the peer is not load).
+const PROBE_MISSES: u32 = 4;
+
+/// Windows a yielding waiter first stays so before it probes spinning again
+/// (the load may have gone).
+const FIRST_PROBE_AFTER: u32 = 4;
+
+/// Longest wait between two probes, in windows: each failed probe doubles
+/// the wait up to this, so a machine that stays loaded pays for a probe
+/// about once every 256 × 64 waits (a few tenths of a second of stepping),
+/// and one whose load went is back to spinning within that.
+const LAST_PROBE_AFTER: u32 = 256;
 
 /// What one waiter learned from its recent waits, for a policy with
 /// [`WaitPolicy::observe`]: whether replies arrive within the spin budget.
 /// Spinning waiters whose replies keep missing it switch to `sched_yield()`;
-/// yielding ones try spinning again every few windows.
+/// yielding ones probe spinning again, less often after each failed probe.
+///
+/// Measured (docs/TRANSPORT.md): a probe that spun a whole window whatever
+/// its misses, every 4 windows, cost half the throughput of pure yielding
+/// with 2 agents + the orchestrator on 2 cores; hence the early end and the
+/// back-off.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Observed {
     mode: PollMode,
     waits: u32,
     misses: u32,
     yield_windows: u32,
+    /// Windows to yield before the next probe.
+    probe_after: u32,
+    /// The current spin is a probe (ends at [`PROBE_MISSES`]).
+    probing: bool,
     switches: u32,
 }
 
@@ -183,6 +204,8 @@ impl Observed {
             waits: 0,
             misses: 0,
             yield_windows: 0,
+            probe_after: FIRST_PROBE_AFTER,
+            probing: false,
             switches: 0,
         }
     }
@@ -215,27 +238,48 @@ impl Observed {
         self.waits += 1;
         if self.mode == PollMode::Spin && wait.outlasted_spin() {
             self.misses += 1;
+            if self.probing && self.misses >= PROBE_MISSES {
+                // The probe failed: back to yielding, probe later.
+                self.probe_after = (self.probe_after * 2).min(LAST_PROBE_AFTER);
+                self.switch(PollMode::Yield);
+                return;
+            }
         }
         if self.waits < WINDOW_WAITS {
             return;
         }
         let next = match self.mode {
             PollMode::Spin if self.misses >= MISSES_TO_YIELD => PollMode::Yield,
+            PollMode::Spin => {
+                // A probe that held a whole window: spinning pays again.
+                self.probing = false;
+                self.probe_after = FIRST_PROBE_AFTER;
+                PollMode::Spin
+            }
             PollMode::Yield => {
                 self.yield_windows += 1;
-                if self.yield_windows >= YIELD_WINDOWS_BEFORE_PROBE {
+                if self.yield_windows >= self.probe_after {
+                    self.probing = true;
                     PollMode::Spin
                 } else {
                     PollMode::Yield
                 }
             }
-            m => m,
         };
         if next != self.mode {
-            self.mode = next;
-            self.switches += 1;
-            self.yield_windows = 0;
+            self.switch(next);
         }
+        self.waits = 0;
+        self.misses = 0;
+    }
+
+    fn switch(&mut self, mode: PollMode) {
+        if mode == PollMode::Yield {
+            self.probing = false;
+        }
+        self.mode = mode;
+        self.switches += 1;
+        self.yield_windows = 0;
         self.waits = 0;
         self.misses = 0;
     }
@@ -352,8 +396,8 @@ mod tests {
         }
         assert_eq!(o.mode(), PollMode::Yield);
         assert!(!o.poller(&policy, Phase::Busy).outlasted_spin());
-        // After a few windows it tries spinning again.
-        for _ in 0..WINDOW_WAITS * YIELD_WINDOWS_BEFORE_PROBE {
+        // After a few windows it tries spinning again; quick replies keep it.
+        for _ in 0..WINDOW_WAITS * FIRST_PROBE_AFTER {
             o.record(&policy, Phase::Step, &quick);
         }
         assert_eq!(o.mode(), PollMode::Spin);
@@ -369,6 +413,56 @@ mod tests {
         let before = o;
         o.record(&policy, Phase::Busy, &slow);
         assert_eq!(o, before);
+    }
+
+    /// Waits until `o` probes (switches to spinning), counting them.
+    fn waits_until_probe(o: &mut Observed, policy: &WaitPolicy, quick: &Poller) -> u32 {
+        let mut n = 0;
+        while o.mode() == PollMode::Yield {
+            o.record(policy, Phase::Step, quick);
+            n += 1;
+            assert!(n <= WINDOW_WAITS * LAST_PROBE_AFTER + 1);
+        }
+        n
+    }
+
+    #[test]
+    fn a_failed_probe_ends_at_once_and_backs_off() {
+        let policy = WaitPolicy::observing(3, 2);
+        let mut o = Observed::new(&policy);
+        assert_eq!(o.mode(), PollMode::Yield);
+        let quick = o.poller(&policy, Phase::Busy);
+        let mut slow = Observed::new(&WaitPolicy::observing(1, 2)).poller(&policy, Phase::Busy);
+        slow.spinning = false;
+        let mut gaps = Vec::new();
+        for _ in 0..10 {
+            gaps.push(waits_until_probe(&mut o, &policy, &quick));
+            // The probe's replies miss: it ends after PROBE_MISSES waits,
+            // not after a window.
+            for _ in 0..PROBE_MISSES {
+                assert_eq!(o.mode(), PollMode::Spin);
+                o.record(&policy, Phase::Step, &slow);
+            }
+            assert_eq!(o.mode(), PollMode::Yield);
+        }
+        let w = WINDOW_WAITS;
+        assert_eq!(gaps[0], w * FIRST_PROBE_AFTER);
+        assert_eq!(gaps[1], w * FIRST_PROBE_AFTER * 2);
+        assert_eq!(*gaps.last().unwrap(), w * LAST_PROBE_AFTER);
+        // A probe that holds a window resets the back-off.
+        waits_until_probe(&mut o, &policy, &quick);
+        for _ in 0..WINDOW_WAITS {
+            o.record(&policy, Phase::Step, &quick);
+        }
+        assert_eq!(o.mode(), PollMode::Spin);
+        for _ in 0..WINDOW_WAITS {
+            o.record(&policy, Phase::Step, &slow);
+        }
+        assert_eq!(o.mode(), PollMode::Yield);
+        assert_eq!(
+            waits_until_probe(&mut o, &policy, &quick),
+            w * FIRST_PROBE_AFTER
+        );
     }
 
     #[test]

@@ -8,9 +8,14 @@
 //! it for step t + 1, while the agents compute group g + 1 of step t. G = 1
 //! is the plain lockstep loop (sense, act, step).
 
+mod split;
+
+pub use split::StepSplit;
+
 use crate::transport::{Agents, LaneGroup};
 use crate::world::groups::{default_groups, LaneGroups};
 use crate::world::World;
+use split::Lap;
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{CandidateId, Demonstration, Demonstrator};
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
@@ -34,6 +39,8 @@ pub struct WorldDemonstrator<A: Agents> {
     sensors: Vec<Vec<f64>>,
     motors: Vec<Vec<f64>>,
     step_hook: Option<StepHook>,
+    /// Where the step time goes, when asked for ([`Self::measure_split`]).
+    split: Option<StepSplit>,
 }
 
 impl<A: Agents> WorldDemonstrator<A> {
@@ -70,6 +77,7 @@ impl<A: Agents> WorldDemonstrator<A> {
             sensors: vec![Vec::new(); groups],
             motors: vec![Vec::new(); groups],
             step_hook: None,
+            split: None,
         })
     }
 
@@ -86,6 +94,17 @@ impl<A: Agents> WorldDemonstrator<A> {
     /// Call `hook` after every world step from now on.
     pub fn set_step_hook(&mut self, hook: StepHook) {
         self.step_hook = Some(hook);
+    }
+
+    /// Measure where the step loop's time goes from now on (reads the clock
+    /// three times per group and step: for the bench, not for runs).
+    pub fn measure_split(&mut self) {
+        self.split.get_or_insert_with(StepSplit::default);
+    }
+
+    /// What [`Self::measure_split`] measured so far, and start again.
+    pub fn take_split(&mut self) -> Option<StepSplit> {
+        self.split.as_mut().map(std::mem::take)
     }
 
     /// The agents.
@@ -136,20 +155,31 @@ impl<A: Agents> WorldDemonstrator<A> {
             self.world.world_mut(i).sense(&mut self.sensors[i]);
             self.agents.send(0, *g, &self.sensors[i])?;
         }
+        let mut split = self.split.unwrap_or_default();
+        let mut lap = Lap::start(self.split.is_some());
         for step in 0..horizon {
             for g in &groups {
                 let i = g.index as usize;
                 self.agents.receive(step, *g, &mut self.motors[i])?;
+                lap.lap(&mut split.wait);
                 let world = self.world.world_mut(i);
                 world.step(&self.motors[i]);
                 if step + 1 < horizon {
                     world.sense(&mut self.sensors[i]);
+                    lap.lap(&mut split.world);
                     self.agents.send(step + 1, *g, &self.sensors[i])?;
+                    lap.lap(&mut split.send);
+                } else {
+                    lap.lap(&mut split.world);
                 }
             }
             if let Some(hook) = &mut self.step_hook {
                 hook(step, &self.world);
             }
+        }
+        if let Some(s) = &mut self.split {
+            split.steps += u64::from(horizon);
+            *s = split;
         }
         self.robot_steps += u64::from(horizon) * (robots * active) as u64;
         let scores = self.agents.end()?;
