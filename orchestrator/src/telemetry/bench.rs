@@ -2,8 +2,15 @@
 //! the same episodes (embedded two-robot scenario, local agents) with no
 //! hook, with the default pose decimation, and with a pose sample every
 //! step, measured interleaved so machine noise hits all three alike.
+//!
+//! A 2 % difference is below this machine's run-to-run noise, so besides
+//! the direct ratios (median over rounds of the ratio within a round) it
+//! reports a bound built from parts that are large enough to measure: the
+//! default adds one clock read per world step (timed over a million reads)
+//! and at most [`MIN_POSE_INTERVAL`]⁻¹ samples per second, each costing
+//! what a sample every step adds per step (every-step vs off).
 
-use super::{RunTelemetry, TelemetryFlags};
+use super::{RunTelemetry, TelemetryFlags, MIN_POSE_INTERVAL};
 use crate::demonstrator::WorldDemonstrator;
 use crate::transport::LocalAgents;
 use crate::world::World;
@@ -15,7 +22,10 @@ use swarm_ppl_shared::rng::{stream, Role};
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 
 /// Rounds of (off, default, every step), interleaved.
-const ROUNDS: usize = 10;
+const ROUNDS: usize = 20;
+
+/// Clock reads timed to price the default's per-step check.
+const CLOCK_READS: u32 = 1_000_000;
 
 /// Seed of the bench's candidates and start positions.
 const SEED: u64 = 7;
@@ -49,13 +59,24 @@ pub fn step_loop_cost(lanes: usize) -> Result<serde_json::Value> {
         b.rate(&thetas)?;
     }
     let mut best = [0.0f64; 3];
+    let (mut default_to_off, mut every_to_off) = (Vec::new(), Vec::new());
     for _ in 0..ROUNDS {
+        let mut r = [0.0f64; 3];
         for (m, b) in benches.iter_mut().enumerate() {
-            best[m] = best[m].max(b.rate(&thetas)?);
+            r[m] = b.rate(&thetas)?;
+            best[m] = best[m].max(r[m]);
         }
+        default_to_off.push(r[1] / r[0]);
+        every_to_off.push(r[2] / r[0]);
     }
     drop(benches);
     let _ = std::fs::remove_dir_all(&dir);
+    let robot_steps_per_world_step = (scenario.robots * lanes) as f64;
+    let (default_ratio, every_ratio) = (median(&mut default_to_off), median(&mut every_to_off));
+    // A sample's price from the paired ratio (robust to a round that ran
+    // faster for every mode), the step's from the best round without.
+    let step_off = robot_steps_per_world_step / best[0];
+    let bound = default_cost_bound(step_off, step_off / every_ratio, clock_read_seconds());
     Ok(serde_json::json!({
         "telemetry_step_loop": {
             "lanes": lanes,
@@ -63,10 +84,37 @@ pub fn step_loop_cost(lanes: usize) -> Result<serde_json::Value> {
             "robot_steps_per_s_off": best[0],
             "robot_steps_per_s_default": best[1],
             "robot_steps_per_s_every_step": best[2],
-            "ratio_default_to_off": best[1] / best[0],
-            "ratio_every_step_to_off": best[2] / best[0],
+            "ratio_default_to_off": default_ratio,
+            "ratio_every_step_to_off": every_ratio,
+            "default_cost_bound": bound,
         }
     }))
+}
+
+/// The default's share of the step loop's time, bounded from its parts:
+/// `step_off` and `step_every` are seconds per world step without telemetry
+/// and with a sample every step, `clock` the seconds of one clock read.
+/// One world step second carries `1/step_off` clock reads and at most
+/// `1/MIN_POSE_INTERVAL` samples of `step_every − step_off` each.
+pub fn default_cost_bound(step_off: f64, step_every: f64, clock: f64) -> f64 {
+    let per_sample = (step_every - step_off).max(0.0);
+    let samples_per_s = 1.0 / MIN_POSE_INTERVAL.as_secs_f64();
+    clock / step_off + samples_per_s * per_sample
+}
+
+/// Seconds of one `Instant::now()`, the default decimation's per-step check.
+fn clock_read_seconds() -> f64 {
+    let t0 = Instant::now();
+    let mut last = t0;
+    for _ in 0..CLOCK_READS {
+        last = std::hint::black_box(Instant::now());
+    }
+    (last - t0).as_secs_f64() / f64::from(CLOCK_READS)
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }
 
 /// One mode's demonstrator (and its telemetry, if on).
@@ -119,4 +167,19 @@ fn tempfile_dir() -> Result<std::path::PathBuf> {
         std::env::temp_dir().join(format!("swarm-ppl-telemetry-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
     Ok(dir)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bound_adds_a_clock_read_per_step_and_100_samples_per_second() {
+        // 10 µs steps, 11 µs with a sample each step, 50 ns clock reads:
+        // 0.5 % for the clock, 100 × 1 µs = 0.01 % for the samples.
+        let b = default_cost_bound(10e-6, 11e-6, 50e-9);
+        assert!((b - (0.005 + 1e-4)).abs() < 1e-12, "{b}");
+        // Noise that makes every-step faster than off costs nothing.
+        assert!((default_cost_bound(10e-6, 9e-6, 0.0)).abs() < 1e-15);
+    }
 }

@@ -298,18 +298,22 @@ fn batch(demo: &mut WorldDemonstrator<Box<dyn Agents>>, thetas: &[Vec<f64>]) -> 
 mod tests {
     use super::*;
 
-    #[test]
-    fn reports_every_column_even_without_the_agent_binary() {
-        let spec = BenchSpec {
-            lanes: 2,
-            steps: 20,
+    /// A bench whose process columns cannot start (no such binary).
+    fn spec_without_agent_binary(lanes: usize, steps: u32) -> BenchSpec {
+        BenchSpec {
+            lanes,
+            steps,
             wait_strategies: false,
             process: ProcessOptions {
                 agent_bin: Some("/nonexistent/robot-agent".into()),
                 ..ProcessOptions::default()
             },
-        };
-        let run = bench_robots(&spec, 1, &|| false);
+        }
+    }
+
+    #[test]
+    fn reports_every_column_even_without_the_agent_binary() {
+        let run = bench_robots(&spec_without_agent_binary(2, 20), 1, &|| false);
         let cols = &run["columns"];
         assert!(rate(&cols["local"]).is_some_and(|r| r > 0.0), "{run}");
         assert!(rate(&cols["threads"]).is_some_and(|r| r > 0.0), "{run}");
@@ -332,16 +336,7 @@ mod tests {
 
     #[test]
     fn a_stop_request_ends_the_rounds() {
-        let spec = BenchSpec {
-            lanes: 1,
-            steps: 10,
-            wait_strategies: false,
-            process: ProcessOptions {
-                agent_bin: Some("/nonexistent/robot-agent".into()),
-                ..ProcessOptions::default()
-            },
-        };
-        let run = bench_robots(&spec, 1, &|| true);
+        let run = bench_robots(&spec_without_agent_binary(1, 10), 1, &|| true);
         assert_eq!(run["interrupted"], json!(true));
     }
 }

@@ -60,30 +60,32 @@ impl LaneGroup {
     /// The sensor values one agent gets for this group, after checking that
     /// `sensors` holds exactly that many for each of `agents` agents.
     pub fn agent_sensors(&self, agents: usize, sensors: &[f64]) -> Result<usize> {
-        let s = self.lanes * SENSORS;
-        if sensors.len() != agents * s {
-            return Err(Error::input(format!(
-                "send: {} sensor values for {agents} agents × {} lanes",
-                sensors.len(),
-                self.lanes
-            )));
-        }
-        Ok(s)
+        self.per_agent(agents, sensors.len(), SENSORS, "send: sensor values")
     }
 
     /// The motor values one agent answers for this group, after checking
     /// that `motors` has room for exactly that many for each of `agents`.
     pub fn agent_motors(&self, agents: usize, motors: &[f64]) -> Result<usize> {
-        let m = self.lanes * MOTORS;
-        if motors.len() != agents * m {
+        self.per_agent(
+            agents,
+            motors.len(),
+            MOTORS,
+            "receive: room for motor values",
+        )
+    }
+
+    /// `width` values per lane of this group for each of `agents` agents,
+    /// checked against the `len` values there are (`what` names them).
+    fn per_agent(&self, agents: usize, len: usize, width: usize, what: &str) -> Result<usize> {
+        let per = self.lanes * width;
+        if len != agents * per {
             return Err(Error::input(format!(
-                "receive: room for {} motor values, {agents} agents × {} lanes need {}",
-                motors.len(),
+                "{what}: {len}, but {agents} agents × {} lanes need {}",
                 self.lanes,
-                agents * m
+                agents * per
             )));
         }
-        Ok(m)
+        Ok(per)
     }
 }
 
