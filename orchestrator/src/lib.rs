@@ -10,6 +10,7 @@ pub mod commands;
 pub mod demonstrator;
 pub mod logging;
 pub mod plotting;
+pub mod progress;
 pub mod results;
 pub mod runner;
 pub mod shutdown;
@@ -44,7 +45,7 @@ pub const DEFAULT_QUERIES: usize = 20;
 
 /// Run what the command line asks for.
 pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
-    logging::init(cli.log_format, cli.log_file.as_deref())?;
+    logging::init(cli.log_format, cli.log_file.as_deref(), cli.verbose)?;
     match cli.command {
         None => default_experiment(&shutdown),
         Some(Command::Run(args)) => commands::run_args::execute(&args, &shutdown),
@@ -69,6 +70,11 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
     use runner::{load_scenario, run_one, RunRequest};
     let loaded = load_scenario(None, None, &[])?;
     let dir = std::path::PathBuf::from("results/default");
+    // Before the bar starts: a line printed beside it would tear it.
+    eprintln!(
+        "swarm-ppl: PPL_BvR on the two-robot task ({} expert calls, one robot-agent process per robot)",
+        DEFAULT_QUERIES
+    );
     let req = RunRequest {
         loaded: &loaded,
         algorithm: swarm_ppl_shared::ppl::Algorithm::PplBvr,
@@ -76,14 +82,11 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
         queries: DEFAULT_QUERIES,
         dir: dir.clone(),
         transport: TransportKind::Processes,
-        calls: None,
+        progress: Some(progress::Progress::start(1, DEFAULT_QUERIES as u64)),
         telemetry: Default::default(),
     };
-    eprintln!(
-        "swarm-ppl: PPL_BvR on the two-robot task ({} expert calls, one robot-agent process per robot)",
-        DEFAULT_QUERIES
-    );
     let summary = run_one(&req, shutdown)?;
+    drop(req);
     println!(
         "results in {}/ (calls.csv, archive.jsonl, summary.json): best return {} after {} expert calls",
         dir.display(),

@@ -22,6 +22,10 @@ pub struct Cli {
     /// Write logs to this file instead of stderr.
     #[arg(long, global = true)]
     pub log_file: Option<PathBuf>,
+    /// More log lines: -v one per expert call (the default off a
+    /// terminal), -vv debug. RUST_LOG, when set, decides instead.
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    pub verbose: u8,
     /// What to do (default: the default experiment).
     #[command(subcommand)]
     pub command: Option<Command>,

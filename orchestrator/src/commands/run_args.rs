@@ -4,6 +4,7 @@
 
 use super::riverswim::RiverSwimOptions;
 use crate::cli::values::{parse_algorithm, AgentFlags, SetFlags};
+use crate::progress::Progress;
 use crate::results::run_dir;
 use crate::runner::riverswim::RiverSwimRequest;
 use crate::runner::{load_scenario, run_one, run_seed, RunRequest, RunTarget};
@@ -109,22 +110,24 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
 /// `--runs` runs of a robot scenario, one line of JSON per run.
 fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> {
     let loaded = load_scenario(Some(path), args.agents.robots, &args.sets.set)?;
+    let queries = args.queries.unwrap_or(DEFAULT_ROBOT_QUERIES);
+    let progress = Progress::start(args.runs, (args.runs * queries) as u64);
     for index in 0..args.runs {
         let req = RunRequest {
             loaded: &loaded,
             algorithm: args.algorithm,
             seed: run_seed(args.seed, index, args.runs),
-            queries: args.queries.unwrap_or(DEFAULT_ROBOT_QUERIES),
+            queries,
             dir: run_dir(&args.out, args.algorithm.name(), index),
             transport: args.agents.transport_kind(),
-            calls: None,
+            progress: Some(progress.clone()),
             telemetry: args.telemetry.clone(),
         };
         let summary = run_one(&req, shutdown)?;
-        println!(
-            "{}",
-            serde_json::to_string(&serde_json::json!({ "dir": req.dir, "summary": summary }))?
-        );
+        progress.run_done(args.algorithm.name(), index);
+        crate::progress::println(&serde_json::to_string(
+            &serde_json::json!({ "dir": req.dir, "summary": summary }),
+        )?);
     }
     Ok(())
 }

@@ -15,17 +15,14 @@
 use super::shard::Shard;
 use super::sweep_manifest::{check_or_write, Manifest};
 use crate::cli::values::{parse_algorithm, AgentFlags, SetFlags};
+use crate::progress::Progress;
 use crate::results::{create_dir, RunSummary};
 use crate::runner::{load_scenario, run_one, run_seed, RunRequest};
 use crate::shutdown::Shutdown;
 use crate::transport::process::online_cores;
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
-use std::time::Instant;
+use std::sync::Mutex;
 use swarm_ppl_shared::ppl::Algorithm;
 
 /// Arguments of `sweep`.
@@ -138,7 +135,10 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         .unwrap_or_else(online_cores)
         .clamp(1, total.max(1));
     tracing::info!(total, skipped, workers, shard = %shard, "sweep starting");
-    let progress = Progress::new(total as u64, skipped);
+    if skipped > 0 {
+        tracing::info!(skipped, "resuming: finished runs are skipped");
+    }
+    let progress = Progress::start(total, (total * args.queries) as u64);
     let queue = Mutex::new(jobs.into_iter());
     let first_error: Mutex<Option<anyhow::Error>> = Mutex::new(None);
     let stop = shutdown.clone();
@@ -158,7 +158,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                     queries: args.queries,
                     dir: partial(&job.dir),
                     transport,
-                    calls: Some(progress.calls.clone()),
+                    progress: Some(progress.clone()),
                     telemetry: args.telemetry.clone(),
                 };
                 let outcome = run_one(&req, &stop).and_then(|_| {
@@ -167,7 +167,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                     })
                 });
                 match outcome {
-                    Ok(()) => progress.run_done(&job),
+                    Ok(()) => progress.run_done(job.algorithm.name(), job.index),
                     Err(e) => {
                         let e = e.context(format!(
                             "{} run {} ({})",
@@ -183,7 +183,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
             });
         }
     });
-    progress.finish();
+    drop(progress);
     if let Some(e) = first_error.into_inner().expect("error slot") {
         return Err(e.context(
             "the sweep stopped; finished runs are kept — run the same command again to resume",
@@ -205,62 +205,4 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         })
     );
     Ok(())
-}
-
-/// Progress: a bar on a terminal, plain log lines otherwise.
-struct Progress {
-    bar: Option<ProgressBar>,
-    calls: Arc<AtomicU64>,
-    done: AtomicUsize,
-    total: u64,
-    started: Instant,
-}
-
-impl Progress {
-    fn new(total: u64, skipped: usize) -> Self {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let bar = ProgressBar::new(total);
-            bar.set_style(
-                ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {msg}  ETA {eta}")
-                    .expect("a valid template"),
-            );
-            bar
-        });
-        if skipped > 0 {
-            tracing::info!(skipped, "resuming: finished runs are skipped");
-        }
-        Progress {
-            bar,
-            calls: Arc::new(AtomicU64::new(0)),
-            done: AtomicUsize::new(0),
-            total,
-            started: Instant::now(),
-        }
-    }
-
-    fn run_done(&self, job: &Job) {
-        let done = self.done.fetch_add(1, Ordering::SeqCst) + 1;
-        let rate = self.calls.load(Ordering::SeqCst) as f64
-            / self.started.elapsed().as_secs_f64().max(1e-9);
-        match &self.bar {
-            Some(bar) => {
-                bar.set_message(format!("{rate:.1} expert calls/s"));
-                bar.inc(1);
-            }
-            None => tracing::info!(
-                done,
-                total = self.total,
-                algorithm = %job.algorithm,
-                run = job.index,
-                calls_per_s = format!("{rate:.2}"),
-                "run finished"
-            ),
-        }
-    }
-
-    fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish();
-        }
-    }
 }

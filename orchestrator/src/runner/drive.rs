@@ -75,8 +75,8 @@ pub(super) fn drive<A: Agents>(
             if let Some(t) = &telemetry {
                 t.on_call(r);
             }
-            if let Some(calls) = &req.calls {
-                calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if let Some(progress) = &req.progress {
+                progress.call_done();
             }
             files.record(r, shown)?;
             if shutdown.is_requested() {

@@ -54,8 +54,8 @@ pub struct RunRequest<'a> {
     pub dir: PathBuf,
     /// Transport to the agents.
     pub transport: TransportKind,
-    /// Counts expert calls as they happen (sweep progress), if given.
-    pub calls: Option<std::sync::Arc<std::sync::atomic::AtomicU64>>,
+    /// The process's progress display, told of each expert call, if any.
+    pub progress: Option<crate::progress::Progress>,
     /// Live telemetry (on unless `--no-telemetry`).
     pub telemetry: crate::telemetry::TelemetryFlags,
 }

@@ -98,7 +98,7 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
         queries: plan.queries,
         dir: plan.out.clone(),
         transport: plan.agents.transport_kind(),
-        calls: None,
+        progress: None,
         telemetry: crate::telemetry::TelemetryFlags::default(),
     };
     let result = run_one_with(&req, shutdown, Some(&mut teacher));
