@@ -232,3 +232,28 @@ fn a_malformed_row_names_the_file_and_row() {
     let e = format!("{:#}", read_calls(&path).unwrap_err());
     assert!(e.contains("calls.csv: row 2"), "{e}");
 }
+
+#[test]
+fn timing_csv_names_its_units_and_its_old_header_still_reads() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut files = RunFiles::create(dir.path(), &info()).unwrap();
+    for r in &learner_records() {
+        files.record(r, &shown(r.call)).unwrap();
+    }
+    let path = dir.path().join("timing.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(
+        text.lines().next(),
+        Some("call,wall_seconds_cumulative,fit_seconds")
+    );
+    let now = read_timing(&path).unwrap();
+    assert_eq!(now[2].wall_seconds, 1.5);
+    // Schema 2 and before: the same column as `wall_seconds`.
+    let old = dir.path().join("old-timing.csv");
+    std::fs::write(
+        &old,
+        text.replacen("wall_seconds_cumulative", "wall_seconds", 1),
+    )
+    .unwrap();
+    assert_eq!(read_timing(&old).unwrap(), now);
+}

@@ -67,22 +67,28 @@ impl From<&ppl::CallRecord> for CallRecord {
     }
 }
 
-/// One row of `timing.csv`.
+/// One row of `timing.csv`. Its column names carry their units; the wall
+/// time's column says it is cumulative (schema 3; before, `wall_seconds`,
+/// the same values, which is still read).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TimingRecord {
     /// Expert call number (1-based).
     pub call: usize,
-    /// Seconds since the run began.
-    #[serde(serialize_with = "display_f64")]
+    /// Seconds since the run began, at the end of this call (cumulative).
+    #[serde(
+        rename = "wall_seconds_cumulative",
+        alias = "wall_seconds",
+        serialize_with = "display_f64"
+    )]
     pub wall_seconds: f64,
-    /// Seconds the RankSVM refit of this call took.
+    /// Seconds the RankSVM refit of this call took (this call only).
     #[serde(serialize_with = "display_f64")]
     pub fit_seconds: f64,
 }
 
 impl TimingRecord {
     /// The header of `timing.csv`.
-    pub const HEADER: [&'static str; 3] = ["call", "wall_seconds", "fit_seconds"];
+    pub const HEADER: [&'static str; 3] = ["call", "wall_seconds_cumulative", "fit_seconds"];
 }
 
 impl From<&ppl::CallRecord> for TimingRecord {
@@ -103,4 +109,35 @@ pub fn read_calls(path: &Path) -> Result<Vec<CallRecord>> {
 /// Every row of a `timing.csv`.
 pub fn read_timing(path: &Path) -> Result<Vec<TimingRecord>> {
     read_rows(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::csv_fields::serde_header;
+    use super::*;
+
+    /// `HEADER` (written first, so an empty file has one) and the names
+    /// serde writes and reads are one definition: a rename in one place
+    /// and not the other fails here.
+    #[test]
+    fn headers_are_the_serde_names() {
+        let call = CallRecord {
+            call: 1,
+            true_return: 0.0,
+            best_so_far: 0.0,
+            alpha: None,
+            sigma: 1.0,
+            bvr_states: 0,
+            robot_steps: 0,
+            fit_objective: None,
+            pairs: 0,
+        };
+        assert_eq!(serde_header(&call), CallRecord::HEADER);
+        let timing = TimingRecord {
+            call: 1,
+            wall_seconds: 0.5,
+            fit_seconds: 0.1,
+        };
+        assert_eq!(serde_header(&timing), TimingRecord::HEADER);
+    }
 }

@@ -57,3 +57,15 @@ pub(super) fn read_rows<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>> {
         .map(|(k, row)| row.with_context(|| format!("{}: row {}", path.display(), k + 2)))
         .collect()
 }
+
+/// The header serde writes for `row` (tests check each file's `HEADER`
+/// against it).
+#[cfg(test)]
+pub(super) fn serde_header<T: serde::Serialize>(row: &T) -> Vec<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.serialize(row).expect("a row");
+    let bytes = w.into_inner().expect("flushed");
+    let text = String::from_utf8(bytes).expect("utf-8");
+    let first = text.lines().next().expect("a header line");
+    first.split(',').map(str::to_string).collect()
+}

@@ -95,3 +95,22 @@ impl RiverSwimExperimentHead {
         swarm_ppl_shared::rng::run_seed(self.seed, index, self.runs)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::csv_fields::serde_header;
+    use super::*;
+
+    #[test]
+    fn the_header_is_the_serde_names() {
+        let row = RiverSwimCallRecord {
+            call: 1,
+            true_return: 2.0,
+            best_so_far: 2.0,
+            alpha: None,
+            optimal_a: false,
+            optimal_b: false,
+        };
+        assert_eq!(serde_header(&row), RiverSwimCallRecord::HEADER);
+    }
+}

@@ -9,7 +9,10 @@ use std::path::Path;
 /// Files written before the field existed read as version 0: same fields.
 /// 2: run.json gained `parameters` and `provenance`, summary.json
 /// `scenario_name` (older files read with those absent).
-pub const SCHEMA_VERSION: u32 = 2;
+/// 3: timing.csv's wall time column is `wall_seconds_cumulative` (was
+/// `wall_seconds`, the same values; both are read). The CSV files carry no
+/// version of their own: their run's JSON files date them.
+pub const SCHEMA_VERSION: u32 = 3;
 
 /// The `schema_version` of a file written before it had one.
 pub(super) fn unversioned() -> u32 {
