@@ -31,6 +31,13 @@ pub fn format_of(path: &Path) -> Result<ImageFormat> {
     }
 }
 
+/// Does `path` name a GIF (`render --gif`'s animated replays)?
+pub fn is_gif(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gif"))
+}
+
 /// Fonts tried for PNG text, in order.
 const FONT_CANDIDATES: &[&str] = &[
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
@@ -104,12 +111,18 @@ pub fn robot_color(i: usize) -> plotters::style::RGBColor {
     series_color(i)
 }
 
-/// A value rounded for a legend: at most `digits` decimals, no trailing
+/// A value rounded for a legend or an axis tick: at most `digits` decimals, no trailing
 /// zeros (`-97.45978895220892` → `-97.46`, `12.0` → `12`).
 pub fn legend_number(x: f64, digits: usize) -> String {
     let s = format!("{x:.digits$}");
-    if s.contains('.') {
+    let s = if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    // A value that rounds to zero from below is 0, not "-0".
+    if s == "-0" {
+        "0".to_string()
     } else {
         s
     }
@@ -127,5 +140,8 @@ mod tests {
         assert_eq!(legend_number(-97.45978895220892, 2), "-97.46");
         assert_eq!(legend_number(12.0, 2), "12");
         assert_eq!(legend_number(0.5, 2), "0.5");
+        assert_eq!(legend_number(-40.0, 3), "-40");
+        assert_eq!(legend_number(-0.0001, 3), "0");
+        assert!(is_gif(Path::new("a/replay.GIF")) && !is_gif(Path::new("a.png")));
     }
 }

@@ -19,7 +19,10 @@ fn args(file: Option<PathBuf>, run: Option<PathBuf>, output: PathBuf) -> RenderA
         robots: None,
         oracle: false,
         wall_follower: false,
-        width: 400,
+        width: Some(400),
+        gif: false,
+        lane: None,
+        frames: None,
     }
 }
 

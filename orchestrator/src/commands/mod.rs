@@ -8,6 +8,7 @@ pub mod plot;
 pub mod plot_draw;
 pub mod rank;
 pub mod render;
+pub mod render_gif;
 pub mod riverswim;
 pub mod run_args;
 pub mod scenario;

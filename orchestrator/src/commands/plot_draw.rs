@@ -5,7 +5,7 @@
 //! call axis has integer ticks.
 
 use super::plot::{mean_sd, Trace};
-use crate::plotting::{algorithm_color, plot_err};
+use crate::plotting::{algorithm_color, legend_number, plot_err};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -217,10 +217,14 @@ impl<'a> Picture<'a> {
     }
 
     fn mesh<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>, y_desc: &str) -> Result<()> {
+        // plotters spells an f64 tick `-40.0`; a reader wants `-40`.
+        let y_label = |y: &f64| legend_number(*y, 3);
         let mut mesh = chart.configure_mesh();
         if self.text {
             // An i32 call axis: plotters puts its ticks on whole calls.
-            mesh.x_desc("expert calls").y_desc(y_desc);
+            mesh.x_desc("expert calls")
+                .y_desc(y_desc)
+                .y_label_formatter(&y_label);
         } else {
             mesh.disable_x_axis().disable_y_axis();
         }

@@ -1,7 +1,8 @@
 //! `swarm-ppl render FILE [--run DIR] -o arena.svg|png`: draw a scenario's
 //! arena (walls, tiles grid, goal, starts), and optionally trajectories: the
 //! best 3 archived policies of a run, replayed, the maze's oracle path, or
-//! the hand-written wall follower.
+//! the hand-written wall follower. `--gif -o replay.gif` animates the same
+//! picture (`render_gif.rs`).
 //!
 //! Text needs a TrueType font for its metrics: DejaVu Sans is loaded at run
 //! time from the usual places (`fonts-dejavu-core`); without it the picture
@@ -44,9 +45,22 @@ pub struct RenderArgs {
     /// With --run: the policy shown at expert call N.
     #[arg(long, requires = "run", value_name = "N")]
     pub call: Option<usize>,
-    /// Output picture; the extension picks the format: .svg or .png.
+    /// Output picture; the extension picks the format: .svg or .png (.gif
+    /// with --gif).
     #[arg(short, long)]
     pub output: PathBuf,
+    /// An animated GIF replay instead of a still: every replayed policy
+    /// moving side by side, each in its own lane of the arena (or only
+    /// --lane K); the episode's steps are decimated to --frames frames.
+    #[arg(long)]
+    pub gif: bool,
+    /// With --gif: only the K-th replayed policy (K as numbered in the
+    /// legend, from 1); reference paths (--oracle) stay.
+    #[arg(long, requires = "gif", value_name = "K")]
+    pub lane: Option<usize>,
+    /// With --gif: frames of the animation (default 60; a few MB at most).
+    #[arg(long, requires = "gif", value_name = "N")]
+    pub frames: Option<usize>,
     /// Override the number of robots (swarm).
     #[arg(long)]
     pub robots: Option<usize>,
@@ -56,32 +70,36 @@ pub struct RenderArgs {
     /// Maze: drive the hand-written IR wall follower and draw its path.
     #[arg(long)]
     pub wall_follower: bool,
-    /// Width of the picture in pixels.
-    #[arg(long, default_value_t = 800)]
-    pub width: u32,
+    /// Width of the picture in pixels (default 800, 480 for a GIF).
+    #[arg(long)]
+    pub width: Option<u32>,
 }
 
 /// A set of paths drawn in one colour, with its legend.
 #[derive(Debug, Clone)]
-struct Track {
-    label: String,
-    paths: Vec<Vec<P2>>,
+pub(super) struct Track {
+    pub(super) label: String,
+    pub(super) paths: Vec<Vec<P2>>,
     /// Thin, dashed-looking reference (oracle) rather than a trajectory.
-    reference: bool,
+    pub(super) reference: bool,
 }
 
 /// Everything a picture shows.
 #[derive(Debug, Clone)]
-struct Scene {
-    scenario: RobotScenario,
-    title: String,
-    tracks: Vec<Track>,
+pub(super) struct Scene {
+    pub(super) scenario: RobotScenario,
+    pub(super) title: String,
+    pub(super) tracks: Vec<Track>,
     /// Tiles counted in the best replay (exploration tasks).
-    counted: Vec<bool>,
+    pub(super) counted: Vec<bool>,
+    /// A frame of a replay in motion: the paths end where the robots are
+    /// now, drawn as discs, not as end crosses.
+    pub(super) moving: bool,
 }
 
 /// `render`: draw the picture.
 pub fn render(args: RenderArgs) -> anyhow::Result<()> {
+    check_output(&args)?;
     // A run's own scenario is what produced its archive: it wins over FILE.
     let run_dir = args.run.as_deref().map(resolve_run).transpose()?;
     let (scenario, origin) = match (&run_dir, &args.file) {
@@ -107,10 +125,16 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
         (None, None) => bail!("render needs a scenario FILE or --run DIR"),
     };
     let mut scene = Scene {
-        title: format!("{} ({})", scenario.name, scenario.task),
+        // The task in brackets when the name does not already say it.
+        title: if scenario.name == scenario.task.to_string() {
+            scenario.name.clone()
+        } else {
+            format!("{} ({})", scenario.name, scenario.task)
+        },
         scenario,
         tracks: Vec::new(),
         counted: Vec::new(),
+        moving: false,
     };
     if let Some(dir) = &run_dir {
         let pick = match (args.final_policy, args.call) {
@@ -147,7 +171,33 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
             reference: false,
         });
     }
-    draw_to(&args.output, args.width, &scene)
+    if args.gif {
+        super::render_gif::write(
+            &args.output,
+            args.width.unwrap_or(super::render_gif::DEFAULT_WIDTH),
+            &scene,
+            args.lane,
+            args.frames.unwrap_or(super::render_gif::DEFAULT_FRAMES),
+        )
+    } else {
+        draw_to(&args.output, args.width.unwrap_or(800), &scene)
+    }
+}
+
+/// Refuse a GIF name without `--gif` and `--gif` without a GIF name, before
+/// any replay is computed.
+fn check_output(args: &RenderArgs) -> anyhow::Result<()> {
+    match (args.gif, crate::plotting::is_gif(&args.output)) {
+        (true, false) => bail!(
+            "{}: --gif writes an animated GIF; give -o NAME.gif",
+            args.output.display()
+        ),
+        (false, true) => bail!(
+            "{}: a GIF is an animated replay; add --gif (a still is .svg or .png)",
+            args.output.display()
+        ),
+        _ => Ok(()),
+    }
 }
 
 /// Which archived policies of a run to replay.
@@ -320,12 +370,17 @@ fn describe(outcome: &Outcome) -> String {
     }
 }
 
-fn draw_to(output: &Path, width: u32, scene: &Scene) -> anyhow::Result<()> {
-    let text = crate::plotting::ensure_font();
-    // Title, one line per track, then the scale bar's line.
+/// The picture's size and the height of its legend band above the arena:
+/// the title, one line per track, then the scale bar's line.
+pub(super) fn layout(width: u32, scene: &Scene, text: bool) -> ((u32, u32), u32) {
     let legend_lines = if text { 2 + scene.tracks.len() } else { 0 };
     let band = (legend_lines as u32) * 20 + if text { 10 } else { 0 };
-    let size = (width.max(200), width.max(200) + band);
+    ((width.max(200), width.max(200) + band), band)
+}
+
+fn draw_to(output: &Path, width: u32, scene: &Scene) -> anyhow::Result<()> {
+    let text = crate::plotting::ensure_font();
+    let (size, band) = layout(width, scene, text);
     let ext = output
         .extension()
         .and_then(|e| e.to_str())
@@ -344,7 +399,7 @@ fn draw_to(output: &Path, width: u32, scene: &Scene) -> anyhow::Result<()> {
                 .map_err(|e| anyhow!("{}: {e}", output.display()))
         }
         _ => bail!(
-            "{}: unknown picture format: accepted extensions .svg and .png",
+            "{}: unknown picture format: accepted extensions .svg and .png (.gif with --gif)",
             output.display()
         ),
     }
@@ -359,7 +414,9 @@ fn circle_points(c: P2, r: f64) -> Vec<P2> {
         .collect()
 }
 
-fn draw<DB: DrawingBackend>(
+/// Draw `scene` onto `root`: the legend band (`band` pixels high) above
+/// the arena.
+pub(super) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     scene: &Scene,
     band: u32,
@@ -473,9 +530,19 @@ fn draw<DB: DrawingBackend>(
                     if s.starts.mode == StartMode::Random {
                         draw_robot(&mut chart, a, None, s.robot.radius, solid)?;
                     }
-                    chart
-                        .draw_series(std::iter::once(Cross::new(b, 5, solid.stroke_width(2))))
-                        .map_err(err)?;
+                    if scene.moving {
+                        // The robot where it is now, heading along its last move.
+                        let heading = path
+                            .iter()
+                            .rev()
+                            .find(|p| (p.0 - b.0).hypot(p.1 - b.1) > 1e-6)
+                            .map(|p| (b.1 - p.1).atan2(b.0 - p.0));
+                        draw_robot(&mut chart, b, heading, s.robot.radius, solid)?;
+                    } else {
+                        chart
+                            .draw_series(std::iter::once(Cross::new(b, 5, solid.stroke_width(2))))
+                            .map_err(err)?;
+                    }
                 }
             }
         }
@@ -523,7 +590,8 @@ fn draw<DB: DrawingBackend>(
                 BLACK.stroke_width(3),
             ))
             .map_err(err)?;
-        let note = if per_robot {
+        // The colour key only where robots' paths are drawn.
+        let note = if per_robot && scene.tracks.iter().any(|t| !t.reference) {
             "50 cm   colours: robot 1, 2, …; fainter: lower rank"
         } else {
             "50 cm"
