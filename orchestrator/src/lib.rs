@@ -69,6 +69,8 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
     use runner::{load_scenario, run_one, RunRequest};
     let loaded = load_scenario(None, None, &[])?;
     let dir = std::path::PathBuf::from("results/default");
+    results::create_dir(&dir)?;
+    let _owner = results::OutputLock::exclusive(&dir)?;
     let req = RunRequest {
         loaded: &loaded,
         algorithm: swarm_ppl_shared::ppl::Algorithm::PplBvr,

@@ -31,6 +31,7 @@ fn summary(best: Option<f64>) -> RunSummary {
         wall_seconds: 2.75,
         rank_fits_at_pass_limit: 1,
         stopped_early: Some("the ES diverged".into()),
+        files: Default::default(),
     }
 }
 
@@ -123,7 +124,11 @@ fn run_files_round_trip_calls_timing_and_archive() {
     for r in &records {
         files.record(r, &shown(r.call)).unwrap();
     }
-    files.finish(&summary(Some(1e20))).unwrap();
+    let given = RunSummary {
+        expert_calls: records.len(),
+        ..summary(Some(1e20))
+    };
+    let written = files.finish(given.clone()).unwrap();
 
     let calls = read_calls(&dir.path().join("calls.csv")).unwrap();
     let want: Vec<CallRecord> = records.iter().map(CallRecord::from).collect();
@@ -134,7 +139,19 @@ fn run_files_round_trip_calls_timing_and_archive() {
     let archive = read_archive(&dir.path().join("archive.jsonl")).unwrap();
     assert_eq!(archive, (1..=3).map(shown).collect::<Vec<_>>());
     assert_eq!(RunInfo::read(dir.path()).unwrap(), info());
-    assert_eq!(RunSummary::read(dir.path()).unwrap(), summary(Some(1e20)));
+    // summary.json is the one given, with the checksums of the files.
+    assert_eq!(RunSummary::read(dir.path()).unwrap(), written);
+    assert_eq!(
+        RunSummary {
+            files: Default::default(),
+            ..written.clone()
+        },
+        given
+    );
+    let names: Vec<&str> = written.files.keys().map(String::as_str).collect();
+    assert_eq!(names, ["archive.jsonl", "calls.csv"]);
+    assert_eq!(written.files["calls.csv"].lines, 1 + records.len() as u64);
+    orchestrator::results::verify(dir.path(), orchestrator::results::Need::Whole).unwrap();
 }
 
 #[test]

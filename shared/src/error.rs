@@ -22,6 +22,12 @@ pub enum ErrorKind {
     /// purpose: not a failure of an agent or an input, so nothing is
     /// retried and what was finished is kept.
     Interrupted,
+    /// Another command holds the output directory (its lock names it):
+    /// wait or pick another directory, nothing was written.
+    Busy,
+    /// A finished run's files do not match what its `summary.json`
+    /// recorded (a file truncated, edited, missing): the run is broken.
+    Corrupt,
 }
 
 /// The library's error: kind, message and an optional hint.

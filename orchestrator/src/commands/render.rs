@@ -166,6 +166,8 @@ enum Pick {
 /// algorithm or experiment directory (noted on stderr).
 fn resolve_run(dir: &Path) -> anyhow::Result<PathBuf> {
     if RunInfo::path(dir).is_file() {
+        // A run directory itself (perhaps still running): checked when finished.
+        crate::results::integrity::check_if_finished(dir)?;
         return Ok(dir.to_path_buf());
     }
     let runs: Vec<_> = crate::results::find_runs(dir)?

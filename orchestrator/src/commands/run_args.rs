@@ -1,10 +1,11 @@
 //! `swarm-ppl run TARGET …`: TARGET is a scenario file, the bare name of an
 //! embedded scenario (`maze`), or `riverswim2d`. Every run goes to
-//! `OUT/ALG/run-XXX/`, whatever `--runs` is.
+//! `OUT/ALG/run-XXX/`, whatever `--runs` is. The command owns OUT while it
+//! runs (`results/lock.rs`) and replaces a finished run only with `--force`.
 
 use super::riverswim::RiverSwimOptions;
 use crate::cli::values::{parse_algorithm, AgentFlags, SetFlags};
-use crate::results::run_dir;
+use crate::results::{create_dir, run_dir, OutputLock, RunSummary};
 use crate::runner::riverswim::RiverSwimRequest;
 use crate::runner::{load_scenario, run_one, run_seed, RunRequest, RunTarget};
 use crate::shutdown::Shutdown;
@@ -35,6 +36,9 @@ pub struct RunArgs {
     /// Output directory: runs go to OUT/ALG/run-XXX/.
     #[arg(long, default_value = "results/run")]
     pub out: PathBuf,
+    /// Replace finished runs already in OUT (without it they are refused).
+    #[arg(long)]
+    pub force: bool,
     /// Where the agents run, and how many robots (robot scenarios only).
     #[command(flatten)]
     pub agents: AgentFlags,
@@ -101,14 +105,58 @@ fn check(args: &RunArgs) -> Result<()> {
 pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
     check(args)?;
     match &args.target {
-        RunTarget::RiverSwim2d => super::riverswim::run(&riverswim_request(args)),
+        RunTarget::RiverSwim2d => {
+            let _owner = own(args)?;
+            super::riverswim::run(&riverswim_request(args))
+        }
         RunTarget::Scenario(path) => run_scenario(args, path, shutdown),
     }
+}
+
+/// Take OUT for this command's life (a second writer is refused, naming
+/// this one) and refuse to overwrite its finished runs without `--force`.
+fn own(args: &RunArgs) -> Result<OutputLock> {
+    create_dir(&args.out)?;
+    let owner = OutputLock::exclusive(&args.out)?;
+    if !args.force {
+        refuse_finished(args)?;
+    }
+    Ok(owner)
+}
+
+/// Refuse to overwrite finished runs: those this command would write.
+fn refuse_finished(args: &RunArgs) -> Result<()> {
+    let name = args.algorithm.name();
+    let finished: Vec<PathBuf> = match &args.target {
+        RunTarget::Scenario(_) => (0..args.runs)
+            .map(|index| run_dir(&args.out, name, index))
+            .filter(|dir| RunSummary::exists(dir))
+            .collect(),
+        // The experiment's summary is written last, after every run.
+        RunTarget::RiverSwim2d => Some(args.out.join(name))
+            .filter(|dir| dir.join("summary.json").is_file())
+            .into_iter()
+            .collect(),
+    };
+    let Some(first) = finished.first() else {
+        return Ok(());
+    };
+    Err(Error::input(format!(
+        "{}: holds a finished run{}; run does not overwrite finished runs",
+        first.display(),
+        match finished.len() {
+            1 => String::new(),
+            n => format!(" (and {} more)", n - 1),
+        }
+    ))
+    .with_hint("give --force to replace them, or another --out")
+    .into())
 }
 
 /// `--runs` runs of a robot scenario, one line of JSON per run.
 fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> {
     let loaded = load_scenario(Some(path), args.agents.robots, &args.sets.set)?;
+    let _owner = own(args)?;
     for index in 0..args.runs {
         let req = RunRequest {
             loaded: &loaded,

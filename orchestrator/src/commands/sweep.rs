@@ -11,11 +11,20 @@
 //! other parameters is refused (`sweep_manifest.rs`). `--shard I/N` makes
 //! only one share of the pairs (`shard.rs`), for clusters; `merge` joins
 //! shards made in separate directories.
+//!
+//! A sweep owns its directory while it runs (`results/lock.rs`): a whole
+//! sweep alone, the shards of one sweep together (the lock shared), each
+//! run written under its own lock, so a second identical sweep is refused
+//! instead of interleaving its files. A finished run is checked against
+//! the checksums of its `summary.json` before it is skipped; a broken one
+//! (or a `run-XXX/` without `summary.json`) stops the resume, naming it,
+//! and `--repair` moves it aside to `run-XXX.broken-N/` and makes it again.
 
 use super::shard::Shard;
 use super::sweep_manifest::{check_or_write, Manifest};
 use crate::cli::values::{parse_algorithm, AgentFlags, SetFlags};
-use crate::results::{create_dir, RunSummary};
+use crate::results::integrity::{set_aside, verify, BrokenRun, Need};
+use crate::results::{create_dir, OutputLock};
 use crate::runner::{load_scenario, run_one, run_seed, RunRequest};
 use crate::shutdown::Shutdown;
 use crate::transport::process::online_cores;
@@ -58,6 +67,11 @@ pub struct SweepArgs {
     /// shards may share --out or each have their own (then `merge`).
     #[arg(long, value_name = "I/N")]
     pub shard: Option<Shard>,
+    /// Move each broken finished run (files that no longer match its
+    /// summary.json, or no summary.json) aside to run-XXX.broken-N/ and
+    /// make it again; without it a broken run stops the sweep.
+    #[arg(long)]
+    pub repair: bool,
     /// Where the agents run, and how many robots.
     #[command(flatten)]
     pub agents: AgentFlags,
@@ -88,16 +102,36 @@ fn partial(dir: &Path) -> PathBuf {
     PathBuf::from(s)
 }
 
+/// The algorithms of `--algorithms`, each once.
+fn parse_algorithms(list: &str) -> Result<Vec<Algorithm>> {
+    let mut algorithms: Vec<Algorithm> = Vec::new();
+    for name in list.split(',') {
+        let algorithm = parse_algorithm(name.trim()).map_err(anyhow::Error::msg)?;
+        if algorithms.contains(&algorithm) {
+            return Err(swarm_ppl_shared::Error::input(format!(
+                "--algorithms {list}: {algorithm} is given twice (its runs would be made twice \
+                 at once, into the same directories)"
+            ))
+            .with_hint("name each algorithm once")
+            .into());
+        }
+        algorithms.push(algorithm);
+    }
+    Ok(algorithms)
+}
+
 /// Execute `sweep`.
 pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
-    let algorithms: Vec<Algorithm> = args
-        .algorithms
-        .split(',')
-        .map(|s| parse_algorithm(s.trim()).map_err(anyhow::Error::msg))
-        .collect::<Result<_>>()?;
+    let algorithms = parse_algorithms(&args.algorithms)?;
     let loaded = load_scenario(Some(&args.scenario), args.agents.robots, &args.sets.set)?;
     let transport = args.agents.transport_kind();
     create_dir(&args.out)?;
+    // Held to the end: the shards of one sweep share the directory, anyone
+    // else is refused.
+    let _owner = match args.shard {
+        Some(_) => OutputLock::shared(&args.out)?,
+        None => OutputLock::exclusive(&args.out)?,
+    };
     let scenario = serde_json::to_value(&loaded.scenario)?;
     for &algorithm in &algorithms {
         let manifest = Manifest {
@@ -111,19 +145,21 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     }
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let mut jobs = Vec::new();
+    let mut broken = Vec::new();
     let mut skipped = 0;
     for &algorithm in &algorithms {
         // Another shard's pairs (and their `.partial` directories) are not ours.
         for index in (0..args.runs).filter(|&r| shard.owns(&algorithms, algorithm, r)) {
             let dir = run_dir(&args.out, algorithm, index);
-            if RunSummary::exists(&dir) {
-                skipped += 1;
-                continue;
-            }
-            let stale = partial(&dir);
-            if stale.exists() {
-                std::fs::remove_dir_all(&stale)
-                    .with_context(|| format!("removing the unfinished run {}", stale.display()))?;
+            if dir.exists() {
+                match verify(&dir, Need::Whole) {
+                    Ok(_) => {
+                        skipped += 1;
+                        continue;
+                    }
+                    Err(b) if !args.repair => broken.push(b),
+                    Err(_) => {} // moved aside when its job starts
+                }
             }
             jobs.push(Job {
                 algorithm,
@@ -131,6 +167,20 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                 dir,
             });
         }
+    }
+    if !broken.is_empty() {
+        let all: Vec<String> = broken.iter().map(BrokenRun::to_string).collect();
+        return Err(swarm_ppl_shared::Error::new(
+            swarm_ppl_shared::ErrorKind::Corrupt,
+            format!(
+                "{} finished run{} broken, nothing was run: {}",
+                broken.len(),
+                if broken.len() == 1 { " is" } else { "s are" },
+                all.join("; ")
+            ),
+        )
+        .with_hint(REPAIR_HINT)
+        .into());
     }
     let total = jobs.len();
     let workers = args
@@ -150,6 +200,20 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                 }
                 let Some(job) = queue.lock().expect("queue").next() else {
                     return;
+                };
+                // The run is ours alone while we write it (shards that
+                // overlap are refused here).
+                let owned = match claim(&job, args.repair) {
+                    Ok(owned) => owned,
+                    Err(e) => {
+                        first_error.lock().expect("error slot").get_or_insert(e);
+                        stop.request();
+                        return;
+                    }
+                };
+                let Some(_run_lock) = owned else {
+                    progress.run_done(&job); // finished meanwhile by a shard
+                    continue;
                 };
                 let req = RunRequest {
                     loaded: &loaded,
@@ -206,6 +270,38 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     );
     Ok(())
 }
+
+/// Take `job`'s run lock and make way for it: with `repair`, move a broken
+/// run aside; remove the unfinished `.partial` a killed sweep left. The
+/// run is checked again under the lock: `None` when it was finished
+/// meanwhile (by an overlapping shard, or its repair).
+fn claim(job: &Job, repair: bool) -> Result<Option<OutputLock>> {
+    let lock = OutputLock::run(&job.dir)?;
+    if job.dir.exists() {
+        match verify(&job.dir, Need::Whole) {
+            Ok(_) => return Ok(None),
+            Err(broken) if repair => {
+                let to = set_aside(&job.dir)?;
+                tracing::warn!(
+                    run = %job.dir.display(),
+                    moved_to = %to.display(),
+                    "repairing a broken run ({broken}): moved aside, making it again"
+                );
+            }
+            Err(broken) => return Err(broken.into_error(REPAIR_HINT).into()),
+        }
+    }
+    let stale = partial(&job.dir);
+    if stale.exists() {
+        std::fs::remove_dir_all(&stale)
+            .with_context(|| format!("removing the unfinished run {}", stale.display()))?;
+    }
+    Ok(Some(lock))
+}
+
+/// What to do about broken runs found by a resume.
+const REPAIR_HINT: &str = "run the same command with --repair: each broken run is moved aside \
+     to run-XXX.broken-N/ (kept, not deleted) and made again";
 
 /// Progress: a bar on a terminal, plain log lines otherwise.
 struct Progress {

@@ -2,6 +2,9 @@
 //! `--runs`), `sweep` and the 2-D RiverSwim alike, and found again at any
 //! level: a run directory, an algorithm directory, or an experiment.
 //!
+//! Every finished robot run found is checked first (`integrity.rs`): a
+//! broken one is an error naming it and its file.
+//!
 //! Older layouts stay readable: a single `run` used to write its files
 //! straight into OUT/ (read as a run), and the 2-D RiverSwim wrote
 //! `ALG/run-XXX.csv` files (read as runs of ALG).
@@ -64,11 +67,15 @@ fn as_run(dir: &Path, algorithm: Option<&str>) -> Result<Option<FoundRun>> {
         .and_then(|n| run_index(&n.to_string_lossy()))
         .unwrap_or(0);
     if super::RunSummary::exists(dir) {
-        // A robot run, finished (summary.json is written last). Published
-        // copies keep only calls.csv and summary.json.
+        // A robot run, finished (summary.json is written last), checked
+        // against the checksums it records: a broken run is refused, not
+        // averaged in. Published copies keep only calls.csv and
+        // summary.json.
+        let summary = super::integrity::verify(dir, super::integrity::Need::Calls)
+            .map_err(|broken| broken.into_error(super::integrity::READER_HINT))?;
         let algorithm = match algorithm {
             Some(a) => a.to_string(),
-            None => super::RunSummary::read(dir)?.algorithm,
+            None => summary.algorithm,
         };
         return Ok(Some(FoundRun {
             algorithm,

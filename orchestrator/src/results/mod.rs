@@ -8,7 +8,7 @@
 //! | `archive.jsonl` | [`Archived`] | every shown policy: θ, μ per robot, outcome | yes |
 //! | `timing.csv` | [`TimingRecord`] | wall time per call | no |
 //! | `telemetry.json` | — | where the live feed is (docs/TELEMETRY.md); not with `--no-telemetry` | no (a per-process domain) |
-//! | `summary.json` | [`RunSummary`] | written last, atomically: marks the run finished | no (timing fields) |
+//! | `summary.json` | [`RunSummary`] | written last, atomically: marks the run finished; records the checksums of `calls.csv` and `archive.jsonl` ([`integrity`]) | no (timing fields) |
 //!
 //! Every run lives in `OUT/ALG/run-XXX/` ([`layout`]), whoever wrote it;
 //! a 2-D RiverSwim run's directory holds its `calls.csv` of
@@ -18,13 +18,16 @@
 //! Timing lives in its own files so that the same seed gives byte-identical
 //! `calls.csv` and `archive.jsonl` in every mode. The JSON files carry a
 //! `schema_version` ([`SCHEMA_VERSION`]); a reader refuses a newer one.
+//! One command writes a results directory at a time ([`lock`]).
 
 mod archive;
 mod atomic;
 mod calls;
 mod csv_fields;
 pub mod export;
+pub mod integrity;
 pub mod layout;
+pub mod lock;
 mod provenance;
 mod riverswim;
 mod run_info;
@@ -35,7 +38,9 @@ mod schema;
 pub use archive::read_archive;
 pub use atomic::{create_dir, write_atomic};
 pub use calls::{read_calls, read_timing, CallRecord, TimingRecord};
+pub use integrity::{verify, BrokenRun, FileCheck, Need};
 pub use layout::{find_runs, run_dir, FoundRun, RunKind};
+pub use lock::OutputLock;
 pub use provenance::Provenance;
 pub use riverswim::{
     read_riverswim_calls, riverswim_csv, RiverSwimCallRecord, RiverSwimExperimentHead,

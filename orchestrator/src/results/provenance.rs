@@ -54,7 +54,7 @@ impl Provenance {
 }
 
 /// The machine's host name ("" when the OS does not say).
-fn host_name() -> String {
+pub(super) fn host_name() -> String {
     let mut buf = [0u8; 256];
     // SAFETY: the buffer is valid for its length; gethostname writes at
     // most that many bytes.

@@ -1,9 +1,11 @@
 //! `summary.json`: how a run ended. Written last and atomically, so its
 //! presence marks a finished run.
 
+use super::integrity::FileCheck;
 use super::schema::{read_json, to_json_bytes, unversioned};
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The end-of-run summary.
@@ -42,6 +44,11 @@ pub struct RunSummary {
     /// diverged), or null when it made them all (absent in older files).
     #[serde(default)]
     pub stopped_early: Option<String>,
+    /// Size, lines and SHA-256 of each deterministic file (`calls.csv`,
+    /// `archive.jsonl`), checked by every reader (`integrity.rs`); absent
+    /// before schema 3.
+    #[serde(default)]
+    pub files: BTreeMap<String, FileCheck>,
 }
 
 impl RunSummary {

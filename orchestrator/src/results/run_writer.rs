@@ -78,8 +78,20 @@ impl RunFiles {
         Ok(())
     }
 
-    /// Write `summary.json` (atomically): the run is complete.
-    pub fn finish(self, summary: &RunSummary) -> Result<()> {
-        summary.write(&self.dir)
+    /// Write `summary.json` (atomically), with the checksums of the files
+    /// as they are on disk: the run is complete. Returns what it wrote.
+    pub fn finish(self, mut summary: RunSummary) -> Result<RunSummary> {
+        let RunFiles {
+            dir,
+            calls,
+            timing,
+            archive,
+        } = self;
+        // Every record was flushed; closing the files first keeps the
+        // checksums of exactly what the readers will read.
+        drop((calls, timing, archive));
+        summary.files = super::integrity::checks(&dir)?;
+        summary.write(&dir)?;
+        Ok(summary)
     }
 }

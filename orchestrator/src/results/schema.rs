@@ -8,8 +8,10 @@ use std::path::Path;
 /// meaning or goes away (adding an optional field does not need it).
 /// Files written before the field existed read as version 0: same fields.
 /// 2: run.json gained `parameters` and `provenance`, summary.json
-/// `scenario_name` (older files read with those absent).
-pub const SCHEMA_VERSION: u32 = 2;
+/// `scenario_name` (older files read with those absent). 3: summary.json
+/// gained `files`, the checksums of the deterministic files, which readers
+/// check (older files are checked for one row per call only).
+pub const SCHEMA_VERSION: u32 = 3;
 
 /// The `schema_version` of a file written before it had one.
 pub(super) fn unversioned() -> u32 {

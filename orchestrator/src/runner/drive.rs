@@ -101,7 +101,7 @@ pub(super) fn drive<A: Agents>(
             "run stopped early, its calls so far are kept: {why}"
         );
     }
-    files.finish(&summary)?;
+    let summary = files.finish(summary)?;
     if let Some(t) = &telemetry {
         t.ended(true);
     }
@@ -168,5 +168,6 @@ fn summarize(req: &RunRequest<'_>, result: &RunResult, wall: f64) -> RunSummary 
             .filter(|r| r.fit_at_pass_limit)
             .count(),
         stopped_early: result.stopped_early.clone(),
+        files: Default::default(), // filled by `RunFiles::finish`
     }
 }

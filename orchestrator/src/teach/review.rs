@@ -37,6 +37,7 @@ pub struct ReviewedRun {
 
 /// Read `dir/run.json` and parse the scenario it recorded.
 pub fn reviewed_run(dir: &Path) -> Result<ReviewedRun> {
+    crate::results::integrity::check_if_finished(dir)?;
     let info = RunInfo::read(dir)?;
     let origin = RunInfo::path(dir).display().to_string();
     let mut scenario = swarm_ppl_shared::scenario::parse(&info.scenario, &origin)?;

@@ -59,6 +59,8 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     let scenario = loaded.scenario.clone();
     let protocol = scenario.expert.protocol;
     crate::results::create_dir(&plan.out)?;
+    // One session per directory: a second would interleave the answers.
+    let _owner = crate::results::OutputLock::exclusive(&plan.out)?;
     let identity = RunIdentity {
         seed: plan.seed,
         algorithm: plan.algorithm.name().to_string(),

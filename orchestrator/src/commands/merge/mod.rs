@@ -20,6 +20,8 @@ mod problem;
 pub use problem::{MergeError, Problem};
 
 use super::sweep_manifest::{self, Difference, Manifest, MANIFEST};
+use crate::results::integrity::{verify, Need};
+use crate::results::OutputLock;
 use anyhow::{Context, Result};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -115,8 +117,16 @@ fn scan(dir: &Path, problems: &mut Vec<Problem>) -> Result<BTreeMap<String, Foun
         };
         for (run_name, path) in runs {
             let (run, partial) = run_index(&run_name).expect("filtered above");
-            // A finished run is renamed into place after its summary.json.
+            // A finished run is renamed into place after its summary.json;
+            // a broken one (files unlike its checksums) is not copied.
             if !partial && path.join("summary.json").is_file() {
+                if let Err(broken) = verify(&path, Need::Whole) {
+                    problems.push(Problem::Broken {
+                        algorithm: name.clone(),
+                        run,
+                        why: broken.to_string(),
+                    });
+                }
                 found.finished.insert(run, path);
             } else {
                 found.unfinished.insert(run, path);
@@ -279,11 +289,24 @@ impl Plan {
             }
         }
         let staged = staging(out)?;
-        if staged.exists() {
-            // Left by a merge that was stopped: ours to redo.
-            std::fs::remove_dir_all(&staged).map_err(io(&staged))?;
+        // One merge into `out` at a time: the lock lives in the staging
+        // directory and moves with it into `out`, released (and removed)
+        // once `out` is whole. (A merge that passed the check above while
+        // another finished fails at the rename: `out` is not empty.)
+        let mut owner = OutputLock::exclusive(&staged)?;
+        // Anything else in the staging directory was left by a merge that
+        // was stopped: ours to redo.
+        for entry in std::fs::read_dir(&staged).map_err(io(&staged))? {
+            let path = entry.map_err(io(&staged))?.path();
+            if path == owner.path() {
+                continue;
+            }
+            if path.is_dir() {
+                std::fs::remove_dir_all(&path).map_err(io(&path))?;
+            } else {
+                std::fs::remove_file(&path).map_err(io(&path))?;
+            }
         }
-        crate::results::create_dir(&staged)?;
         for (name, p) in &self.algorithms {
             let alg_dir = staged.join(name);
             crate::results::create_dir(&alg_dir)?;
@@ -294,7 +317,9 @@ impl Plan {
             }
         }
         std::fs::rename(&staged, out)
-            .with_context(|| format!("moving {} to {}", staged.display(), out.display()))
+            .with_context(|| format!("moving {} to {}", staged.display(), out.display()))?;
+        owner.moved_to(out);
+        Ok(())
     }
 }
 
@@ -332,12 +357,36 @@ mod tests {
         for &r in finished {
             let run = alg_dir.join(format!("run-{r:03}"));
             std::fs::create_dir_all(&run).unwrap();
-            std::fs::write(run.join("calls.csv"), format!("{alg} {r}")).unwrap();
-            std::fs::write(run.join("summary.json"), "{}").unwrap();
+            std::fs::write(run.join("calls.csv"), format!("{alg} {r}\n")).unwrap();
+            std::fs::write(run.join("archive.jsonl"), "").unwrap();
+            finished_summary(&run);
         }
         for &r in partial {
             std::fs::create_dir_all(alg_dir.join(format!("run-{r:03}.partial"))).unwrap();
         }
+    }
+
+    /// A summary.json that records the run's files as they are (no calls:
+    /// calls.csv's one line is its "header").
+    fn finished_summary(run: &Path) {
+        crate::results::RunSummary {
+            schema_version: crate::results::SCHEMA_VERSION,
+            algorithm: "fake".into(),
+            scenario_name: None,
+            seed: 1,
+            expert_calls: 0,
+            expert_calls_to_goal: None,
+            final_best_return: None,
+            bvr_states: 0,
+            robot_steps: 0,
+            robot_steps_per_second: 0.0,
+            wall_seconds: 0.0,
+            rank_fits_at_pass_limit: 0,
+            stopped_early: None,
+            files: crate::results::integrity::checks(run).unwrap(),
+        }
+        .write(run)
+        .unwrap();
     }
 
     fn problems(dirs: &[PathBuf]) -> Vec<Problem> {
@@ -376,7 +425,7 @@ mod tests {
         plan.write(&out).unwrap();
         for r in 0..3 {
             let got = std::fs::read_to_string(out.join(format!("novelty/run-{r:03}/calls.csv")));
-            assert_eq!(got.unwrap(), format!("novelty {r}"));
+            assert_eq!(got.unwrap(), format!("novelty {r}\n"));
         }
         assert_eq!(
             std::fs::read(out.join("novelty").join(MANIFEST)).unwrap(),
@@ -384,6 +433,10 @@ mod tests {
         );
         assert!(out.join("ppl-bvr/run-000/summary.json").is_file());
         assert!(!staging(&out).unwrap().exists());
+        assert!(
+            !out.join(crate::results::lock::LOCK_FILE).exists(),
+            "the merge's lock leaves with it"
+        );
         // A second merge into the same, now full, directory is refused.
         let err = plan.write(&out).unwrap_err().to_string();
         assert!(err.contains("not empty"), "{err}");
@@ -428,6 +481,22 @@ mod tests {
         assert!(message.contains("novelty run 2 is missing"), "{message}");
         assert!(message.contains("--seed 6"), "{message}");
         assert!(!tmp.path().join("merged").exists());
+    }
+
+    #[test]
+    fn a_broken_run_is_named_and_not_merged() {
+        let tmp = tempfile::tempdir().unwrap();
+        let a = tmp.path().join("a");
+        fake(&a, "novelty", 5, 2, &[0, 1], &[]);
+        std::fs::write(a.join("novelty/run-001/calls.csv"), "novelty 1, cut").unwrap();
+        let found = problems(std::slice::from_ref(&a));
+        assert!(
+            matches!(&found[..], [Problem::Broken { run: 1, why, .. }] if why.contains("calls.csv")),
+            "{found:?}"
+        );
+        assert!(MergeError { problems: found }
+            .to_string()
+            .contains("novelty run 1 is broken"));
     }
 
     #[test]

@@ -57,6 +57,15 @@ pub enum Problem {
         /// The sweep directories holding it.
         dirs: Vec<PathBuf>,
     },
+    /// A finished run whose files are not what its `summary.json` records.
+    Broken {
+        /// The algorithm.
+        algorithm: String,
+        /// The run index.
+        run: usize,
+        /// What is wrong, naming the run directory and the file.
+        why: String,
+    },
     /// A finished run beyond the `runs` of every manifest of its algorithm.
     BeyondRuns {
         /// The algorithm.
@@ -128,6 +137,15 @@ impl fmt::Display for Problem {
                 f,
                 "{algorithm} run {run} is in more than one directory: {}",
                 list(dirs)
+            ),
+            Problem::Broken {
+                algorithm,
+                run,
+                why,
+            } => write!(
+                f,
+                "{algorithm} run {run} is broken: {why} (re-run that shard's command with \
+                 --repair; the broken copy is moved aside)"
             ),
             Problem::BeyondRuns {
                 algorithm,
