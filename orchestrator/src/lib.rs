@@ -70,6 +70,8 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
     use runner::{load_scenario, run_one, RunRequest};
     let loaded = load_scenario(None, None, &[])?;
     let dir = std::path::PathBuf::from("results/default");
+    results::create_dir(&dir)?;
+    let _owner = results::OutputLock::exclusive(&dir)?;
     // Before the bar starts: a line printed beside it would tear it.
     eprintln!(
         "swarm-ppl: PPL_BvR on the two-robot task ({} expert calls, one robot-agent process per robot)",

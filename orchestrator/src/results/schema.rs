@@ -12,6 +12,9 @@ use std::path::Path;
 /// 3: timing.csv's wall time column is `wall_seconds_cumulative` (was
 /// `wall_seconds`, the same values; both are read). The CSV files carry no
 /// version of their own: their run's JSON files date them.
+/// Also 3: summary.json gained `files`, the checksums of the deterministic
+/// files, which readers check (older files are checked for one row per call
+/// only).
 pub const SCHEMA_VERSION: u32 = 3;
 
 /// The `schema_version` of a file written before it had one.
