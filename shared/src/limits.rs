@@ -204,6 +204,33 @@ pub const ARENA_SIZE: Real = Real::closed(10.0, 10_000.0, "cm");
 /// Thickness of a line wall.
 pub const WALL_THICKNESS: Real = Real::open_low(0.0, 50.0, "cm");
 
+/// Line walls of a scenario (`arena.walls`). The bound keeps building
+/// the world (its IR wall index, the start sampler, `scenario check`'s
+/// narrowest gap) within seconds and lets the index number a wall in 16
+/// bits; the shipped scenarios have a handful.
+pub const WALLS: Count = Count::new(0, 10_000).with_unit("walls");
+
+/// Boxes of a scenario (`arena.boxes`), bounded for the reasons of [`WALLS`].
+pub const BOXES: Count = Count::new(0, 10_000).with_unit("boxes");
+
+/// Entries (wall, cell) of the IR rays' wall index at most: each 8 cm cell
+/// lists the walls a ray from it can reach, so huge overlapping walls in a
+/// large arena would otherwise ask for gigabytes. 2²⁵ entries are 64 MiB;
+/// the shipped scenarios need a few thousand.
+pub const WALL_INDEX_ENTRIES: usize = 1 << 25;
+
+/// Walls and boxes (outer walls included) up to which `scenario check`
+/// computes a maze's oracle. Its visibility graph has 96 vertices per wall
+/// and tests each edge against every wall: measured 2 s at 50 extra walls,
+/// 7 s at 100, 22 s at 200 — about cubic. Above the bound the check
+/// reports the oracle as skipped and `render --oracle` refuses.
+pub const ORACLE_OBSTACLES: usize = 128;
+
+/// The walls and boxes of a scenario, plus the four outer walls, numbered
+/// in the 16 bits of the IR wall index.
+pub const OBSTACLES_MAX: usize = 4 + WALLS.max + BOXES.max;
+const _: () = assert!(OBSTACLES_MAX <= u16::MAX as usize + 1);
+
 /// Radius of the maze's goal disc, in an arena of side `arena`.
 pub fn goal_radius(arena: f64) -> Real {
     Real::open_low(0.0, arena, "cm")

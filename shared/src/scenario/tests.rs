@@ -1,6 +1,7 @@
 //! The scenario parser's errors and the shipped scenarios.
 
 use super::*;
+use crate::limits;
 
 fn err(text: &str) -> String {
     parse(text, "t.toml").unwrap_err().message().to_string()
@@ -279,4 +280,62 @@ fn lanes_name_the_wire() {
         m.contains(": lanes: 20 is out of range: accepted 1..=16 (an agent's lanes"),
         "{m}"
     );
+}
+
+#[test]
+fn random_starts_without_room_are_refused_naming_the_clearance() {
+    // Before: accepted, then `scenario check` panicked in the start
+    // sampler ("cannot sample empty range").
+    let text = TWO_ROBOT_TOML
+        .replace("size = 253.0", "size = 100.0")
+        .replace("clearance = 1.0", "clearance = 50.0")
+        .replace("size = 25.0", "size = 10.0");
+    let text = strip_obstacles(&text);
+    let m = err(&text);
+    assert!(m.contains("starts.clearance: 50 leaves no room"), "{m}");
+    assert!(m.contains("accepted below 46.5 cm"), "{m}");
+    // Just inside: accepted.
+    let ok = text.replace("clearance = 50.0", "clearance = 46.0");
+    parse(&ok, "t.toml").unwrap();
+}
+
+#[test]
+fn wall_and_box_counts_are_bounded() {
+    let wall = "\n[[arena.walls]]\nfrom = [1.0, 1.0]\nto = [2.0, 2.0]\n";
+    // two-robot.toml has two walls of its own.
+    let many = format!("{TWO_ROBOT_TOML}{}", wall.repeat(limits::WALLS.max - 2));
+    let n = parse(&many, "t.toml").unwrap().arena.walls.len();
+    assert_eq!(n, limits::WALLS.max);
+    let too_many = format!("{many}{wall}");
+    let m = err(&too_many);
+    assert!(
+        m.contains("arena.walls: 10001 is out of range: accepted 0..=10000 walls"),
+        "{m}"
+    );
+    let boxed = "\n[[arena.boxes]]\nmin = [1.0, 1.0]\nmax = [2.0, 2.0]\n";
+    let m = err(&format!(
+        "{TWO_ROBOT_TOML}{}",
+        boxed.repeat(limits::BOXES.max)
+    ));
+    assert!(m.contains("arena.boxes: 10003 is out of range"), "{m}");
+}
+
+/// `text` without its boxes and line walls (a small empty arena).
+fn strip_obstacles(text: &str) -> String {
+    let mut out = String::new();
+    let mut skipping = false;
+    for line in text.lines() {
+        if line.starts_with("[[arena.") {
+            skipping = true;
+            continue;
+        }
+        if skipping && line.starts_with('[') {
+            skipping = false;
+        }
+        if !skipping {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
 }

@@ -151,6 +151,10 @@ impl RobotScenario {
                 a.wall_thickness,
             ),
         ])?;
+        counts(&[
+            ("arena.walls", limits::WALLS, a.walls.len()),
+            ("arena.boxes", limits::BOXES, a.boxes.len()),
+        ])?;
         for (i, w) in a.walls.iter().enumerate() {
             let p = format!("arena.walls[{i}]");
             point(&format!("{p}.from"), w.from, a.size, 0.0)?;
@@ -269,9 +273,38 @@ impl RobotScenario {
                         "is set with mode = \"random\": accepted only with mode = \"fixed\"",
                     ));
                 }
-                Ok(())
+                self.check_random_room()
             }
         }
+    }
+
+    /// Random starts draw a centre in `[r + c, size − r − c]²` (r the
+    /// radius, c the clearance): that range must not be empty. Whether the
+    /// robots then fit among the walls is found by drawing (the world's
+    /// start sampler errs after a bounded number of draws).
+    fn check_random_room(&self) -> Checked {
+        let (size, r) = (self.arena.size, self.robot.radius);
+        let c = self.starts.clearance;
+        if size - 2.0 * r <= 0.0 {
+            return Err(field_err(
+                "robot.radius",
+                format!(
+                    "{r} leaves no room for a robot in an arena of {size} cm: accepted below {} cm",
+                    size / 2.0
+                ),
+            ));
+        }
+        if size - 2.0 * (r + c) <= 0.0 {
+            return Err(field_err(
+                "starts.clearance",
+                format!(
+                    "{c} leaves no room for random starts: a robot of radius {r} cm in an arena of \
+                     {size} cm needs 2·(radius + clearance) < {size}: accepted below {} cm",
+                    size / 2.0 - r
+                ),
+            ));
+        }
+        Ok(())
     }
 
     fn check_learning(&self) -> Checked {
