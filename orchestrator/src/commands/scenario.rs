@@ -11,6 +11,7 @@ use anyhow::Context;
 use serde_json::{json, Value};
 use std::path::PathBuf;
 use swarm_ppl_shared::expert::Outcome;
+use swarm_ppl_shared::limits;
 use swarm_ppl_shared::scenario::{RobotScenario, Task};
 
 /// Arguments of `scenario check`.
@@ -53,6 +54,20 @@ pub fn summary(scenario: &RobotScenario) -> anyhow::Result<Value> {
         "learning": scenario.learning,
     });
     if scenario.task == Task::Maze {
+        let fields = out.as_object_mut().context("summary is an object")?;
+        if arena.obstacles.len() > limits::ORACLE_OBSTACLES {
+            // Too many walls for the oracle (about cubic): say so, and
+            // skip the wall follower with it (a maze this full is a test).
+            fields.insert(
+                "oracle_skipped".into(),
+                json!(format!(
+                    "{} walls and boxes (outer ones included), above the {} the oracle is computed for",
+                    arena.obstacles.len(),
+                    limits::ORACLE_OBSTACLES
+                )),
+            );
+            return Ok(out);
+        }
         let oracle = maze_oracle(scenario)?;
         let follower = WallFollower::default();
         let replay = run_episode(scenario, 0, |s, m| follower.control(s, m))?;
@@ -60,7 +75,6 @@ pub fn summary(scenario: &RobotScenario) -> anyhow::Result<Value> {
             Outcome::Reach { arrival, .. } => arrival,
             Outcome::Tiles { .. } => None,
         };
-        let fields = out.as_object_mut().context("summary is an object")?;
         fields.insert(
             "oracle_steps".into(),
             json!(oracle.steps(scenario.robot.v_max)),

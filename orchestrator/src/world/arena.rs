@@ -73,6 +73,16 @@ impl Obstacle {
             .map(|(x, y)| (self.center.0 + c * x - s * y, self.center.1 + s * x + c * y))
     }
 
+    /// Bounding box `[x_min, y_min, x_max, y_max]`.
+    pub fn bounds(&self) -> [f64; 4] {
+        let k = self.corners();
+        let xs = k.map(|p| p.0);
+        let ys = k.map(|p| p.1);
+        let lo = |v: [f64; 4]| v.into_iter().fold(f64::INFINITY, f64::min);
+        let hi = |v: [f64; 4]| v.into_iter().fold(f64::NEG_INFINITY, f64::max);
+        [lo(xs), lo(ys), hi(xs), hi(ys)]
+    }
+
     /// The four edges as (start, end) pairs.
     pub fn edges(&self) -> [(P2, P2); 4] {
         let k = self.corners();
@@ -168,11 +178,33 @@ impl ArenaGeometry {
 
     /// The narrowest gap between two walls that do not touch, cm: the
     /// tightest passage a robot may have to squeeze through.
+    ///
+    /// Sweep and prune: walls sorted by the left edge of their bounding
+    /// boxes; a pair whose boxes are farther apart (in x or y) than the
+    /// best gap so far cannot beat it. The same pairs' distances as a test
+    /// of every pair, each computed as that test did (lower index first),
+    /// so the same minimum — in about linear time for walls spread over
+    /// the arena instead of quadratic.
     pub fn narrowest_gap(&self) -> Option<f64> {
+        // Pruning keeps pairs up to this far past the best: a distance
+        // rounded below its box gap is still compared.
+        const SLACK: f64 = 1e-9;
+        let boxes: Vec<[f64; 4]> = self.obstacles.iter().map(Obstacle::bounds).collect();
+        let mut order: Vec<usize> = (0..boxes.len()).collect();
+        order.sort_by(|&a, &b| boxes[a][0].total_cmp(&boxes[b][0]).then(a.cmp(&b)));
         let mut best: Option<f64> = None;
-        for (i, a) in self.obstacles.iter().enumerate() {
-            for b in &self.obstacles[i + 1..] {
-                let d = a.obstacle_distance(b);
+        for (k, &i) in order.iter().enumerate() {
+            for &j in &order[k + 1..] {
+                let bound = best.unwrap_or(f64::INFINITY) + SLACK;
+                let (bi, bj) = (&boxes[i], &boxes[j]);
+                if bj[0] - bi[2] > bound {
+                    break;
+                }
+                if (bj[1] - bi[3]).max(bi[1] - bj[3]) > bound {
+                    continue;
+                }
+                let (a, b) = (i.min(j), i.max(j));
+                let d = self.obstacles[a].obstacle_distance(&self.obstacles[b]);
                 if d > 1e-9 {
                     best = Some(best.map_or(d, |x| x.min(d)));
                 }
@@ -239,6 +271,36 @@ mod tests {
         assert!((o.distance((-2.0, 0.0)) - 1.0).abs() < 1e-12);
         assert!((o.distance((5.0, 4.0)) - 3.0).abs() < 1e-12);
         assert!(o.contains((5.0, 0.5)));
+    }
+
+    #[test]
+    fn the_narrowest_gap_is_the_minimum_over_every_pair() {
+        use rand::{Rng as _, SeedableRng};
+        let mut rng = swarm_ppl_shared::rng::Rng::seed_from_u64(11);
+        for case in 0..30 {
+            let size = 300.0;
+            let mut obstacles = Vec::new();
+            for _ in 0..rng.random_range(0..60) {
+                let mut p = || (rng.random_range(0.0..size), rng.random_range(0.0..size));
+                let (a, b) = (p(), p());
+                obstacles.push(if case % 2 == 0 {
+                    Obstacle::segment(a, b, 2.0)
+                } else {
+                    Obstacle::aabb((a.0.min(b.0), a.1.min(b.1)), (a.0.max(b.0), a.1.max(b.1)))
+                });
+            }
+            let arena = ArenaGeometry { size, obstacles };
+            let mut every_pair: Option<f64> = None;
+            for (i, a) in arena.obstacles.iter().enumerate() {
+                for b in &arena.obstacles[i + 1..] {
+                    let d = a.obstacle_distance(b);
+                    if d > 1e-9 {
+                        every_pair = Some(every_pair.map_or(d, |x| x.min(d)));
+                    }
+                }
+            }
+            assert_eq!(arena.narrowest_gap(), every_pair, "case {case}");
+        }
     }
 
     #[test]

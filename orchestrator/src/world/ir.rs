@@ -16,8 +16,10 @@
 use super::arena::{ArenaGeometry, Obstacle};
 use rapier2d::math::Vector;
 use rapier2d::prelude::{InteractionGroups, PhysicsWorld, QueryFilter, Ray, RigidBodyHandle};
+use swarm_ppl_shared::limits;
 use swarm_ppl_shared::policy::SENSORS;
 use swarm_ppl_shared::scenario::RobotSpec;
+use swarm_ppl_shared::{Error, Result};
 
 /// Side of the cells of the wall index, cm.
 const CELL_CM: f64 = 8.0;
@@ -94,6 +96,12 @@ fn cast_disc(o: (f64, f64), d: (f64, f64), c: (f64, f64), r: f64, max: f64) -> O
 
 /// The walls near each cell of a grid over the arena: those a ray of a
 /// robot centred anywhere in the cell can reach.
+///
+/// Built wall by wall over the cells near each wall only (the rows its
+/// reach crosses, and in each row the columns between the ends of that
+/// crossing), so the cost grows with the walls' total length, not with
+/// cells × walls; each cell's list is the one a test of every wall against
+/// every cell gives, in wall order.
 #[derive(Debug, Clone, PartialEq)]
 struct WallIndex {
     per_side: usize,
@@ -102,29 +110,53 @@ struct WallIndex {
     walls: Vec<u16>,
 }
 
+// Walls are numbered in 16 bits; the scenario bounds their count.
+const _: () = assert!(limits::OBSTACLES_MAX <= u16::MAX as usize + 1);
+
 impl WallIndex {
-    fn new(arena: &ArenaGeometry, reach: f64) -> WallIndex {
+    fn new(arena: &ArenaGeometry, reach: f64) -> Result<WallIndex> {
         let per_side = (arena.size / CELL_CM).ceil() as usize + 1;
         let half_diag = CELL_CM * std::f64::consts::FRAC_1_SQRT_2;
-        let mut starts = vec![0u32];
-        let mut walls = Vec::new();
-        for row in 0..per_side {
-            for col in 0..per_side {
-                let centre = ((col as f64 + 0.5) * CELL_CM, (row as f64 + 0.5) * CELL_CM);
-                for (i, o) in arena.obstacles.iter().enumerate() {
-                    // 1 cm spare for robots pressed a little past the edge.
-                    if o.distance(centre) <= reach + half_diag + 1.0 {
-                        walls.push(i as u16);
-                    }
-                }
-                starts.push(walls.len() as u32);
+        // 1 cm spare for robots pressed a little past the edge.
+        let within = reach + half_diag + 1.0;
+        let cells = per_side * per_side;
+        // Two passes over the same (cell, wall) pairs: count, then fill.
+        let mut counts = vec![0u32; cells + 1];
+        let mut total = 0usize;
+        for o in &arena.obstacles {
+            near_cells(o, within, per_side, |c| {
+                counts[c] += 1;
+                total += 1;
+            });
+            if total > limits::WALL_INDEX_ENTRIES {
+                return Err(Error::input(format!(
+                    "arena: the walls and boxes lie within IR reach of more than {} \
+                     (cell, wall) pairs of the {CELL_CM} cm grid",
+                    limits::WALL_INDEX_ENTRIES
+                ))
+                .with_hint("use fewer, shorter or less overlapping walls and boxes"));
             }
         }
-        WallIndex {
+        let mut starts = Vec::with_capacity(cells + 1);
+        let mut at = 0u32;
+        for &n in &counts[..cells] {
+            starts.push(at);
+            at += n;
+        }
+        starts.push(at);
+        let mut fill: Vec<u32> = starts[..cells].to_vec();
+        let mut walls = vec![0u16; total];
+        for (i, o) in arena.obstacles.iter().enumerate() {
+            near_cells(o, within, per_side, |c| {
+                walls[fill[c] as usize] = i as u16;
+                fill[c] += 1;
+            });
+        }
+        Ok(WallIndex {
             per_side,
             starts,
             walls,
-        }
+        })
     }
 
     /// Walls near a robot centred at `p` (outside the grid: the nearest
@@ -136,6 +168,60 @@ impl WallIndex {
         let row = (p.1 / CELL_CM).floor().clamp(0.0, last) as usize;
         let c = row * self.per_side + col;
         &self.walls[self.starts[c] as usize..self.starts[c + 1] as usize]
+    }
+}
+
+/// Calls `visit` with every cell (row-major index in a grid of
+/// `per_side`² cells of [`CELL_CM`]) whose centre is within `within` of
+/// obstacle `o`, in cell order.
+///
+/// A row's candidates are the columns whose centres lie where the row's
+/// centre line crosses `o` grown by `within` along both of its axes (a
+/// rectangle holding every point within `within` of `o`); each candidate is
+/// then tested exactly, as the per-cell test of every wall would.
+fn near_cells(o: &Obstacle, within: f64, per_side: usize, mut visit: impl FnMut(usize)) {
+    let (c, s) = (o.angle.cos(), o.angle.sin());
+    let grown = (o.half.0 + within, o.half.1 + within);
+    // The grown rectangle's bounding box gives the rows.
+    let ext_y = s.abs() * grown.0 + c.abs() * grown.1;
+    let last = per_side as f64 - 1.0;
+    let row_of = |y: f64| (y / CELL_CM - 0.5).clamp(0.0, last);
+    let (row_lo, row_hi) = (
+        row_of(o.center.1 - ext_y).floor() as usize,
+        row_of(o.center.1 + ext_y).ceil() as usize,
+    );
+    for row in row_lo..=row_hi {
+        let y = (row as f64 + 0.5) * CELL_CM;
+        // The line (t, y) in o's frame: local = (c·(t − cx) + s·dy, −s·(t − cx) + c·dy).
+        let dy = y - o.center.1;
+        let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
+        for (a, b, h) in [(c, s * dy, grown.0), (-s, c * dy, grown.1)] {
+            if a.abs() < 1e-12 {
+                if b.abs() > h {
+                    t0 = f64::INFINITY;
+                }
+            } else {
+                let (mut lo, mut hi) = ((-h - b) / a, (h - b) / a);
+                if lo > hi {
+                    std::mem::swap(&mut lo, &mut hi);
+                }
+                t0 = t0.max(lo);
+                t1 = t1.min(hi);
+            }
+        }
+        if t0 > t1 {
+            continue;
+        }
+        // One cell of slack either side for rounding; the exact test decides.
+        let (x0, x1) = (o.center.0 + t0, o.center.0 + t1);
+        let col_lo = ((x0 / CELL_CM - 0.5).floor() - 1.0).clamp(0.0, last) as usize;
+        let col_hi = ((x1 / CELL_CM - 0.5).ceil() + 1.0).clamp(0.0, last) as usize;
+        for col in col_lo..=col_hi {
+            let centre = ((col as f64 + 0.5) * CELL_CM, y);
+            if o.distance(centre) <= within {
+                visit(row * per_side + col);
+            }
+        }
     }
 }
 
@@ -162,20 +248,20 @@ pub struct IrRays {
 impl IrRays {
     /// The rays of `robot` among `arena`'s walls. `robot.ir.headings_deg`
     /// has exactly [`SENSORS`] entries (checked by the scenario).
-    pub fn new(robot: &RobotSpec, arena: &ArenaGeometry) -> IrRays {
+    pub fn new(robot: &RobotSpec, arena: &ArenaGeometry) -> Result<IrRays> {
         let mut dirs = [(1.0, 0.0); SENSORS];
         for (d, h) in dirs.iter_mut().zip(&robot.ir.headings_deg) {
             let a = h.to_radians();
             *d = (a.cos(), a.sin());
         }
         let reach = robot.radius + robot.ir.range;
-        IrRays {
+        Ok(IrRays {
             dirs,
             radius: robot.radius,
             range: robot.ir.range,
             walls: arena.obstacles.iter().map(WallFrame::new).collect(),
-            index: WallIndex::new(arena, reach),
-        }
+            index: WallIndex::new(arena, reach)?,
+        })
     }
 
     /// The 8 readings of robot `me` of a lane whose robots are `lane`
@@ -232,5 +318,74 @@ pub fn rapier_readings(
             Some((_, toi)) => f64::from(1.0 - toi / range).clamp(0.0, 1.0),
             None => 0.0,
         };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::arena::Obstacle;
+    use rand::{Rng as _, SeedableRng};
+
+    /// The index as it was first built: every wall against every cell.
+    fn every_wall_against_every_cell(arena: &ArenaGeometry, reach: f64) -> Vec<Vec<u16>> {
+        let per_side = (arena.size / CELL_CM).ceil() as usize + 1;
+        let half_diag = CELL_CM * std::f64::consts::FRAC_1_SQRT_2;
+        let mut lists = Vec::new();
+        for row in 0..per_side {
+            for col in 0..per_side {
+                let centre = ((col as f64 + 0.5) * CELL_CM, (row as f64 + 0.5) * CELL_CM);
+                let near = arena.obstacles.iter().enumerate();
+                let near = near.filter(|(_, o)| o.distance(centre) <= reach + half_diag + 1.0);
+                lists.push(near.map(|(i, _)| i as u16).collect());
+            }
+        }
+        lists
+    }
+
+    #[test]
+    fn the_index_lists_what_a_test_of_every_cell_lists() {
+        let mut rng = swarm_ppl_shared::rng::Rng::seed_from_u64(7);
+        for case in 0..20 {
+            let size = rng.random_range(10.0..400.0);
+            let mut arena = ArenaGeometry {
+                size,
+                obstacles: Vec::new(),
+            };
+            // Some walls reach past the arena, as the outer walls do.
+            for _ in 0..rng.random_range(0..30) {
+                let p = |rng: &mut swarm_ppl_shared::rng::Rng| {
+                    let range = -20.0..size + 20.0;
+                    (rng.random_range(range.clone()), rng.random_range(range))
+                };
+                let (a, b) = (p(&mut rng), p(&mut rng));
+                arena.obstacles.push(if rng.random_bool(0.5) {
+                    Obstacle::segment(a, b, rng.random_range(0.1..20.0))
+                } else {
+                    Obstacle::aabb((a.0.min(b.0), a.1.min(b.1)), (a.0.max(b.0), a.1.max(b.1)))
+                });
+            }
+            let reach = rng.random_range(1.0..60.0);
+            let index = WallIndex::new(&arena, reach).unwrap();
+            let expected = every_wall_against_every_cell(&arena, reach);
+            for (c, want) in expected.iter().enumerate() {
+                let got = &index.walls[index.starts[c] as usize..index.starts[c + 1] as usize];
+                assert_eq!(got, &want[..], "case {case}, cell {c}");
+            }
+        }
+    }
+
+    #[test]
+    fn an_index_past_its_bound_is_an_error_not_an_abort() {
+        // 10 000 boxes as large as a 100 m arena: 1.6 M cells each.
+        let size = 10_000.0;
+        let big = Obstacle::aabb((0.0, 0.0), (size, size));
+        let arena = ArenaGeometry {
+            size,
+            obstacles: vec![big; 10_000],
+        };
+        let e = WallIndex::new(&arena, 10.0).unwrap_err();
+        assert_eq!(e.kind(), swarm_ppl_shared::ErrorKind::Input);
+        assert!(e.message().contains("(cell, wall) pairs"), "{e}");
     }
 }

@@ -158,7 +158,10 @@ impl World {
         let mut poses = Vec::with_capacity(robots);
         start_poses(scenario, &arena, robots, 0, &mut poses)
             .map_err(|e| Error::input(format!("{}: {}", scenario.name, e)))?;
-        let ir = IrRays::new(&scenario.robot, &arena);
+        let ir = IrRays::new(&scenario.robot, &arena).map_err(|e| {
+            Error::input(format!("{}: {}", scenario.name, e.message()))
+                .with_hint(e.hint().unwrap_or_default())
+        })?;
         Ok(World {
             scenario: scenario.clone(),
             arena,

@@ -186,10 +186,20 @@ pub fn maze_oracle(scenario: &RobotScenario) -> Result<OraclePath> {
         ))
     })?;
     let arena = ArenaGeometry::new(scenario);
+    let obstacles = arena.obstacles.len();
+    if obstacles > swarm_ppl_shared::limits::ORACLE_OBSTACLES {
+        return Err(Error::input(format!(
+            "{}: arena: {obstacles} walls and boxes (outer ones included): the oracle's \
+             visibility graph is computed up to {}",
+            scenario.name,
+            swarm_ppl_shared::limits::ORACLE_OBSTACLES
+        ))
+        .with_hint("its cost grows about with the cube of the walls; the maze itself runs"));
+    }
     let (start, goal_c) = ((start[0], start[1]), (goal.center[0], goal.center[1]));
     let points = shortest_path(&arena, scenario.robot.radius, start, goal_c).ok_or_else(|| {
         Error::input(format!(
-            "{}: no collision-free path for a {} cm disc from the start to the goal",
+            "{}: arena.walls: no collision-free path for a {} cm disc from the start to the goal",
             scenario.name, scenario.robot.radius
         ))
         .with_hint("check the walls: the maze must be solvable")
