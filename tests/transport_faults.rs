@@ -181,3 +181,23 @@ fn act_with_the_wrong_layout_is_an_input_error() {
     procs.act(0, &[0.5; 8], &mut motors).unwrap();
     assert!(procs.archive(99).is_err());
 }
+
+#[test]
+fn a_configure_the_agent_cannot_run_is_an_error_reply_naming_the_field() {
+    // Before: the agent process panicked on ε ≤ 0 ("ε must be positive"),
+    // was respawned three times and the run failed with "could not be
+    // restarted". Now the agent answers with an error naming the field.
+    for epsilon in [0.0, -0.5, f64::NAN] {
+        let w = workload();
+        let config = swarm_ppl_shared::wire::to_agent::AgentConfig {
+            epsilon,
+            ..w.agent_config()
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let err = ProcessAgents::spawn(1, config, w.lanes, process_options(AGENT, dir.path()))
+            .unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.contains("epsilon"), "{msg}");
+        assert!(!msg.contains("could not be restarted"), "{msg}");
+    }
+}

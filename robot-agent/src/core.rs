@@ -18,8 +18,9 @@ pub use swarm_ppl_shared::wire::to_orchestrator::AgentSnapshot;
 use swarm_ppl_shared::{Error, Result};
 
 /// What survives an agent crash: restored into a fresh agent it gives the
-/// same numbers as the agent that died (snapshotted after each expert
-/// call). Travels encoded inside an [`AgentSnapshot`].
+/// same numbers as the agent that died (snapshotted between episodes: after
+/// each expert call, and within a call whenever the replay journal grows
+/// large). Travels encoded inside an [`AgentSnapshot`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AgentState {
     /// The state table.
@@ -28,6 +29,10 @@ pub struct AgentState {
     pub archive: Vec<Mu>,
     /// The agent's weight slice w_a.
     pub weights: Vec<f64>,
+    /// The candidates ended and not yet archived or discarded, with their
+    /// μ's: a snapshot taken within a self-training phase restores them,
+    /// so the phase's choice can still be archived after a crash.
+    pub pending: Vec<(CandidateId, Mu)>,
 }
 
 impl AgentState {
@@ -255,18 +260,31 @@ impl AgentCore {
             table: self.table.clone(),
             archive: self.archive.clone(),
             weights: self.weights.clone(),
+            pending: self.pending.clone(),
         }
     }
 
-    /// Restore a state (pending candidates and lanes are dropped: the
-    /// interrupted episode is replayed).
-    pub fn restore(&mut self, state: AgentState) {
+    /// Restore a state, pending candidates included (the lanes of an
+    /// interrupted episode are dropped: it is replayed). A state whose table does not fit
+    /// this agent (another dimension or ε: a snapshot of another run) is
+    /// refused with an error, the agent unchanged.
+    pub fn restore(&mut self, state: AgentState) -> Result<()> {
+        let (dim, eps) = (state.table.dim(), state.table.epsilon());
+        if dim != PAIR || eps != self.config.epsilon {
+            return Err(Error::protocol(format!(
+                "restore: the snapshot's state table has {dim} components and ε = {eps}; \
+                 this agent's has {PAIR} and ε = {}",
+                self.config.epsilon
+            ))
+            .with_hint("a snapshot is restored only into an agent of the same run"));
+        }
         self.table = state.table;
         self.archive = state.archive;
         self.weights = state.weights;
-        self.pending.clear();
+        self.pending = state.pending;
         self.active = 0;
         self.unsettled_lanes = 0..0;
+        Ok(())
     }
 }
 
@@ -280,6 +298,7 @@ mod tests {
             table: StateTable::new(10, 0.45),
             archive: vec![Mu::from_dense(&[0.25, 0.0, 0.75])],
             weights: vec![1.5, -2.0],
+            pending: vec![(7, Mu::from_dense(&[0.0, 1.0]))],
         };
         let back = AgentState::from_snapshot(&state.to_snapshot().unwrap()).unwrap();
         assert_eq!(back, state);

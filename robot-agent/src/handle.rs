@@ -73,7 +73,7 @@ impl AgentServer {
                 snapshot: Box::new(self.core.state().to_snapshot()?),
             }),
             ToAgent::Restore { snapshot } => {
-                self.core.restore(AgentState::from_snapshot(&snapshot)?);
+                self.core.restore(AgentState::from_snapshot(&snapshot)?)?;
                 Ok(ToOrchestrator::Ack)
             }
             ToAgent::Stop => Ok(ToOrchestrator::Ack),
@@ -178,6 +178,12 @@ mod tests {
         let mut restored = AgentServer::new(config());
         restored.handle(ToAgent::Restore { snapshot }).unwrap();
         assert_eq!(restored.core().state(), core.state());
+        // Pending candidates travel in the snapshot: lane 0's candidate,
+        // ended but not archived, can still be archived after a restore.
+        assert!(matches!(
+            restored.handle(ToAgent::Archive { id: 0 }).unwrap(),
+            ToOrchestrator::Archived { .. }
+        ));
     }
 
     #[test]
@@ -205,5 +211,39 @@ mod tests {
             wait: WaitPolicy::adaptive(1, 1),
         };
         assert!(server.handle(again).is_err());
+    }
+
+    #[test]
+    fn a_snapshot_of_another_table_is_an_error_reply() {
+        // Before: restored, then the next step tripped the state table's
+        // assertion on the vector's length (the agent died).
+        let mut server = AgentServer::new(config());
+        let other = AgentState {
+            table: swarm_ppl_shared::bvr::StateTable::new(3, 0.45),
+            archive: Vec::new(),
+            weights: Vec::new(),
+            pending: Vec::new(),
+        };
+        let snapshot = Box::new(other.to_snapshot().unwrap());
+        let err = server.handle(ToAgent::Restore { snapshot }).unwrap_err();
+        assert_eq!(err.kind(), ErrorKind::Protocol);
+        assert!(err.message().contains("3 components"), "{err}");
+        // The agent still works.
+        server.handle(begin(1)).unwrap();
+    }
+
+    #[test]
+    fn settings_out_of_bounds_are_refused_by_check() {
+        for epsilon in [0.0, -1.0, f64::NAN] {
+            let bad = AgentConfig {
+                epsilon,
+                ..config()
+            };
+            let err = bad.check().unwrap_err();
+            assert_eq!(err.kind(), ErrorKind::Input);
+            assert!(err.message().contains("epsilon"), "{err}");
+        }
+        assert!(AgentConfig { knn: 0, ..config() }.check().is_err());
+        config().check().unwrap();
     }
 }

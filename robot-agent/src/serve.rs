@@ -278,6 +278,15 @@ impl Agent<'_> {
         tracing::trace!(seq, request = envelope.body.name(), "request");
         let reply = match envelope.body {
             ToAgent::Stop => return Ok(Flow::Stop),
+            ToAgent::Configure { config, .. }
+                if self.server.is_none() && config.check().is_err() =>
+            {
+                let e = config.check().expect_err("checked in the guard");
+                ToOrchestrator::Failed {
+                    kind: e.kind().into(),
+                    message: e.message().to_string(),
+                }
+            }
             ToAgent::Configure { config, wait } if self.server.is_none() => {
                 self.hot = Some(HotPorts::open(&self.node, self.config.agent as usize)?);
                 self.server = Some(AgentServer::new(config));

@@ -140,6 +140,8 @@ impl ThreadAgents {
 
     /// `count` agent threads waiting by `policy`.
     pub fn with_policy(count: usize, config: AgentConfig, policy: WaitPolicy) -> Result<Self> {
+        // As an agent process answers `Configure`: refused, not a panic.
+        config.check()?;
         let shared = Arc::new(Shared {
             policy,
             orchestrator: Parking::default(),

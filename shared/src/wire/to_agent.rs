@@ -3,6 +3,8 @@
 
 use super::to_orchestrator::AgentSnapshot;
 use super::wait::WaitPolicy;
+use crate::limits;
+use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// Settings of an agent, fixed for a run (what `Configure` carries).
@@ -14,6 +16,26 @@ pub struct AgentConfig {
     pub horizon: u32,
     /// k of Novelty-Search's k nearest neighbours.
     pub knn: u32,
+}
+
+impl AgentConfig {
+    /// Check the settings against the scenario's bounds: an agent answers
+    /// a `Configure` it cannot run with an error reply, not a panic (ε ≤ 0
+    /// or NaN would trip the state table's assertion).
+    pub fn check(&self) -> Result<()> {
+        let checks = [
+            ("epsilon", limits::EPSILON.check(self.epsilon)),
+            ("horizon", limits::HORIZON.check(self.horizon as usize)),
+            ("knn", limits::KNN.check(self.knn as usize)),
+        ];
+        for (field, verdict) in checks {
+            if let Err(m) = verdict {
+                return Err(Error::input(format!("configure: {field}: {m}"))
+                    .with_hint("the scenario's learning settings reach the agents unchanged: check the scenario"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// One lane of an episode batch: which candidate runs there, and its θ.
