@@ -6,10 +6,22 @@
 //!
 //! Only completed operations are journaled; the interrupted one is retried
 //! after the replay.
+//!
+//! The journal is bounded (`ProcessOptions::journal_limit_bytes`, or
+//! `SWARM_PPL_JOURNAL_LIMIT_MIB`); `ProcessAgents` checkpoints between two
+//! episodes whenever the next one could pass the bound, so it only
+//! overflows within an episode larger than the bound on its own. Spilling
+//! to a file was the other way out; a checkpoint was chosen because it
+//! costs one snapshot round per ~limit bytes of steps instead of writing
+//! every step's sensors to disk (1 GiB per 37 000 steps at 64 robots), and
+//! keeps a recovery's replay short.
 
 use swarm_ppl_shared::demonstrator::CandidateId;
 use swarm_ppl_shared::policy::SENSORS;
 use swarm_ppl_shared::wire::to_agent::{LaneStart, ToAgent};
+
+/// Bytes an `act` entry counts beyond its sensors.
+pub const ACT_OVERHEAD: usize = 32;
 
 /// One journaled operation.
 #[derive(Debug, Clone, PartialEq)]
@@ -125,49 +137,6 @@ impl Journal {
         self.entries.push(entry);
     }
 
-    /// Whether the entries from index `at` on can be replayed onto a
-    /// snapshot taken at `at` while candidates were pending: the snapshot
-    /// holds no pending candidate, so every `archive` from `at` on must be
-    /// of a candidate begun from `at` on.
-    pub fn replayable_from(&self, at: usize) -> bool {
-        if self.overflowed || at > self.entries.len() {
-            return false;
-        }
-        let mut begun = std::collections::HashSet::new();
-        self.entries[at..].iter().all(|e| match e {
-            Entry::Begin(lanes) => {
-                begun.extend(lanes.iter().map(|l| l.id));
-                true
-            }
-            Entry::Archive(id) => begun.contains(id),
-            _ => true,
-        })
-    }
-
-    /// Keep only the entries from index `at` on (a later snapshot became
-    /// the base of the replay).
-    pub fn keep_from(&mut self, at: usize) {
-        let kept: Vec<Entry> = self.entries.drain(..).skip(at).collect();
-        let sensors = std::mem::take(&mut self.sensors);
-        self.clear();
-        for e in kept {
-            match e {
-                Entry::Begin(lanes) => self.begin(&lanes),
-                Entry::Act {
-                    step,
-                    group,
-                    lanes,
-                    offset,
-                    len,
-                } => self.act(step, group, lanes, &sensors[offset..offset + len]),
-                Entry::End => self.end(),
-                Entry::Archive(id) => self.archive(id),
-                Entry::Discard => self.discard(),
-                Entry::SetWeights(w) => self.set_weights(&w),
-            }
-        }
-    }
-
     /// Journal a `begin`.
     pub fn begin(&mut self, lanes: &[LaneStart]) {
         let bytes = lanes.iter().map(|l| 16 + 8 * l.theta.len()).sum();
@@ -189,7 +158,7 @@ impl Journal {
                 offset,
                 len: sensors.len(),
             },
-            8 * sensors.len() + 32,
+            8 * sensors.len() + ACT_OVERHEAD,
         );
         if !self.overflowed {
             self.sensors.extend_from_slice(sensors);
@@ -285,47 +254,6 @@ mod tests {
         );
         j.clear();
         assert!(j.is_empty());
-    }
-
-    #[test]
-    fn a_later_base_keeps_only_what_follows_it() {
-        let mut j = Journal::new(1 << 20);
-        let lanes = |id| {
-            vec![LaneStart {
-                id,
-                theta: vec![0.0; 2],
-            }]
-        };
-        j.begin(&lanes(1));
-        j.act(0, 0, 1, &[1.0; 8]);
-        j.end();
-        j.archive(1);
-        let at = j.len();
-        // Only a discard after the checkpoint: replayable from there.
-        j.discard();
-        assert!(j.replayable_from(at));
-        // A candidate begun and archived after it: still replayable.
-        j.begin(&lanes(2));
-        j.act(0, 1, 1, &[2.0; 8]);
-        j.end();
-        j.archive(2);
-        assert!(j.replayable_from(at));
-        // An archive of a candidate pending before it: not replayable.
-        j.archive(1);
-        assert!(!j.replayable_from(at));
-        let mut k = j.clone();
-        k.keep_from(at);
-        assert_eq!(k.len(), j.len() - at);
-        let replayed: Vec<Replay> = k.replay(0).collect();
-        assert_eq!(replayed[0], Replay::Control(ToAgent::DiscardPending));
-        assert_eq!(
-            replayed[2],
-            Replay::Act {
-                step: 0,
-                group: 1,
-                sensors: &[2.0; 8]
-            }
-        );
     }
 
     #[test]

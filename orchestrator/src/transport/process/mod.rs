@@ -9,7 +9,9 @@
 //!   `sched_yield()` otherwise, park only after a long budget).
 //! - **Faults**: a dead or hung agent is respawned, restored to the last
 //!   checkpoint and replayed ([`journal`]), so a run with a crash gives the
-//!   numbers of a run without.
+//!   numbers of a run without. Checkpoints come after each expert call and,
+//!   within a call, between episodes whenever the next episode could carry
+//!   the journal past its limit, so any step of any call can be replayed.
 //! - **Teardown**: on drop (also after an error or a Ctrl-C routed through
 //!   `crate::test_support::signals`) agents are stopped, then killed, and the domain's files
 //!   and shared memory removed.
@@ -27,7 +29,9 @@ mod services;
 mod spawn;
 mod supervisor;
 
-pub use options::{find_agent_binary, LogFormat, ProcessOptions, AGENT_BIN_ENV, IPC_DIR_ENV};
+pub use options::{
+    find_agent_binary, LogFormat, ProcessOptions, AGENT_BIN_ENV, IPC_DIR_ENV, JOURNAL_LIMIT_ENV,
+};
 pub use supervisor::Restart;
 
 use super::{replies, Agents, LaneGroup};
@@ -86,15 +90,6 @@ pub fn default_policy(ours: usize) -> WaitPolicy {
     WaitPolicy::observing(ours + other_running_tasks(), online_cores())
 }
 
-/// Snapshots taken while candidates were pending: they become the base
-/// of the replay once the candidates are discarded (see
-/// [`ProcessAgents::checkpoint`]).
-#[derive(Debug)]
-struct CandidateBase {
-    snapshots: Vec<AgentSnapshot>,
-    at: usize,
-}
-
 /// A lane group's sensors sent to every agent and not yet answered by all:
 /// resent to an agent that died meanwhile, journaled once answered.
 #[derive(Debug)]
@@ -120,9 +115,8 @@ pub struct ProcessAgents {
     bin: PathBuf,
     journal: Journal,
     snapshots: Vec<Option<AgentSnapshot>>,
-    candidate_base: Option<CandidateBase>,
-    base_lost: bool,
-    pending: bool,
+    /// Checkpoints taken within a call because the journal grew large.
+    auto_checkpoints: usize,
     restarts: Vec<Restart>,
     batch: Box<SensorBatch>,
     in_flight: [Option<InFlight>; MAX_LANE_GROUPS],
@@ -172,9 +166,7 @@ impl ProcessAgents {
             options,
             bin,
             snapshots: vec![None; count],
-            candidate_base: None,
-            base_lost: false,
-            pending: false,
+            auto_checkpoints: 0,
             restarts: Vec::new(),
             batch: Box::new(SensorBatch::zeroed()),
             in_flight: Default::default(),
@@ -227,6 +219,57 @@ impl ProcessAgents {
     /// Entries in the replay journal (work since the last checkpoint).
     pub fn journal_len(&self) -> usize {
         self.journal.len()
+    }
+
+    /// Checkpoints taken between two episodes because the journal would
+    /// otherwise have passed its limit within the next one.
+    pub fn auto_checkpoints(&self) -> usize {
+        self.auto_checkpoints
+    }
+
+    /// Bytes the journal takes for one episode of `lanes` lanes: every
+    /// step's sensors of every agent (see [`Journal::act`]), one entry per
+    /// lane group and step.
+    fn episode_bytes(&self, lanes: usize) -> usize {
+        let groups = lanes.min(MAX_LANE_GROUPS).max(1);
+        let per_step = 8 * self.peers.len() * lanes * SENSORS + journal::ACT_OVERHEAD * groups;
+        let begin = lanes * (16 + 8 * swarm_ppl_shared::policy::THETA_LEN) + 64;
+        per_step * self.config.horizon as usize + begin
+    }
+
+    /// Checkpoint now if the next episode of `lanes` lanes could carry the
+    /// journal past its limit: a crash at any step of any call stays
+    /// recoverable (issue 16: at 64 robots the default start phase alone
+    /// is larger than the default limit). Between episodes the agents'
+    /// state is whole (pending candidates included), so the snapshot is a
+    /// base as good as the one after a call.
+    fn checkpoint_if_needed(&mut self, lanes: usize) -> Result<()> {
+        let limit = self.options.journal_limit();
+        let episode = self.episode_bytes(lanes);
+        let overflowed = self.journal.overflowed();
+        if self.journal.is_empty() && !overflowed {
+            if episode > limit {
+                tracing::warn!(
+                    episode_bytes = episode,
+                    limit,
+                    "one episode is larger than the replay journal: an agent crash within it \
+                     cannot be recovered (raise {JOURNAL_LIMIT_ENV})"
+                );
+            }
+            return Ok(());
+        }
+        if !overflowed && self.journal.bytes() + episode <= limit {
+            return Ok(());
+        }
+        tracing::debug!(
+            journal_bytes = self.journal.bytes(),
+            episode_bytes = episode,
+            limit,
+            "checkpointing within the call"
+        );
+        self.checkpoint()?;
+        self.auto_checkpoints += 1;
+        Ok(())
     }
 
     fn expect_slices(&self, slices: &[Vec<f64>]) -> Result<()> {
@@ -301,6 +344,7 @@ impl Agents for ProcessAgents {
             )));
         }
         let starts = replies::lane_starts(lanes)?;
+        self.checkpoint_if_needed(lanes.len())?;
         let replies = self.control_round(&|_| ToAgent::Begin {
             lanes: starts.clone(),
         })?;
@@ -395,7 +439,6 @@ impl Agents for ProcessAgents {
             .map(|(agent, r)| replies::scores(agent, lanes, r))
             .collect::<Result<Vec<_>>>()?;
         self.journal.end();
-        self.pending |= lanes > 0;
         self.lanes = 0;
         Ok(scores)
     }
@@ -417,14 +460,6 @@ impl Agents for ProcessAgents {
             replies::ack(agent, "discard_pending", r)?;
         }
         self.journal.discard();
-        self.pending = false;
-        if let Some(base) = self.candidate_base.take() {
-            if self.journal.replayable_from(base.at) {
-                self.journal.keep_from(base.at);
-                self.snapshots = base.snapshots.into_iter().map(Some).collect();
-                self.base_lost = false;
-            }
-        }
         Ok(())
     }
 
@@ -441,15 +476,10 @@ impl Agents for ProcessAgents {
     }
 
     /// Snapshot every agent; the snapshots become the base of the replay
-    /// and the journal restarts.
-    ///
-    /// A snapshot holds no pending candidate (`AgentCore::restore` drops
-    /// them), and the PPL loop checkpoints right after showing a policy,
-    /// before it discards the phase's candidates. Then the snapshots are
-    /// kept aside with the journal position, and become the base at the
-    /// next `discard_pending` if nothing journaled since refers to a
-    /// candidate pending before (until then the old base and the whole
-    /// journal replay the agents).
+    /// and the journal restarts. A snapshot holds the agent's whole state
+    /// between episodes, pending candidates included, so it is a base
+    /// whenever it is taken (the loop takes one after each expert call;
+    /// `begin` takes more when the journal grows large).
     fn checkpoint(&mut self) -> Result<()> {
         let replies = self.control_round(&|_| ToAgent::Checkpoint)?;
         let snapshots = replies
@@ -457,22 +487,8 @@ impl Agents for ProcessAgents {
             .enumerate()
             .map(|(agent, r)| replies::snapshot(agent, r))
             .collect::<Result<Vec<_>>>()?;
-        if !self.pending {
-            self.snapshots = snapshots.into_iter().map(Some).collect();
-            self.journal.clear();
-            self.candidate_base = None;
-            self.base_lost = false;
-            return Ok(());
-        }
-        if self.journal.overflowed() {
-            // The old base cannot be replayed any more; record from here.
-            self.journal.clear();
-            self.base_lost = true;
-        }
-        self.candidate_base = Some(CandidateBase {
-            snapshots,
-            at: self.journal.len(),
-        });
+        self.snapshots = snapshots.into_iter().map(Some).collect();
+        self.journal.clear();
         Ok(())
     }
 }

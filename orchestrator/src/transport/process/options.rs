@@ -12,8 +12,36 @@ use swarm_ppl_shared::{Error, Result};
 pub const AGENT_BIN_ENV: &str = "SWARM_PPL_AGENT_BIN";
 
 /// Environment variable naming the directory under which every run keeps
-/// its iceoryx2 root (default: `<temp dir>/swarm-ppl-iox2`).
+/// its iceoryx2 root (default: [`default_ipc_dir`]).
 pub const IPC_DIR_ENV: &str = "SWARM_PPL_IPC_DIR";
+
+/// The per-user runtime directory (XDG Base Directory spec): private to
+/// the user, removed at logout, on a tmpfs.
+pub const RUNTIME_DIR_ENV: &str = "XDG_RUNTIME_DIR";
+
+/// Where run domains live by default: `$XDG_RUNTIME_DIR/swarm-ppl-iox2`
+/// when that variable names an absolute path, else
+/// `<temp dir>/swarm-ppl-iox2-<uid>` — per user either way, so two users'
+/// runs never share (or can tamper with) one directory.
+pub fn default_ipc_dir() -> PathBuf {
+    default_ipc_dir_from(std::env::var_os(RUNTIME_DIR_ENV).map(PathBuf::from))
+}
+
+fn default_ipc_dir_from(runtime: Option<PathBuf>) -> PathBuf {
+    match runtime {
+        Some(dir) if dir.is_absolute() => dir.join("swarm-ppl-iox2"),
+        _ => {
+            // SAFETY: geteuid has no preconditions and cannot fail.
+            let uid = unsafe { libc::geteuid() };
+            std::env::temp_dir().join(format!("swarm-ppl-iox2-{uid}"))
+        }
+    }
+}
+
+/// Environment variable setting the replay journal's limit in MiB
+/// (default [`DEFAULT_JOURNAL_LIMIT_BYTES`]); the error of an episode too
+/// large to replay names it.
+pub const JOURNAL_LIMIT_ENV: &str = "SWARM_PPL_JOURNAL_LIMIT_MIB";
 
 /// File name of the agent binary.
 pub const AGENT_BIN_NAME: &str = "robot-agent";
@@ -43,7 +71,7 @@ pub struct ProcessOptions {
     /// current executable, else in its parent directory.
     pub agent_bin: Option<PathBuf>,
     /// Directory holding the runs' iceoryx2 roots; default:
-    /// [`IPC_DIR_ENV`], else `<temp dir>/swarm-ppl-iox2`.
+    /// [`IPC_DIR_ENV`], else [`default_ipc_dir`].
     pub ipc_dir: Option<PathBuf>,
     /// Agents log to `<dir>/agent-<index>.log` (appending across
     /// respawns); default: stderr.
@@ -57,9 +85,10 @@ pub struct ProcessOptions {
     pub start_timeout: Option<Duration>,
     /// Time to answer one request; default [`DEFAULT_REQUEST_TIMEOUT`].
     pub request_timeout: Option<Duration>,
-    /// Bound of the replay journal in bytes; default
-    /// [`DEFAULT_JOURNAL_LIMIT_BYTES`]. Past it, the work since the last
-    /// checkpoint cannot be replayed and an agent crash is fatal.
+    /// Bound of the replay journal in bytes; default: [`JOURNAL_LIMIT_ENV`]
+    /// (MiB), else [`DEFAULT_JOURNAL_LIMIT_BYTES`]. The agents are
+    /// checkpointed between episodes before the journal passes it; only an
+    /// episode larger than the limit on its own cannot be replayed.
     pub journal_limit_bytes: Option<usize>,
     /// Extra environment of the agent processes (e.g. `RUST_LOG`).
     pub env: Vec<(OsString, OsString)>,
@@ -81,16 +110,26 @@ impl ProcessOptions {
 
     pub(super) fn journal_limit(&self) -> usize {
         self.journal_limit_bytes
+            .or_else(|| {
+                let mib = std::env::var(JOURNAL_LIMIT_ENV).ok()?;
+                match mib.trim().parse::<usize>() {
+                    Ok(n) => Some(n.saturating_mul(1 << 20)),
+                    Err(_) => {
+                        tracing::warn!(value = %mib, "{JOURNAL_LIMIT_ENV} is not a number of MiB: ignored");
+                        None
+                    }
+                }
+            })
             .unwrap_or(DEFAULT_JOURNAL_LIMIT_BYTES)
     }
 
     /// Where run domains live: `ipc_dir`, else [`IPC_DIR_ENV`], else
-    /// `<temp dir>/swarm-ppl-iox2` (telemetry domains live there too).
+    /// [`default_ipc_dir`] (telemetry domains live there too).
     pub fn ipc_dir(&self) -> PathBuf {
         self.ipc_dir
             .clone()
             .or_else(|| std::env::var_os(IPC_DIR_ENV).map(PathBuf::from))
-            .unwrap_or_else(|| std::env::temp_dir().join("swarm-ppl-iox2"))
+            .unwrap_or_else(default_ipc_dir)
     }
 }
 
@@ -141,6 +180,21 @@ fn locate(explicit: Option<&Path>, from_env: Option<&Path>, exe: Option<&Path>) 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_default_ipc_dir_is_per_user() {
+        let run = PathBuf::from("/run/user/1000");
+        assert_eq!(
+            default_ipc_dir_from(Some(run.clone())),
+            run.join("swarm-ppl-iox2")
+        );
+        // SAFETY: geteuid has no preconditions.
+        let uid = unsafe { libc::geteuid() };
+        let fallback = std::env::temp_dir().join(format!("swarm-ppl-iox2-{uid}"));
+        assert_eq!(default_ipc_dir_from(None), fallback);
+        // A relative XDG_RUNTIME_DIR is invalid by the spec: ignored.
+        assert_eq!(default_ipc_dir_from(Some("rel".into())), fallback);
+    }
 
     #[test]
     fn the_binary_is_found_in_order() {

@@ -7,7 +7,7 @@
 //! [`MAX_RESTART_ATTEMPTS`] attempts fails the run with an error naming it.
 
 use super::journal::{Journal, Replay};
-use super::options::MAX_RESTART_ATTEMPTS;
+use super::options::{JOURNAL_LIMIT_ENV, MAX_RESTART_ATTEMPTS};
 use super::peer::{Awaiting, Exchange, Fault};
 use super::spawn::{AgentChild, Launch};
 use super::{replies, ProcessAgents};
@@ -67,6 +67,7 @@ impl ProcessAgents {
             "agent started"
         );
         p.pid = child.pid();
+        self.domain.set_agent_pid(agent, p.pid);
         p.child = Some(child);
         p.next_seq = 0;
         p.registered = None;
@@ -142,13 +143,17 @@ impl ProcessAgents {
         let old_pid = p.pid;
         let reason = p.death.take().unwrap_or_else(|| "stopped".to_string());
         tracing::warn!(agent, pid = old_pid, %reason, "agent died: respawning it");
-        if self.journal.overflowed() || self.base_lost {
+        if self.journal.overflowed() {
+            // Only an episode larger than the whole journal gets here: the
+            // agents are checkpointed between episodes before it fills.
             return Err(Error::agent(format!(
-                "agent {agent} (pid {old_pid}) {reason}, and its work since the last checkpoint \
-                 exceeded the replay journal ({} bytes): it cannot be restored",
+                "agent {agent} (pid {old_pid}) {reason}, and the episode it was in exceeded \
+                 the replay journal ({} bytes): it cannot be restored",
                 self.options.journal_limit()
             ))
-            .with_hint("checkpoint more often, or raise ProcessOptions::journal_limit_bytes"));
+            .with_hint(format!(
+                "raise the limit with {JOURNAL_LIMIT_ENV}=MIB, or use fewer lanes or a shorter horizon"
+            )));
         }
         let mut failures = Vec::new();
         for attempt in 1..=MAX_RESTART_ATTEMPTS {
