@@ -45,10 +45,13 @@ pub const DEFAULT_QUERIES: usize = 20;
 /// Run what the command line asks for.
 pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
     logging::init(cli.log_format, cli.log_file.as_deref())?;
+    if cli.command.as_ref().is_some_and(stops_at_once) {
+        shutdown.stop_at_once();
+    }
     match cli.command {
         None => default_experiment(&shutdown),
         Some(Command::Run(args)) => commands::run_args::execute(&args, &shutdown),
-        Some(Command::Rank(RankCommand::Fit(args))) => commands::rank::fit(&args),
+        Some(Command::Rank(RankCommand::Fit(args))) => commands::rank::fit(&args, &shutdown),
         Some(Command::Enumerate(cmd)) => commands::riverswim::enumerate(cmd.args),
         Some(Command::Scenario(ScenarioCommand::Check(args))) => commands::scenario::check(args),
         Some(Command::Render(args)) => commands::render::render(args),
@@ -60,6 +63,19 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Export(args)) => commands::export::execute(&args),
         Some(Command::Teach(args)) => commands::teach::execute(&args, &shutdown),
     }
+}
+
+/// Commands with nothing to finish or keep when a signal comes (no agents,
+/// no results directory being written): a signal ends them at once, exit
+/// 130, rather than each of their loops checking the flag.
+fn stops_at_once(command: &Command) -> bool {
+    matches!(
+        command,
+        Command::Scenario(ScenarioCommand::Check(_))
+            | Command::Render(_)
+            | Command::Plot(_)
+            | Command::Enumerate(_)
+    )
 }
 
 /// The default experiment: PPL_BvR on the embedded two-robot task, two

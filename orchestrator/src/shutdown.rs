@@ -1,12 +1,31 @@
 //! A shutdown request passed into `run` (mini-redis style): main sets it on
-//! Ctrl-C / SIGTERM, long loops check it between expert calls.
+//! Ctrl-C / SIGTERM, long loops check it (between expert calls, between
+//! the RankSVM solver's passes).
+//!
+//! Three ways a signal ends a command:
+//! - **Finish, then stop** (the default: `run`, `sweep`, `bench`, `teach`,
+//!   `rank fit`): the first signal sets the flag; the command keeps what is
+//!   finished and exits 130.
+//! - **At once** ([`Shutdown::stop_at_once`]: `scenario check`, `plot`,
+//!   `render`, `enumerate`): commands with nothing to finish or keep — no
+//!   agents, no results being written — exit 130 on the first signal.
+//! - **A second signal** always ends the process at once: the live runs'
+//!   agent processes are killed and their iceoryx2 domains removed
+//!   ([`crate::transport::process::domain::force_teardown`]) before it exits
+//!   130, instead of waiting ~50 s for a 64-robot expert call to finish.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
+#[derive(Debug, Default)]
+struct Flags {
+    requested: AtomicBool,
+    at_once: AtomicBool,
+}
+
 /// Shared flag: has shutdown been requested?
 #[derive(Debug, Clone, Default)]
-pub struct Shutdown(Arc<AtomicBool>);
+pub struct Shutdown(Arc<Flags>);
 
 impl Shutdown {
     /// Not requested yet.
@@ -16,39 +35,71 @@ impl Shutdown {
 
     /// Ask everything to stop.
     pub fn request(&self) {
-        self.0.store(true, Ordering::SeqCst);
+        self.0.requested.store(true, Ordering::SeqCst);
     }
 
     /// Has shutdown been requested?
     pub fn is_requested(&self) -> bool {
-        self.0.load(Ordering::SeqCst)
+        self.0.requested.load(Ordering::SeqCst)
+    }
+
+    /// The running command has nothing to finish or keep: the first signal
+    /// ends the process at once (exit 130).
+    pub fn stop_at_once(&self) {
+        self.0.at_once.store(true, Ordering::SeqCst);
+    }
+
+    /// Does the first signal end the process at once?
+    pub fn stops_at_once(&self) -> bool {
+        self.0.at_once.load(Ordering::SeqCst)
     }
 
     /// Set the flag on Ctrl-C or SIGTERM, from a control-plane thread
-    /// running a small tokio runtime (tokio stays off the step loop).
+    /// running a small tokio runtime (tokio stays off the step loop); on a
+    /// second signal (or the first, after [`Shutdown::stop_at_once`]) tear
+    /// down the live runs' agents and shared memory and exit 130.
     pub fn install_signal_handlers(&self) -> std::io::Result<()> {
+        use tokio::signal::unix::{signal, SignalKind};
         let flag = self.clone();
         let rt = tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()?;
+        // Registered here, before the thread starts, so no signal sent once
+        // this returns is missed (or kills the process by default).
+        let (mut int, mut term) = rt.block_on(async {
+            Ok::<_, std::io::Error>((
+                signal(SignalKind::interrupt())?,
+                signal(SignalKind::terminate())?,
+            ))
+        })?;
         std::thread::Builder::new()
             .name("signals".into())
             .spawn(move || {
                 rt.block_on(async move {
-                    let mut term = match tokio::signal::unix::signal(
-                        tokio::signal::unix::SignalKind::terminate(),
-                    ) {
-                        Ok(s) => s,
-                        Err(_) => return,
-                    };
-                    tokio::select! {
-                        _ = tokio::signal::ctrl_c() => {}
-                        _ = term.recv() => {}
+                    loop {
+                        tokio::select! {
+                            _ = int.recv() => {}
+                            _ = term.recv() => {}
+                        }
+                        if flag.is_requested() || flag.stops_at_once() {
+                            flag.request();
+                            force_exit();
+                        }
+                        tracing::warn!(
+                            "shutdown requested: finishing the current step of work \
+                             (send the signal again to stop at once)"
+                        );
+                        flag.request();
                     }
-                    tracing::warn!("shutdown requested: finishing the current expert call");
-                    flag.request();
                 })
             })?;
         Ok(())
     }
+}
+
+/// End the process now, exit 130, leaving no agent or shared memory behind.
+fn force_exit() -> ! {
+    let killed = crate::transport::process::domain::force_teardown();
+    tracing::warn!(agents_killed = killed, "stopping at once");
+    std::process::exit(i32::from(crate::EXIT_INTERRUPTED))
 }

@@ -8,12 +8,13 @@
 //! dual variables included, as JSON.
 
 use crate::cli::values::CConventionArg;
+use crate::Shutdown;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use swarm_ppl_shared::rank::{self, svmlight, RankModel, RankParams};
+use swarm_ppl_shared::rank::{self, svmlight, Fitted, RankModel, RankParams};
 
 /// Arguments of `rank fit`.
 #[derive(Debug, Clone, clap::Args)]
@@ -84,9 +85,10 @@ pub struct ModelFile<'a> {
     pub model: &'a RankModel,
 }
 
-/// Read, fit, print the report, write the model if asked.
-pub fn fit(args: &RankFitArgs) -> Result<()> {
-    let (report, model) = run(args)?;
+/// Read, fit, print the report, write the model if asked; a shutdown
+/// request stops the solver between passes (exit 130).
+pub fn fit(args: &RankFitArgs, shutdown: &Shutdown) -> Result<()> {
+    let (report, model) = run(args, shutdown)?;
     if let Some(path) = &args.model {
         let file = ModelFile {
             train: &args.train,
@@ -106,8 +108,9 @@ pub fn fit(args: &RankFitArgs) -> Result<()> {
 }
 
 /// The fit behind [`fit`], without output.
-pub fn run(args: &RankFitArgs) -> Result<(FitReport, RankModel)> {
+pub fn run(args: &RankFitArgs, shutdown: &Shutdown) -> Result<(FitReport, RankModel)> {
     let ranking = svmlight::read(&args.train)?;
+    let stop = || shutdown.is_requested();
     if ranking.items.is_empty() {
         bail!(
             "{}: no examples (hint: each line is `<target> qid:<q> <index>:<value> ...`)",
@@ -122,7 +125,10 @@ pub fn run(args: &RankFitArgs) -> Result<(FitReport, RankModel)> {
         ..RankParams::default()
     };
     let start = Instant::now();
-    let model = rank::fit(&problem, &params, None)?;
+    let model = match rank::fit_cancellable(&problem, &params, None, &stop)? {
+        Fitted::Converged(model) => model,
+        Fitted::PassLimit { error, .. } => return Err(error.into()),
+    };
     let seconds = start.elapsed().as_secs_f64();
     let report = FitReport {
         train: args.train.clone(),
@@ -188,7 +194,7 @@ mod tests {
     fn reports_the_fit_of_the_example_file() {
         let path = small();
         let args = parse(&[path.to_str().unwrap(), "--c", "3"]);
-        let (report, model) = run(&args).unwrap();
+        let (report, model) = run(&args, &Shutdown::new()).unwrap();
         assert_eq!(
             (report.items, report.queries, report.pairs, report.dims),
             (12, 3, 14, 5)
@@ -215,7 +221,7 @@ mod tests {
             "--model",
             model_path.to_str().unwrap(),
         ]);
-        fit(&args).unwrap();
+        fit(&args, &Shutdown::new()).unwrap();
         let json: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&model_path).unwrap()).unwrap();
         assert_eq!(json["c_convention"], "sum");
@@ -232,7 +238,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let bad = dir.path().join("train.dat");
         std::fs::write(&bad, "2 qid:1 1:1\n# fine\n1 qid:1 0:0.5\n").unwrap();
-        let e = run(&parse(&[bad.to_str().unwrap()]))
+        let e = run(&parse(&[bad.to_str().unwrap()]), &Shutdown::new())
             .unwrap_err()
             .to_string();
         assert!(
@@ -242,18 +248,22 @@ mod tests {
         assert!(e.contains("hint:"), "{e}");
         let empty = dir.path().join("empty.dat");
         std::fs::write(&empty, "# nothing\n").unwrap();
-        let e = run(&parse(&[empty.to_str().unwrap()]))
+        let e = run(&parse(&[empty.to_str().unwrap()]), &Shutdown::new())
             .unwrap_err()
             .to_string();
         assert!(e.contains("no examples"), "{e}");
-        let e = run(&parse(&[bad.to_str().unwrap(), "--c=-1"])).unwrap_err();
+        let e = run(&parse(&[bad.to_str().unwrap(), "--c=-1"]), &Shutdown::new()).unwrap_err();
         assert!(
             e.to_string().contains("train.dat:3"),
             "the file is read first: {e}"
         );
         let good = dir.path().join("good.dat");
         std::fs::write(&good, "2 qid:1 1:1\n1 qid:1 2:1\n").unwrap();
-        let e = run(&parse(&[good.to_str().unwrap(), "--c=-1"])).unwrap_err();
+        let e = run(
+            &parse(&[good.to_str().unwrap(), "--c=-1"]),
+            &Shutdown::new(),
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("C = -1"), "{e}");
     }
 }

@@ -33,7 +33,7 @@ mod solver;
 pub mod svmlight;
 
 pub use problem::RankProblem;
-pub use solver::{fit, fit_within_limit, Fitted, MAX_EPOCHS};
+pub use solver::{fit, fit_cancellable, fit_within_limit, Fitted, MAX_EPOCHS};
 
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};

@@ -96,11 +96,33 @@ pub fn fit_within_limit(
     params: &RankParams,
     warm: Option<&RankModel>,
 ) -> Result<Fitted> {
+    fit_cancellable(problem, params, warm, &|| false)
+}
+
+/// [`fit_within_limit`] that asks `cancel` before every pass and every
+/// certificate (each O(pairs), a fraction of a second on millions of
+/// pairs) and stops with an [`ErrorKind::Interrupted`] error once it says
+/// yes — so `rank fit` on a huge file stops within a second of Ctrl-C.
+/// Asking changes nothing else: the passes are those of
+/// [`fit_within_limit`].
+pub fn fit_cancellable(
+    problem: &RankProblem,
+    params: &RankParams,
+    warm: Option<&RankModel>,
+    cancel: &dyn Fn() -> bool,
+) -> Result<Fitted> {
     params.validate()?;
     problem.validate()?;
     let c = effective_c(params, problem);
     let mut dcd = Dcd::new(problem, c, warm);
-    let (epochs, converged) = dcd.run(params.tolerance, params.max_passes);
+    let (epochs, converged) = dcd
+        .run(params.tolerance, params.max_passes, cancel)
+        .ok_or_else(|| {
+            Error::interrupted(format!(
+                "the RankSVM fit ({} pairs) stopped on request before its gap certificate",
+                problem.pairs.len()
+            ))
+        })?;
     let error = (!converged).then(|| dcd.not_converged(params.tolerance, epochs));
     let cert = dcd.certificate;
     let model = RankModel {
@@ -188,8 +210,15 @@ impl<'a> Dcd<'a> {
     }
 
     /// Passes until the gap is within `tolerance` or `max_passes` have
-    /// run; returns their number and whether the gap was reached.
-    fn run(&mut self, tolerance: f64, max_passes: usize) -> (usize, bool) {
+    /// run; returns their number and whether the gap was reached, or
+    /// `None` once `cancel` says stop (asked before each pass and each
+    /// certificate).
+    fn run(
+        &mut self,
+        tolerance: f64,
+        max_passes: usize,
+        cancel: &dyn Fn() -> bool,
+    ) -> Option<(usize, bool)> {
         let mut rng = Rng::seed_from_u64(PERMUTATION_SEED);
         let mut epochs = 0;
         let mut next_polish = polish::BELOW;
@@ -197,16 +226,22 @@ impl<'a> Dcd<'a> {
         let (mut stall_reference, mut stalled_for) = (f64::INFINITY, 0);
         while !self.certificate.within(tolerance) {
             if epochs >= max_passes {
-                return (epochs, false);
+                return Some((epochs, false));
             }
             let mut active = self.working_set();
             // A certificate costs O(pairs), a pass O(|active|·nnz): balance them.
             let inner = ((self.pairs.len() as f64 * INNER_RATIO) / active.len().max(1) as f64)
                 .clamp(1.0, MAX_INNER_PASSES as f64) as usize;
             for _ in 0..inner.min(max_passes - epochs) {
+                if cancel() {
+                    return None;
+                }
                 epochs += 1;
                 active.shuffle(&mut rng);
                 self.pass(&active);
+            }
+            if cancel() {
+                return None;
             }
             self.certify();
             let relative_gap = self.certificate.gap() / self.certificate.primal;
@@ -226,7 +261,7 @@ impl<'a> Dcd<'a> {
                 (stall_reference, stalled_for) = (relative_gap, 0);
             }
         }
-        (epochs, true)
+        Some((epochs, true))
     }
 
     /// The pairs that can move, from the exact gradients of the last
@@ -402,4 +437,40 @@ fn exact_difference_norm(f: &Mu, g: &Mu) -> f64 {
         .chunk_by(|a, b| a.0 == b.0)
         .map(|run| run.iter().map(|t| t.1).sum::<f64>().powi(2))
         .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    fn problem() -> RankProblem {
+        let mut p = RankProblem::new();
+        let items = (0..40).map(|i| {
+            let f = Mu::from_dense(&[(i % 7) as f64, (i % 3) as f64, 1.0 + (i % 5) as f64]);
+            (f, i as f64)
+        });
+        p.push_query(items);
+        p
+    }
+
+    #[test]
+    fn a_cancelled_fit_is_interrupted_and_an_uncancelled_one_is_unchanged() {
+        let (p, params) = (problem(), RankParams::default());
+        let asked = Cell::new(0);
+        let cancel = || {
+            asked.set(asked.get() + 1);
+            true
+        };
+        let e = fit_cancellable(&p, &params, None, &cancel).unwrap_err();
+        assert_eq!(asked.get(), 1, "stopped at the first question");
+        assert_eq!(e.kind(), ErrorKind::Interrupted);
+        assert!(e.message().contains("stopped on request"), "{e}");
+        let never = fit_cancellable(&p, &params, None, &|| false).unwrap();
+        let plain = fit_within_limit(&p, &params, None).unwrap();
+        match (never, plain) {
+            (Fitted::Converged(a), Fitted::Converged(b)) => assert_eq!(a, b),
+            other => panic!("{other:?}"),
+        }
+    }
 }

@@ -9,6 +9,7 @@
 use iceoryx2::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 use swarm_ppl_shared::wire::ipc as names;
 use swarm_ppl_shared::{Error, Result};
 
@@ -17,6 +18,44 @@ use swarm_ppl_shared::{Error, Result};
 const SHM_DIR: &str = "/dev/shm";
 
 static DOMAINS: AtomicU64 = AtomicU64::new(0);
+
+/// A domain of this process that is in use, and its agents' pids: what a
+/// forced exit ([`force_teardown`]) must not leave behind.
+#[derive(Debug)]
+struct LiveDomain {
+    prefix: String,
+    root: PathBuf,
+    pids: Vec<u32>,
+}
+
+/// Every live domain of this process (a run's, a telemetry feed's).
+static LIVE: Mutex<Vec<LiveDomain>> = Mutex::new(Vec::new());
+
+fn live() -> std::sync::MutexGuard<'static, Vec<LiveDomain>> {
+    // A panic elsewhere while holding the lock leaves the list intact.
+    LIVE.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// Kill the agent processes of every live domain and remove the domains'
+/// files and shared memory: for a process about to exit without running
+/// destructors (a second Ctrl-C). Returns the agents signalled.
+pub fn force_teardown() -> usize {
+    let domains = std::mem::take(&mut *live());
+    let mut killed = 0;
+    for d in &domains {
+        for &pid in d.pids.iter().filter(|&&p| p != 0) {
+            // SAFETY: kill has no memory-safety preconditions; the pid is a
+            // child of this process (not yet reaped, so not reused).
+            if unsafe { libc::kill(pid as libc::pid_t, libc::SIGKILL) } == 0 {
+                killed += 1;
+            }
+        }
+    }
+    for d in &domains {
+        remove_domain_files(&d.prefix, &d.root);
+    }
+    killed
+}
 
 /// One run's domain. Dropping it removes every file the domain left.
 #[derive(Debug)]
@@ -30,7 +69,7 @@ pub struct RunDomain {
 impl RunDomain {
     /// A new domain under `dir`, after cleaning up domains of dead runs.
     pub fn create(dir: &Path) -> Result<Self> {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        private_dir(dir)?;
         let cleaned = clean_stale_domains(dir);
         if cleaned > 0 {
             tracing::info!(cleaned, dir = %dir.display(), "removed iceoryx2 domains of dead runs");
@@ -45,6 +84,11 @@ impl RunDomain {
         std::fs::create_dir(&root).map_err(|e| Error::io(&root, e))?;
         let prefix = format!("{name}_");
         let config = names::config(&prefix, &root)?;
+        live().push(LiveDomain {
+            prefix: prefix.clone(),
+            root: root.clone(),
+            pids: Vec::new(),
+        });
         Ok(RunDomain {
             name,
             prefix,
@@ -73,6 +117,16 @@ impl RunDomain {
         &self.name
     }
 
+    /// Record that `agent`'s process is `pid` (for [`force_teardown`]).
+    pub fn set_agent_pid(&self, agent: usize, pid: u32) {
+        if let Some(d) = live().iter_mut().find(|d| d.prefix == self.prefix) {
+            if d.pids.len() <= agent {
+                d.pids.resize(agent + 1, 0);
+            }
+            d.pids[agent] = pid;
+        }
+    }
+
     /// Remove the resources of dead nodes of this domain (a killed agent).
     pub fn remove_dead_nodes(&self) -> usize {
         remove_dead_nodes(&self.config)
@@ -81,8 +135,53 @@ impl RunDomain {
 
 impl Drop for RunDomain {
     fn drop(&mut self) {
+        live().retain(|d| d.prefix != self.prefix);
         remove_domain_files(&self.prefix, &self.root);
     }
+}
+
+/// Create `dir` (mode 0700) if needed and check that it is ours and that
+/// no one else can write to it: the domains under it hold the runs'
+/// shared-memory configuration, which another user must not replace.
+pub fn private_dir(dir: &Path) -> Result<()> {
+    use std::os::unix::fs::{DirBuilderExt, MetadataExt, PermissionsExt};
+    std::fs::DirBuilder::new()
+        .recursive(true)
+        .mode(0o700)
+        .create(dir)
+        .map_err(|e| Error::io(dir, e))?;
+    let meta = std::fs::symlink_metadata(dir).map_err(|e| Error::io(dir, e))?;
+    // SAFETY: geteuid has no preconditions and cannot fail.
+    let me = unsafe { libc::geteuid() };
+    let refuse = |what: String| {
+        Error::new(
+            swarm_ppl_shared::ErrorKind::Io,
+            format!(
+                "{}: {what}: refusing to keep iceoryx2 domains there",
+                dir.display()
+            ),
+        )
+        .with_hint(format!(
+            "remove it, or name a directory of your own with {}",
+            super::IPC_DIR_ENV
+        ))
+    };
+    if !meta.is_dir() {
+        return Err(refuse("not a directory (a symbolic link?)".into()));
+    }
+    if meta.uid() != me {
+        return Err(refuse(format!(
+            "owned by uid {}, not by this user (uid {me})",
+            meta.uid()
+        )));
+    }
+    let mode = meta.permissions().mode() & 0o7777;
+    if mode & 0o022 != 0 {
+        return Err(refuse(format!(
+            "mode {mode:o} lets others write to it: accepted without group/other write"
+        )));
+    }
+    Ok(())
 }
 
 /// Remove the stale resources of every dead node of `config`'s domain;
@@ -209,6 +308,33 @@ mod tests {
         assert_eq!(parse_name(&format!("sp{me}t{t}n3")), Some((me, t)));
         assert_eq!(parse_name("sp12t3"), None);
         assert_eq!(parse_name("other"), None);
+    }
+
+    #[test]
+    fn the_domains_directory_must_be_private() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let ours = dir.path().join("new");
+        private_dir(&ours).unwrap();
+        let mode = std::fs::metadata(&ours).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o700);
+        // Before: a world-writable directory was used as it was.
+        std::fs::set_permissions(&ours, std::fs::Permissions::from_mode(0o777)).unwrap();
+        let e = RunDomain::create(&ours).unwrap_err();
+        assert!(e.message().contains("lets others write"), "{e}");
+        assert!(e.hint().unwrap().contains("SWARM_PPL_IPC_DIR"), "{e}");
+        std::fs::set_permissions(&ours, std::fs::Permissions::from_mode(0o755)).unwrap();
+        private_dir(&ours).unwrap();
+        // A symbolic link is not taken for the directory it points to.
+        let link = dir.path().join("link");
+        std::os::unix::fs::symlink(&ours, &link).unwrap();
+        assert!(private_dir(&link).is_err());
+        // Owned by someone else: root's /, when we are not root.
+        // SAFETY: geteuid has no preconditions.
+        if unsafe { libc::geteuid() } != 0 {
+            let e = private_dir(Path::new("/")).unwrap_err();
+            assert!(e.message().contains("owned by uid 0"), "{e}");
+        }
     }
 
     #[test]
