@@ -1,6 +1,6 @@
 //! Signals reach every long-running command (issue 16, item 4): `rank fit`
 //! stops its solver on SIGINT/SIGTERM and exits 130; commands with nothing
-//! to keep (`enumerate`, `scenario check`, `plot`, `render`) exit 130 at
+//! to keep (`scenario check`, `plot`, `render`, `enumerate`) exit 130 at
 //! once; a second Ctrl-C ends a `run` at once, its agent processes and
 //! shared memory gone. "At once" is asserted only as "it ended within a
 //! generous 10 s" — never a speed.
@@ -120,18 +120,32 @@ fn rank_fit_stops_on_sigterm_with_exit_130() {
 }
 
 #[test]
-fn enumerate_ends_at_once_with_exit_130() {
+fn scenario_check_ends_at_once_with_exit_130() {
+    // A maze with 110 extra short walls: its oracle takes seconds (about
+    // cubic in the walls), and the check has nothing to keep.
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = swarm_ppl_shared::scenario::MAZE_TOML.to_string();
+    for i in 0..110 {
+        let (x, y) = (150.0 + (i % 10) as f64 * 8.0, 150.0 + (i / 10) as f64 * 8.0);
+        text.push_str(&format!(
+            "\n[[arena.walls]]\nfrom = [{x:?}, {y:?}]\nto = [{:?}, {y:?}]\n",
+            x + 2.0
+        ));
+    }
+    let file = dir.path().join("walled-maze.toml");
+    std::fs::write(&file, text).unwrap();
     let mut child = swarm_ppl()
-        .args(["enumerate", "riverswim2d", "--horizon", "14"])
+        .args(["scenario", "check"])
+        .arg(&file)
         .spawn()
         .unwrap();
-    std::thread::sleep(Duration::from_millis(800));
+    std::thread::sleep(Duration::from_millis(1000));
     if child.try_wait().unwrap().is_some() {
         // Finished before the signal (a fast machine): nothing to test.
         return;
     }
     signal(&child, libc::SIGINT);
-    let status = ended(&mut child, "enumerate");
+    let status = ended(&mut child, "scenario check");
     assert_eq!(status.code(), Some(130), "{}", stderr_of(&mut child));
 }
 

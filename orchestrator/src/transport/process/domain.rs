@@ -31,6 +31,14 @@ struct LiveDomain {
 /// Every live domain of this process (a run's, a telemetry feed's).
 static LIVE: Mutex<Vec<LiveDomain>> = Mutex::new(Vec::new());
 
+/// Set by [`force_teardown`]: no agent may be started any more.
+static TEARING_DOWN: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Is the process tearing its domains down to exit (a second Ctrl-C)?
+pub fn tearing_down() -> bool {
+    TEARING_DOWN.load(Ordering::SeqCst)
+}
+
 fn live() -> std::sync::MutexGuard<'static, Vec<LiveDomain>> {
     // A panic elsewhere while holding the lock leaves the list intact.
     LIVE.lock().unwrap_or_else(|p| p.into_inner())
@@ -40,6 +48,8 @@ fn live() -> std::sync::MutexGuard<'static, Vec<LiveDomain>> {
 /// files and shared memory: for a process about to exit without running
 /// destructors (a second Ctrl-C). Returns the agents signalled.
 pub fn force_teardown() -> usize {
+    // First, so that the run's own thread does not respawn what is killed.
+    TEARING_DOWN.store(true, Ordering::SeqCst);
     let domains = std::mem::take(&mut *live());
     let mut killed = 0;
     for d in &domains {
@@ -48,6 +58,20 @@ pub fn force_teardown() -> usize {
             // child of this process (not yet reaped, so not reused).
             if unsafe { libc::kill(pid as libc::pid_t, libc::SIGKILL) } == 0 {
                 killed += 1;
+            }
+        }
+    }
+    // Reap them before removing their files: a killed agent still running
+    // for a moment could otherwise recreate its node's files afterwards.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(2);
+    for d in &domains {
+        for &pid in d.pids.iter().filter(|&&p| p != 0) {
+            // SAFETY: waitpid on our own child with a null status pointer.
+            while unsafe { libc::waitpid(pid as libc::pid_t, std::ptr::null_mut(), libc::WNOHANG) }
+                == 0
+                && std::time::Instant::now() < deadline
+            {
+                std::thread::sleep(std::time::Duration::from_millis(5));
             }
         }
     }

@@ -43,6 +43,11 @@ pub struct Restart {
 impl ProcessAgents {
     /// Start the process of `agent` (its next incarnation).
     pub(super) fn launch(&mut self, agent: usize) -> Result<()> {
+        if super::domain::tearing_down() {
+            return Err(Error::interrupted(
+                "stopping at once: no agent is started any more",
+            ));
+        }
         let log_file = self
             .options
             .log_dir
