@@ -36,6 +36,8 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
         c.downcast_ref::<std::io::Error>()
             .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            || c.downcast_ref::<swarm_ppl_shared::Error>()
+                .is_some_and(|e| e.io_kind() == Some(std::io::ErrorKind::BrokenPipe))
     })
 }
 

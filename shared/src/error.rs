@@ -31,6 +31,8 @@ pub struct Error {
     message: String,
     hint: Option<String>,
     source: Option<Box<dyn std::error::Error + Send + Sync + 'static>>,
+    /// The kind of the I/O error an [`Error::io`] was made from.
+    io_kind: Option<std::io::ErrorKind>,
 }
 
 /// `Result` with the library's [`Error`].
@@ -44,6 +46,7 @@ impl Error {
             message: message.into(),
             hint: None,
             source: None,
+            io_kind: None,
         }
     }
 
@@ -79,12 +82,22 @@ impl Error {
             }
             _ => None,
         };
+        // The cause is in the message, so it is not also kept as the
+        // source: a chain printer (`{:#}` of anyhow) would say it twice
+        // ("Is a directory (os error 21): Is a directory (os error 21)").
+        // Its kind stays readable through `io_kind`.
         Error {
             kind: ErrorKind::Io,
             message: format!("{}: {err}", path.as_ref().display()),
             hint,
-            source: Some(Box::new(err)),
+            source: None,
+            io_kind: Some(err.kind()),
         }
+    }
+
+    /// The kind of the I/O error this was made from ([`Error::io`]).
+    pub fn io_kind(&self) -> Option<std::io::ErrorKind> {
+        self.io_kind
     }
 
     /// Attach a hint saying what the user can do.
@@ -147,6 +160,23 @@ mod tests {
         let e = Error::interrupted("stopped after call 3");
         assert_eq!(e.kind(), ErrorKind::Interrupted);
         assert_ne!(e.kind(), ErrorKind::Agent);
+    }
+
+    #[test]
+    fn an_io_error_says_its_cause_once() {
+        // Before: the cause was in the message and was the source too.
+        let io = std::io::Error::from_raw_os_error(21);
+        let cause = io.to_string();
+        let e = Error::io("/tmp/x", io);
+        let mut chain = e.to_string();
+        let mut next = e.source();
+        while let Some(s) = next {
+            chain.push_str(&format!(": {s}"));
+            next = s.source();
+        }
+        assert_eq!(chain.matches(&cause).count(), 1, "{chain}");
+        assert!(chain.starts_with("/tmp/x: "), "{chain}");
+        assert_eq!(e.io_kind(), Some(std::io::ErrorKind::IsADirectory));
     }
 
     #[test]
