@@ -231,7 +231,7 @@ impl ProcessAgents {
     /// step's sensors of every agent (see [`Journal::act`]), one entry per
     /// lane group and step.
     fn episode_bytes(&self, lanes: usize) -> usize {
-        let groups = lanes.min(MAX_LANE_GROUPS).max(1);
+        let groups = lanes.clamp(1, MAX_LANE_GROUPS);
         let per_step = 8 * self.peers.len() * lanes * SENSORS + journal::ACT_OVERHEAD * groups;
         let begin = lanes * (16 + 8 * swarm_ppl_shared::policy::THETA_LEN) + 64;
         per_step * self.config.horizon as usize + begin
