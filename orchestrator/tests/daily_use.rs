@@ -2,32 +2,11 @@
 //! `--set`, the one layout read back by `plot`, `render` and `export` at
 //! every level, refusals that name the field, and a closed pipe.
 
+mod common;
+
+use common::{ok, refused};
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
-
-fn swarm_ppl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .output()
-        .unwrap()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = swarm_ppl(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
-}
-
-fn refused(args: &[&str]) -> String {
-    let o = swarm_ppl(args);
-    assert!(!o.status.success(), "{args:?} was accepted");
-    String::from_utf8(o.stderr).unwrap()
-}
+use std::process::{Command, Stdio};
 
 /// Two short maze runs by name, local transport, with overrides.
 fn maze_runs(out: &Path) {

@@ -2,32 +2,10 @@
 //! decoder reads back frame by frame, small, one lane or all; and the
 //! refusals that name what to do.
 
+mod common;
+
+use common::{ok, refused};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn swarm_ppl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .output()
-        .unwrap()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = swarm_ppl(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
-}
-
-fn refused(args: &[&str]) -> String {
-    let o = swarm_ppl(args);
-    assert!(!o.status.success(), "{args:?} was accepted");
-    String::from_utf8(o.stderr).unwrap()
-}
 
 /// Frames and size (width, height) of a GIF, as the `gif` crate decodes it.
 fn decode(path: &Path) -> (usize, (u16, u16)) {

@@ -7,17 +7,9 @@
 
 mod common;
 
-use common::short_scenario;
+use common::{short_scenario, swarm_ppl};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn swarm_ppl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .output()
-        .unwrap()
-}
+use std::process::Output;
 
 /// A two-run Expert-Only sweep of the short maze into `out`, with `extra`.
 fn sweep(scenario: &Path, out: &Path, extra: &[&str]) -> Output {

@@ -1,9 +1,13 @@
-//! Helpers the orchestrator's CLI tests share: where the checkout is, and a
-//! shipped scenario with a shorter horizon so a test is quick.
+//! Helpers the orchestrator's CLI tests share: where the checkout is, a
+//! shipped scenario with a shorter horizon so a test is quick, and running
+//! the `swarm-ppl` binary of this build. Each test crate uses a subset, so
+//! the helpers allow dead code one by one.
 
 use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 /// The workspace root (the checkout).
+#[allow(dead_code)]
 pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
@@ -12,6 +16,7 @@ pub fn repo_root() -> PathBuf {
 }
 
 /// A scenario file like `name` but with a shorter horizon, so tests are quick.
+#[allow(dead_code)]
 pub fn short_scenario(dir: &Path, name: &str, horizon: u32) -> PathBuf {
     let text = std::fs::read_to_string(repo_root().join("scenarios").join(name)).unwrap();
     assert!(text.contains("horizon = 2000"), "{name} states its horizon");
@@ -22,4 +27,34 @@ pub fn short_scenario(dir: &Path, name: &str, horizon: u32) -> PathBuf {
     )
     .unwrap();
     path
+}
+
+/// Run this build's `swarm-ppl` with `args`, logging warnings only.
+#[allow(dead_code)]
+pub fn swarm_ppl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
+        .args(args)
+        .env("RUST_LOG", "warn")
+        .output()
+        .unwrap()
+}
+
+/// `swarm-ppl args`, which must succeed: its stdout.
+#[allow(dead_code)]
+pub fn ok(args: &[&str]) -> String {
+    let o = swarm_ppl(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout).unwrap()
+}
+
+/// `swarm-ppl args`, which must fail: its stderr.
+#[allow(dead_code)]
+pub fn refused(args: &[&str]) -> String {
+    let o = swarm_ppl(args);
+    assert!(!o.status.success(), "{args:?} was accepted");
+    String::from_utf8(o.stderr).unwrap()
 }
