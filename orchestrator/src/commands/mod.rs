@@ -8,6 +8,7 @@ pub mod plot;
 pub mod plot_draw;
 pub mod rank;
 pub mod render;
+mod render_draw;
 pub mod render_gif;
 pub mod riverswim;
 pub mod run_args;

@@ -8,22 +8,22 @@
 //! time from the usual places (`fonts-dejavu-core`); without it the picture
 //! is drawn without text.
 
-use crate::plotting::{legend_number, robot_color, series_color};
+use super::render_draw::{draw, layout};
+use crate::plotting::legend_number;
 use crate::results::{read_archive, RunInfo};
 use crate::runner::load_scenario;
 use crate::runner::scenario::parse_with_robots;
-use crate::world::arena::{ArenaGeometry, P2};
+use crate::world::arena::P2;
 use crate::world::oracle::maze_oracle;
 use crate::world::replay::{replay_policy, run_episode, Replay};
 use crate::world::tiles::TileTracker;
 use crate::world::wall_follower::WallFollower;
 use anyhow::{anyhow, bail, Context};
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::rng::{derive_seed, Role};
-use swarm_ppl_shared::scenario::{RobotScenario, StartMode, Task};
+use swarm_ppl_shared::scenario::{RobotScenario, Task};
 
 /// Arguments of `render`.
 #[derive(Debug, Clone, clap::Args)]
@@ -372,14 +372,6 @@ fn describe(outcome: &Outcome) -> String {
     }
 }
 
-/// The picture's size and the height of its legend band above the arena:
-/// the title, one line per track, then the scale bar's line.
-pub(super) fn layout(width: u32, scene: &Scene, text: bool) -> ((u32, u32), u32) {
-    let legend_lines = if text { 2 + scene.tracks.len() } else { 0 };
-    let band = (legend_lines as u32) * 20 + if text { 10 } else { 0 };
-    ((width.max(200), width.max(200) + band), band)
-}
-
 fn draw_to(output: &Path, width: u32, scene: &Scene) -> anyhow::Result<()> {
     let text = crate::plotting::ensure_font();
     let (size, band) = layout(width, scene, text);
@@ -405,257 +397,4 @@ fn draw_to(output: &Path, width: u32, scene: &Scene) -> anyhow::Result<()> {
             output.display()
         ),
     }
-}
-
-fn circle_points(c: P2, r: f64) -> Vec<P2> {
-    (0..48)
-        .map(|i| {
-            let a = i as f64 * std::f64::consts::TAU / 48.0;
-            (c.0 + r * a.cos(), c.1 + r * a.sin())
-        })
-        .collect()
-}
-
-/// Draw `scene` onto `root`: the legend band (`band` pixels high) above
-/// the arena.
-pub(super) fn draw<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    scene: &Scene,
-    band: u32,
-    text: bool,
-) -> anyhow::Result<()> {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
-    root.fill(&WHITE).map_err(err)?;
-    let (legend, plot) = root.split_vertically(band);
-    let s = &scene.scenario;
-    let size = s.arena.size;
-    let pad = size * 0.02;
-    let mut chart = ChartBuilder::on(&plot)
-        .margin(8)
-        .build_cartesian_2d(-pad..size + pad, -pad..size + pad)
-        .map_err(err)?;
-    let arena = ArenaGeometry::new(s);
-
-    // Tiles: counted ones shaded, then the grid.
-    let tile = s.tiles.size;
-    let per_side = (size / tile).ceil() as usize;
-    for (i, counted) in scene.counted.iter().enumerate() {
-        if *counted {
-            let (col, row) = ((i % per_side) as f64, (i / per_side) as f64);
-            let (x0, y0) = (col * tile, row * tile);
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(x0, y0), ((x0 + tile).min(size), (y0 + tile).min(size))],
-                    RGBColor(255, 236, 179).filled(),
-                )))
-                .map_err(err)?;
-        }
-    }
-    let grid = RGBColor(225, 225, 225);
-    for i in 1..per_side {
-        let c = i as f64 * tile;
-        chart
-            .draw_series([
-                PathElement::new(vec![(c, 0.0), (c, size)], grid),
-                PathElement::new(vec![(0.0, c), (size, c)], grid),
-            ])
-            .map_err(err)?;
-    }
-
-    // Goal.
-    if let Some(goal) = s.goal {
-        let c = (goal.center[0], goal.center[1]);
-        chart
-            .draw_series(std::iter::once(Polygon::new(
-                circle_points(c, goal.radius),
-                RGBColor(44, 160, 44).mix(0.35).filled(),
-            )))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                {
-                    let mut p = circle_points(c, goal.radius);
-                    p.push(p[0]);
-                    p
-                },
-                RGBColor(44, 160, 44).stroke_width(2),
-            )))
-            .map_err(err)?;
-    }
-
-    // Walls (the outer ones clipped to a frame).
-    for o in arena.obstacles.iter().filter(|o| !o.outer) {
-        chart
-            .draw_series(std::iter::once(Polygon::new(
-                o.corners().to_vec(),
-                RGBColor(60, 60, 60).filled(),
-            )))
-            .map_err(err)?;
-    }
-    chart
-        .draw_series(std::iter::once(PathElement::new(
-            vec![
-                (0.0, 0.0),
-                (size, 0.0),
-                (size, size),
-                (0.0, size),
-                (0.0, 0.0),
-            ],
-            BLACK.stroke_width(3),
-        )))
-        .map_err(err)?;
-
-    // Fixed starts, with their heading.
-    if s.starts.mode == StartMode::Fixed {
-        for p in &s.starts.poses {
-            draw_robot(&mut chart, (p[0], p[1]), Some(p[2]), s.robot.radius, BLUE)?;
-        }
-    }
-
-    // Trajectories: one colour per track, or, with several robots, one
-    // colour per robot and the tracks told apart by opacity.
-    let per_robot = s.robots > 1;
-    for (i, track) in scene.tracks.iter().enumerate() {
-        for (robot, path) in track.paths.iter().enumerate() {
-            let color = path_color(track, i, robot, per_robot);
-            let style = if track.reference {
-                RGBColor(44, 160, 44).stroke_width(2)
-            } else {
-                color.stroke_width(2)
-            };
-            chart
-                .draw_series(std::iter::once(PathElement::new(path.clone(), style)))
-                .map_err(err)?;
-            if !track.reference {
-                if let (Some(&a), Some(&b)) = (path.first(), path.last()) {
-                    let solid = series_or_robot(i, robot, per_robot);
-                    if s.starts.mode == StartMode::Random {
-                        draw_robot(&mut chart, a, None, s.robot.radius, solid)?;
-                    }
-                    if scene.moving {
-                        // The robot where it is now, heading along its last move.
-                        let heading = path
-                            .iter()
-                            .rev()
-                            .find(|p| (p.0 - b.0).hypot(p.1 - b.1) > 1e-6)
-                            .map(|p| (b.1 - p.1).atan2(b.0 - p.0));
-                        draw_robot(&mut chart, b, heading, s.robot.radius, solid)?;
-                    } else {
-                        chart
-                            .draw_series(std::iter::once(Cross::new(b, 5, solid.stroke_width(2))))
-                            .map_err(err)?;
-                    }
-                }
-            }
-        }
-    }
-    // Scale: 50 cm at the arena's scale, top right of the legend band.
-    let (x0, _) = chart.backend_coord(&(0.0, 0.0));
-    let (x1, _) = chart.backend_coord(&(50.0, 0.0));
-    let bar = (x1 - x0).max(1);
-
-    if text {
-        let font = ("sans-serif", 16).into_font();
-        legend
-            .draw(&Text::new(scene.title.clone(), (10, 6), font.clone()))
-            .map_err(err)?;
-        for (i, track) in scene.tracks.iter().enumerate() {
-            let y = 26 + 20 * i as i32;
-            let swatches = if track.reference || !per_robot {
-                1
-            } else {
-                track.paths.len().clamp(1, 4)
-            };
-            let w = 20 / swatches as i32;
-            for robot in 0..swatches {
-                let color = if track.reference {
-                    RGBColor(44, 160, 44).to_rgba()
-                } else {
-                    path_color(track, i, robot, per_robot)
-                };
-                let x = 10 + w * robot as i32;
-                legend
-                    .draw(&Rectangle::new(
-                        [(x, y + 3), (x + w, y + 13)],
-                        color.filled(),
-                    ))
-                    .map_err(err)?;
-            }
-            legend
-                .draw(&Text::new(track.label.clone(), (38, y), font.clone()))
-                .map_err(err)?;
-        }
-        let y = 26 + 20 * scene.tracks.len() as i32;
-        legend
-            .draw(&PathElement::new(
-                vec![(10, y + 8), (10 + bar, y + 8)],
-                BLACK.stroke_width(3),
-            ))
-            .map_err(err)?;
-        // The colour key only where robots' paths are drawn.
-        let note = if per_robot && scene.tracks.iter().any(|t| !t.reference) {
-            "50 cm   colours: robot 1, 2, …; fainter: lower rank"
-        } else {
-            "50 cm"
-        };
-        legend
-            .draw(&Text::new(note.to_string(), (18 + bar, y), font.clone()))
-            .map_err(err)?;
-    }
-    Ok(())
-}
-
-/// The solid colour of robot `robot` of track `i`.
-fn series_or_robot(i: usize, robot: usize, per_robot: bool) -> RGBColor {
-    if per_robot {
-        robot_color(robot)
-    } else {
-        series_color(i)
-    }
-}
-
-/// The colour a path of track `i` is drawn in.
-fn path_color(track: &Track, i: usize, robot: usize, per_robot: bool) -> RGBAColor {
-    if track.reference {
-        return RGBColor(44, 160, 44).to_rgba();
-    }
-    let fade = if per_robot {
-        [0.9, 0.55, 0.3][i.min(2)]
-    } else {
-        0.85
-    };
-    series_or_robot(i, robot, per_robot).mix(fade)
-}
-
-type Chart<'a, DB> = ChartContext<
-    'a,
-    DB,
-    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
->;
-
-/// A robot's disc at `c`, with a heading tick when known.
-fn draw_robot<DB: DrawingBackend>(
-    chart: &mut Chart<'_, DB>,
-    c: P2,
-    heading: Option<f64>,
-    radius: f64,
-    color: RGBColor,
-) -> anyhow::Result<()> {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
-    chart
-        .draw_series(std::iter::once(Polygon::new(
-            circle_points(c, radius),
-            color.mix(0.6).filled(),
-        )))
-        .map_err(err)?;
-    if let Some(h) = heading {
-        let tip = (c.0 + 2.5 * radius * h.cos(), c.1 + 2.5 * radius * h.sin());
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![c, tip],
-                color.stroke_width(2),
-            )))
-            .map_err(err)?;
-    }
-    Ok(())
 }
