@@ -109,6 +109,23 @@ fn spin_then_block_gives_the_same_numbers() {
     );
 }
 
+/// The observing policy's last resort under load, from the first wait:
+/// both sides park after a short spin, and every wake-up must arrive
+/// (a lost one would stall a step for a whole park slice, or hang).
+#[test]
+fn blocking_waiters_give_the_same_numbers() {
+    check(
+        Workload {
+            robots: 2,
+            lanes: 4,
+            steps: 30,
+            batches: 2,
+            seed: 4,
+        },
+        Some(WaitPolicy::blocking()),
+    );
+}
+
 #[test]
 fn the_physics_world_gives_the_same_numbers_through_processes() {
     let scenario = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();

@@ -99,7 +99,7 @@ impl AgentServer {
         out.step = batch.step;
         out.group = batch.group;
         out.lanes = batch.lanes;
-        out.reserved = 0;
+        out.flags = 0;
         Ok(())
     }
 

@@ -8,7 +8,7 @@ use crate::ports::{ControlPorts, HotPorts};
 use anyhow::{anyhow, bail, Result};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
-use swarm_ppl_shared::wire::hot::SensorBatch;
+use swarm_ppl_shared::wire::hot::{SensorBatch, WAKE_ME};
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::{FailureKind, ToOrchestrator};
 use swarm_ppl_shared::wire::wait::{Observed, Phase, WaitPolicy};
@@ -144,7 +144,8 @@ impl Agent<'_> {
         loop {
             let waiting_in = self.phase;
             let mut poller = self.observed.poller(&self.policy, waiting_in);
-            let mut parked = false;
+            // Time spent before and in parking, when this wait parked.
+            let mut parked: Option<Duration> = None;
             let flow = loop {
                 if let Some(flow) = self.poll_once()? {
                     break flow;
@@ -154,17 +155,25 @@ impl Agent<'_> {
                     return Ok(());
                 }
                 if !poller.pause() {
+                    let before = poller.elapsed();
+                    let at = Instant::now();
                     if !self.park()? {
                         tracing::warn!("the orchestrator is gone: leaving");
                         return Ok(());
                     }
-                    parked = true;
+                    *parked.get_or_insert(Duration::ZERO) += before + at.elapsed();
                     poller = self.observed.poller(&self.policy, self.phase);
                 }
             };
-            if !parked && waiting_in == Phase::Busy {
+            if waiting_in == Phase::Busy {
                 // Inside an episode the next message is a sensor batch.
-                self.observed.record(&self.policy, Phase::Step, &poller);
+                match parked {
+                    None => self.observed.record(&self.policy, Phase::Step, &poller),
+                    Some(p) => {
+                        self.observed
+                            .record_parked(&self.policy, Phase::Step, p + poller.elapsed())
+                    }
+                }
             }
             if let Flow::Stop = flow {
                 return Ok(());
@@ -215,7 +224,7 @@ impl Agent<'_> {
                 sample
                     .send()
                     .map_err(|e| anyhow!("cannot send motors: {e:?}"))?;
-                if self.policy.always_notify {
+                if self.policy.always_notify || batch.flags & WAKE_ME != 0 {
                     self.control.notify()?;
                 }
                 // Reply first: cluster this step while the orchestrator

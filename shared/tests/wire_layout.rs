@@ -155,7 +155,7 @@ fn layout() -> String {
         type_name::<SensorBatch>(),
         size_of::<SensorBatch>(),
         align_of::<SensorBatch>(),
-        offsets!(SensorBatch: seq, agent, incarnation, step, group, lanes, reserved, sensors)
+        offsets!(SensorBatch: seq, agent, incarnation, step, group, lanes, flags, sensors)
     )
     .unwrap();
     writeln!(
@@ -164,7 +164,7 @@ fn layout() -> String {
         type_name::<MotorBatch>(),
         size_of::<MotorBatch>(),
         align_of::<MotorBatch>(),
-        offsets!(MotorBatch: seq, agent, incarnation, step, group, lanes, reserved, motors)
+        offsets!(MotorBatch: seq, agent, incarnation, step, group, lanes, flags, motors)
     )
     .unwrap();
     out

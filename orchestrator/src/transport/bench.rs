@@ -147,6 +147,7 @@ fn strategies(observing: WaitPolicy) -> Vec<(&'static str, WaitPolicy)> {
             "processes_spin_then_block",
             WaitPolicy::spin_then_block(SPIN_THEN_BLOCK_BUDGET),
         ),
+        ("processes_block", WaitPolicy::blocking()),
     ]
 }
 

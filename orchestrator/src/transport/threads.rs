@@ -14,6 +14,7 @@ use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::{self, JoinHandle, Thread};
+use std::time::{Duration, Instant};
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
 use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
@@ -37,7 +38,7 @@ struct Parking {
 
 impl Parking {
     /// Block up to `slice` unless `ready()` turns true after parking.
-    fn park(&self, slice: std::time::Duration, ready: impl Fn() -> bool) {
+    fn park(&self, slice: Duration, ready: impl Fn() -> bool) {
         *lock(&self.thread) = Some(thread::current());
         self.parked.store(true, Ordering::SeqCst);
         if !ready() {
@@ -196,23 +197,33 @@ impl ThreadAgents {
         let done = |mb: &Arc<Mailbox>| mb.served.load(Ordering::SeqCst) >= ordinal;
         let policy = self.shared.policy;
         let mut poller = self.observed.poller(&policy, phase);
+        // Time spent before and in parking, when this wait parked.
+        let mut parked: Option<Duration> = None;
         let mut first = 0;
         loop {
             while first < self.mailboxes.len() && done(&self.mailboxes[first]) {
                 first += 1;
             }
             if first == self.mailboxes.len() {
-                self.observed.record(&policy, phase, &poller);
+                match parked {
+                    None => self.observed.record(&policy, phase, &poller),
+                    Some(p) => self
+                        .observed
+                        .record_parked(&policy, phase, p + poller.elapsed()),
+                }
                 return Ok(());
             }
             if poller.polls().is_multiple_of(LIVENESS_EVERY_POLLS) {
                 self.check_alive()?;
             }
             if !poller.pause() {
+                let before = poller.elapsed();
+                let at = Instant::now();
                 let pending = &self.mailboxes[first..];
                 self.shared
                     .orchestrator
                     .park(self.shared.policy.park_slice, || pending.iter().all(done));
+                *parked.get_or_insert(Duration::ZERO) += before + at.elapsed();
                 self.check_alive()?;
                 poller = self.observed.poller(&policy, phase);
             }
@@ -401,27 +412,31 @@ fn serve(agent: usize, config: AgentConfig, mb: &Arc<Mailbox>, shared: &Shared) 
     let mut observed = Observed::new(&policy);
     loop {
         let mut poller = observed.poller(&policy, phase);
-        let mut parked = false;
+        // Time spent before and in parking, when this wait parked.
+        let mut parked: Option<Duration> = None;
         while mb.posted.load(Ordering::SeqCst) == seen {
             if !poller.pause() {
                 if Arc::strong_count(mb) == 1 {
                     return;
                 }
+                let before = poller.elapsed();
+                let at = Instant::now();
                 mb.agent.park(policy.park_slice, || {
                     mb.posted.load(Ordering::SeqCst) != seen
                 });
-                parked = true;
+                *parked.get_or_insert(Duration::ZERO) += before + at.elapsed();
                 poller = observed.poller(&policy, phase);
             }
         }
-        if !parked {
-            // Inside an episode the next request is a sensor batch.
-            let waited = if phase == Phase::Busy {
-                Phase::Step
-            } else {
-                phase
-            };
-            observed.record(&policy, waited, &poller);
+        // Inside an episode the next request is a sensor batch.
+        let waited = if phase == Phase::Busy {
+            Phase::Step
+        } else {
+            phase
+        };
+        match parked {
+            None => observed.record(&policy, waited, &poller),
+            Some(p) => observed.record_parked(&policy, waited, p + poller.elapsed()),
         }
         seen += 1;
         let Some(request) = lock(&mb.inbox).pop_front() else {

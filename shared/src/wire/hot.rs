@@ -14,10 +14,16 @@ pub const SENSORS: usize = 8;
 /// Motor outputs per robot and step: o₁ (translation), o₂ (rotation).
 pub const MOTORS: usize = 2;
 
+/// [`SensorBatch::flags`]: the orchestrator blocks on its wake-up Event
+/// for this reply (its wait policy observed load and moved to
+/// [`crate::wire::wait::PollMode::Block`]), so the agent notifies it after
+/// the motor batch; otherwise hot replies are not notified.
+pub const WAKE_ME: u32 = 1;
+
 /// Sensors of every lane of one agent for one step (orchestrator → agent).
 #[derive(Debug, Clone, Copy, ZeroCopySend)]
 #[repr(C)]
-#[type_name("swarm_ppl::wire::SensorBatch/v3")]
+#[type_name("swarm_ppl::wire::SensorBatch/v4")]
 pub struct SensorBatch {
     /// Request sequence number (shared with control requests).
     pub seq: u64,
@@ -31,8 +37,8 @@ pub struct SensorBatch {
     pub group: u32,
     /// Lanes carried; lane l's readings at `sensors[l*8..(l+1)*8]`.
     pub lanes: u32,
-    /// Keeps `sensors` 8-aligned with an explicit field.
-    pub reserved: u32,
+    /// [`WAKE_ME`] or 0 (also keeps `sensors` 8-aligned).
+    pub flags: u32,
     /// The IR readings, lane-major.
     pub sensors: [f64; MAX_LANES * SENSORS],
 }
@@ -40,7 +46,7 @@ pub struct SensorBatch {
 /// Motors of every lane of one agent for one step (agent → orchestrator).
 #[derive(Debug, Clone, Copy, ZeroCopySend)]
 #[repr(C)]
-#[type_name("swarm_ppl::wire::MotorBatch/v3")]
+#[type_name("swarm_ppl::wire::MotorBatch/v4")]
 pub struct MotorBatch {
     /// Sequence number of the sensor batch answered.
     pub seq: u64,
@@ -54,8 +60,8 @@ pub struct MotorBatch {
     pub group: u32,
     /// Lanes carried; lane l's outputs at `motors[l*2..(l+1)*2]`.
     pub lanes: u32,
-    /// Keeps `motors` 8-aligned with an explicit field.
-    pub reserved: u32,
+    /// None defined yet: 0 (keeps `motors` 8-aligned).
+    pub flags: u32,
     /// The two outputs per lane, lane-major.
     pub motors: [f64; MAX_LANES * MOTORS],
 }
@@ -75,7 +81,7 @@ macro_rules! batch_methods {
                     step: 0,
                     group: 0,
                     lanes: 0,
-                    reserved: 0,
+                    flags: 0,
                     $values: [0.0; MAX_LANES * $width],
                 }
             }

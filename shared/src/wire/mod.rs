@@ -42,7 +42,12 @@ use serde::{Deserialize, Serialize};
 /// 3: `Configure`'s `WaitPolicy` gained `observe` (waiters re-decide spin
 /// or yield during the run); sensor batches of lane groups 1.. are served
 /// (DESIGN §10 pipelining: groups in lane order, steps in order).
-pub const PROTOCOL_VERSION: u32 = 3;
+///
+/// 4: `WaitPolicy`'s `PollMode` gained `Block` (an observing waiter blocks
+/// when yielding waits last whole scheduler slices); the hot batches'
+/// `reserved` word became `flags`, with `SensorBatch`'s `WAKE_ME` (type
+/// names `/v4`).
+pub const PROTOCOL_VERSION: u32 = 4;
 
 /// Most lanes one hot-path message carries (the payload is fixed-size);
 /// the bound lives in [`crate::limits::WIRE_LANES`].

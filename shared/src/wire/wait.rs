@@ -42,6 +42,11 @@ pub enum PollMode {
     Spin,
     /// `sched_yield()`: give the core to another busy process.
     Yield,
+    /// Spin [`BLOCK_SPIN`], then block on the wake-up Event (the peer is
+    /// told to notify: `always_notify`, a `Parked` note, or the sensor
+    /// batch's `WAKE_ME` flag). Reached only by observation, when yielding
+    /// waits keep lasting whole scheduler slices (CPU-bound neighbours).
+    Block,
 }
 
 /// Where in the protocol a waiter is; decides its budget.
@@ -129,6 +134,19 @@ impl WaitPolicy {
         }
     }
 
+    /// Block from the start, as an observing waiter does once yielding
+    /// waits last whole slices ([`PollMode::Block`]): spin [`BLOCK_SPIN`],
+    /// then park; hot replies are notified only when asked (`WAKE_ME`),
+    /// parked agents are woken after their `Parked` note. Measured beside
+    /// the others by `bench --wait-strategies`; tests use it to drive the
+    /// blocking path end to end.
+    pub fn blocking() -> Self {
+        WaitPolicy {
+            poll: PollMode::Block,
+            ..WaitPolicy::adaptive(1, 1)
+        }
+    }
+
     /// The budget of `phase`.
     pub fn budget(&self, phase: Phase) -> Duration {
         match phase {
@@ -137,6 +155,22 @@ impl WaitPolicy {
         }
     }
 }
+
+/// How long a blocking waiter ([`PollMode::Block`]) spins before it parks:
+/// the spin-then-block strategy's budget, the one that held best under
+/// `bench --load 2` (docs/TRANSPORT.md).
+pub const BLOCK_SPIN: Duration = SPIN_THEN_BLOCK_BUDGET;
+
+/// A wait at least this long counts as *long*: a yield that handed the core
+/// to a CPU-bound neighbour for a scheduler slice (under `--load 2` a
+/// yield-polled step waited 2.5–11.6 ms), or a peer so slow that a 40–85 µs
+/// wake-up (DESIGN §10) is under a tenth of the wait. Either way blocking
+/// costs less than polling.
+pub const LONG_WAIT: Duration = Duration::from_millis(1);
+
+/// Long waits in a window that move a yielding waiter to blocking (a
+/// quarter: a few stray descheduled waits are not load).
+const LONG_TO_BLOCK: u32 = 16;
 
 /// Polls between two clock reads while spinning (a `spin_loop` is a few ns).
 const SPIN_POLLS_PER_CLOCK: u32 = 64;
@@ -193,6 +227,15 @@ pub struct Observed {
     probe_after: u32,
     /// The current spin is a probe (ends at [`PROBE_MISSES`]).
     probing: bool,
+    /// Long waits ([`LONG_WAIT`]) in this window.
+    long: u32,
+    /// Windows spent blocking since the last switch.
+    block_windows: u32,
+    /// Windows to block before the next yield probe.
+    yield_after: u32,
+    /// The current yielding is a probe out of blocking (ends at
+    /// [`PROBE_MISSES`] long waits).
+    probing_yield: bool,
     switches: u32,
 }
 
@@ -206,6 +249,10 @@ impl Observed {
             yield_windows: 0,
             probe_after: FIRST_PROBE_AFTER,
             probing: false,
+            long: 0,
+            block_windows: 0,
+            yield_after: FIRST_PROBE_AFTER,
+            probing_yield: false,
             switches: 0,
         }
     }
@@ -222,28 +269,58 @@ impl Observed {
 
     /// A wait in `phase` under `policy`, in the observed mode.
     pub fn poller(&self, policy: &WaitPolicy, phase: Phase) -> Poller {
-        let mut p = Poller::new(policy, phase);
-        if policy.observe {
-            p.set_mode(self.mode);
-        }
-        p
+        let mode = if policy.observe {
+            self.mode
+        } else {
+            policy.poll
+        };
+        Poller::with_mode(policy, phase, mode)
     }
 
-    /// Learn from a finished wait of [`Phase::Step`] (others are ignored:
-    /// a control reply may take long for reasons of its own).
+    /// Learn from a finished wait of [`Phase::Step`] that did not park
+    /// (others are ignored: a control reply may take long for reasons of
+    /// its own).
     pub fn record(&mut self, policy: &WaitPolicy, phase: Phase, wait: &Poller) {
+        self.learn(policy, phase, wait.outlasted_spin(), wait.elapsed());
+    }
+
+    /// Learn from a finished wait of [`Phase::Step`] that parked on the
+    /// Event: it outlasted any spin, and took `elapsed` in all.
+    pub fn record_parked(&mut self, policy: &WaitPolicy, phase: Phase, elapsed: Duration) {
+        self.learn(policy, phase, true, elapsed);
+    }
+
+    fn learn(
+        &mut self,
+        policy: &WaitPolicy,
+        phase: Phase,
+        outlasted_spin: bool,
+        elapsed: Duration,
+    ) {
         if !policy.observe || phase != Phase::Step {
             return;
         }
         self.waits += 1;
-        if self.mode == PollMode::Spin && wait.outlasted_spin() {
-            self.misses += 1;
-            if self.probing && self.misses >= PROBE_MISSES {
-                // The probe failed: back to yielding, probe later.
-                self.probe_after = (self.probe_after * 2).min(LAST_PROBE_AFTER);
-                self.switch(PollMode::Yield);
+        if elapsed >= LONG_WAIT {
+            self.long += 1;
+        }
+        match self.mode {
+            PollMode::Spin if outlasted_spin => {
+                self.misses += 1;
+                if self.probing && self.misses >= PROBE_MISSES {
+                    // The probe failed: back to yielding, probe later.
+                    self.probe_after = (self.probe_after * 2).min(LAST_PROBE_AFTER);
+                    self.switch(PollMode::Yield);
+                    return;
+                }
+            }
+            PollMode::Yield if self.probing_yield && self.long >= PROBE_MISSES => {
+                // Yielding still loses whole slices: block again, probe later.
+                self.yield_after = (self.yield_after * 2).min(LAST_PROBE_AFTER);
+                self.switch(PollMode::Block);
                 return;
             }
+            _ => {}
         }
         if self.waits < WINDOW_WAITS {
             return;
@@ -256,7 +333,13 @@ impl Observed {
                 self.probe_after = FIRST_PROBE_AFTER;
                 PollMode::Spin
             }
+            PollMode::Yield if self.long >= LONG_TO_BLOCK => PollMode::Block,
             PollMode::Yield => {
+                if self.probing_yield {
+                    // A yield probe that held a window: yielding pays again.
+                    self.probing_yield = false;
+                    self.yield_after = FIRST_PROBE_AFTER;
+                }
                 self.yield_windows += 1;
                 if self.yield_windows >= self.probe_after {
                     self.probing = true;
@@ -265,23 +348,38 @@ impl Observed {
                     PollMode::Yield
                 }
             }
+            PollMode::Block => {
+                self.block_windows += 1;
+                if self.block_windows >= self.yield_after {
+                    self.probing_yield = true;
+                    PollMode::Yield
+                } else {
+                    PollMode::Block
+                }
+            }
         };
         if next != self.mode {
             self.switch(next);
         }
         self.waits = 0;
         self.misses = 0;
+        self.long = 0;
     }
 
     fn switch(&mut self, mode: PollMode) {
-        if mode == PollMode::Yield {
+        if mode != PollMode::Spin {
             self.probing = false;
+        }
+        if mode != PollMode::Yield {
+            self.probing_yield = false;
         }
         self.mode = mode;
         self.switches += 1;
         self.yield_windows = 0;
+        self.block_windows = 0;
         self.waits = 0;
         self.misses = 0;
+        self.long = 0;
     }
 }
 
@@ -300,19 +398,23 @@ pub struct Poller {
 impl Poller {
     /// A wait in `phase` under `policy`.
     pub fn new(policy: &WaitPolicy, phase: Phase) -> Self {
-        let per_clock = match policy.poll {
-            PollMode::Spin => SPIN_POLLS_PER_CLOCK,
-            PollMode::Yield => YIELD_POLLS_PER_CLOCK,
-        };
-        Poller {
-            spinning: policy.poll == PollMode::Spin,
-            started_spinning: policy.poll == PollMode::Spin,
+        Self::with_mode(policy, phase, policy.poll)
+    }
+
+    /// A wait in `phase` under `policy`, polling in `mode` (an observing
+    /// waiter's current one).
+    fn with_mode(policy: &WaitPolicy, phase: Phase, mode: PollMode) -> Self {
+        let mut p = Poller {
+            spinning: false,
+            started_spinning: false,
             spin_for: policy.spin_before_yield,
             budget: policy.budget(phase),
             start: None,
             polls: 0,
-            per_clock,
-        }
+            per_clock: YIELD_POLLS_PER_CLOCK,
+        };
+        p.set_mode(mode);
+        p
     }
 
     /// Pause once between two polls: spin (for at most the policy's
@@ -339,12 +441,17 @@ impl Poller {
     }
 
     fn set_mode(&mut self, mode: PollMode) {
-        self.spinning = mode == PollMode::Spin;
-        self.started_spinning = self.spinning;
+        self.spinning = mode != PollMode::Yield;
+        // A blocking waiter's spin is not a spin budget it can miss.
+        self.started_spinning = mode == PollMode::Spin;
         self.per_clock = match mode {
-            PollMode::Spin => SPIN_POLLS_PER_CLOCK,
+            PollMode::Spin | PollMode::Block => SPIN_POLLS_PER_CLOCK,
             PollMode::Yield => YIELD_POLLS_PER_CLOCK,
         };
+        if mode == PollMode::Block {
+            self.spin_for = self.spin_for.min(BLOCK_SPIN);
+            self.budget = self.budget.min(BLOCK_SPIN);
+        }
     }
 
     /// True if this wait spun its whole spin budget and had to go on
@@ -463,6 +570,68 @@ mod tests {
             waits_until_probe(&mut o, &policy, &quick),
             w * FIRST_PROBE_AFTER
         );
+    }
+
+    #[test]
+    fn long_yielding_waits_block_and_a_failed_yield_probe_backs_off() {
+        let policy = WaitPolicy::observing(3, 2);
+        let mut o = Observed::new(&policy);
+        assert_eq!(o.mode(), PollMode::Yield);
+        let quick = o.poller(&policy, Phase::Busy);
+        let long = LONG_WAIT + Duration::from_micros(1);
+        // A few long waits in a window are not load.
+        for k in 0..WINDOW_WAITS {
+            if k < LONG_TO_BLOCK - 1 {
+                o.record_parked(&policy, Phase::Step, long);
+            } else {
+                o.record(&policy, Phase::Step, &quick);
+            }
+        }
+        assert_eq!(o.mode(), PollMode::Yield);
+        // A quarter of a window: block.
+        for k in 0..WINDOW_WAITS {
+            if k < LONG_TO_BLOCK {
+                o.record_parked(&policy, Phase::Step, long);
+            } else {
+                o.record(&policy, Phase::Step, &quick);
+            }
+        }
+        assert_eq!(o.mode(), PollMode::Block);
+        let blocking = o.poller(&policy, Phase::Busy);
+        assert!(blocking.budget <= BLOCK_SPIN);
+        assert!(!blocking.outlasted_spin());
+        // It probes yielding after FIRST_PROBE_AFTER windows; a probe whose
+        // waits stay long ends at its PROBE_MISSES-th and backs off.
+        let mut gaps = Vec::new();
+        for _ in 0..10 {
+            let mut n = 0;
+            while o.mode() == PollMode::Block {
+                o.record_parked(&policy, Phase::Step, long);
+                n += 1;
+                assert!(n <= WINDOW_WAITS * LAST_PROBE_AFTER + 1);
+            }
+            gaps.push(n);
+            for _ in 0..PROBE_MISSES {
+                assert_eq!(o.mode(), PollMode::Yield);
+                o.record_parked(&policy, Phase::Step, long);
+            }
+            assert_eq!(o.mode(), PollMode::Block);
+        }
+        assert_eq!(gaps[0], WINDOW_WAITS * FIRST_PROBE_AFTER);
+        assert_eq!(gaps[1], WINDOW_WAITS * FIRST_PROBE_AFTER * 2);
+        assert_eq!(*gaps.last().unwrap(), WINDOW_WAITS * LAST_PROBE_AFTER);
+        // When the load goes, the next probe holds and yielding stays.
+        while o.mode() == PollMode::Block {
+            o.record_parked(&policy, Phase::Step, Duration::from_micros(30));
+        }
+        for _ in 0..WINDOW_WAITS {
+            o.record(&policy, Phase::Step, &quick);
+        }
+        assert_eq!(o.mode(), PollMode::Yield);
+        // Control waits teach nothing, whatever their length.
+        let before = o;
+        o.record_parked(&policy, Phase::Busy, long);
+        assert_eq!(o, before);
     }
 
     #[test]

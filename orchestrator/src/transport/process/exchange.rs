@@ -6,10 +6,10 @@ use super::services::{iox, Link};
 use super::ProcessAgents;
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::codec;
-use swarm_ppl_shared::wire::hot::MotorBatch;
+use swarm_ppl_shared::wire::hot::{MotorBatch, WAKE_ME};
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::ToOrchestrator;
-use swarm_ppl_shared::wire::wait::Phase;
+use swarm_ppl_shared::wire::wait::{Phase, PollMode};
 use swarm_ppl_shared::wire::{
     decode_frame, frame_version, Envelope, FRAME_HEADER_LEN, PROTOCOL_VERSION,
 };
@@ -102,6 +102,11 @@ impl ProcessAgents {
         b.sensors[..readings.len()].copy_from_slice(readings);
         let wake = self.policy.always_notify || p.parked;
         p.parked = false;
+        b.flags = if self.observed.mode() == PollMode::Block {
+            WAKE_ME
+        } else {
+            0
+        };
         let slot = &mut p.hot[group as usize];
         slot.seq = Some(seq);
         slot.step = step;
@@ -154,7 +159,11 @@ impl ProcessAgents {
             let replies = parking || poller.polls().is_multiple_of(REPLIES_EVERY_POLLS);
             self.pump(replies)?;
             if done(&self.peers) {
-                if !parking {
+                if parking {
+                    // The poller's clock ran on while parked.
+                    self.observed
+                        .record_parked(&self.policy, phase, poller.elapsed());
+                } else {
                     self.observed.record(&self.policy, phase, &poller);
                 }
                 return Ok(());

@@ -49,7 +49,7 @@ use swarm_ppl_shared::wire::hot::SensorBatch;
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::AgentSnapshot;
-use swarm_ppl_shared::wire::wait::{Observed, Phase, WaitPolicy};
+use swarm_ppl_shared::wire::wait::{Observed, Phase, PollMode, WaitPolicy};
 use swarm_ppl_shared::wire::MAX_LANES;
 use swarm_ppl_shared::{Error, Result};
 
@@ -377,6 +377,11 @@ impl Agents for ProcessAgents {
             sensors: kept,
             ordinal: self.next_ordinal,
         });
+        if self.observed.mode() == PollMode::Block {
+            // Blocking agents announce it with a `Parked` note: read the
+            // notes first, so the batch wakes exactly the parked ones.
+            self.pump(true).map_err(fatal)?;
+        }
         for agent in 0..n {
             self.send_sensors(
                 agent,
