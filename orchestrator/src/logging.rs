@@ -59,11 +59,8 @@ pub fn init(format: LogFormat, file: Option<&Path>, verbose: u8) -> Result<()> {
     let bars = plan.progress_bar.then(IndicatifLayer::<Registry>::new);
     let writer = match (file, &bars) {
         (Some(path), _) => {
-            let f = std::fs::OpenOptions::new()
-                .create(true)
-                .append(true)
-                .open(path)
-                .with_context(|| format!("cannot open log file {}", path.display()))?;
+            let f = swarm_ppl_shared::log_format::open_log_file(path)
+                .context("cannot open the log file")?;
             BoxMakeWriter::new(std::sync::Mutex::new(f))
         }
         (None, Some(bars)) => BoxMakeWriter::new(bars.get_stderr_writer()),

@@ -23,11 +23,8 @@ pub fn init(file: Option<&Path>, format: LogFormat) -> anyhow::Result<()> {
             .with_writer(std::io::stderr)
             .try_init(),
         (Some(path), format) => {
-            let f = std::fs::OpenOptions::new()
-                .create(true)
-                .append(true)
-                .open(path)
-                .with_context(|| format!("cannot open the log file {}", path.display()))?;
+            let f = swarm_ppl_shared::log_format::open_log_file(path)
+                .context("cannot open the log file")?;
             let writer = std::sync::Mutex::new(f);
             match format {
                 LogFormat::Pretty => builder.with_ansi(false).with_writer(writer).try_init(),

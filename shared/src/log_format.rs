@@ -26,3 +26,14 @@ impl LogFormat {
         }
     }
 }
+
+/// Open the `--log-file` `path` for appending (created if missing): both
+/// binaries' `--log-file` open it the same way, so a run's orchestrator
+/// and agents can share one file without truncating each other.
+pub fn open_log_file(path: &std::path::Path) -> crate::Result<std::fs::File> {
+    std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(|e| crate::Error::io(path, e))
+}
