@@ -151,3 +151,63 @@ fn resuming_with_other_parameters_is_refused_and_algorithms_may_differ() {
     let rows = std::fs::read_to_string(out.join("expert-only/run-000/calls.csv")).unwrap();
     assert_eq!(rows.lines().count(), 1 + 3, "the finished run is untouched");
 }
+
+/// A sweep published with scripts/export-results.sh (calls.csv and
+/// summary.json of each run, archive.jsonl left behind) resumes on another
+/// machine with `--keep-published`: the published runs are kept as they
+/// are, the missing ones are made — and they are the runs an unbroken
+/// sweep makes. Without the flag the published runs are broken ones.
+#[test]
+fn a_published_sweep_resumes_with_keep_published() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    let (whole, part) = (results.join("whole"), results.join("part"));
+    let sweep = |out: &Path, runs: &str, extra: &[&str]| {
+        sweep_with(out, "expert-only", runs, "4")
+            .args(extra)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap()
+    };
+    assert!(sweep(&whole, "3", &[]).status.success());
+    assert!(sweep(&part, "2", &[]).status.success());
+    // Publish `part` the way the docs are made: a copy of the repository's
+    // script, run in a scratch tree with `results/part`.
+    std::fs::create_dir_all(tmp.path().join("scripts")).unwrap();
+    std::fs::copy(
+        repo_root().join("scripts/export-results.sh"),
+        tmp.path().join("scripts/export-results.sh"),
+    )
+    .unwrap();
+    let exported = Command::new("bash")
+        .arg(tmp.path().join("scripts/export-results.sh"))
+        .arg("part")
+        .status()
+        .unwrap();
+    assert!(exported.success());
+    let published = tmp.path().join("docs/results/part");
+    assert!(!published.join("expert-only/run-000/archive.jsonl").exists());
+    // A sweep.json per algorithm travels with it; its runs are kept.
+    let again = sweep(&published, "3", &[]);
+    assert!(!again.status.success(), "published runs lack archive.jsonl");
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(err.contains("archive.jsonl is missing"), "{err}");
+    let kept = published.join("expert-only/run-000/calls.csv");
+    let before = std::fs::read(&kept).unwrap();
+    let resumed = sweep(&published, "3", &["--keep-published"]);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    assert_eq!(std::fs::read(&kept).unwrap(), before);
+    assert!(!published.join("expert-only/run-000/archive.jsonl").exists());
+    for run in 0..3 {
+        let rel = format!("expert-only/run-{run:03}/calls.csv");
+        assert_eq!(
+            std::fs::read(published.join(&rel)).unwrap(),
+            std::fs::read(whole.join(&rel)).unwrap(),
+            "{rel}"
+        );
+    }
+}

@@ -69,6 +69,12 @@ pub struct SweepArgs {
     /// make it again; without it a broken run stops the sweep.
     #[arg(long)]
     pub repair: bool,
+    /// Count a run that holds only its published files (calls.csv and
+    /// summary.json, as scripts/export-results.sh copies them into
+    /// docs/results/) as finished when they match its summary.json: resume
+    /// a published sweep on another machine without making its runs again.
+    #[arg(long)]
+    pub keep_published: bool,
     /// Where the agents run, and how many robots.
     #[command(flatten)]
     pub agents: AgentFlags,
@@ -141,6 +147,11 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         check_or_write(&args.out.join(algorithm.name()), &manifest)?;
     }
     let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let need = if args.keep_published {
+        Need::Calls
+    } else {
+        Need::Whole
+    };
     let mut jobs = Vec::new();
     let mut broken = Vec::new();
     let mut skipped = 0;
@@ -149,7 +160,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         for index in (0..args.runs).filter(|&r| shard.owns(&algorithms, algorithm, r)) {
             let dir = run_dir(&args.out, algorithm, index);
             if dir.exists() {
-                match verify(&dir, Need::Whole) {
+                match verify(&dir, need) {
                     Ok(_) => {
                         skipped += 1;
                         continue;
@@ -203,7 +214,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                 };
                 // The run is ours alone while we write it (shards that
                 // overlap are refused here).
-                let owned = match claim(&job, args.repair) {
+                let owned = match claim(&job, args.repair, need) {
                     Ok(owned) => owned,
                     Err(e) => {
                         first_error.lock().expect("error slot").get_or_insert(e);
@@ -275,10 +286,10 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
 /// run aside; remove the unfinished `.partial` a killed sweep left. The
 /// run is checked again under the lock: `None` when it was finished
 /// meanwhile (by an overlapping shard, or its repair).
-fn claim(job: &Job, repair: bool) -> Result<Option<OutputLock>> {
+fn claim(job: &Job, repair: bool, need: Need) -> Result<Option<OutputLock>> {
     let lock = OutputLock::run(&job.dir)?;
     if job.dir.exists() {
-        match verify(&job.dir, Need::Whole) {
+        match verify(&job.dir, need) {
             Ok(_) => return Ok(None),
             Err(broken) if repair => {
                 let to = set_aside(&job.dir)?;
