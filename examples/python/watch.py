@@ -79,14 +79,15 @@ class RunEvent(ctypes.Structure):
         ("queries", ctypes.c_uint64),
         ("wall_seconds", ctypes.c_double),
         ("best_so_far", ctypes.c_double),
-        ("arena_size", ctypes.c_double),
+        ("arena_width", ctypes.c_double),
         ("lanes", ctypes.c_uint32),
         ("reserved", ctypes.c_uint32),
+        ("arena_height", ctypes.c_double),
     ]
 
     @staticmethod
     def type_name() -> str:
-        return "swarm_ppl::telemetry::RunEvent/v1"
+        return "swarm_ppl::telemetry::RunEvent/v2"
 
 
 EVENTS = {1: "started", 2: "init done", 3: "call shown", 4: "finished", 5: "failed"}

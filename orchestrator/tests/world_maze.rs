@@ -6,7 +6,7 @@ use orchestrator::world::oracle::maze_oracle;
 use orchestrator::world::run_episode;
 use orchestrator::world::wall_follower::WallFollower;
 use swarm_ppl_shared::expert::Outcome;
-use swarm_ppl_shared::scenario::{parse, MAZE_TOML};
+use swarm_ppl_shared::scenario::{parse, ArenaSize, MAZE_TOML};
 
 /// DESIGN §9's walls in Lehman & Stanley's units (y down).
 const LS_WALLS: [((f64, f64), (f64, f64)); 7] = [
@@ -32,7 +32,7 @@ fn close(a: [f64; 2], b: (f64, f64)) -> bool {
 #[test]
 fn maze_toml_is_spec_geometry_mapped() {
     let s = parse(MAZE_TOML, "maze.toml").unwrap();
-    assert_eq!(s.arena.size, 253.0);
+    assert_eq!(s.arena.size, ArenaSize::square(253.0));
     assert_eq!(s.arena.walls.len(), LS_WALLS.len());
     for (w, &(a, b)) in s.arena.walls.iter().zip(&LS_WALLS) {
         assert!(

@@ -8,7 +8,7 @@ use std::collections::HashSet;
 use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::policy::{forward, random_theta};
 use swarm_ppl_shared::rng::{stream, Role};
-use swarm_ppl_shared::scenario::{parse, Tiles, MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};
+use swarm_ppl_shared::scenario::{parse, ArenaSize, Tiles, MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};
 
 fn reach(arrival: Option<u32>, min_distance: f64, horizon: u32) -> Outcome {
     Outcome::Reach {
@@ -58,8 +58,8 @@ const TILES: Tiles = Tiles {
 
 #[test]
 fn tiling_of_the_253_cm_arena() {
-    let tiling = Tiling::new(253.0, 25.0);
-    assert_eq!(tiling.per_side, 11);
+    let tiling = Tiling::new(ArenaSize::square(253.0), 25.0);
+    assert_eq!((tiling.cols, tiling.rows), (11, 11));
     assert_eq!(tiling.index((0.0, 0.0)), 0);
     assert_eq!(tiling.index((24.99, 0.0)), 0);
     assert_eq!(tiling.index((25.0, 0.0)), 1);
@@ -69,8 +69,21 @@ fn tiling_of_the_253_cm_arena() {
 }
 
 #[test]
+fn tiling_of_a_rectangular_arena_cuts_its_last_row_and_column() {
+    // 380 × 172 cm (DESIGN §12): 16 columns, 7 rows, numbered row by row.
+    let tiling = Tiling::new(ArenaSize::new(380.0, 172.0), 25.0);
+    assert_eq!((tiling.cols, tiling.rows, tiling.count()), (16, 7, 112));
+    assert_eq!(tiling.index((25.0, 0.0)), 1);
+    assert_eq!(tiling.index((0.0, 25.0)), 16);
+    assert_eq!(tiling.index((379.0, 171.0)), 111);
+    // Pressed into the walls: the edge tiles, never past them.
+    assert_eq!(tiling.index((380.5, -0.1)), 15);
+    assert_eq!(tiling.index((-0.1, 172.5)), 96);
+}
+
+#[test]
 fn two_robots_count_tiles_entered_while_close() {
-    let mut t = TileTracker::new(&TILES, 253.0, 2, 100);
+    let mut t = TileTracker::new(&TILES, ArenaSize::square(253.0), 2, 100);
     t.start(&[(10.0, 10.0), (60.0, 10.0)]);
     // Start tiles are not entered.
     assert_eq!(t.outcome(), Outcome::Tiles { tiles: 0 });
@@ -101,7 +114,7 @@ fn two_robots_count_tiles_entered_while_close() {
 
 #[test]
 fn swarm_counts_a_tile_when_the_entering_robot_is_near_any_other() {
-    let mut t = TileTracker::new(&TILES, 253.0, 3, 100);
+    let mut t = TileTracker::new(&TILES, ArenaSize::square(253.0), 3, 100);
     t.start(&[(10.0, 10.0), (90.0, 10.0), (240.0, 240.0)]);
     // Robot 0 enters tile 1: robot 1 is 70 cm away, robot 2 far: counts.
     t.observe(&[(30.0, 10.0), (90.0, 10.0), (240.0, 240.0)]);

@@ -111,11 +111,11 @@ fn random_starts_are_collision_free_and_spread() {
     let two = parse(TWO_ROBOT_TOML, "t.toml").unwrap();
     let poses = check_starts(&two, 400);
     // Uniform over the free area: each quadrant gets roughly a quarter.
-    let size = two.arena.size;
+    let (w, h) = (two.arena.size.width, two.arena.size.height);
     for (qx, qy) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
         let n = poses
             .iter()
-            .filter(|p| ((p.0 >= size / 2.0) as i32, (p.1 >= size / 2.0) as i32) == (qx, qy))
+            .filter(|p| ((p.0 >= w / 2.0) as i32, (p.1 >= h / 2.0) as i32) == (qx, qy))
             .count();
         assert!((140..260).contains(&n), "quadrant ({qx},{qy}): {n} of 800");
     }

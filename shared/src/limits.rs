@@ -198,7 +198,8 @@ pub const START_CLEARANCE: Real = Real::closed(0.0, 50.0, "cm");
 
 // ---- the arena and the tiles --------------------------------------------
 
-/// Side of the square arena.
+/// Each side of the arena (`arena.size`: one number for a square, or
+/// `[width, height]`).
 pub const ARENA_SIZE: Real = Real::closed(10.0, 10_000.0, "cm");
 
 /// Thickness of a line wall.
@@ -231,7 +232,7 @@ pub const ORACLE_OBSTACLES: usize = 128;
 pub const OBSTACLES_MAX: usize = 4 + WALLS.max + BOXES.max;
 const _: () = assert!(OBSTACLES_MAX <= u16::MAX as usize + 1);
 
-/// Radius of the maze's goal disc, in an arena of side `arena`.
+/// Radius of the maze's goal disc, in an arena whose shorter side is `arena`.
 pub fn goal_radius(arena: f64) -> Real {
     Real::open_low(0.0, arena, "cm")
 }
@@ -240,8 +241,9 @@ pub fn goal_radius(arena: f64) -> Real {
 /// tile, so a tiny tile must not ask for 10¹⁴ of them.
 pub const MAX_TILES_PER_SIDE: usize = 1000;
 
-/// Side of an exploration tile in an arena of side `arena`: at most the
-/// arena, at least 1/[`MAX_TILES_PER_SIDE`] of it.
+/// Side of an exploration tile in an arena whose longer side is `arena`:
+/// at most that side, at least 1/[`MAX_TILES_PER_SIDE`] of it (so neither
+/// a row nor a column has more than [`MAX_TILES_PER_SIDE`] tiles).
 pub fn tile_size(arena: f64) -> Real {
     Real::closed(arena / MAX_TILES_PER_SIDE as f64, arena, "cm")
 }

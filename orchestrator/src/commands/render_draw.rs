@@ -5,17 +5,39 @@
 use super::render::{Scene, Track};
 use crate::plotting::{robot_color, series_color};
 use crate::world::arena::{ArenaGeometry, P2};
+use crate::world::tiles::Tiling;
 use anyhow::anyhow;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use swarm_ppl_shared::scenario::StartMode;
+use swarm_ppl_shared::scenario::{ArenaSize, StartMode};
+
+/// Pixels between the picture's edge and the arena's drawing area.
+const MARGIN_PX: u32 = 8;
+
+/// Room drawn around the arena on every side, cm: 2 % of its longer side.
+fn pad(size: ArenaSize) -> f64 {
+    size.longer() * 0.02
+}
 
 /// The picture's size and the height of its legend band above the arena:
-/// the title, one line per track, then the scale bar's line.
+/// the title, one line per track, then the scale bar's line. The arena
+/// keeps its aspect (one cm is as many pixels along x as along y): a
+/// square arena is drawn in a square, a rectangle in a rectangle `width`
+/// pixels wide.
 pub(super) fn layout(width: u32, scene: &Scene, text: bool) -> ((u32, u32), u32) {
     let legend_lines = if text { 2 + scene.tracks.len() } else { 0 };
     let band = (legend_lines as u32) * 20 + if text { 10 } else { 0 };
-    ((width.max(200), width.max(200) + band), band)
+    let width = width.max(200);
+    let size = scene.scenario.arena.size;
+    let plot = if size.is_square() {
+        width
+    } else {
+        let p = pad(size);
+        let inner =
+            f64::from(width - 2 * MARGIN_PX) * (size.height + 2.0 * p) / (size.width + 2.0 * p);
+        2 * MARGIN_PX + inner.round() as u32
+    };
+    ((width, plot + band), band)
 }
 
 fn circle_points(c: P2, r: f64) -> Vec<P2> {
@@ -39,37 +61,39 @@ pub(super) fn draw<DB: DrawingBackend>(
     root.fill(&WHITE).map_err(err)?;
     let (legend, plot) = root.split_vertically(band);
     let s = &scene.scenario;
-    let size = s.arena.size;
-    let pad = size * 0.02;
+    let (w, h) = (s.arena.size.width, s.arena.size.height);
+    let pad = pad(s.arena.size);
     let mut chart = ChartBuilder::on(&plot)
-        .margin(8)
-        .build_cartesian_2d(-pad..size + pad, -pad..size + pad)
+        .margin(MARGIN_PX)
+        .build_cartesian_2d(-pad..w + pad, -pad..h + pad)
         .map_err(err)?;
     let arena = ArenaGeometry::new(s);
 
     // Tiles: counted ones shaded, then the grid.
     let tile = s.tiles.size;
-    let per_side = (size / tile).ceil() as usize;
+    let tiling = Tiling::new(s.arena.size, tile);
     for (i, counted) in scene.counted.iter().enumerate() {
         if *counted {
-            let (col, row) = ((i % per_side) as f64, (i / per_side) as f64);
+            let (col, row) = ((i % tiling.cols) as f64, (i / tiling.cols) as f64);
             let (x0, y0) = (col * tile, row * tile);
             chart
                 .draw_series(std::iter::once(Rectangle::new(
-                    [(x0, y0), ((x0 + tile).min(size), (y0 + tile).min(size))],
+                    [(x0, y0), ((x0 + tile).min(w), (y0 + tile).min(h))],
                     RGBColor(255, 236, 179).filled(),
                 )))
                 .map_err(err)?;
         }
     }
     let grid = RGBColor(225, 225, 225);
-    for i in 1..per_side {
+    for i in 1..tiling.cols.max(tiling.rows) {
         let c = i as f64 * tile;
+        // A column line then a row line, as far as each grid goes.
+        let lines = [
+            (i < tiling.cols).then(|| PathElement::new(vec![(c, 0.0), (c, h)], grid)),
+            (i < tiling.rows).then(|| PathElement::new(vec![(0.0, c), (w, c)], grid)),
+        ];
         chart
-            .draw_series([
-                PathElement::new(vec![(c, 0.0), (c, size)], grid),
-                PathElement::new(vec![(0.0, c), (size, c)], grid),
-            ])
+            .draw_series(lines.into_iter().flatten())
             .map_err(err)?;
     }
 
@@ -105,13 +129,7 @@ pub(super) fn draw<DB: DrawingBackend>(
     }
     chart
         .draw_series(std::iter::once(PathElement::new(
-            vec![
-                (0.0, 0.0),
-                (size, 0.0),
-                (size, size),
-                (0.0, size),
-                (0.0, 0.0),
-            ],
+            vec![(0.0, 0.0), (w, 0.0), (w, h), (0.0, h), (0.0, 0.0)],
             BLACK.stroke_width(3),
         )))
         .map_err(err)?;

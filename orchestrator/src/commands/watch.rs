@@ -257,7 +257,9 @@ const ROBOT_COLOURS: [Color; 6] = [
 ];
 
 fn draw_arena(f: &mut Frame, area: Rect, view: &View) {
-    let size = view.frame.map_or(100.0, |e| e.arena_size);
+    let (width, height) = view
+        .frame
+        .map_or((100.0, 100.0), |e| (e.arena_width, e.arena_height));
     let mut by_robot: Vec<Vec<(f64, f64)>> = vec![Vec::new(); ROBOT_COLOURS.len()];
     if let Some(p) = &view.poses {
         let robots = (p.robots as usize).max(1);
@@ -273,14 +275,14 @@ fn draw_arena(f: &mut Frame, area: Rect, view: &View) {
     let canvas = Canvas::default()
         .block(Block::bordered().title(title))
         .marker(Marker::Braille)
-        .x_bounds([0.0, size])
-        .y_bounds([0.0, size])
+        .x_bounds([0.0, width])
+        .y_bounds([0.0, height])
         .paint(move |ctx| {
             ctx.draw(&Rectangle {
                 x: 0.0,
                 y: 0.0,
-                width: size,
-                height: size,
+                width,
+                height,
                 color: Color::DarkGray,
             });
             for (coords, colour) in by_robot.iter().zip(ROBOT_COLOURS) {
@@ -352,9 +354,10 @@ mod tests {
             queries: 6,
             wall_seconds: 1.0,
             best_so_far: 2.0,
-            arena_size: 250.0,
+            arena_width: 250.0,
             lanes: 7,
             reserved: 0,
+            arena_height: 250.0,
         }
     }
 

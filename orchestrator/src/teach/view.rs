@@ -96,7 +96,7 @@ fn round1(x: f64) -> f64 {
     (x * 10.0).round() / 10.0
 }
 
-/// Indices (row · per_side + col) of the tiles the proximity rule counted
+/// Indices (row · cols + col, [`crate::world::tiles::Tiling`]) of the tiles the proximity rule counted
 /// (exploration tasks; none for a single robot).
 fn counted_tiles(scenario: &RobotScenario, replay: &Replay) -> Vec<usize> {
     if replay.paths.len() < 2 || !matches!(replay.outcome, Outcome::Tiles { .. }) {

@@ -14,6 +14,7 @@ use iceoryx2::prelude::*;
 use std::cell::Cell;
 use std::path::Path;
 use std::time::Instant;
+use swarm_ppl_shared::scenario::ArenaSize;
 use swarm_ppl_shared::telemetry::{
     CallSample, EventKind, PoseSample, RunEvent, TelemetryInfo, CALLS_HISTORY, CALLS_SERVICE,
     EVENTS_HISTORY, EVENTS_SERVICE, MAX_POSES, MAX_SUBSCRIBERS, POSES_BUFFER, POSES_SERVICE,
@@ -33,8 +34,8 @@ pub struct RunFrame {
     pub lanes: usize,
     /// Expert calls the run is to make.
     pub queries: usize,
-    /// Side of the arena, cm.
-    pub arena_size: f64,
+    /// Width and height of the arena, cm.
+    pub arena: ArenaSize,
 }
 
 /// A run's telemetry publishers. Fields drop in order: ports, node, then
@@ -153,9 +154,10 @@ impl Feed {
             queries: f.queries as u64,
             wall_seconds: self.started.elapsed().as_secs_f64(),
             best_so_far: self.best.get(),
-            arena_size: f.arena_size,
+            arena_width: f.arena.width,
             lanes: f.lanes as u32,
             reserved: 0,
+            arena_height: f.arena.height,
         };
         let sent = self.events.send_copy(event);
         self.check(sent, "event");

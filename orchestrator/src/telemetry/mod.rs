@@ -62,7 +62,7 @@ impl RunTelemetry {
             robots: world.robots(),
             lanes: world.lanes(),
             queries,
-            arena_size: world.world(0).arena().size,
+            arena: world.world(0).arena().size,
         };
         let ipc_dir = crate::transport::ProcessOptions::default().ipc_dir();
         let created = Feed::create(

@@ -3,9 +3,10 @@
 //! The physics (static cuboids), the start sampler, the oracle and the
 //! renderer all read walls from here, so they agree on where walls are.
 
-use swarm_ppl_shared::scenario::RobotScenario;
+use swarm_ppl_shared::scenario::{ArenaSize, RobotScenario};
 
-/// Thickness of the four outer walls, cm. They lie outside `[0, size]²`, so
+/// Thickness of the four outer walls, cm. They lie outside `[0, width] ×
+/// [0, height]`, so
 /// only their inner faces matter; thick enough that nothing tunnels out.
 pub const OUTER_WALL_CM: f64 = 10.0;
 
@@ -123,8 +124,8 @@ impl Obstacle {
 /// Every wall of a scenario: the outer walls first, then line walls, then boxes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ArenaGeometry {
-    /// Side of the square arena, cm.
-    pub size: f64,
+    /// Width and height of the arena, cm.
+    pub size: ArenaSize,
     /// The walls.
     pub obstacles: Vec<Obstacle>,
 }
@@ -133,12 +134,14 @@ impl ArenaGeometry {
     /// The walls of `scenario`.
     pub fn new(scenario: &RobotScenario) -> ArenaGeometry {
         let size = scenario.arena.size;
+        let (w, h) = (size.width, size.height);
         let t = OUTER_WALL_CM;
+        // Left, right, bottom, top.
         let outer = [
-            ((-t, -t), (0.0, size + t)),
-            ((size, -t), (size + t, size + t)),
-            ((0.0, -t), (size, 0.0)),
-            ((0.0, size), (size, size + t)),
+            ((-t, -t), (0.0, h + t)),
+            ((w, -t), (w + t, h + t)),
+            ((0.0, -t), (w, 0.0)),
+            ((0.0, h), (w, h + t)),
         ];
         let mut obstacles: Vec<Obstacle> = outer
             .iter()
@@ -289,7 +292,10 @@ mod tests {
                     Obstacle::aabb((a.0.min(b.0), a.1.min(b.1)), (a.0.max(b.0), a.1.max(b.1)))
                 });
             }
-            let arena = ArenaGeometry { size, obstacles };
+            let arena = ArenaGeometry {
+                size: ArenaSize::square(size),
+                obstacles,
+            };
             let mut every_pair: Option<f64> = None;
             for (i, a) in arena.obstacles.iter().enumerate() {
                 for b in &arena.obstacles[i + 1..] {

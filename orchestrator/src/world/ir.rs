@@ -104,7 +104,9 @@ fn cast_disc(o: (f64, f64), d: (f64, f64), c: (f64, f64), r: f64, max: f64) -> O
 /// every cell gives, in wall order.
 #[derive(Debug, Clone, PartialEq)]
 struct WallIndex {
-    per_side: usize,
+    /// Cells per row (along x) and per column (along y).
+    cols: usize,
+    rows: usize,
     /// `starts[c]..starts[c + 1]` indexes `walls` for cell c.
     starts: Vec<u32>,
     walls: Vec<u16>,
@@ -115,16 +117,16 @@ const _: () = assert!(limits::OBSTACLES_MAX <= u16::MAX as usize + 1);
 
 impl WallIndex {
     fn new(arena: &ArenaGeometry, reach: f64) -> Result<WallIndex> {
-        let per_side = (arena.size / CELL_CM).ceil() as usize + 1;
+        let (cols, rows) = grid(arena);
         let half_diag = CELL_CM * std::f64::consts::FRAC_1_SQRT_2;
         // 1 cm spare for robots pressed a little past the edge.
         let within = reach + half_diag + 1.0;
-        let cells = per_side * per_side;
+        let cells = cols * rows;
         // Two passes over the same (cell, wall) pairs: count, then fill.
         let mut counts = vec![0u32; cells + 1];
         let mut total = 0usize;
         for o in &arena.obstacles {
-            near_cells(o, within, per_side, |c| {
+            near_cells(o, within, (cols, rows), |c| {
                 counts[c] += 1;
                 total += 1;
             });
@@ -147,13 +149,14 @@ impl WallIndex {
         let mut fill: Vec<u32> = starts[..cells].to_vec();
         let mut walls = vec![0u16; total];
         for (i, o) in arena.obstacles.iter().enumerate() {
-            near_cells(o, within, per_side, |c| {
+            near_cells(o, within, (cols, rows), |c| {
                 walls[fill[c] as usize] = i as u16;
                 fill[c] += 1;
             });
         }
         Ok(WallIndex {
-            per_side,
+            cols,
+            rows,
             starts,
             walls,
         })
@@ -163,29 +166,40 @@ impl WallIndex {
     /// edge cell, whose list covers every wall within reach of the arena).
     #[inline]
     fn near(&self, p: (f64, f64)) -> &[u16] {
-        let last = (self.per_side - 1) as f64;
-        let col = (p.0 / CELL_CM).floor().clamp(0.0, last) as usize;
-        let row = (p.1 / CELL_CM).floor().clamp(0.0, last) as usize;
-        let c = row * self.per_side + col;
+        let col = (p.0 / CELL_CM).floor().clamp(0.0, (self.cols - 1) as f64) as usize;
+        let row = (p.1 / CELL_CM).floor().clamp(0.0, (self.rows - 1) as f64) as usize;
+        let c = row * self.cols + col;
         &self.walls[self.starts[c] as usize..self.starts[c + 1] as usize]
     }
 }
 
-/// Calls `visit` with every cell (row-major index in a grid of
-/// `per_side`² cells of [`CELL_CM`]) whose centre is within `within` of
+/// Cells of the wall index over `arena` (columns, rows): one more than
+/// cover each side, for robots pressed a little past the far edges.
+fn grid(arena: &ArenaGeometry) -> (usize, usize) {
+    let across = |side: f64| (side / CELL_CM).ceil() as usize + 1;
+    (across(arena.size.width), across(arena.size.height))
+}
+
+/// Calls `visit` with every cell (row-major index in a grid of `cols` ×
+/// `rows` cells of [`CELL_CM`]) whose centre is within `within` of
 /// obstacle `o`, in cell order.
 ///
 /// A row's candidates are the columns whose centres lie where the row's
 /// centre line crosses `o` grown by `within` along both of its axes (a
 /// rectangle holding every point within `within` of `o`); each candidate is
 /// then tested exactly, as the per-cell test of every wall would.
-fn near_cells(o: &Obstacle, within: f64, per_side: usize, mut visit: impl FnMut(usize)) {
+fn near_cells(
+    o: &Obstacle,
+    within: f64,
+    (cols, rows): (usize, usize),
+    mut visit: impl FnMut(usize),
+) {
     let (c, s) = (o.angle.cos(), o.angle.sin());
     let grown = (o.half.0 + within, o.half.1 + within);
     // The grown rectangle's bounding box gives the rows.
     let ext_y = s.abs() * grown.0 + c.abs() * grown.1;
-    let last = per_side as f64 - 1.0;
-    let row_of = |y: f64| (y / CELL_CM - 0.5).clamp(0.0, last);
+    let (last_col, last_row) = (cols as f64 - 1.0, rows as f64 - 1.0);
+    let row_of = |y: f64| (y / CELL_CM - 0.5).clamp(0.0, last_row);
     let (row_lo, row_hi) = (
         row_of(o.center.1 - ext_y).floor() as usize,
         row_of(o.center.1 + ext_y).ceil() as usize,
@@ -214,12 +228,12 @@ fn near_cells(o: &Obstacle, within: f64, per_side: usize, mut visit: impl FnMut(
         }
         // One cell of slack either side for rounding; the exact test decides.
         let (x0, x1) = (o.center.0 + t0, o.center.0 + t1);
-        let col_lo = ((x0 / CELL_CM - 0.5).floor() - 1.0).clamp(0.0, last) as usize;
-        let col_hi = ((x1 / CELL_CM - 0.5).ceil() + 1.0).clamp(0.0, last) as usize;
+        let col_lo = ((x0 / CELL_CM - 0.5).floor() - 1.0).clamp(0.0, last_col) as usize;
+        let col_hi = ((x1 / CELL_CM - 0.5).ceil() + 1.0).clamp(0.0, last_col) as usize;
         for col in col_lo..=col_hi {
             let centre = ((col as f64 + 0.5) * CELL_CM, y);
             if o.distance(centre) <= within {
-                visit(row * per_side + col);
+                visit(row * cols + col);
             }
         }
     }
@@ -329,11 +343,11 @@ mod tests {
 
     /// The index as it was first built: every wall against every cell.
     fn every_wall_against_every_cell(arena: &ArenaGeometry, reach: f64) -> Vec<Vec<u16>> {
-        let per_side = (arena.size / CELL_CM).ceil() as usize + 1;
+        let (cols, rows) = grid(arena);
         let half_diag = CELL_CM * std::f64::consts::FRAC_1_SQRT_2;
         let mut lists = Vec::new();
-        for row in 0..per_side {
-            for col in 0..per_side {
+        for row in 0..rows {
+            for col in 0..cols {
                 let centre = ((col as f64 + 0.5) * CELL_CM, (row as f64 + 0.5) * CELL_CM);
                 let near = arena.obstacles.iter().enumerate();
                 let near = near.filter(|(_, o)| o.distance(centre) <= reach + half_diag + 1.0);
@@ -347,16 +361,24 @@ mod tests {
     fn the_index_lists_what_a_test_of_every_cell_lists() {
         let mut rng = swarm_ppl_shared::rng::Rng::seed_from_u64(7);
         for case in 0..20 {
-            let size = rng.random_range(10.0..400.0);
+            // Squares and rectangles.
+            let width = rng.random_range(10.0..400.0);
+            let height = if case % 2 == 0 {
+                width
+            } else {
+                rng.random_range(10.0..400.0)
+            };
             let mut arena = ArenaGeometry {
-                size,
+                size: swarm_ppl_shared::scenario::ArenaSize::new(width, height),
                 obstacles: Vec::new(),
             };
             // Some walls reach past the arena, as the outer walls do.
             for _ in 0..rng.random_range(0..30) {
                 let p = |rng: &mut swarm_ppl_shared::rng::Rng| {
-                    let range = -20.0..size + 20.0;
-                    (rng.random_range(range.clone()), rng.random_range(range))
+                    (
+                        rng.random_range(-20.0..width + 20.0),
+                        rng.random_range(-20.0..height + 20.0),
+                    )
                 };
                 let (a, b) = (p(&mut rng), p(&mut rng));
                 arena.obstacles.push(if rng.random_bool(0.5) {
@@ -381,7 +403,7 @@ mod tests {
         let size = 10_000.0;
         let big = Obstacle::aabb((0.0, 0.0), (size, size));
         let arena = ArenaGeometry {
-            size,
+            size: swarm_ppl_shared::scenario::ArenaSize::square(size),
             obstacles: vec![big; 10_000],
         };
         let e = WallIndex::new(&arena, 10.0).unwrap_err();

@@ -90,8 +90,9 @@ pub fn shortest_path(arena: &ArenaGeometry, radius: f64, start: P2, goal: P2) ->
             for j in 0..CORNER_VERTICES {
                 let a = (j as f64 + 0.5) * std::f64::consts::TAU / k;
                 let p = (c.0 + rho * a.cos(), c.1 + rho * a.sin());
-                let inside = p.0 > 0.0 && p.1 > 0.0 && p.0 < arena.size && p.1 < arena.size;
-                if inside && arena.clearance(p) >= radius + VERTEX_GAP_CM / 2.0 {
+                if arena.size.strictly_contains(p)
+                    && arena.clearance(p) >= radius + VERTEX_GAP_CM / 2.0
+                {
                     nodes.push(p);
                 }
             }
@@ -224,7 +225,7 @@ mod tests {
     #[test]
     fn empty_arena_path_is_straight() {
         let arena = ArenaGeometry {
-            size: 100.0,
+            size: swarm_ppl_shared::scenario::ArenaSize::square(100.0),
             obstacles: vec![],
         };
         let p = shortest_path(&arena, 3.5, (10.0, 10.0), (90.0, 70.0)).unwrap();
@@ -238,7 +239,7 @@ mod tests {
         // at distance r from the corner; its length is bounded by the exact
         // tangent path plus the polygon's small excess.
         let arena = ArenaGeometry {
-            size: 100.0,
+            size: swarm_ppl_shared::scenario::ArenaSize::square(100.0),
             obstacles: vec![Obstacle::aabb((49.0, 40.0), (51.0, 60.0))],
         };
         let r = 3.5;

@@ -16,8 +16,9 @@ pub type Pose = (f64, f64, f64);
 
 /// The start poses of `robots` robots for an episode with `seed`, into `out`.
 ///
-/// Random mode draws, per robot in order, x and y uniform in
-/// `[r + c, size − r − c]` (r the radius, c `starts.clearance`) until the
+/// Random mode draws, per robot in order, x uniform in `[r + c, width − r −
+/// c]` then y in `[r + c, height − r − c]` (r the radius, c
+/// `starts.clearance`) until the
 /// disc keeps a gap ≥ c to every wall and every robot placed before, then a
 /// heading uniform in [−π, π).
 pub fn start_poses(
@@ -53,12 +54,12 @@ pub fn start_poses(
         }
         StartMode::Random => {
             let c = scenario.starts.clearance;
-            let (lo, hi) = (r + c, arena.size - r - c);
+            let (lo, x_hi, y_hi) = (r + c, arena.size.width - r - c, arena.size.height - r - c);
             let mut rng = Rng::seed_from_u64(seed);
             for i in 0..robots {
                 let mut placed = false;
                 for _ in 0..MAX_ATTEMPTS {
-                    let (x, y) = (rng.random_range(lo..hi), rng.random_range(lo..hi));
+                    let (x, y) = (rng.random_range(lo..x_hi), rng.random_range(lo..y_hi));
                     let free_of_walls = arena.clearance((x, y)) >= r + c;
                     let free_of_robots =
                         out.iter().all(|q| (q.0 - x).hypot(q.1 - y) >= 2.0 * r + c);

@@ -3,40 +3,44 @@
 
 use super::arena::P2;
 use swarm_ppl_shared::expert::Outcome;
-use swarm_ppl_shared::scenario::Tiles;
+use swarm_ppl_shared::scenario::{ArenaSize, Tiles};
 
-/// The grid of tiles over the arena `[0, size]²`, aligned on (0, 0); the last
-/// row and column are cut by the arena's edge (253 cm → 11 × 11 tiles, the
-/// last ones 3 cm wide).
+/// The grid of tiles over the arena `[0, width] × [0, height]`, aligned on
+/// (0, 0); the last row and column are cut by the arena's edge (253 cm →
+/// 11 × 11 tiles, the last ones 3 cm wide). Tiles are numbered row by row:
+/// `row · cols + col`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tiling {
     /// Side of a tile, cm.
     pub size: f64,
-    /// Tiles per row and per column.
-    pub per_side: usize,
+    /// Tiles per row (along x).
+    pub cols: usize,
+    /// Tiles per column (along y).
+    pub rows: usize,
 }
 
 impl Tiling {
-    /// The tiling of an arena of side `arena` with tiles of side `size`.
-    pub fn new(arena: f64, size: f64) -> Tiling {
+    /// The tiling of `arena` with tiles of side `size`.
+    pub fn new(arena: ArenaSize, size: f64) -> Tiling {
+        let across = |side: f64| ((side / size).ceil() as usize).max(1);
         Tiling {
             size,
-            per_side: ((arena / size).ceil() as usize).max(1),
+            cols: across(arena.width),
+            rows: across(arena.height),
         }
     }
 
     /// Number of tiles.
     pub fn count(&self) -> usize {
-        self.per_side * self.per_side
+        self.cols * self.rows
     }
 
     /// Index of the tile holding `p` (clamped to the grid: a robot pressed
     /// into an outer wall is still in the edge tile).
     pub fn index(&self, p: P2) -> usize {
-        let last = (self.per_side - 1) as f64;
-        let col = (p.0 / self.size).floor().clamp(0.0, last) as usize;
-        let row = (p.1 / self.size).floor().clamp(0.0, last) as usize;
-        row * self.per_side + col
+        let col = (p.0 / self.size).floor().clamp(0.0, (self.cols - 1) as f64) as usize;
+        let row = (p.1 / self.size).floor().clamp(0.0, (self.rows - 1) as f64) as usize;
+        row * self.cols + col
     }
 }
 
@@ -61,8 +65,8 @@ pub struct TileTracker {
 }
 
 impl TileTracker {
-    /// A tracker for `robots` robots in an arena of side `arena`.
-    pub fn new(tiles: &Tiles, arena: f64, robots: usize, horizon: u32) -> TileTracker {
+    /// A tracker for `robots` robots in `arena`.
+    pub fn new(tiles: &Tiles, arena: ArenaSize, robots: usize, horizon: u32) -> TileTracker {
         let tiling = Tiling::new(arena, tiles.size);
         TileTracker {
             tiling,

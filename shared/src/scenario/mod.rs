@@ -4,7 +4,8 @@
 //! what the robots are (radius, speeds, IR rays), how episodes start and end,
 //! what the expert counts, and the learning parameters. Units: cm, control
 //! steps ("moves"), radians — except IR ray headings, which are in degrees.
-//! Coordinates: x to the right, **y up**, the arena is `[0, size]²`, a
+//! Coordinates: x to the right, **y up**, the arena is `[0, width] ×
+//! [0, height]` (`[0, size]²` when `arena.size` is one number), a
 //! heading of 0 points along +x and angles grow counter-clockwise.
 //!
 //! [`parse`] and [`load`] check the file strictly: unknown fields are
@@ -25,6 +26,7 @@
 //! assert!(err.message().starts_with("bad.toml:1:8: name:"));
 //! ```
 
+mod arena_size;
 pub mod schema;
 mod spans;
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! defaults (DESIGN §1, §6, §9) and the shipped scenarios. The accepted
 //! ranges are in [`crate::limits`]; `validate.rs` checks them.
 
+pub use super::arena_size::ArenaSize;
 use crate::limits::{self, Count};
 use crate::policy::SENSORS;
 use crate::ppl::PplParams;
@@ -138,14 +139,15 @@ fn default_lanes() -> usize {
     DEFAULT_LANES
 }
 
-/// The square arena `[0, size]²`, closed by four outer walls, with inner
-/// walls as thick line segments and axis-aligned boxes.
+/// The arena `[0, width] × [0, height]` (a square `[0, size]²` when `size`
+/// is one number), closed by four outer walls, with inner walls as thick
+/// line segments and axis-aligned boxes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Arena {
-    /// Side of the square, cm (DESIGN §1: 253).
+    /// Side of the square, cm (DESIGN §1: 253), or `[width, height]`.
     #[serde(default = "default_arena_size")]
-    pub size: f64,
+    pub size: ArenaSize,
     /// Thickness of line walls that do not set their own, cm (DESIGN §9: 2).
     #[serde(default = "default_wall_thickness")]
     pub wall_thickness: f64,
@@ -159,8 +161,8 @@ pub struct Arena {
     pub boxes: Vec<BoxWall>,
 }
 
-fn default_arena_size() -> f64 {
-    ARENA_SIZE_CM
+fn default_arena_size() -> ArenaSize {
+    ArenaSize::square(ARENA_SIZE_CM)
 }
 
 fn default_wall_thickness() -> f64 {

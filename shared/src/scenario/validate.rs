@@ -3,7 +3,7 @@
 //! field as a dotted path (`robot.v_max`, `arena.walls[2].from`); the
 //! caller adds the file and, when it has the text, the line.
 
-use super::schema::{RobotScenario, StartMode, Task};
+use super::schema::{ArenaSize, RobotScenario, StartMode, Task};
 use super::to_error;
 use crate::limits::{self, Count, Real};
 use crate::policy::SENSORS;
@@ -52,24 +52,28 @@ fn counts(fields: &[(&str, Count, usize)]) -> Checked {
         .try_for_each(|&(path, bound, n)| count(path, bound, n))
 }
 
-/// A point inside the arena of side `size`, at least `margin` from its edge.
-fn point(path: &str, p: [f64; 2], size: f64, margin: f64) -> Checked {
-    let inside = p
-        .iter()
-        .all(|c| c.is_finite() && *c >= margin && *c <= size - margin);
-    if inside {
-        Ok(())
-    } else {
-        Err(field_err(
-            path,
-            format!(
-                "[{}, {}] is outside the arena: accepted coordinates in [{margin}, {}] cm",
-                p[0],
-                p[1],
-                size - margin
-            ),
-        ))
+/// A point inside the arena, at least `margin` from its edge.
+fn point(path: &str, p: [f64; 2], size: ArenaSize, margin: f64) -> Checked {
+    let within = |c: f64, side: f64| c.is_finite() && c >= margin && c <= side - margin;
+    if within(p[0], size.width) && within(p[1], size.height) {
+        return Ok(());
     }
+    let accepted = if size.is_square() {
+        format!("coordinates in [{margin}, {}] cm", size.width - margin)
+    } else {
+        format!(
+            "x in [{margin}, {}] and y in [{margin}, {}] cm",
+            size.width - margin,
+            size.height - margin
+        )
+    };
+    Err(field_err(
+        path,
+        format!(
+            "[{}, {}] is outside the arena: accepted {accepted}",
+            p[0], p[1]
+        ),
+    ))
 }
 
 impl RobotScenario {
@@ -112,9 +116,9 @@ impl RobotScenario {
         self.check_robot()?;
         self.check_goal()?;
         self.check_starts()?;
-        let size = self.arena.size;
+        let longer = self.arena.size.longer();
         reals(&[
-            ("tiles.size", limits::tile_size(size), self.tiles.size),
+            ("tiles.size", limits::tile_size(longer), self.tiles.size),
             ("tiles.proximity", limits::PROXIMITY, self.tiles.proximity),
         ])?;
         self.check_learning()
@@ -143,14 +147,19 @@ impl RobotScenario {
 
     fn check_arena(&self) -> Checked {
         let a = &self.arena;
-        reals(&[
-            ("arena.size", limits::ARENA_SIZE, a.size),
-            (
-                "arena.wall_thickness",
-                limits::WALL_THICKNESS,
-                a.wall_thickness,
-            ),
-        ])?;
+        if a.size.is_square() {
+            real("arena.size", limits::ARENA_SIZE, a.size.width)?;
+        } else {
+            reals(&[
+                ("arena.size[0]", limits::ARENA_SIZE, a.size.width),
+                ("arena.size[1]", limits::ARENA_SIZE, a.size.height),
+            ])?;
+        }
+        reals(&[(
+            "arena.wall_thickness",
+            limits::WALL_THICKNESS,
+            a.wall_thickness,
+        )])?;
         counts(&[
             ("arena.walls", limits::WALLS, a.walls.len()),
             ("arena.boxes", limits::BOXES, a.boxes.len()),
@@ -223,7 +232,7 @@ impl RobotScenario {
                 point("goal.center", g.center, self.arena.size, 0.0)?;
                 real(
                     "goal.radius",
-                    limits::goal_radius(self.arena.size),
+                    limits::goal_radius(self.arena.size.shorter()),
                     g.radius,
                 )
             }
@@ -278,18 +287,20 @@ impl RobotScenario {
         }
     }
 
-    /// Random starts draw a centre in `[r + c, size − r − c]²` (r the
-    /// radius, c the clearance): that range must not be empty. Whether the
-    /// robots then fit among the walls is found by drawing (the world's
-    /// start sampler errs after a bounded number of draws).
+    /// Random starts draw a centre in `[r + c, width − r − c] × [r + c,
+    /// height − r − c]` (r the radius, c the clearance): that range must
+    /// not be empty. Whether the robots then fit among the walls is found
+    /// by drawing (the world's start sampler errs after a bounded number of
+    /// draws).
     fn check_random_room(&self) -> Checked {
-        let (size, r) = (self.arena.size, self.robot.radius);
+        let (size, r) = (self.arena.size.shorter(), self.robot.radius);
         let c = self.starts.clearance;
+        let arena = self.arena.size;
         if size - 2.0 * r <= 0.0 {
             return Err(field_err(
                 "robot.radius",
                 format!(
-                    "{r} leaves no room for a robot in an arena of {size} cm: accepted below {} cm",
+                    "{r} leaves no room for a robot in an arena of {arena} cm: accepted below {} cm",
                     size / 2.0
                 ),
             ));
@@ -299,7 +310,7 @@ impl RobotScenario {
                 "starts.clearance",
                 format!(
                     "{c} leaves no room for random starts: a robot of radius {r} cm in an arena of \
-                     {size} cm needs 2·(radius + clearance) < {size}: accepted below {} cm",
+                     {arena} cm needs 2·(radius + clearance) < {size}: accepted below {} cm",
                     size / 2.0 - r
                 ),
             ));

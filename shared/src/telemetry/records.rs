@@ -176,7 +176,7 @@ impl EventKind {
 /// A run event, with what a viewer needs to frame the run.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("swarm_ppl::telemetry::RunEvent/v1")]
+#[type_name("swarm_ppl::telemetry::RunEvent/v2")]
 pub struct RunEvent {
     /// An [`EventKind`] as u32.
     pub kind: u32,
@@ -190,12 +190,15 @@ pub struct RunEvent {
     pub wall_seconds: f64,
     /// Best true return shown so far (NaN before the first call).
     pub best_so_far: f64,
-    /// Side of the square arena, cm (robots move in [0, size]²).
-    pub arena_size: f64,
+    /// Width of the arena, cm (robots move in [0, width] × [0, height]).
+    pub arena_width: f64,
     /// Lanes of the world (candidates demonstrated side by side).
     pub lanes: u32,
-    /// Keeps the size a multiple of 8; always 0.
+    /// Keeps `arena_height` aligned; always 0.
     pub reserved: u32,
+    /// Height of the arena, cm (v2: arenas became rectangles; v1 had one
+    /// side, `arena_size`, where `arena_width` is).
+    pub arena_height: f64,
 }
 
 #[cfg(test)]
@@ -246,7 +249,7 @@ mod tests {
 
     #[test]
     fn run_event_layout() {
-        assert_eq!(size_of::<RunEvent>(), 56);
+        assert_eq!(size_of::<RunEvent>(), 64);
         assert_eq!(align_of::<RunEvent>(), 8);
         assert_eq!(offset_of!(RunEvent, kind), 0);
         assert_eq!(offset_of!(RunEvent, robots), 4);
@@ -254,9 +257,10 @@ mod tests {
         assert_eq!(offset_of!(RunEvent, queries), 16);
         assert_eq!(offset_of!(RunEvent, wall_seconds), 24);
         assert_eq!(offset_of!(RunEvent, best_so_far), 32);
-        assert_eq!(offset_of!(RunEvent, arena_size), 40);
+        assert_eq!(offset_of!(RunEvent, arena_width), 40);
         assert_eq!(offset_of!(RunEvent, lanes), 48);
         assert_eq!(offset_of!(RunEvent, reserved), 52);
+        assert_eq!(offset_of!(RunEvent, arena_height), 56);
     }
 
     #[test]
@@ -274,7 +278,7 @@ mod tests {
             [
                 "swarm_ppl::telemetry::CallSample/v1",
                 "swarm_ppl::telemetry::PoseSample/v1",
-                "swarm_ppl::telemetry::RunEvent/v1",
+                "swarm_ppl::telemetry::RunEvent/v2",
             ]
         );
     }

@@ -96,21 +96,25 @@ function enableAnswers(on) {
 }
 
 function draw(svg, demo) {
-  const size = arena.size;
+  // A number is a square's side, a pair [width, height] a rectangle.
+  const [aw, ah] = Array.isArray(arena.size) ? arena.size : [arena.size, arena.size];
   svg.replaceChildren();
-  svg.setAttribute("viewBox", `0 0 ${size} ${size}`);
-  const g = el("g", { transform: `translate(0 ${size}) scale(1 -1)` }, svg);
+  svg.setAttribute("viewBox", `0 0 ${aw} ${ah}`);
+  const g = el("g", { transform: `translate(0 ${ah}) scale(1 -1)` }, svg);
   const tile = arena.tile_size;
-  const per = Math.max(1, Math.ceil(size / tile));
+  // Tiles are numbered row by row (row · cols + col), as the world counts them.
+  const cols = Math.max(1, Math.ceil(aw / tile)), rows = Math.max(1, Math.ceil(ah / tile));
   for (const i of demo.counted_tiles) {
-    const row = Math.floor(i / per), col = i % per;
-    el("rect", { x: col * tile, y: row * tile, width: Math.min(tile, size - col * tile), height: Math.min(tile, size - row * tile), fill: "#ffe9a8", class: "counted" }, g);
+    const row = Math.floor(i / cols), col = i % cols;
+    el("rect", { x: col * tile, y: row * tile, width: Math.min(tile, aw - col * tile), height: Math.min(tile, ah - row * tile), fill: "#ffe9a8", class: "counted" }, g);
   }
-  for (let k = 1; k < per; k++) {
-    el("line", { x1: k * tile, y1: 0, x2: k * tile, y2: size, stroke: "#eee", "stroke-width": 0.5 }, g);
-    el("line", { x1: 0, y1: k * tile, x2: size, y2: k * tile, stroke: "#eee", "stroke-width": 0.5 }, g);
+  for (let k = 1; k < cols; k++) {
+    el("line", { x1: k * tile, y1: 0, x2: k * tile, y2: ah, stroke: "#eee", "stroke-width": 0.5 }, g);
   }
-  el("rect", { x: 0, y: 0, width: size, height: size, fill: "none", stroke: "#333", "stroke-width": 2 }, g);
+  for (let k = 1; k < rows; k++) {
+    el("line", { x1: 0, y1: k * tile, x2: aw, y2: k * tile, stroke: "#eee", "stroke-width": 0.5 }, g);
+  }
+  el("rect", { x: 0, y: 0, width: aw, height: ah, fill: "none", stroke: "#333", "stroke-width": 2 }, g);
   for (const w of arena.walls) {
     el("line", { x1: w.from[0], y1: w.from[1], x2: w.to[0], y2: w.to[1], stroke: "#333", "stroke-width": w.thickness || arena.wall_thickness, "stroke-linecap": "square" }, g);
   }
