@@ -11,6 +11,8 @@ use serde::{Deserialize, Serialize};
 
 /// The hard maze (DESIGN §9), as shipped in `scenarios/maze.toml`.
 pub const MAZE_TOML: &str = include_str!("../../../scenarios/maze.toml");
+/// The medium maze on a rectangular arena (DESIGN §12), `scenarios/medium-maze.toml`.
+pub const MEDIUM_MAZE_TOML: &str = include_str!("../../../scenarios/medium-maze.toml");
 /// Two robots exploring together (DESIGN §6), `scenarios/two-robot.toml`.
 pub const TWO_ROBOT_TOML: &str = include_str!("../../../scenarios/two-robot.toml");
 /// A swarm of N robots exploring together (DESIGN §6), `scenarios/swarm.toml`.

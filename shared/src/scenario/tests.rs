@@ -339,3 +339,105 @@ fn strip_obstacles(text: &str) -> String {
     }
     out
 }
+
+#[test]
+fn a_square_reads_the_same_as_a_number_or_a_pair() {
+    let number = parse(MAZE_TOML, "maze.toml").unwrap();
+    let pair = MAZE_TOML.replace("size = 253.0", "size = [253.0, 253.0]");
+    let pair = parse(&pair, "maze.toml").unwrap();
+    assert_eq!(number, pair);
+    assert_eq!(number.arena.size, ArenaSize::square(253.0));
+    // Written as the number both ways, as before rectangles existed: run.json
+    // and sweep.json of a square arena do not change.
+    let json = |s: &RobotScenario| serde_json::to_value(s).unwrap()["arena"]["size"].clone();
+    assert_eq!(json(&number), serde_json::json!(253.0));
+    assert_eq!(json(&pair), serde_json::json!(253.0));
+}
+
+#[test]
+fn the_medium_maze_is_a_rectangle() {
+    let m = parse(MEDIUM_MAZE_TOML, "medium-maze.toml").unwrap();
+    assert_eq!(m.task, Task::Maze);
+    assert_eq!(m.arena.size, ArenaSize::new(380.0, 172.0));
+    let json = serde_json::to_value(&m).unwrap();
+    assert_eq!(json["arena"]["size"], serde_json::json!([380.0, 172.0]));
+    // Round trip through the resolved form (run.json's `parameters`).
+    let back: RobotScenario = serde_json::from_value(json).unwrap();
+    assert_eq!(back, m);
+}
+
+/// `MEDIUM_MAZE_TOML` with `from` replaced in its text, and the error.
+fn medium_with(from: &str, to: &str) -> (String, String) {
+    assert!(MEDIUM_MAZE_TOML.contains(from), "{from}");
+    let text = MEDIUM_MAZE_TOML.replacen(from, to, 1);
+    let m = err(&text);
+    (text, m)
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).unwrap() + 1
+}
+
+#[test]
+fn a_wall_outside_a_rectangular_arena_is_refused_naming_the_field() {
+    let accepted = "accepted x in [0, 380] and y in [0, 172] cm";
+    // Past the width.
+    let (text, m) = medium_with("from = [311.2889, 7.5739]", "from = [390.0, 7.5739]");
+    assert!(
+        m.starts_with(&format!("t.toml:{}:", line_of(&text, "[390.0, 7.5739]"))),
+        "{m}"
+    );
+    assert!(
+        m.contains(&format!(
+            ": arena.walls[4].from: [390, 7.5739] is outside the arena: {accepted}"
+        )),
+        "{m}"
+    );
+    // Past the height, though inside the square of the longer side.
+    let (_, m) = medium_with("to = [70.6835, 93.0348]", "to = [70.6835, 200.0]");
+    assert!(
+        m.contains(&format!(
+            ": arena.walls[4].to: [70.6835, 200] is outside the arena: {accepted}"
+        )),
+        "{m}"
+    );
+    // The goal and a start pose (by the robot's radius) likewise.
+    let (_, m) = medium_with("center = [349.4176, 47.0174]", "center = [349.4176, 180.0]");
+    assert!(
+        m.contains(&format!(
+            ": goal.center: [349.4176, 180] is outside the arena: {accepted}"
+        )),
+        "{m}"
+    );
+    let (_, m) = medium_with("[[33.8696, 149.5705, 0.0]]", "[[33.8696, 170.0, 0.0]]");
+    assert!(
+        m.contains(": starts.poses[0]: [33.8696, 170] is outside the arena: accepted x in [3.5, 376.5] and y in [3.5, 168.5] cm"),
+        "{m}"
+    );
+}
+
+#[test]
+fn each_side_of_a_rectangle_is_bounded_by_name() {
+    let (text, m) = medium_with("size = [380.0, 172.0]", "size = [380.0, 5.0]");
+    assert!(
+        m.starts_with(&format!(
+            "t.toml:{}:",
+            line_of(&text, "size = [380.0, 5.0]")
+        )),
+        "{m}"
+    );
+    assert!(
+        m.contains(": arena.size[1]: 5 is out of range: accepted [10, 10000] cm"),
+        "{m}"
+    );
+    let (_, m) = medium_with("size = [380.0, 172.0]", "size = [1e9, 172.0]");
+    assert!(
+        m.contains(": arena.size[0]: 1000000000 is out of range"),
+        "{m}"
+    );
+    let (_, m) = medium_with("size = [380.0, 172.0]", "size = [380.0, 172.0, 1.0]");
+    assert!(
+        m.contains(": arena.size: ") && m.contains("[width, height]"),
+        "{m}"
+    );
+}
