@@ -128,3 +128,21 @@ fn random_starts_are_collision_free_and_spread() {
         .unwrap();
     check_starts(&swarm, 20);
 }
+
+#[test]
+fn random_starts_cover_a_rectangular_arena() {
+    // The two-robot arena widened to 400 cm: its walls stay where they are,
+    // and starts must reach the added strip x > 253 and never leave the
+    // rectangle (x up to 400 − r − c, y up to 253 − r − c).
+    let text = TWO_ROBOT_TOML.replace("size = 253.0", "size = [400.0, 253.0]");
+    let wide = parse(&text, "t.toml").unwrap();
+    let poses = check_starts(&wide, 400);
+    let edge = wide.robot.radius + wide.starts.clearance;
+    for p in &poses {
+        assert!((edge..=400.0 - edge).contains(&p.0), "{p:?}");
+        assert!((edge..=253.0 - edge).contains(&p.1), "{p:?}");
+    }
+    // Uniform over the free area: the strip is ≈ 37 % of the arena.
+    let strip = poses.iter().filter(|p| p.0 > 253.0).count();
+    assert!((220..380).contains(&strip), "{strip} of 800 in the strip");
+}
