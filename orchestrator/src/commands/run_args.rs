@@ -18,8 +18,8 @@ use swarm_ppl_shared::Error;
 /// Arguments of `run`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RunArgs {
-    /// A scenario TOML file, an embedded scenario's name (maze, two-robot,
-    /// swarm), or `riverswim2d`.
+    /// A scenario TOML file, an embedded scenario's name (maze,
+    /// medium-maze, two-robot, swarm), or `riverswim2d`.
     pub target: RunTarget,
     /// ppl-bvr, ppl-param, expert-only, novelty or ppl-noinit.
     #[arg(long, default_value = "ppl-bvr", value_parser = parse_algorithm)]
