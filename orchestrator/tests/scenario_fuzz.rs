@@ -13,7 +13,7 @@ use orchestrator::runner::{overrides, Override};
 use proptest::prelude::*;
 use std::path::Path;
 use std::process::Command;
-use swarm_ppl_shared::scenario::{parse, MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};
+use swarm_ppl_shared::scenario::{parse, MAZE_TOML, MEDIUM_MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};
 
 /// Fields a generated file changes, with the values tried (in range, at
 /// the edges, past them, of the wrong type).
@@ -21,7 +21,21 @@ const FIELDS: &[(&str, &[&str])] = &[
     ("horizon", &["1", "20", "0", "-3", "100001", "\"x\""]),
     ("lanes", &["1", "16", "17", "0"]),
     ("robots", &["1", "2", "64", "65", "0"]),
-    ("arena.size", &["10", "100", "253", "9.99", "1e9", "nan"]),
+    (
+        "arena.size",
+        &[
+            "10",
+            "100",
+            "253",
+            "9.99",
+            "1e9",
+            "nan",
+            "[380.0, 172.0]",
+            "[300.0, 253.0]",
+            "[253.0, 9.0]",
+            "[100.0]",
+        ],
+    ),
     ("arena.wall_thickness", &["0.001", "2", "50", "0", "-1"]),
     ("robot.radius", &["0.5", "3.5", "49", "50", "0", "1e300"]),
     ("robot.v_max", &["0.01", "2", "2.01", "inf"]),
@@ -67,13 +81,13 @@ struct Generated {
 }
 
 fn generated() -> impl Strategy<Value = Generated> {
-    let base = prop_oneof![Just(0usize), Just(1), Just(2)];
+    let base = prop_oneof![Just(0usize), Just(1), Just(2), Just(3)];
     let sets = prop::collection::vec((0..FIELDS.len(), any::<prop::sample::Index>()), 0..4);
     let point = (-20.0f64..300.0, -20.0f64..300.0);
     let walls = prop::collection::vec((any::<bool>(), point.clone(), point), 0..12);
     (base, sets, walls).prop_map(|(base, sets, walls)| {
-        let text =
-            [MAZE_TOML, TWO_ROBOT_TOML, SWARM_TOML][base].replace("horizon = 2000", "horizon = 30");
+        let text = [MAZE_TOML, TWO_ROBOT_TOML, SWARM_TOML, MEDIUM_MAZE_TOML][base]
+            .replace("horizon = 2000", "horizon = 30");
         let mut text = text;
         for (box_, a, b) in walls {
             text.push_str(&obstacle(box_, a, b));
