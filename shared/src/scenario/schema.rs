@@ -2,6 +2,7 @@
 //! defaults (DESIGN §1, §6, §9) and the shipped scenarios. The accepted
 //! ranges are in [`crate::limits`]; `validate.rs` checks them.
 
+pub use super::arena_size::ArenaSize;
 use crate::limits::{self, Count};
 use crate::policy::SENSORS;
 use crate::ppl::PplParams;
@@ -10,6 +11,8 @@ use serde::{Deserialize, Serialize};
 
 /// The hard maze (DESIGN §9), as shipped in `scenarios/maze.toml`.
 pub const MAZE_TOML: &str = include_str!("../../../scenarios/maze.toml");
+/// The medium maze on a rectangular arena (DESIGN §12), `scenarios/medium-maze.toml`.
+pub const MEDIUM_MAZE_TOML: &str = include_str!("../../../scenarios/medium-maze.toml");
 /// Two robots exploring together (DESIGN §6), `scenarios/two-robot.toml`.
 pub const TWO_ROBOT_TOML: &str = include_str!("../../../scenarios/two-robot.toml");
 /// A swarm of N robots exploring together (DESIGN §6), `scenarios/swarm.toml`.
@@ -138,14 +141,15 @@ fn default_lanes() -> usize {
     DEFAULT_LANES
 }
 
-/// The square arena `[0, size]²`, closed by four outer walls, with inner
-/// walls as thick line segments and axis-aligned boxes.
+/// The arena `[0, width] × [0, height]` (a square `[0, size]²` when `size`
+/// is one number), closed by four outer walls, with inner walls as thick
+/// line segments and axis-aligned boxes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Arena {
-    /// Side of the square, cm (DESIGN §1: 253).
+    /// Side of the square, cm (DESIGN §1: 253), or `[width, height]`.
     #[serde(default = "default_arena_size")]
-    pub size: f64,
+    pub size: ArenaSize,
     /// Thickness of line walls that do not set their own, cm (DESIGN §9: 2).
     #[serde(default = "default_wall_thickness")]
     pub wall_thickness: f64,
@@ -159,8 +163,8 @@ pub struct Arena {
     pub boxes: Vec<BoxWall>,
 }
 
-fn default_arena_size() -> f64 {
-    ARENA_SIZE_CM
+fn default_arena_size() -> ArenaSize {
+    ArenaSize::square(ARENA_SIZE_CM)
 }
 
 fn default_wall_thickness() -> f64 {
