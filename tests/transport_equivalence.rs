@@ -204,6 +204,7 @@ fn ppl_files<A: Agents>(s: &RobotScenario, agents: A, groups: usize) -> (Vec<u8>
         seed: 8,
         expert: expert_for(s.task),
         protocol: Default::default(),
+        counting: Default::default(),
     };
     let dir = tempfile::tempdir().unwrap();
     let info = orchestrator::results::RunInfo::new(8, "ppl-bvr", 3, &s.name, "", s.robots);

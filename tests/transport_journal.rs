@@ -223,6 +223,7 @@ fn ppl_files<A: Agents>(
         seed: 8,
         expert: expert_for(s.task),
         protocol: Default::default(),
+        counting: Default::default(),
     };
     let dir = tempfile::tempdir().unwrap();
     let info = orchestrator::results::RunInfo::new(8, "ppl-bvr", 2, &s.name, "", s.robots);

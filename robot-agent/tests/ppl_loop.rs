@@ -7,7 +7,8 @@ use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{CandidateId, Demonstration, Demonstrator};
 use swarm_ppl_shared::expert::{Outcome, MAZE_TIE};
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
-use swarm_ppl_shared::ppl::{run, Algorithm, CallRecord, PplParams, RunSpec};
+use swarm_ppl_shared::ppl::{run, run_with, Algorithm, CallRecord, PplParams, RunSpec};
+use swarm_ppl_shared::teacher::{Counting, Teacher};
 use swarm_ppl_shared::Result;
 
 const H: u32 = 60;
@@ -19,6 +20,8 @@ struct Corridor {
     agent: AgentCore,
     next_id: CandidateId,
     steps: u64,
+    /// Calls of `demonstrate`: one per ES iteration (and per initial θ batch).
+    batches: usize,
 }
 
 impl Corridor {
@@ -31,6 +34,7 @@ impl Corridor {
             }),
             next_id: 0,
             steps: 0,
+            batches: 0,
         }
     }
 }
@@ -45,6 +49,7 @@ impl Demonstrator for Corridor {
             .map(|k| self.next_id + k)
             .collect();
         self.next_id += candidates.len() as u64;
+        self.batches += 1;
         let lanes: Vec<(CandidateId, &[f64])> = ids
             .iter()
             .copied()
@@ -128,6 +133,7 @@ fn spec(algorithm: Algorithm, seed: u64) -> RunSpec {
         seed,
         expert,
         protocol: Default::default(),
+        counting: Default::default(),
     }
 }
 
@@ -158,10 +164,7 @@ fn every_algorithm_runs_to_its_budget_with_a_consistent_trace() {
                 "{algorithm}: best so far is the running max"
             );
             assert!(r.sigma > 0.0);
-            let has_alpha = matches!(
-                algorithm,
-                Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit
-            );
+            let has_alpha = algorithm.is_ppl();
             assert_eq!(r.alpha.is_some(), has_alpha, "{algorithm}");
             assert_eq!(r.fit_objective.is_some(), has_alpha, "{algorithm}");
         }
@@ -232,4 +235,61 @@ fn a_diverging_ppl_param_run_stops_early_and_keeps_its_calls() {
     bvr.queries = 20;
     let result = run(&mut demo, &bvr, &mut observer).unwrap();
     assert_eq!((result.records.len(), result.stopped_early), (20, None));
+}
+
+/// Expert-Only under `counting` on the corridor: its records, the ES
+/// iterations it ran (demonstrate batches after the first θ) and the
+/// comparisons its teacher asked at each call.
+fn expert_only(counting: Counting, queries: usize) -> (Vec<CallRecord>, usize, Vec<usize>) {
+    let mut demo = Corridor::new();
+    let mut spec = spec(Algorithm::ExpertOnly, 9);
+    spec.counting = counting;
+    spec.queries = queries;
+    let mut teacher = Teacher::scripted(spec.expert, spec.protocol);
+    let mut observer =
+        |_: &CallRecord, _: &swarm_ppl_shared::ppl::Archived| -> Result<()> { Ok(()) };
+    let result = run_with(&mut demo, &spec, &mut teacher, &mut observer).unwrap();
+    (result.records, demo.batches - 1, teacher.asked().to_vec())
+}
+
+#[test]
+fn per_iteration_counting_spends_one_call_per_es_iteration() {
+    let queries = 30;
+    let (records, iterations, asked) = expert_only(Counting::PerIteration, queries);
+    assert_eq!(records.len(), queries);
+    assert_eq!(iterations, queries - 1, "call 1 shows the random θ");
+    let lambda = swarm_ppl_shared::es::EsParams::default().lambda;
+    for (k, &n) in asked.iter().enumerate() {
+        // λ − 1 questions choose the candidate, then one per archived policy.
+        let want = if k == 0 { 0 } else { lambda - 1 + k };
+        assert_eq!(n, want, "call {}", k + 1);
+    }
+    for pair in records.windows(2) {
+        assert!(pair[1].best_so_far >= pair[0].best_so_far);
+    }
+    // σ adapts once per iteration, so from call 2 on (the first iteration's
+    // row holds the σ its candidates were drawn with) it moves every call.
+    assert!(records[1..].windows(2).all(|p| p[1].sigma != p[0].sigma));
+    // Per candidate, the same budget is λ calls an iteration.
+    let (records, iterations, asked) = expert_only(Counting::PerCandidate, queries);
+    assert_eq!(records.len(), queries);
+    assert_eq!(iterations, (queries - 1).div_ceil(lambda));
+    assert!(asked.iter().enumerate().all(|(k, &n)| n == k));
+}
+
+#[test]
+fn without_exploration_alpha_is_zero_at_every_call_and_the_run_differs() {
+    for (plain, without) in [
+        (Algorithm::PplBvr, Algorithm::PplBvrNoExploration),
+        (Algorithm::PplParam, Algorithm::PplParamNoExploration),
+    ] {
+        let records = trace(without, 5);
+        assert!(
+            records.iter().all(|r| r.alpha == Some(0.0)),
+            "{without}: {:?}",
+            records.iter().map(|r| r.alpha).collect::<Vec<_>>()
+        );
+        let with = deterministic_part(&trace(plain, 5));
+        assert_ne!(with, deterministic_part(&records), "{without} vs {plain}");
+    }
 }

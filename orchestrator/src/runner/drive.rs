@@ -8,7 +8,7 @@ use crate::shutdown::Shutdown;
 use crate::transport::Agents;
 use anyhow::Result;
 use swarm_ppl_shared::expert::Outcome;
-use swarm_ppl_shared::ppl::{self, Algorithm, RunResult, RunSpec};
+use swarm_ppl_shared::ppl::{self, RunResult, RunSpec};
 use swarm_ppl_shared::teacher::Teacher;
 
 /// Run `req` on `demo` and write its files, asking `teacher` or, when none
@@ -28,6 +28,7 @@ pub(super) fn drive<A: Agents>(
         seed: req.seed,
         expert: expert_for(scenario.task),
         protocol: scenario.expert.protocol,
+        counting: scenario.expert.counting,
     };
     let mut scripted;
     let teacher = match teacher {
@@ -37,11 +38,7 @@ pub(super) fn drive<A: Agents>(
             &mut scripted
         }
     };
-    let init_calls = matches!(
-        req.algorithm,
-        Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit
-    )
-    .then_some(2);
+    let init_calls = req.algorithm.is_ppl().then_some(2);
     let telemetry = crate::telemetry::RunTelemetry::start(
         &req.telemetry,
         &req.dir,

@@ -19,10 +19,12 @@ pub struct AlphaSchedule {
 }
 
 impl AlphaSchedule {
-    /// α₀ and the rule from the learning parameters.
-    pub fn new(params: &PplParams) -> Self {
+    /// α₀ and the rule from the learning parameters; without `exploration`
+    /// α₀ = 0, so α ≡ 0 and F = J_t (the one home of "no exploration", for
+    /// the robot tasks and the 2-D RiverSwim alike: DESIGN §6).
+    pub fn new(params: &PplParams, exploration: bool) -> Self {
         AlphaSchedule {
-            alpha: params.alpha0,
+            alpha: if exploration { params.alpha0 } else { 0.0 },
             factor: params.alpha_factor,
             p: params.alpha_p,
             rule: params.alpha_rule,
@@ -62,7 +64,7 @@ mod tests {
 
     #[test]
     fn p_failures_cancel_a_success() {
-        let mut a = AlphaSchedule::new(&PplParams::default());
+        let mut a = AlphaSchedule::new(&PplParams::default(), true);
         a.update(&verdict(true, true));
         assert!((a.alpha - 1.5).abs() < 1e-12);
         for _ in 0..4 {
@@ -72,12 +74,21 @@ mod tests {
     }
 
     #[test]
+    fn without_exploration_alpha_stays_zero() {
+        let mut a = AlphaSchedule::new(&PplParams::default(), false);
+        for success in [true, false, true, true] {
+            a.update(&verdict(success, success));
+            assert_eq!(a.alpha, 0.0);
+        }
+    }
+
+    #[test]
     fn beats_previous_rule() {
         let params = PplParams {
             alpha_rule: AlphaRule::BeatsPrevious,
             ..PplParams::default()
         };
-        let mut a = AlphaSchedule::new(&params);
+        let mut a = AlphaSchedule::new(&params, true);
         a.update(&verdict(false, true));
         assert!((a.alpha - 1.5).abs() < 1e-12);
     }

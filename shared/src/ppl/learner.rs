@@ -242,6 +242,12 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
             .with_hint("F = J_t + α·E_t overflowed; under PPL_param J_t(θ) = ⟨w, θ⟩ is unbounded")
     }
 
+    /// Which of one call's `candidates` the expert puts first (see
+    /// [`Teacher::choose`]); nothing is archived or recorded.
+    pub fn choose(&mut self, candidates: &[teacher::Shown<'_>]) -> Result<usize> {
+        self.teacher.choose(candidates, None)
+    }
+
     /// Show a policy to the expert without learning from it (the
     /// baselines): see [`Learner::show_learning`].
     pub fn show(&mut self, theta: &[f64], d: &Demonstration) -> Result<Verdict> {

@@ -19,16 +19,23 @@ pub enum Algorithm {
     Novelty,
     /// PPL_BvR with two uniformly random initial policies.
     PplNoinit,
+    /// PPL_BvR without exploration: α ≡ 0, F = J_t (paper Fig. 4 right).
+    PplBvrNoExploration,
+    /// PPL_param without exploration: α ≡ 0, F = J_t(θ) (paper Fig. 4 right).
+    PplParamNoExploration,
 }
 
 impl Algorithm {
-    /// Every algorithm, in the paper's order.
-    pub const ALL: [Algorithm; 5] = [
+    /// Every algorithm, in the paper's order (the variants without
+    /// exploration last, so shards of older sweeps keep their shares).
+    pub const ALL: [Algorithm; 7] = [
         Algorithm::PplBvr,
         Algorithm::PplParam,
         Algorithm::ExpertOnly,
         Algorithm::Novelty,
         Algorithm::PplNoinit,
+        Algorithm::PplBvrNoExploration,
+        Algorithm::PplParamNoExploration,
     ];
 
     /// The kebab-case name used on the command line and in files.
@@ -39,7 +46,29 @@ impl Algorithm {
             Algorithm::ExpertOnly => "expert-only",
             Algorithm::Novelty => "novelty",
             Algorithm::PplNoinit => "ppl-noinit",
+            Algorithm::PplBvrNoExploration => "ppl-bvr-no-exploration",
+            Algorithm::PplParamNoExploration => "ppl-param-no-exploration",
         }
+    }
+
+    /// True for PPL and its variants (they learn J_t, start with two
+    /// initial calls and have an α).
+    pub fn is_ppl(self) -> bool {
+        !matches!(self, Algorithm::ExpertOnly | Algorithm::Novelty)
+    }
+
+    /// True when J_t is learned on θ instead of μ (PPL_param).
+    pub fn learns_on_theta(self) -> bool {
+        matches!(self, Algorithm::PplParam | Algorithm::PplParamNoExploration)
+    }
+
+    /// False for the variants without exploration (α ≡ 0: see
+    /// [`crate::ppl::AlphaSchedule::new`]).
+    pub fn explores(self) -> bool {
+        !matches!(
+            self,
+            Algorithm::PplBvrNoExploration | Algorithm::PplParamNoExploration
+        )
     }
 
     /// Parse a kebab-case name.

@@ -5,7 +5,7 @@
 use super::archive::Archived;
 use super::params::{Algorithm, PplParams};
 use crate::expert::Expert;
-use crate::teacher::Protocol;
+use crate::teacher::{Counting, Protocol};
 use crate::Result;
 use serde::{Deserialize, Serialize};
 
@@ -25,6 +25,10 @@ pub struct RunSpec {
     /// How the expert is asked (the scenario's `expert.protocol`).
     #[serde(default)]
     pub protocol: Protocol,
+    /// How Expert-Only counts its calls (the scenario's `expert.counting`;
+    /// the other algorithms ignore it).
+    #[serde(default, skip_serializing_if = "Counting::is_default")]
+    pub counting: Counting,
 }
 
 /// One row of a run's trace: one expert call.

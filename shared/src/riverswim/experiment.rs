@@ -83,7 +83,9 @@ impl RunConfig {
                 return Err(Error::input(format!(
                     "{other} has no enumerative 2-D RiverSwim version"
                 ))
-                .with_hint("use ppl-bvr, ppl-noinit or novelty"));
+                .with_hint(
+                    "use ppl-bvr, ppl-noinit or novelty (without exploration: --no-exploration)",
+                ));
             }
         }
         if self.queries < 2 || self.queries > space.len() {
@@ -260,10 +262,7 @@ pub fn run(space: &BvrSpace, config: &RunConfig, run_seed: u64) -> Result<RunRec
     let mut ties = stream(run_seed, Role::Ties, 0);
     let mut init = stream(run_seed, Role::Init, 0);
     let mut state = Enumeration::new(space);
-    let mut alpha = AlphaSchedule::new(&config.learning);
-    if !config.exploration {
-        alpha.alpha = 0.0;
-    }
+    let mut alpha = AlphaSchedule::new(&config.learning, config.exploration);
     let mut model: Option<RankModel> = None;
     let mut calls = Vec::with_capacity(config.queries);
     for call in 1..=config.queries {

@@ -27,7 +27,7 @@ mod insertion;
 mod protocol;
 
 pub use answer::{Answer, Answerer, Question, Showable, Shown};
-pub use protocol::{ExpertSettings, Protocol};
+pub use protocol::{Counting, ExpertSettings, Protocol};
 
 use crate::expert::Expert;
 use crate::{Error, Result};
@@ -45,6 +45,9 @@ pub struct Teacher {
     ranking: Ranking,
     /// Comparisons asked at each call.
     asked: Vec<usize>,
+    /// Comparisons [`Teacher::choose`] asked for the call not yet judged
+    /// (counted in that call's [`Teacher::asked`]).
+    asked_choosing: usize,
 }
 
 impl std::fmt::Debug for Teacher {
@@ -65,6 +68,7 @@ impl Teacher {
             relations: Vec::new(),
             ranking: Ranking::default(),
             asked: Vec::new(),
+            asked_choosing: 0,
         }
     }
 
@@ -106,8 +110,37 @@ impl Teacher {
             Protocol::Insertion => self.insertion(archive, new, alpha)?,
         };
         self.relations.push(against.clone());
-        self.asked.push(asked);
+        self.asked
+            .push(std::mem::take(&mut self.asked_choosing) + asked);
         Ok(against)
+    }
+
+    /// Which of `candidates` (demonstrations of one call, none archived
+    /// yet) the expert puts first: a king-of-the-hill pass in order, each
+    /// candidate asked against the one holding first place so far
+    /// (`candidates.len() − 1` comparisons at most). `Better` takes first
+    /// place; `Worse` and `Same` keep it (ties keep the earlier); `Skip`
+    /// ends the pass with the holder chosen. Nothing is learned from these
+    /// answers: the chosen one is then shown with [`Teacher::judge`], and
+    /// the comparisons count in that call's [`Teacher::asked`]. Used by
+    /// Expert-Only's per-iteration counting (DESIGN §6).
+    pub fn choose(&mut self, candidates: &[Shown<'_>], alpha: Option<f64>) -> Result<usize> {
+        let mut first = 0;
+        for (k, &new) in candidates.iter().enumerate().skip(1) {
+            let question = Question {
+                alpha,
+                index: k - 1,
+                new,
+                other: candidates[first],
+            };
+            self.asked_choosing += 1;
+            match self.answerer.answer(&question)? {
+                Answer::Better => first = k,
+                Answer::Worse | Answer::Same => {}
+                Answer::Skip => break,
+            }
+        }
+        Ok(first)
     }
 
     fn all_pairs(

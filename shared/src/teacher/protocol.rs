@@ -41,10 +41,55 @@ impl std::fmt::Display for Protocol {
     }
 }
 
+/// How Expert-Only spends its expert calls (DESIGN §6 "Expert-Only's
+/// counting"); the other algorithms show one policy per call whatever it
+/// says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Counting {
+    /// Every ES candidate is one call, compared with the parent (λ calls
+    /// per ES iteration). The default: the numbers the project has always
+    /// produced.
+    #[default]
+    PerCandidate,
+    /// One call per ES iteration: the expert ranks the λ candidates, the
+    /// one it puts first is shown and compared with the parent.
+    PerIteration,
+}
+
+impl Counting {
+    /// Every counting.
+    pub const ALL: [Counting; 2] = [Counting::PerCandidate, Counting::PerIteration];
+
+    /// The kebab-case name used in scenarios, on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Counting::PerCandidate => "per-candidate",
+            Counting::PerIteration => "per-iteration",
+        }
+    }
+
+    /// True for the default (left out of written files, so that files and
+    /// sweep manifests made before the option existed stay the same).
+    pub fn is_default(&self) -> bool {
+        *self == Counting::default()
+    }
+}
+
+impl std::fmt::Display for Counting {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// A scenario's `[expert]` table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExpertSettings {
     /// How the expert is asked (default: all-pairs).
     pub protocol: Protocol,
+    /// How Expert-Only's calls are counted (default: per-candidate; not
+    /// written when default, so manifests of older sweeps still match).
+    #[serde(skip_serializing_if = "Counting::is_default")]
+    pub counting: Counting,
 }

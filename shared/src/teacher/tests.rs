@@ -164,3 +164,41 @@ fn protocol_and_answer_names_round_trip() {
     }
     assert_eq!(Protocol::default(), Protocol::AllPairs);
 }
+
+#[test]
+fn choose_puts_the_expert_s_best_candidate_first_and_counts_its_questions() {
+    // Distances 5, 3, 3, 1, 4: the scripted expert prefers the nearest;
+    // the tie (3 vs 3) keeps the earlier.
+    let candidates: Vec<Item> = [5.0, 3.0, 3.0, 1.0, 4.0]
+        .iter()
+        .map(|&d| item(2, reach(d)))
+        .collect();
+    let shown: Vec<Shown<'_>> = candidates.iter().map(Showable::shown).collect();
+    let mut teacher = Teacher::scripted(EXACT, Protocol::AllPairs);
+    let archive = vec![item(1, reach(2.0))];
+    teacher
+        .judge(&archive[..0], archive[0].shown(), None)
+        .unwrap();
+    assert_eq!(teacher.choose(&shown, None).unwrap(), 3);
+    teacher.judge(&archive, shown[3], None).unwrap();
+    // Call 2: 4 choosing questions, then 1 against the archive.
+    assert_eq!(teacher.asked(), &[0, 5]);
+    // Every question goes to the answerer; skip ends the pass.
+    let answers = vec![Answer::Better, Answer::Skip];
+    let mut teacher = Teacher::new(Protocol::AllPairs, Box::new(Listed(answers, vec![])));
+    assert_eq!(teacher.choose(&shown, None).unwrap(), 1);
+}
+
+#[test]
+fn counting_names_round_trip_and_the_default_is_per_candidate() {
+    for c in Counting::ALL {
+        assert_eq!(
+            serde_json::to_string(&c).unwrap(),
+            format!("\"{}\"", c.name())
+        );
+    }
+    assert_eq!(Counting::default(), Counting::PerCandidate);
+    // The default is left out of written settings (older manifests match).
+    let json = serde_json::to_string(&ExpertSettings::default()).unwrap();
+    assert_eq!(json, r#"{"protocol":"all-pairs"}"#);
+}

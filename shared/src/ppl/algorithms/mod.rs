@@ -1,6 +1,6 @@
 //! The algorithm family of paper §4.1, one file each, behind one dispatch
-//! ([`run`], [`run_with`]): [`ppl`] (PPL_BvR and its variants PPL_param and PPL w/o
-//! init), [`expert_only`] and [`novelty`]. Each is written with the
+//! ([`run`], [`run_with`]): [`ppl`] (PPL_BvR and its variants PPL_param, PPL w/o
+//! init and the two without exploration), [`expert_only`] and [`novelty`]. Each is written with the
 //! learner toolkit ([`super::learner`]) alone.
 
 pub mod expert_only;
@@ -37,7 +37,11 @@ pub fn run_with<D: Demonstrator>(
     match spec.algorithm {
         Algorithm::ExpertOnly => expert_only::run(&mut learner)?,
         Algorithm::Novelty => novelty::run(&mut learner)?,
-        Algorithm::PplBvr | Algorithm::PplParam | Algorithm::PplNoinit => ppl::run(&mut learner)?,
+        Algorithm::PplBvr
+        | Algorithm::PplParam
+        | Algorithm::PplNoinit
+        | Algorithm::PplBvrNoExploration
+        | Algorithm::PplParamNoExploration => ppl::run(&mut learner)?,
     }
     Ok(learner.finish())
 }

@@ -5,6 +5,8 @@
 //!   archive's best, shows the result, refits J_t on μ, updates α.
 //! - **PPL_param**: the same, with J_t learned on θ instead of μ.
 //! - **PPL w/o init**: PPL_BvR from two uniformly random policies.
+//! - **PPL_BvR / PPL_param without exploration** (paper Fig. 4 right): the
+//!   same with α ≡ 0, so F = J_t (DESIGN §6).
 
 use super::super::alpha::AlphaSchedule;
 use super::super::archive::{interleave, weight_slices, Archived, Verdict};
@@ -94,13 +96,13 @@ pub fn run<D: Demonstrator>(l: &mut Learner<'_, D>) -> Result<()> {
     let mut prefs = Preferences {
         problem: RankProblem::new(),
         model: None,
-        alpha: AlphaSchedule::new(&params),
+        alpha: AlphaSchedule::new(&params, l.spec().algorithm.explores()),
         rank: RankParams {
             c: params.c,
             convention: params.c_convention,
             ..RankParams::default()
         },
-        on_theta: l.spec().algorithm == Algorithm::PplParam,
+        on_theta: l.spec().algorithm.learns_on_theta(),
     };
     initialise(l, &mut prefs)?;
     while l.has_calls_left() {
