@@ -95,15 +95,25 @@ pub fn series_color(i: usize) -> plotters::style::RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
+/// Okabe–Ito's black: the seventh algorithm's colour (the palette's six
+/// are taken by the first six).
+const BLACK: plotters::style::RGBColor = plotters::style::RGBColor(0, 0, 0);
+
+/// Grey, for a name that is no algorithm (e.g. an old directory's).
+const UNKNOWN: plotters::style::RGBColor = plotters::style::RGBColor(128, 128, 128);
+
 /// The colour of an algorithm, the same in every picture: its place in
-/// [`Algorithm::ALL`](swarm_ppl_shared::ppl::Algorithm::ALL) (a name that is
-/// no algorithm, e.g. an old directory's, gets the sixth colour).
+/// [`Algorithm::ALL`](swarm_ppl_shared::ppl::Algorithm::ALL) — the palette's
+/// six, then black; a name that is no algorithm is grey.
 pub fn algorithm_color(name: &str) -> plotters::style::RGBColor {
     let index = swarm_ppl_shared::ppl::Algorithm::ALL
         .iter()
-        .position(|a| a.name() == name)
-        .unwrap_or(PALETTE.len() - 1);
-    PALETTE[index]
+        .position(|a| a.name() == name);
+    match index {
+        Some(i) if i < PALETTE.len() => PALETTE[i],
+        Some(_) => BLACK,
+        None => UNKNOWN,
+    }
 }
 
 /// The colour of robot `i` of a run (a colour per robot in `render`).
@@ -136,7 +146,14 @@ mod tests {
     fn colours_are_fixed_per_algorithm_and_legends_rounded() {
         assert_eq!(algorithm_color("novelty"), PALETTE[3]);
         assert_eq!(algorithm_color("ppl-bvr"), PALETTE[0]);
-        assert_eq!(algorithm_color("??"), PALETTE[5]);
+        assert_eq!(algorithm_color("??"), UNKNOWN);
+        // Every algorithm has its own colour.
+        let all = swarm_ppl_shared::ppl::Algorithm::ALL;
+        let mut colours: Vec<_> = all.iter().map(|a| algorithm_color(a.name())).collect();
+        colours.push(UNKNOWN);
+        for (i, c) in colours.iter().enumerate() {
+            assert!(!colours[..i].contains(c), "{:?} twice", c);
+        }
         assert_eq!(legend_number(-97.45978895220892, 2), "-97.46");
         assert_eq!(legend_number(12.0, 2), "12");
         assert_eq!(legend_number(0.5, 2), "0.5");

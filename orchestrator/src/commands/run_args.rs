@@ -21,7 +21,8 @@ pub struct RunArgs {
     /// A scenario TOML file, an embedded scenario's name (maze, two-robot,
     /// swarm), or `riverswim2d`.
     pub target: RunTarget,
-    /// ppl-bvr, ppl-param, expert-only, novelty or ppl-noinit.
+    /// ppl-bvr, ppl-param, expert-only, novelty, ppl-noinit,
+    /// ppl-bvr-no-exploration or ppl-param-no-exploration (α ≡ 0).
     #[arg(long, default_value = "ppl-bvr", value_parser = parse_algorithm)]
     pub algorithm: Algorithm,
     /// The seed: same seed, same numbers.

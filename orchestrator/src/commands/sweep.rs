@@ -39,7 +39,11 @@ use swarm_ppl_shared::ppl::Algorithm;
 pub struct SweepArgs {
     /// A scenario TOML file.
     pub scenario: PathBuf,
-    /// Comma-separated algorithms.
+    /// Comma-separated algorithms: ppl-bvr, ppl-param, expert-only, novelty,
+    /// ppl-noinit, ppl-bvr-no-exploration, ppl-param-no-exploration (α ≡ 0).
+    /// Expert-Only's counting is a scenario key: `--set
+    /// expert.counting=per-iteration` (one call per ES iteration) or
+    /// per-candidate (the default).
     #[arg(
         long,
         default_value = "ppl-bvr,ppl-param,expert-only,novelty,ppl-noinit"

@@ -120,6 +120,16 @@ pub fn check_or_write(dir: &Path, wanted: &Manifest) -> Result<()> {
             continue; // another shard created it first: compare with theirs
         };
         if let Some(difference) = Difference::between(&found, wanted) {
+            if difference == Difference::Scenario {
+                let (key, there, here) = scenario_difference(&found.scenario, &wanted.scenario);
+                anyhow::bail!(
+                    "{}: {}'s runs here were made with another scenario: {key} is {there} \
+                     there, {here} in this command's (after --set and --robots); give the \
+                     same scenario and --set to resume, or a new --out",
+                    path.display(),
+                    wanted.algorithm,
+                );
+            }
             let field = difference.flag();
             let now = match difference {
                 Difference::Scenario => "a different one".to_string(),
@@ -138,6 +148,41 @@ pub fn check_or_write(dir: &Path, wanted: &Manifest) -> Result<()> {
         }
         return Ok(());
     }
+}
+
+/// The first key (dotted, e.g. `expert.counting`) in which two parsed
+/// scenarios differ, with its value in each (`absent`: the default, which
+/// parsed scenarios leave out for some keys).
+fn scenario_difference(
+    found: &serde_json::Value,
+    wanted: &serde_json::Value,
+) -> (String, String, String) {
+    use serde_json::Value;
+    fn walk(a: Option<&Value>, b: Option<&Value>, at: &str) -> Option<(String, String, String)> {
+        if a == b {
+            return None;
+        }
+        if let (Some(Value::Object(x)), Some(Value::Object(y))) = (a, b) {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            return keys.into_iter().find_map(|k| {
+                let path = if at.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{at}.{k}")
+                };
+                walk(x.get(k), y.get(k), &path)
+            });
+        }
+        let show =
+            |v: Option<&Value>| v.map_or("absent (the default)".to_string(), Value::to_string);
+        Some((at.to_string(), show(a), show(b)))
+    }
+    walk(Some(found), Some(wanted), "").unwrap_or_else(|| {
+        let other = "another value".to_string();
+        ("the scenario".to_string(), other.clone(), other)
+    })
 }
 
 /// How [`publish`] puts a whole file at its path.
@@ -211,7 +256,19 @@ mod tests {
             ..manifest(10)
         };
         let err = check_or_write(&dir, &other).unwrap_err().to_string();
-        assert!(err.contains("the scenario"), "{err}");
+        assert!(
+            err.contains(r#"name is "maze" there, "two-robot" in this command's"#),
+            "{err}"
+        );
+        let counted = Manifest {
+            scenario: serde_json::json!({"name": "maze", "expert": {"counting": "per-iteration"}}),
+            ..manifest(10)
+        };
+        let err = check_or_write(&dir, &counted).unwrap_err().to_string();
+        assert!(
+            err.contains(r#"expert is absent (the default) there, {"counting":"per-iteration"}"#),
+            "{err}"
+        );
         std::fs::write(dir.join(MANIFEST), b"{").unwrap();
         let err = check_or_write(&dir, &manifest(10)).unwrap_err().to_string();
         assert!(err.contains("not a sweep manifest"), "{err}");

@@ -16,7 +16,8 @@ use swarm_ppl_shared::teacher::Protocol;
 pub struct TeachArgs {
     /// A scenario TOML file (not with --review).
     pub scenario: Option<PathBuf>,
-    /// ppl-bvr, ppl-param, expert-only, novelty or ppl-noinit.
+    /// ppl-bvr, ppl-param, expert-only, novelty, ppl-noinit,
+    /// ppl-bvr-no-exploration or ppl-param-no-exploration (α ≡ 0).
     #[arg(long, default_value = "ppl-bvr", value_parser = parse_algorithm)]
     pub algorithm: Algorithm,
     /// The seed: same seed and answers, same numbers.

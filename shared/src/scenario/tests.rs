@@ -93,6 +93,28 @@ fn robots_override_is_checked() {
 }
 
 #[test]
+fn expert_counting_is_read_and_a_bad_one_is_refused_by_name() {
+    use crate::teacher::Counting;
+    assert_eq!(
+        parse(MAZE_TOML, "maze").unwrap().expert.counting,
+        Counting::PerCandidate
+    );
+    let text = format!("{MAZE_TOML}\n[expert]\ncounting = \"per-iteration\"\n");
+    assert_eq!(
+        parse(&text, "t").unwrap().expert.counting,
+        Counting::PerIteration
+    );
+    let text = format!("{MAZE_TOML}\n[expert]\ncounting = \"per-call\"\n");
+    let m = err(&text);
+    assert!(
+        m.contains(": expert.counting: unknown variant `per-call`")
+            && m.contains("`per-candidate`")
+            && m.contains("`per-iteration`"),
+        "{m}"
+    );
+}
+
+#[test]
 fn expert_protocol_is_read_and_a_bad_one_is_refused_by_name() {
     use crate::teacher::Protocol;
     assert_eq!(
