@@ -1,7 +1,8 @@
 //! The variants of issue 12 item 3 end to end through `sweep`: Expert-Only
 //! counted per ES iteration (`--set expert.counting=per-iteration`) and PPL
 //! without exploration (`ppl-bvr-no-exploration`, `ppl-param-no-exploration`),
-//! then `plot`; a resume with the other counting is refused, naming the key.
+//! then `plot`; a resume with the other counting is refused, naming the key,
+//! and `teach` refuses to ask a person the per-iteration ranking.
 
 mod common;
 
@@ -89,4 +90,30 @@ fn per_iteration_and_no_exploration_sweep_plot_and_refuse_the_other_counting() {
         &["--set", "expert.counting=per-candidate"],
     ));
     assert!(err.contains("expert.counting"), "{err}");
+}
+
+#[test]
+fn teach_refuses_per_iteration_counting_for_expert_only() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(tmp.path(), "maze.toml", 100);
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    std::fs::write(
+        &scenario,
+        format!("{text}\n[expert]\ncounting = \"per-iteration\"\n"),
+    )
+    .unwrap();
+    let out = tmp.path().join("teach");
+    let err = refused(&[
+        "teach",
+        scenario.to_str().unwrap(),
+        "--algorithm",
+        "expert-only",
+        "--transport",
+        "local",
+        "--listen",
+        "127.0.0.1:0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(err.contains("expert.counting = \"per-iteration\""), "{err}");
 }

@@ -16,7 +16,7 @@ use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use swarm_ppl_shared::ppl::Algorithm;
-use swarm_ppl_shared::teacher::{Protocol, Teacher};
+use swarm_ppl_shared::teacher::{Counting, ExpertSettings, Protocol, Teacher};
 
 /// What a teach session runs.
 #[derive(Debug, Clone)]
@@ -50,6 +50,22 @@ fn announce(server: &Server, token: &str, what: &str) -> Result<()> {
     Ok(())
 }
 
+/// A person is not asked Expert-Only's per-iteration ranking: the page
+/// shows one new demonstration per call and its answers are keyed by call
+/// and question, while that ranking compares λ candidates of one call.
+fn refuse_per_iteration(expert: &ExpertSettings, plan: &SessionPlan) -> Result<()> {
+    if plan.algorithm == Algorithm::ExpertOnly && expert.counting == Counting::PerIteration {
+        return Err(swarm_ppl_shared::Error::input(format!(
+            "{}: expert.counting = \"per-iteration\" is for scripted experts; teach asks a \
+             person one comparison per archived demonstration",
+            plan.scenario.display()
+        ))
+        .with_hint("remove expert.counting from the scenario (per-candidate) to teach Expert-Only")
+        .into());
+    }
+    Ok(())
+}
+
 /// Run a teach session to its end (or to Ctrl-C, which leaves it resumable).
 pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     let mut loaded = load_scenario(Some(&plan.scenario), plan.agents.robots, &[])?;
@@ -58,6 +74,7 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     }
     let scenario = loaded.scenario.clone();
     let protocol = scenario.expert.protocol;
+    refuse_per_iteration(&scenario.expert, plan)?;
     crate::results::create_dir(&plan.out)?;
     // One session per directory: a second would interleave the answers.
     let _owner = crate::results::OutputLock::exclusive(&plan.out)?;
