@@ -77,7 +77,8 @@ pub trait Showable {
 pub struct Question<'a> {
     /// The learner's α_t when the question is asked (PPL variants).
     pub alpha: Option<f64>,
-    /// 0-based number of this question within the call.
+    /// 0-based number of this question within the call (a call's
+    /// [`crate::teacher::Teacher::choose`] questions come first).
     pub index: usize,
     /// The demonstration being ranked.
     pub new: Shown<'a>,

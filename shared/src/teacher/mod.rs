@@ -122,14 +122,16 @@ impl Teacher {
     /// place; `Worse` and `Same` keep it (ties keep the earlier); `Skip`
     /// ends the pass with the holder chosen. Nothing is learned from these
     /// answers: the chosen one is then shown with [`Teacher::judge`], and
-    /// the comparisons count in that call's [`Teacher::asked`]. Used by
+    /// the comparisons count in that call's [`Teacher::asked`] (and number
+    /// its questions: [`Question::index`] runs on through `judge`'s, so no
+    /// two questions of one call share an index). Used by
     /// Expert-Only's per-iteration counting (DESIGN §6).
     pub fn choose(&mut self, candidates: &[Shown<'_>], alpha: Option<f64>) -> Result<usize> {
         let mut first = 0;
         for (k, &new) in candidates.iter().enumerate().skip(1) {
             let question = Question {
                 alpha,
-                index: k - 1,
+                index: self.asked_choosing,
                 new,
                 other: candidates[first],
             };
@@ -153,7 +155,7 @@ impl Teacher {
         for (k, other) in archive.iter().enumerate() {
             let question = Question {
                 alpha,
-                index: k,
+                index: self.asked_choosing + k,
                 new,
                 other: other.shown(),
             };
@@ -182,7 +184,7 @@ impl Teacher {
             let mid = (lo + hi) / 2;
             let question = Question {
                 alpha,
-                index: asked,
+                index: self.asked_choosing + asked,
                 new,
                 other: archive[self.ranking.representative(mid)].shown(),
             };

@@ -183,6 +183,23 @@ fn choose_puts_the_expert_s_best_candidate_first_and_counts_its_questions() {
     teacher.judge(&archive, shown[3], None).unwrap();
     // Call 2: 4 choosing questions, then 1 against the archive.
     assert_eq!(teacher.asked(), &[0, 5]);
+    // Questions are numbered through the call, choosing first.
+    struct Indices(std::rc::Rc<std::cell::RefCell<Vec<usize>>>);
+    impl Answerer for Indices {
+        fn answer(&mut self, q: &Question<'_>) -> Result<Answer> {
+            self.0.borrow_mut().push(q.index);
+            Ok(Answer::Worse)
+        }
+    }
+    let log = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
+    let mut teacher = Teacher::new(Protocol::AllPairs, Box::new(Indices(log.clone())));
+    let two = vec![item(1, reach(2.0)), item(2, reach(2.0))];
+    teacher.judge(&two[..0], two[0].shown(), None).unwrap();
+    teacher.judge(&two[..1], two[1].shown(), None).unwrap();
+    assert_eq!(teacher.choose(&shown, None).unwrap(), 0);
+    teacher.judge(&two, shown[0], None).unwrap();
+    // Call 2: question 0; call 3: choosing 0..=3, then 4 and 5.
+    assert_eq!(*log.borrow(), vec![0, 0, 1, 2, 3, 4, 5]);
     // Every question goes to the answerer; skip ends the pass.
     let answers = vec![Answer::Better, Answer::Skip];
     let mut teacher = Teacher::new(Protocol::AllPairs, Box::new(Listed(answers, vec![])));
