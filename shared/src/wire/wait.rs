@@ -168,8 +168,9 @@ pub const BLOCK_SPIN: Duration = SPIN_THEN_BLOCK_BUDGET;
 /// costs less than polling.
 pub const LONG_WAIT: Duration = Duration::from_millis(1);
 
-/// Long waits in a window that move a yielding waiter to blocking (a
-/// quarter: a few stray descheduled waits are not load).
+/// Long waits in a window that move a yielding waiter to blocking, as soon
+/// as they are reached (a quarter: a few stray descheduled waits are not
+/// load).
 const LONG_TO_BLOCK: u32 = 16;
 
 /// Polls between two clock reads while spinning (a `spin_loop` is a few ns).
@@ -320,6 +321,12 @@ impl Observed {
                 self.switch(PollMode::Block);
                 return;
             }
+            PollMode::Yield if self.long >= LONG_TO_BLOCK => {
+                // Enough long waits for the window's verdict: each one more
+                // costs a scheduler slice, so block now, not at its end.
+                self.switch(PollMode::Block);
+                return;
+            }
             _ => {}
         }
         if self.waits < WINDOW_WAITS {
@@ -333,7 +340,6 @@ impl Observed {
                 self.probe_after = FIRST_PROBE_AFTER;
                 PollMode::Spin
             }
-            PollMode::Yield if self.long >= LONG_TO_BLOCK => PollMode::Block,
             PollMode::Yield => {
                 if self.probing_yield {
                     // A yield probe that held a window: yielding pays again.
@@ -588,14 +594,12 @@ mod tests {
             }
         }
         assert_eq!(o.mode(), PollMode::Yield);
-        // A quarter of a window: block.
-        for k in 0..WINDOW_WAITS {
-            if k < LONG_TO_BLOCK {
-                o.record_parked(&policy, Phase::Step, long);
-            } else {
-                o.record(&policy, Phase::Step, &quick);
-            }
+        // A quarter of a window: block at once, at the quarter's last wait.
+        for _ in 0..LONG_TO_BLOCK - 1 {
+            o.record_parked(&policy, Phase::Step, long);
         }
+        assert_eq!(o.mode(), PollMode::Yield);
+        o.record_parked(&policy, Phase::Step, long);
         assert_eq!(o.mode(), PollMode::Block);
         let blocking = o.poller(&policy, Phase::Busy);
         assert!(blocking.budget <= BLOCK_SPIN);
