@@ -7,7 +7,6 @@
 
 use orchestrator::demonstrator::WorldDemonstrator;
 use orchestrator::results::RunFiles;
-use orchestrator::runner::expert_for;
 use orchestrator::test_support::synthetic::{run_workload, run_workload_in, Trace, Workload};
 use orchestrator::transport::{Agents, LaneGroup};
 use orchestrator::transport::{LocalAgents, ProcessAgents, ThreadAgents};
@@ -202,8 +201,9 @@ fn ppl_files<A: Agents>(s: &RobotScenario, agents: A, groups: usize) -> (Vec<u8>
         params: s.learning,
         queries: 3,
         seed: 8,
-        expert: expert_for(s.task),
+        expert: s.scripted_expert(),
         protocol: Default::default(),
+        noise: s.expert.noise,
     };
     let dir = tempfile::tempdir().unwrap();
     let info = orchestrator::results::RunInfo::new(8, "ppl-bvr", 3, &s.name, "", s.robots);

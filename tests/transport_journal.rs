@@ -8,7 +8,6 @@
 
 use orchestrator::demonstrator::WorldDemonstrator;
 use orchestrator::results::RunFiles;
-use orchestrator::runner::expert_for;
 use orchestrator::test_support::synthetic::{FakeWorld, LockstepWorld};
 use orchestrator::transport::{Agents, LaneGroup, LocalAgents, ProcessAgents};
 use orchestrator::world::World;
@@ -221,8 +220,9 @@ fn ppl_files<A: Agents>(
         params: s.learning,
         queries: 2,
         seed: 8,
-        expert: expert_for(s.task),
+        expert: s.scripted_expert(),
         protocol: Default::default(),
+        noise: s.expert.noise,
     };
     let dir = tempfile::tempdir().unwrap();
     let info = orchestrator::results::RunInfo::new(8, "ppl-bvr", 2, &s.name, "", s.robots);

@@ -30,6 +30,7 @@ fn write_run(dir: &Path, best: &[f64], goal: Option<usize>) {
         wall_seconds: 1.0,
         rank_fits_at_pass_limit: 0,
         stopped_early: None,
+        noise: None,
         files: orchestrator::results::integrity::checks(dir).unwrap(),
     }
     .write(dir)

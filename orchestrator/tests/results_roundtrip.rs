@@ -31,6 +31,7 @@ fn summary(best: Option<f64>) -> RunSummary {
         wall_seconds: 2.75,
         rank_fits_at_pass_limit: 1,
         stopped_early: Some("the ES diverged".into()),
+        noise: None,
         files: Default::default(),
     }
 }

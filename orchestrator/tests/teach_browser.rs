@@ -10,7 +10,6 @@ mod teach_support;
 use fantoccini::actions::{InputSource, KeyAction, KeyActions};
 use fantoccini::key::Key;
 use fantoccini::{Client, ClientBuilder, Locator};
-use orchestrator::runner::expert_for;
 use std::net::TcpListener;
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
@@ -189,7 +188,7 @@ async fn answer_as(
 }
 
 fn expert_of(task: Task) -> Expert {
-    expert_for(task)
+    task.default_expert()
 }
 
 async fn open(c: &Client, teach: &Teach) {

@@ -128,6 +128,7 @@ fn spec(algorithm: Algorithm, seed: u64) -> RunSpec {
         seed,
         expert,
         protocol: Default::default(),
+        noise: Default::default(),
     }
 }
 

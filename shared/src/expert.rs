@@ -28,6 +28,34 @@ pub enum Outcome {
     },
 }
 
+/// What a task's expert compares (DESIGN §6): the scenario's
+/// `expert.comparison`, fixed by the task and stated so a file says what it
+/// means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Comparison {
+    /// Arrival first (earlier is better), then the closest approach.
+    Reach,
+    /// More tiles is better.
+    Tiles,
+}
+
+impl Comparison {
+    /// The kebab-case name used in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Comparison::Reach => "reach",
+            Comparison::Tiles => "tiles",
+        }
+    }
+}
+
+impl std::fmt::Display for Comparison {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl Outcome {
     /// The true return (DESIGN §6): H − arrival if it arrives, else −min
     /// distance; the tile count for exploration.
@@ -58,14 +86,15 @@ pub struct Expert {
     pub tie_distance: f64,
 }
 
-/// The maze expert's tie thresholds: 50 time steps, 50 cm (paper §4.3).
+/// The maze expert's tie thresholds: 50 time steps, 50 cm (paper §4.3);
+/// the default of a maze's `expert.tie_steps` and `expert.tie_distance`.
 pub const MAZE_TIE: Expert = Expert {
     tie_steps: 50.0,
     tie_distance: 50.0,
 };
 
 /// An expert without tie tolerance: equal values tie, nothing else
-/// (2-D RiverSwim, tile counts).
+/// (2-D RiverSwim, tile counts; the default of every task but the maze).
 pub const EXACT: Expert = Expert {
     tie_steps: 0.0,
     tie_distance: 0.0,

@@ -276,6 +276,22 @@ pub const ES_SIGMA_FACTOR: Real = Real::closed(1.0, 1e3, "");
 /// σ's p.
 pub const ES_FAILURE_ROOT: Real = Real::open_low(0.0, 1e3, "");
 
+// ---- the scripted expert (DESIGN §6) -----------------------------------
+
+/// The maze expert's tie on arrival steps, `expert.tie_steps`.
+pub const TIE_STEPS: Real = Real::closed(0.0, 100_000.0, "steps");
+/// The maze expert's tie on distances, `expert.tie_distance`.
+pub const TIE_DISTANCE: Real = Real::closed(0.0, 1e6, "cm");
+/// A noise model's probability ε (`mistake`, `skip`).
+pub const NOISE_EPSILON: Real = Real::closed(0.0, 1.0, "");
+/// The Bradley–Terry rationality β (`stochastic`): finite, since β = ∞ is
+/// the noiseless expert (`model = "none"`) and JSON has no infinity.
+pub const NOISE_BETA: Real = Real::open_low(0.0, 1e9, "");
+/// The `equal` model's threshold on true returns.
+pub const NOISE_THRESHOLD: Real = Real::closed(0.0, 1e9, "");
+/// The `myopic` model's discount γ.
+pub const NOISE_GAMMA: Real = Real::open_low(0.0, 1.0, "");
+
 #[cfg(test)]
 mod tests {
     use super::*;

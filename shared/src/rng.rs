@@ -20,6 +20,9 @@ pub enum Role {
     Ties = 4,
     /// Seeds of the runs of a sweep.
     Sweep = 5,
+    /// The scripted expert's noise (DESIGN §6), index = the noise model,
+    /// so each model draws from its own stream.
+    Noise = 6,
 }
 
 /// SplitMix64 finaliser: a bijective mix of 64 bits.

@@ -264,13 +264,21 @@ fn add_run(scene: &mut Scene, dir: &Path, pick: Pick) -> anyhow::Result<()> {
             )
         }
         Pick::Final => {
-            let expert = crate::runner::expert_for(scene.scenario.task);
-            // The learner's own rule (its next parent): ppl::Archive::best.
-            let mut shown = swarm_ppl_shared::ppl::Archive::default();
-            for a in &archive {
-                shown.push(a.clone());
+            // The learner's own rule (its next parent): the run's scripted
+            // teacher (protocol, ties, noise with its seed) asked again over
+            // the archive in call order gives the same answers, so the same best.
+            let s = &scene.scenario;
+            let mut teacher = swarm_ppl_shared::teacher::Teacher::scripted_noisy(
+                s.scripted_expert(),
+                s.expert.noise,
+                info.seed,
+                info.protocol,
+            );
+            for k in 0..archive.len() {
+                use swarm_ppl_shared::teacher::Showable;
+                teacher.judge(&archive[..k], archive[k].shown(), None)?;
             }
-            let best = shown.best(&expert).context("the archive's expert-best")?;
+            let best = teacher.best().context("the archive's expert-best")?;
             let p = archive[best].clone();
             let what =
                 format!("the learner's choice after call {total} (expert-best of the archive)");

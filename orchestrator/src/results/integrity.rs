@@ -283,6 +283,7 @@ mod tests {
             wall_seconds: 1.0,
             rank_fits_at_pass_limit: 0,
             stopped_early: None,
+            noise: None,
             files,
         }
     }

@@ -7,6 +7,7 @@ use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use swarm_ppl_shared::teacher::NoiseCounts;
 
 /// The end-of-run summary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,6 +45,10 @@ pub struct RunSummary {
     /// diverged), or null when it made them all (absent in older files).
     #[serde(default)]
     pub stopped_early: Option<String>,
+    /// What the scripted expert's noise did (DESIGN §6): absent for the
+    /// honest expert and a person, so their files are as before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<NoiseCounts>,
     /// Size, lines and SHA-256 of each deterministic file (`calls.csv`,
     /// `archive.jsonl`), checked by every reader (`integrity.rs`); absent
     /// before schema 3.

@@ -1,7 +1,7 @@
 //! One robot run on a demonstrator: the PPL loop, its records streamed to
 //! disk call by call, the summary at the end.
 
-use super::{expert_for, RunRequest};
+use super::RunRequest;
 use crate::demonstrator::WorldDemonstrator;
 use crate::results::{Provenance, RunFiles, RunInfo, RunSummary};
 use crate::shutdown::Shutdown;
@@ -12,8 +12,8 @@ use swarm_ppl_shared::ppl::{self, Algorithm, RunResult, RunSpec};
 use swarm_ppl_shared::teacher::Teacher;
 
 /// Run `req` on `demo` and write its files, asking `teacher` or, when none
-/// is given, the task's scripted expert under the scenario's
-/// `expert.protocol`.
+/// is given, the scenario's scripted expert (`[expert]`: ties, noise)
+/// under its `expert.protocol`.
 pub(super) fn drive<A: Agents>(
     mut demo: WorldDemonstrator<A>,
     req: &RunRequest<'_>,
@@ -26,14 +26,15 @@ pub(super) fn drive<A: Agents>(
         params: scenario.learning,
         queries: req.queries,
         seed: req.seed,
-        expert: expert_for(scenario.task),
+        expert: scenario.scripted_expert(),
         protocol: scenario.expert.protocol,
+        noise: scenario.expert.noise,
     };
     let mut scripted;
     let teacher = match teacher {
         Some(t) => t,
         None => {
-            scripted = Teacher::scripted(spec.expert, spec.protocol);
+            scripted = Teacher::scripted_noisy(spec.expert, spec.noise, spec.seed, spec.protocol);
             &mut scripted
         }
     };
@@ -93,7 +94,8 @@ pub(super) fn drive<A: Agents>(
         t.ended(false);
     }
     let result = result?;
-    let summary = summarize(req, &result, started.elapsed().as_secs_f64());
+    let mut summary = summarize(req, &result, started.elapsed().as_secs_f64());
+    summary.noise = teacher.noise_counts();
     if let Some(why) = &result.stopped_early {
         tracing::warn!(
             calls = summary.expert_calls,
@@ -168,6 +170,7 @@ fn summarize(req: &RunRequest<'_>, result: &RunResult, wall: f64) -> RunSummary 
             .filter(|r| r.fit_at_pass_limit)
             .count(),
         stopped_early: result.stopped_early.clone(),
+        noise: None,               // the teacher's, filled by `drive`
         files: Default::default(), // filled by `RunFiles::finish`
     }
 }

@@ -1,6 +1,6 @@
 //! The application layer: what a command asks for, done. Load a scenario
-//! once, choose the transport and the expert of its task (or the teacher
-//! given, `teach`'s person), drive the PPL loop and write the run's files through [`crate::results`]; or run the
+//! once, choose the transport and the scenario's scripted expert (or the
+//! teacher given, `teach`'s person), drive the PPL loop and write the run's files through [`crate::results`]; or run the
 //! 2-D RiverSwim experiment. The `commands/` turn arguments into these
 //! requests and print what comes back.
 
@@ -25,19 +25,9 @@ use crate::transport::LocalAgents;
 use crate::world::World;
 use anyhow::Result;
 use std::path::PathBuf;
-use swarm_ppl_shared::expert::{Expert, EXACT, MAZE_TIE};
 use swarm_ppl_shared::ppl::Algorithm;
-use swarm_ppl_shared::scenario::Task;
 use swarm_ppl_shared::teacher::Teacher;
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
-
-/// The scripted expert of a task (DESIGN §6).
-pub fn expert_for(task: Task) -> Expert {
-    match task {
-        Task::Maze => MAZE_TIE,
-        Task::TwoRobot | Task::Swarm => EXACT,
-    }
-}
 
 /// One robot run to make.
 #[derive(Debug, Clone)]

@@ -4,18 +4,17 @@
 //!
 //! The questions are found again by running the run's protocol over its
 //! archive: with the answers of `answers.jsonl` for a taught run, with the
-//! task's scripted expert for a scripted one.
+//! run's scripted expert for a scripted one (its noise replayed from the
+//! run seed).
 
 use super::answers::{read_answers, LoggedAnswer};
 use super::view::Replayer;
 use crate::results::{read_archive, read_calls, RunInfo};
-use crate::runner::expert_for;
 use anyhow::{bail, Result};
 use serde_json::{json, Value};
 use std::cell::RefCell;
 use std::path::Path;
 use std::rc::Rc;
-use swarm_ppl_shared::expert::Expert;
 use swarm_ppl_shared::scenario::RobotScenario;
 use swarm_ppl_shared::teacher::{Answer, Answerer, Protocol, Question, Showable, Teacher};
 
@@ -64,7 +63,8 @@ struct Asked {
 /// recorded.
 struct Recorder {
     from_log: Option<std::vec::IntoIter<LoggedAnswer>>,
-    expert: Expert,
+    /// The run's scripted answerer (ties and noise, seeded as in the run).
+    expert: Box<dyn Answerer>,
     asked: Rc<RefCell<Vec<Asked>>>,
 }
 
@@ -125,7 +125,11 @@ impl Review {
         let asked = Rc::new(RefCell::new(Vec::new()));
         let recorder = Recorder {
             from_log: answers.map(|(_, a)| a.into_iter()),
-            expert: expert_for(info.scenario.task),
+            expert: swarm_ppl_shared::teacher::noise::scripted(
+                info.scenario.scripted_expert(),
+                info.scenario.expert.noise,
+                info.seed,
+            ),
             asked: asked.clone(),
         };
         let mut teacher = Teacher::new(info.protocol, Box::new(recorder));

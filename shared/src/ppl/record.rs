@@ -5,7 +5,7 @@
 use super::archive::Archived;
 use super::params::{Algorithm, PplParams};
 use crate::expert::Expert;
-use crate::teacher::Protocol;
+use crate::teacher::{Noise, Protocol};
 use crate::Result;
 use serde::{Deserialize, Serialize};
 
@@ -25,6 +25,10 @@ pub struct RunSpec {
     /// How the expert is asked (the scenario's `expert.protocol`).
     #[serde(default)]
     pub protocol: Protocol,
+    /// The scripted expert's noise (the scenario's `expert.noise`; its
+    /// stream derives from `seed`).
+    #[serde(default)]
+    pub noise: Noise,
 }
 
 /// One row of a run's trace: one expert call.

@@ -25,6 +25,7 @@
 //! assert!(err.message().starts_with("bad.toml:1:8: name:"));
 //! ```
 
+mod expert;
 pub mod schema;
 mod spans;
 #[cfg(test)]
@@ -80,6 +81,7 @@ pub fn parse(text: &str, origin: &str) -> Result<RobotScenario> {
     if lookup(doc.get_ref(), &["learning", "generations"]).is_none() {
         scenario.learning.generations = scenario.task.default_generations();
     }
+    scenario.resolve_defaults();
     scenario.check().map_err(|e| {
         let at = locate(doc.get_ref(), &e.path).map(|s| (text, s.start));
         to_error(origin, at, e)

@@ -128,8 +128,8 @@ pub struct RobotScenario {
     /// file does not set it.
     #[serde(default)]
     pub learning: PplParams,
-    /// How the expert is asked (`[expert]`: `protocol = "all-pairs" |
-    /// "insertion"`, default all-pairs).
+    /// The scripted expert and how it is asked (`[expert]`: `protocol`,
+    /// `comparison`, `tie_steps`, `tie_distance`, `noise`; DESIGN §6).
     #[serde(default)]
     pub expert: ExpertSettings,
 }

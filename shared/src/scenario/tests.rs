@@ -339,3 +339,82 @@ fn strip_obstacles(text: &str) -> String {
     }
     out
 }
+
+#[test]
+fn expert_defaults_are_the_tasks_and_are_filled_in() {
+    use crate::expert::{Comparison, EXACT, MAZE_TIE};
+    use crate::teacher::Noise;
+    let maze = parse(MAZE_TOML, "maze.toml").unwrap();
+    assert_eq!(maze.scripted_expert(), MAZE_TIE);
+    assert_eq!(maze.expert.comparison, Some(Comparison::Reach));
+    assert_eq!(maze.expert.tie_distance, Some(50.0));
+    assert_eq!(maze.expert.noise, Noise::None);
+    let two = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();
+    assert_eq!(two.scripted_expert(), EXACT);
+    assert_eq!(two.expert.comparison, Some(Comparison::Tiles));
+    // Stated explicitly, the defaults are the same scenario.
+    let text = format!(
+        "{MAZE_TOML}\n[expert]\ncomparison = \"reach\"\ntie_steps = 50\ntie_distance = 50.0\n\
+         noise = {{ model = \"none\" }}\n"
+    );
+    assert_eq!(parse(&text, "t").unwrap(), maze);
+    let text = format!(
+        "{MAZE_TOML}\n[expert]\ntie_distance = 15\n[expert.noise]\nmodel = \"mistake\"\nepsilon = 0.1\n"
+    );
+    let noisy = parse(&text, "t").unwrap();
+    assert_eq!(noisy.scripted_expert().tie_distance, 15.0);
+    assert_eq!(noisy.scripted_expert().tie_steps, 50.0);
+    assert_eq!(noisy.expert.noise, Noise::Mistake { epsilon: 0.1 });
+}
+
+#[test]
+fn a_malformed_expert_table_is_refused_naming_the_field() {
+    let with = |base: &str, table: &str| err(&format!("{base}\n[expert]\n{table}\n"));
+    let m = with(MAZE_TOML, "tie_distence = 5");
+    assert!(m.contains("expert.tie_distence: unknown field"), "{m}");
+    let m = with(MAZE_TOML, "noise = { model = \"flaky\" }");
+    assert!(
+        m.contains("expert.noise") && m.contains("unknown variant `flaky`"),
+        "{m}"
+    );
+    assert!(m.contains("`mistake`"), "lists the models: {m}");
+    let m = with(MAZE_TOML, "noise = { model = \"mistake\", epsilon = 1.5 }");
+    assert!(
+        m.contains("expert.noise.epsilon: 1.5 is out of range: accepted [0, 1]"),
+        "{m}"
+    );
+    let m = with(MAZE_TOML, "noise = { model = \"skip\", epsilon = -0.1 }");
+    assert!(
+        m.contains("expert.noise.epsilon: -0.1 is out of range"),
+        "{m}"
+    );
+    let m = with(MAZE_TOML, "noise = { model = \"stochastic\", beta = 0 }");
+    assert!(m.contains("expert.noise.beta: 0 is out of range"), "{m}");
+    let m = with(MAZE_TOML, "noise = { model = \"mistake\", beta = 1 }");
+    assert!(
+        m.contains("expert.noise") && m.contains("unknown field `beta`"),
+        "{m}"
+    );
+    let m = with(MAZE_TOML, "noise = { model = \"mistake\" }");
+    assert!(
+        m.contains("expert.noise") && m.contains("missing field `epsilon`"),
+        "{m}"
+    );
+    let m = with(MAZE_TOML, "comparison = \"tiles\"");
+    assert!(
+        m.contains("expert.comparison: \"tiles\" in a maze task: accepted \"reach\""),
+        "{m}"
+    );
+    let m = with(TWO_ROBOT_TOML, "comparison = \"reach\"");
+    assert!(
+        m.contains("expert.comparison: \"reach\" in a two-robot task"),
+        "{m}"
+    );
+    let m = with(TWO_ROBOT_TOML, "tie_distance = 5");
+    assert!(
+        m.contains("expert.tie_distance: 5 in a two-robot task: accepted 0"),
+        "{m}"
+    );
+    let m = with(MAZE_TOML, "tie_steps = -1");
+    assert!(m.contains("expert.tie_steps: -1 is out of range"), "{m}");
+}

@@ -18,7 +18,7 @@ pub(super) struct FieldError {
     pub message: String,
 }
 
-type Checked = std::result::Result<(), FieldError>;
+pub(super) type Checked = std::result::Result<(), FieldError>;
 
 pub(super) fn field_err(path: impl Into<String>, message: impl Into<String>) -> FieldError {
     FieldError {
@@ -28,7 +28,7 @@ pub(super) fn field_err(path: impl Into<String>, message: impl Into<String>) -> 
 }
 
 /// `value` of field `path` against `bound`.
-fn real(path: &str, bound: Real, value: f64) -> Checked {
+pub(super) fn real(path: &str, bound: Real, value: f64) -> Checked {
     bound.check(value).map_err(|m| field_err(path, m))
 }
 
@@ -117,6 +117,7 @@ impl RobotScenario {
             ("tiles.size", limits::tile_size(size), self.tiles.size),
             ("tiles.proximity", limits::PROXIMITY, self.tiles.proximity),
         ])?;
+        self.check_expert()?;
         self.check_learning()
     }
 

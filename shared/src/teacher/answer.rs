@@ -92,6 +92,12 @@ pub trait Answerer {
     /// Answer one comparison. An error ends the run (e.g. the person's
     /// session was shut down while a question was pending).
     fn answer(&mut self, question: &Question<'_>) -> Result<Answer>;
+
+    /// What a noisy scripted expert's noise did so far (DESIGN §6); `None`
+    /// for every other answerer.
+    fn noise_counts(&self) -> Option<super::NoiseCounts> {
+        None
+    }
 }
 
 /// The scripted expert answers from the outcomes alone, never skips.

@@ -24,9 +24,11 @@
 
 mod answer;
 mod insertion;
+pub mod noise;
 mod protocol;
 
 pub use answer::{Answer, Answerer, Question, Showable, Shown};
+pub use noise::{Noise, NoiseCounts, NoisyExpert};
 pub use protocol::{ExpertSettings, Protocol};
 
 use crate::expert::Expert;
@@ -71,6 +73,18 @@ impl Teacher {
     /// The scripted expert asked by `protocol`.
     pub fn scripted(expert: Expert, protocol: Protocol) -> Self {
         Self::new(protocol, Box::new(expert))
+    }
+
+    /// The scripted expert under `noise` (its stream derived from
+    /// `run_seed`), asked by `protocol`; `Noise::None` is [`Teacher::scripted`].
+    pub fn scripted_noisy(expert: Expert, noise: Noise, run_seed: u64, protocol: Protocol) -> Self {
+        Self::new(protocol, noise::scripted(expert, noise, run_seed))
+    }
+
+    /// What the answerer's noise did so far: `None` unless it is a noisy
+    /// scripted expert.
+    pub fn noise_counts(&self) -> Option<NoiseCounts> {
+        self.answerer.noise_counts()
     }
 
     /// The protocol.

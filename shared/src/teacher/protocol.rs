@@ -1,5 +1,7 @@
 //! How the expert is asked: the scenario's `[expert]` table.
 
+use super::noise::Noise;
+use crate::expert::Comparison;
 use serde::{Deserialize, Serialize};
 
 /// Which comparisons a call asks for.
@@ -41,10 +43,23 @@ impl std::fmt::Display for Protocol {
     }
 }
 
-/// A scenario's `[expert]` table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+/// A scenario's `[expert]` table (DESIGN §6). The comparison and the tie
+/// thresholds default to the task's (`scenario::Task::default_expert`);
+/// loading a scenario fills them in, so a parsed scenario states them.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExpertSettings {
     /// How the expert is asked (default: all-pairs).
     pub protocol: Protocol,
+    /// What the expert compares; must be the task's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub comparison: Option<Comparison>,
+    /// Arrival steps closer than this tie (reach; maze default 50).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tie_steps: Option<f64>,
+    /// Distances closer than this tie, cm (reach; maze default 50).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tie_distance: Option<f64>,
+    /// The scripted expert's noise (default: none).
+    pub noise: Noise,
 }

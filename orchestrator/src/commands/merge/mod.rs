@@ -383,6 +383,7 @@ mod tests {
             wall_seconds: 0.0,
             rank_fits_at_pass_limit: 0,
             stopped_early: None,
+            noise: None,
             files: crate::results::integrity::checks(run).unwrap(),
         }
         .write(run)

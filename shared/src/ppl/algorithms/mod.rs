@@ -14,14 +14,15 @@ use crate::demonstrator::Demonstrator;
 use crate::teacher::Teacher;
 use crate::Result;
 
-/// Run `spec` on `demo` with its scripted expert (`spec.expert` asked by
-/// `spec.protocol`), reporting each call to `observer`.
+/// Run `spec` on `demo` with its scripted expert (`spec.expert` under
+/// `spec.noise`, asked by `spec.protocol`), reporting each call to
+/// `observer`.
 pub fn run<D: Demonstrator>(
     demo: &mut D,
     spec: &RunSpec,
     observer: &mut dyn RunObserver,
 ) -> Result<RunResult> {
-    let mut teacher = Teacher::scripted(spec.expert, spec.protocol);
+    let mut teacher = Teacher::scripted_noisy(spec.expert, spec.noise, spec.seed, spec.protocol);
     run_with(demo, spec, &mut teacher, observer)
 }
 
