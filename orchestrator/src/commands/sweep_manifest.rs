@@ -5,7 +5,9 @@
 //! maze's Expert-Only needs more calls than PPL, and is cheap), so the
 //! record is per algorithm. Resuming with a different seed, call budget or
 //! scenario would silently mix two experiments in one curve; it is refused
-//! instead, naming the field. The run count may grow: run r's seed depends
+//! instead, naming the field. Scenarios are compared as this build's schema
+//! reads them, so a field added later with a default (the `[expert]`
+//! table's ties and noise) does not make an older sweep refuse to resume. The run count may grow: run r's seed depends
 //! on r alone, so adding runs extends the same experiment. Shards of one
 //! sweep (`--shard`) starting at once on one directory race to create the
 //! file; one wins, the others compare (`check_or_write`).
@@ -13,6 +15,7 @@
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+use swarm_ppl_shared::scenario::RobotScenario;
 
 /// The parameters every run of one algorithm in a sweep directory shares.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,7 +59,7 @@ impl Difference {
             Some(Difference::Queries)
         } else if found.seed != wanted.seed {
             Some(Difference::Seed)
-        } else if found.scenario != wanted.scenario {
+        } else if normalized(&found.scenario) != normalized(&wanted.scenario) {
             Some(Difference::Scenario)
         } else {
             None
@@ -82,6 +85,22 @@ impl Difference {
             Difference::Scenario => "another scenario (or --robots)".into(),
         }
     }
+}
+
+/// A recorded scenario as this build reads it: parsed with today's schema
+/// (fields added since it was recorded take their defaults, the task's
+/// ones filled in as a scenario file's are) and serialized again, so a
+/// manifest written before a defaulted field existed is the same
+/// experiment as one that states the default. A value today's schema does
+/// not read is compared as it stands.
+fn normalized(scenario: &serde_json::Value) -> serde_json::Value {
+    serde_json::from_value::<RobotScenario>(scenario.clone())
+        .ok()
+        .and_then(|mut s| {
+            s.resolve_defaults();
+            serde_json::to_value(&s).ok()
+        })
+        .unwrap_or_else(|| scenario.clone())
 }
 
 /// Read `path`, or `None` when there is no such file.
@@ -216,6 +235,72 @@ mod tests {
         let err = check_or_write(&dir, &manifest(10)).unwrap_err().to_string();
         assert!(err.contains("not a sweep manifest"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A manifest recorded by the build before `[expert]` had ties and noise.
+    fn recorded(name: &str) -> Manifest {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fixtures/sweep-manifest-before-expert")
+            .join(name);
+        read(&path).unwrap().unwrap()
+    }
+
+    /// The manifest this build writes for `scenario` (horizon 20, as recorded).
+    fn today(toml: &str, sets: &str) -> Manifest {
+        let text = toml.replace("horizon = 2000", "horizon = 20") + sets;
+        let s = swarm_ppl_shared::scenario::parse(&text, "t.toml").unwrap();
+        Manifest {
+            algorithm: "expert-only".into(),
+            queries: 2,
+            seed: 1,
+            runs: 1,
+            scenario: serde_json::to_value(&s).unwrap(),
+        }
+    }
+
+    #[test]
+    fn a_manifest_recorded_before_the_expert_fields_resumes_with_their_defaults() {
+        use swarm_ppl_shared::scenario::{MAZE_TOML, TWO_ROBOT_TOML};
+        for (file, toml) in [
+            ("maze-h20.json", MAZE_TOML),
+            ("two-robot-h20.json", TWO_ROBOT_TOML),
+        ] {
+            let found = recorded(file);
+            assert!(found.scenario["expert"].get("noise").is_none(), "{file}");
+            let wanted = today(toml, "");
+            assert_ne!(
+                found.scenario, wanted.scenario,
+                "{file}: the raw values differ"
+            );
+            assert_eq!(Difference::between(&found, &wanted), None, "{file}");
+            // The defaults stated explicitly are the same experiment too…
+            let explicit = today(toml, "\n[expert]\nnoise = { model = \"none\" }\n");
+            assert_eq!(Difference::between(&found, &explicit), None, "{file}");
+            // …and a noisy expert is another one.
+            let noisy = today(
+                toml,
+                "\n[expert]\nnoise = { model = \"mistake\", epsilon = 0.1 }\n",
+            );
+            assert_eq!(
+                Difference::between(&found, &noisy),
+                Some(Difference::Scenario),
+                "{file}"
+            );
+        }
+        // Through the file, as a resume does.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join(MANIFEST);
+        std::fs::copy(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tests/fixtures/sweep-manifest-before-expert/maze-h20.json"),
+            &path,
+        )
+        .unwrap();
+        check_or_write(
+            dir.path(),
+            &today(swarm_ppl_shared::scenario::MAZE_TOML, ""),
+        )
+        .unwrap();
     }
 
     #[test]
