@@ -88,27 +88,34 @@ fn walk(dir: &Path) -> Vec<PathBuf> {
 }
 
 fn robot_scenario(name: &str, horizon: u32) {
+    robot_runs(name, horizon, &ALGORITHMS, &[]);
+}
+
+/// `algorithms` on scenario `name` cut to `horizon`, with `--set` `sets`,
+/// against the golden files.
+fn robot_runs(name: &str, horizon: u32, algorithms: &[&str], sets: &[&str]) {
     let tmp = tempfile::tempdir().unwrap();
     let scenario = short_scenario(tmp.path(), &format!("{name}.toml"), horizon);
     let scenario = scenario.to_str().unwrap();
     let mut mismatches = Vec::new();
-    for alg in ALGORITHMS {
+    for &alg in algorithms {
         let out = tmp.path().join(alg);
-        swarm_ppl(
-            &[
-                "run",
-                scenario,
-                "--algorithm",
-                alg,
-                "--seed",
-                "5",
-                "--queries",
-                "4",
-                "--transport",
-                "local",
-            ],
-            &out,
-        );
+        let mut args = vec![
+            "run",
+            scenario,
+            "--algorithm",
+            alg,
+            "--seed",
+            "5",
+            "--queries",
+            "4",
+            "--transport",
+            "local",
+        ];
+        for set in sets {
+            args.extend(["--set", set]);
+        }
+        swarm_ppl(&args, &out);
         for file in ["calls.csv", "archive.jsonl"] {
             check(
                 &robot_run_file(&out, file),
@@ -131,6 +138,27 @@ fn maze_runs_are_unchanged() {
 #[test]
 fn two_robot_runs_are_unchanged() {
     robot_scenario("two-robot", 200);
+}
+
+/// The `[expert]` table stated with its defaults (DESIGN §6) is the
+/// scenario without it: the same bytes.
+#[test]
+fn explicit_expert_defaults_are_unchanged() {
+    let common = ["expert.protocol=all-pairs", "expert.noise.model=none"];
+    let maze = [
+        "expert.comparison=reach",
+        "expert.tie_steps=50",
+        "expert.tie_distance=50.0",
+    ];
+    let maze: Vec<&str> = common.iter().chain(&maze).copied().collect();
+    robot_runs("maze", 300, &["ppl-bvr", "expert-only"], &maze);
+    let two = [
+        "expert.comparison=tiles",
+        "expert.tie_steps=0",
+        "expert.tie_distance=0",
+    ];
+    let two: Vec<&str> = common.iter().chain(&two).copied().collect();
+    robot_runs("two-robot", 200, &["ppl-bvr"], &two);
 }
 
 #[test]
