@@ -77,7 +77,7 @@ fn check_and_run_refuse_the_same_files_naming_file_and_field() {
     let tmp = tempfile::tempdir().unwrap();
     let lanes = format!("lanes = {}", limits::LANES.max + 1);
     let robots = format!("robots = {}", limits::SWARM_ROBOTS.max + 1);
-    let cases: [(&str, &str, &str, &str); 7] = [
+    let cases: [(&str, &str, &str, &str); 8] = [
         ("two-robot.toml", "lanes = 7", &lanes, "lanes"),
         ("swarm.toml", "robots = 8", &robots, "robots"),
         (
@@ -95,6 +95,12 @@ fn check_and_run_refuse_the_same_files_naming_file_and_field() {
             "generations = 0",
             "learning.generations",
         ),
+        (
+            "maze.toml",
+            "task = \"maze\"",
+            "expert.noise = { model = \"mistake\", epsilon = 2 }\ntask = \"maze\"",
+            "expert.noise.epsilon",
+        ),
     ];
     for (name, old, new, field) in cases {
         let file = variant(tmp.path(), name, old, new);
@@ -102,7 +108,7 @@ fn check_and_run_refuse_the_same_files_naming_file_and_field() {
         let line = std::fs::read_to_string(&file)
             .unwrap()
             .lines()
-            .position(|l| l.starts_with(new))
+            .position(|l| new.lines().next().is_some_and(|first| l.starts_with(first)))
             .unwrap()
             + 1;
         let place = format!("{}:{line}:", file.display());

@@ -58,6 +58,13 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     }
     let scenario = loaded.scenario.clone();
     let protocol = scenario.expert.protocol;
+    if scenario.expert.noise != swarm_ppl_shared::teacher::Noise::None {
+        // DESIGN §6: the noise wraps the scripted expert only.
+        tracing::warn!(
+            noise = scenario.expert.noise.name(),
+            "the scenario's expert.noise does not apply here: a person answers, and a person is never noised"
+        );
+    }
     crate::results::create_dir(&plan.out)?;
     // One session per directory: a second would interleave the answers.
     let _owner = crate::results::OutputLock::exclusive(&plan.out)?;
