@@ -130,3 +130,46 @@ fn a_noisy_sweep_is_the_same_with_one_job_or_two() {
     assert!(one == sweep("2"), "one job or two: the same runs");
     assert!(one[0] != one[1], "each run has its own noise");
 }
+
+#[test]
+fn a_myopic_expert_gets_the_view_in_the_archive_and_the_honest_one_does_not() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(tmp.path(), "maze.toml", 200);
+    let scenario = scenario.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let out = tmp.path().join(format!("run-{}", extra.len()));
+        let args = [
+            "run",
+            scenario,
+            "--algorithm",
+            "expert-only",
+            "--seed",
+            "4",
+            "--queries",
+            "8",
+            "--transport",
+            "local",
+        ];
+        swarm_ppl(&args, extra, &out);
+        let dir = out.join("expert-only/run-000");
+        let archive = String::from_utf8(read(&dir.join("archive.jsonl"))).unwrap();
+        (archive, summary(&dir))
+    };
+    let (honest, _) = run(&[]);
+    assert!(!honest.contains("myopic"), "no view unless asked for");
+    let myopic = [
+        "--set",
+        "expert.noise.model=myopic",
+        "--set",
+        "expert.noise.gamma=0.99",
+    ];
+    let (archive, summary) = run(&myopic);
+    for line in archive.lines() {
+        let a: serde_json::Value = serde_json::from_str(line).unwrap();
+        let view = a["outcome"]["myopic"]
+            .as_f64()
+            .expect("every outcome has its view");
+        assert!(view <= 0.0, "minus a distance: {view}");
+    }
+    assert_eq!(summary["noise"]["questions"], 28, "{summary}");
+}

@@ -73,6 +73,7 @@ fn shown(call: usize) -> Archived {
             arrival: (call > 1).then_some(17),
             min_distance: 0.0,
             horizon: 300,
+            myopic: None,
         },
         true_return: 283.0,
     }

@@ -15,6 +15,7 @@ fn reach(arrival: Option<u32>, min_distance: f64, horizon: u32) -> Outcome {
         arrival,
         min_distance,
         horizon,
+        myopic: None,
     }
 }
 
@@ -73,29 +74,77 @@ fn two_robots_count_tiles_entered_while_close() {
     let mut t = TileTracker::new(&TILES, 253.0, 2, 100);
     t.start(&[(10.0, 10.0), (60.0, 10.0)]);
     // Start tiles are not entered.
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 0 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 0,
+            myopic: None
+        }
+    );
     // Robot 0 enters tile 1 with robot 1 50 cm away: counts.
     t.observe(&[(30.0, 10.0), (60.0, 10.0)]);
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 1 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 1,
+            myopic: None
+        }
+    );
     // Moving inside a tile enters nothing.
     t.observe(&[(40.0, 20.0), (60.0, 10.0)]);
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 1 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 1,
+            myopic: None
+        }
+    );
     // Robot 1 enters tile 3 while 40 cm from robot 0: counts.
     t.observe(&[(40.0, 20.0), (80.0, 20.0)]);
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 2 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 2,
+            myopic: None
+        }
+    );
     // Robot 1 enters tile 8 at 160 cm: does not count.
     t.observe(&[(40.0, 20.0), (200.0, 20.0)]);
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 2 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 2,
+            myopic: None
+        }
+    );
     // Robot 0 comes back to its start tile, 190 cm away: no.
     t.observe(&[(10.0, 20.0), (200.0, 20.0)]);
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 2 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 2,
+            myopic: None
+        }
+    );
     // Robot 1 comes back near (tile 2, 30 cm away): counts; robot 0 re-entering
     // tile 1 (already counted) adds nothing.
     t.observe(&[(30.0, 20.0), (60.0, 20.0)]);
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 3 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 3,
+            myopic: None
+        }
+    );
     // Exactly 100 cm is not "< 100".
     t.observe(&[(30.0, 20.0), (130.0, 20.0)]);
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 3 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 3,
+            myopic: None
+        }
+    );
     assert!(t.is_counted(1) && t.is_counted(2) && t.is_counted(3) && !t.is_counted(5));
 }
 
@@ -105,13 +154,31 @@ fn swarm_counts_a_tile_when_the_entering_robot_is_near_any_other() {
     t.start(&[(10.0, 10.0), (90.0, 10.0), (240.0, 240.0)]);
     // Robot 0 enters tile 1: robot 1 is 70 cm away, robot 2 far: counts.
     t.observe(&[(30.0, 10.0), (90.0, 10.0), (240.0, 240.0)]);
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 1 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 1,
+            myopic: None
+        }
+    );
     // Robot 2 enters a tile far from both others: does not count.
     t.observe(&[(30.0, 10.0), (90.0, 10.0), (220.0, 240.0)]);
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 1 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 1,
+            myopic: None
+        }
+    );
     // Robots 0 and 1 both enter new tiles in the same step, near each other.
     t.observe(&[(30.0, 30.0), (110.0, 10.0), (220.0, 240.0)]);
-    assert_eq!(t.outcome(), Outcome::Tiles { tiles: 3 });
+    assert_eq!(
+        t.outcome(),
+        Outcome::Tiles {
+            tiles: 3,
+            myopic: None
+        }
+    );
 }
 
 /// The tile rule re-implemented over recorded paths, with sets.
@@ -148,7 +215,7 @@ fn world_tile_outcomes_match_a_recount_of_their_trajectories() {
         for k in 0..6 {
             let theta = random_theta(&mut stream(k, Role::Init, 0));
             let replay = run_episode(&s, 1000 + k, |x, m| forward(&theta, x, m)).unwrap();
-            let Outcome::Tiles { tiles } = replay.outcome else {
+            let Outcome::Tiles { tiles, .. } = replay.outcome else {
                 panic!("not a tile outcome");
             };
             assert_eq!(

@@ -85,6 +85,7 @@ impl Demonstrator for Corridor {
                     arrival: arrival[l],
                     min_distance: if arrival[l].is_some() { 0.0 } else { min_d[l] },
                     horizon: H,
+                    myopic: None,
                 },
             })
             .collect())

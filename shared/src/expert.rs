@@ -20,11 +20,22 @@ pub enum Outcome {
         min_distance: f64,
         /// The horizon H.
         horizon: u32,
+        /// The myopic view (DESIGN §6): minus the γ^(T−t)-weighted mean,
+        /// over steps t = 1..=T, of the distance to the goal disc's edge.
+        /// Computed only when the expert's noise is `myopic`; absent
+        /// otherwise (and then not written, so default files are as before).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        myopic: Option<f64>,
     },
     /// Explore together: distinct tiles counted under the proximity rule.
     Tiles {
         /// Number of distinct tiles.
         tiles: u32,
+        /// The myopic view (DESIGN §6): each counted tile weighted by
+        /// γ^(T−t), t the step it was first counted. Computed only when the
+        /// expert's noise is `myopic`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        myopic: Option<f64>,
     },
 }
 
@@ -71,7 +82,7 @@ impl Outcome {
                 min_distance,
                 ..
             } => -min_distance,
-            Outcome::Tiles { tiles } => f64::from(tiles),
+            Outcome::Tiles { tiles, .. } => f64::from(tiles),
         }
     }
 }
@@ -143,11 +154,34 @@ impl Expert {
                 let db = if ab.is_some() { 0.0 } else { db };
                 graded(db - da, self.tie_distance)
             }
-            (Outcome::Tiles { tiles: x }, Outcome::Tiles { tiles: y }) => {
+            (Outcome::Tiles { tiles: x, .. }, Outcome::Tiles { tiles: y, .. }) => {
                 graded(f64::from(x) - f64::from(y), 0.0)
             }
             _ => panic!("the expert compared outcomes of different tasks: {a:?} vs {b:?}"),
         }
+    }
+}
+
+impl Outcome {
+    /// The myopic view of the outcome, when the world computed it.
+    pub fn myopic(&self) -> Option<f64> {
+        match *self {
+            Outcome::Reach { myopic, .. } | Outcome::Tiles { myopic, .. } => myopic,
+        }
+    }
+}
+
+impl Expert {
+    /// Compare `a` with `b` by their myopic views (DESIGN §6): `Greater`
+    /// when the expert prefers `a`; ties within `tie_distance` for reach
+    /// (the view is a distance), only equal views for tiles. `None` when
+    /// an outcome carries no myopic view.
+    pub fn compare_myopic(&self, a: &Outcome, b: &Outcome) -> Option<Ordering> {
+        let tie = match a {
+            Outcome::Reach { .. } => self.tie_distance,
+            Outcome::Tiles { .. } => 0.0,
+        };
+        Some(graded(a.myopic()? - b.myopic()?, tie))
     }
 }
 
@@ -172,6 +206,7 @@ mod tests {
             arrival,
             min_distance: d,
             horizon: 2000,
+            myopic: None,
         }
     }
 
@@ -220,11 +255,29 @@ mod tests {
             Ordering::Equal
         );
         assert_eq!(
-            e.compare(&Outcome::Tiles { tiles: 3 }, &Outcome::Tiles { tiles: 2 }),
+            e.compare(
+                &Outcome::Tiles {
+                    tiles: 3,
+                    myopic: None
+                },
+                &Outcome::Tiles {
+                    tiles: 2,
+                    myopic: None
+                }
+            ),
             Ordering::Greater
         );
         assert_eq!(
-            e.compare(&Outcome::Tiles { tiles: 3 }, &Outcome::Tiles { tiles: 3 }),
+            e.compare(
+                &Outcome::Tiles {
+                    tiles: 3,
+                    myopic: None
+                },
+                &Outcome::Tiles {
+                    tiles: 3,
+                    myopic: None
+                }
+            ),
             Ordering::Equal
         );
     }
@@ -233,6 +286,13 @@ mod tests {
     fn true_returns() {
         assert_eq!(reach(Some(1200), 0.0).true_return(), 800.0);
         assert_eq!(reach(None, 33.0).true_return(), -33.0);
-        assert_eq!(Outcome::Tiles { tiles: 12 }.true_return(), 12.0);
+        assert_eq!(
+            Outcome::Tiles {
+                tiles: 12,
+                myopic: None
+            }
+            .true_return(),
+            12.0
+        );
     }
 }

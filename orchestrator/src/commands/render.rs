@@ -376,7 +376,7 @@ fn describe(outcome: &Outcome) -> String {
             min_distance,
             ..
         } => format!("misses by {min_distance:.1} cm"),
-        Outcome::Tiles { tiles } => format!("{tiles} tiles"),
+        Outcome::Tiles { tiles, .. } => format!("{tiles} tiles"),
     }
 }
 

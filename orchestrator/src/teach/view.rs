@@ -120,6 +120,6 @@ pub fn describe(outcome: &Outcome) -> String {
             min_distance,
             ..
         } => format!("comes within {min_distance:.1} cm of the goal"),
-        Outcome::Tiles { tiles } => format!("explores {tiles} tiles together"),
+        Outcome::Tiles { tiles, .. } => format!("explores {tiles} tiles together"),
     }
 }

@@ -35,6 +35,7 @@ pub mod arena;
 pub mod groups;
 pub mod ir;
 pub mod lanes;
+mod myopic;
 pub mod oracle;
 pub mod reach;
 pub mod replay;
@@ -56,6 +57,7 @@ use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::limits::WORLD_LANES;
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::scenario::{RobotScenario, Task};
+use swarm_ppl_shared::teacher::Noise;
 use swarm_ppl_shared::{Error, Result};
 use tiles::TileTracker;
 
@@ -137,23 +139,34 @@ impl World {
         }
         let arena = ArenaGeometry::new(scenario);
         let robots = scenario.robots;
+        // The myopic view is computed only when the expert asks for it.
+        let myopic = match scenario.expert.noise {
+            Noise::Myopic { gamma } => Some(gamma),
+            _ => None,
+        };
         let tracker = match scenario.task {
             Task::Maze => {
                 let goal = scenario.goal.ok_or_else(|| {
                     Error::input(format!("{}: goal: a maze needs a goal", scenario.name))
                 })?;
-                Tracker::Reach(ReachTracker::new(
-                    (goal.center[0], goal.center[1]),
-                    goal.radius,
-                    scenario.horizon,
-                ))
+                Tracker::Reach(
+                    ReachTracker::new(
+                        (goal.center[0], goal.center[1]),
+                        goal.radius,
+                        scenario.horizon,
+                    )
+                    .with_myopic(myopic),
+                )
             }
-            Task::TwoRobot | Task::Swarm => Tracker::Tiles(TileTracker::new(
-                &scenario.tiles,
-                scenario.arena.size,
-                robots,
-                scenario.horizon,
-            )),
+            Task::TwoRobot | Task::Swarm => Tracker::Tiles(
+                TileTracker::new(
+                    &scenario.tiles,
+                    scenario.arena.size,
+                    robots,
+                    scenario.horizon,
+                )
+                .with_myopic(myopic),
+            ),
         };
         let mut poses = Vec::with_capacity(robots);
         start_poses(scenario, &arena, robots, 0, &mut poses)

@@ -2,6 +2,7 @@
 //! disc, and how close it came.
 
 use super::arena::P2;
+use super::myopic::Discounted;
 use swarm_ppl_shared::expert::Outcome;
 
 /// Follows one robot's centre over an episode and reports [`Outcome::Reach`].
@@ -19,6 +20,8 @@ pub struct ReachTracker {
     step: u32,
     arrival: Option<u32>,
     min_distance: f64,
+    /// The distance to the disc's edge, discounted (only when asked for).
+    myopic: Option<Discounted>,
 }
 
 impl ReachTracker {
@@ -31,7 +34,14 @@ impl ReachTracker {
             step: 0,
             arrival: None,
             min_distance: f64::INFINITY,
+            myopic: None,
         }
+    }
+
+    /// Also keep the myopic view with discount `gamma` (DESIGN §6).
+    pub fn with_myopic(mut self, gamma: Option<f64>) -> Self {
+        self.myopic = gamma.map(Discounted::new);
+        self
     }
 
     /// Start an episode with the robot at `start` (step 0).
@@ -39,6 +49,9 @@ impl ReachTracker {
         self.step = 0;
         self.arrival = None;
         self.min_distance = self.edge_distance(start);
+        if let Some(m) = &mut self.myopic {
+            m.reset();
+        }
     }
 
     fn edge_distance(&self, p: P2) -> f64 {
@@ -55,7 +68,11 @@ impl ReachTracker {
         if self.arrival.is_none() && d < self.radius {
             self.arrival = Some(self.step);
         }
-        self.min_distance = self.min_distance.min((d - self.radius).max(0.0));
+        let edge = (d - self.radius).max(0.0);
+        self.min_distance = self.min_distance.min(edge);
+        if let Some(m) = &mut self.myopic {
+            m.step(edge);
+        }
     }
 
     /// Steps observed so far.
@@ -73,6 +90,7 @@ impl ReachTracker {
                 self.min_distance
             },
             horizon: self.horizon,
+            myopic: self.myopic.map(|m| -m.mean()),
         }
     }
 }

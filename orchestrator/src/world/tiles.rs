@@ -2,6 +2,7 @@
 //! robot while it is near another robot.
 
 use super::arena::P2;
+use super::myopic::Discounted;
 use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::scenario::Tiles;
 
@@ -58,6 +59,8 @@ pub struct TileTracker {
     step: u32,
     current: Vec<usize>,
     counted: Vec<u64>,
+    /// Newly counted tiles, discounted (only when asked for).
+    myopic: Option<Discounted>,
 }
 
 impl TileTracker {
@@ -71,7 +74,14 @@ impl TileTracker {
             step: 0,
             current: vec![0; robots],
             counted: vec![0; tiling.count().div_ceil(64)],
+            myopic: None,
         }
+    }
+
+    /// Also keep the myopic view with discount `gamma` (DESIGN §6).
+    pub fn with_myopic(mut self, gamma: Option<f64>) -> Self {
+        self.myopic = gamma.map(Discounted::new);
+        self
     }
 
     /// The tiling.
@@ -84,6 +94,9 @@ impl TileTracker {
         debug_assert_eq!(starts.len(), self.current.len());
         self.step = 0;
         self.counted.iter_mut().for_each(|w| *w = 0);
+        if let Some(m) = &mut self.myopic {
+            m.reset();
+        }
         for (c, &p) in self.current.iter_mut().zip(starts) {
             *c = self.tiling.index(p);
         }
@@ -97,6 +110,9 @@ impl TileTracker {
             return;
         }
         self.step += 1;
+        if let Some(m) = &mut self.myopic {
+            m.step(0.0);
+        }
         let limit2 = self.proximity * self.proximity;
         for (i, &p) in positions.iter().enumerate() {
             let tile = self.tiling.index(p);
@@ -111,7 +127,13 @@ impl TileTracker {
                 }
             });
             if near {
-                self.counted[tile / 64] |= 1 << (tile % 64);
+                let bit = 1 << (tile % 64);
+                if self.counted[tile / 64] & bit == 0 {
+                    if let Some(m) = &mut self.myopic {
+                        m.add(1.0);
+                    }
+                }
+                self.counted[tile / 64] |= bit;
             }
         }
     }
@@ -130,6 +152,7 @@ impl TileTracker {
     pub fn outcome(&self) -> Outcome {
         Outcome::Tiles {
             tiles: self.counted.iter().map(|w| w.count_ones()).sum(),
+            myopic: self.myopic.map(|m| m.sum()),
         }
     }
 }

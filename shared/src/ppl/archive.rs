@@ -217,6 +217,7 @@ mod tests {
                     arrival: None,
                     min_distance: d,
                     horizon: 2000,
+                    myopic: None,
                 },
                 true_return: -d,
             });
@@ -242,6 +243,7 @@ mod tests {
                 arrival: None,
                 min_distance: ((x >> 33) % 1000) as f64,
                 horizon: 2000,
+                myopic: None,
             };
             let expected = archive.judge(&MAZE_TIE, &outcome).against;
             let new = Archived {

@@ -277,6 +277,7 @@ pub(crate) fn outcome(arrival: Option<u32>, min_distance: u32, horizon: usize) -
             f64::from(min_distance)
         },
         horizon: horizon as u32,
+        myopic: None,
     }
 }
 

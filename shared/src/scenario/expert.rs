@@ -93,6 +93,7 @@ impl RobotScenario {
             Noise::Equal { threshold } => {
                 real("expert.noise.threshold", limits::NOISE_THRESHOLD, threshold)
             }
+            Noise::Myopic { gamma } => real("expert.noise.gamma", limits::NOISE_GAMMA, gamma),
         }
     }
 }

@@ -418,3 +418,20 @@ fn a_malformed_expert_table_is_refused_naming_the_field() {
     let m = with(MAZE_TOML, "tie_steps = -1");
     assert!(m.contains("expert.tie_steps: -1 is out of range"), "{m}");
 }
+
+#[test]
+fn myopic_gamma_is_checked() {
+    let with = |table: &str| format!("{MAZE_TOML}\n[expert]\n{table}\n");
+    let ok = parse(&with("noise = { model = \"myopic\", gamma = 1 }"), "t").unwrap();
+    assert_eq!(
+        ok.expert.noise,
+        crate::teacher::Noise::Myopic { gamma: 1.0 }
+    );
+    let m = err(&with("noise = { model = \"myopic\", gamma = 0 }"));
+    assert!(
+        m.contains("expert.noise.gamma: 0 is out of range: accepted (0, 1]"),
+        "{m}"
+    );
+    let m = err(&with("noise = { model = \"myopic\", gamma = 1.5 }"));
+    assert!(m.contains("expert.noise.gamma: 1.5 is out of range"), "{m}");
+}

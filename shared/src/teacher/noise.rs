@@ -47,6 +47,13 @@ pub enum Noise {
         /// The threshold on |R_a − R_b|, in the true return's unit.
         threshold: f64,
     },
+    /// The expert judges by a γ-discounted view that favours the end of the
+    /// trajectory ([`crate::expert::Outcome::myopic`], computed by the world
+    /// only under this model) instead of the whole episode.
+    Myopic {
+        /// γ ∈ (0, 1]: the weight of step t is γ^(T−t).
+        gamma: f64,
+    },
 }
 
 impl Noise {
@@ -58,6 +65,7 @@ impl Noise {
             Noise::Mistake { .. } => "mistake",
             Noise::Skip { .. } => "skip",
             Noise::Equal { .. } => "equal",
+            Noise::Myopic { .. } => "myopic",
         }
     }
 
@@ -69,6 +77,7 @@ impl Noise {
             Noise::Mistake { .. } => 2,
             Noise::Skip { .. } => 3,
             Noise::Equal { .. } => 4,
+            Noise::Myopic { .. } => 5,
         }
     }
 }
@@ -82,10 +91,17 @@ pub struct NoiseCounts {
     pub strict: u64,
     /// Strict preferences answered the other way (`stochastic`, `mistake`).
     pub flipped: u64,
-    /// Strict preferences answered as a tie (`equal`).
+    /// Strict preferences answered as a tie (`equal`, `myopic`).
     pub tied: u64,
+    /// Ties of the honest expert answered as a preference (`myopic`).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub untied: u64,
     /// Calls that got no answer (`skip`).
     pub skipped_calls: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 /// The honest expert under a noise model, with its own random stream.
@@ -120,6 +136,30 @@ impl NoisyExpert {
     }
 }
 
+impl NoisyExpert {
+    /// The myopic expert's answer, counted against the honest one.
+    fn myopic(&mut self, q: &Question<'_>, honest: Ordering) -> Result<Answer> {
+        let (new, other) = (&q.new.outcome, &q.other.outcome);
+        let seen = self.expert.compare_myopic(new, other).ok_or_else(|| {
+            crate::Error::input(format!(
+                "call {} against call {}: an outcome carries no myopic view; the world computes \
+                 it only when the scenario's expert.noise.model is \"myopic\"",
+                q.new.call, q.other.call
+            ))
+        })?;
+        if honest != Ordering::Equal {
+            self.counts.strict += 1;
+        }
+        match (honest, seen) {
+            (h, s) if h == s => {}
+            (_, Ordering::Equal) => self.counts.tied += 1,
+            (Ordering::Equal, _) => self.counts.untied += 1,
+            _ => self.counts.flipped += 1,
+        }
+        Ok(Answer::from_ordering(seen))
+    }
+}
+
 /// The answer reversed (Same and Skip stay).
 fn flip(a: Answer) -> Answer {
     match a {
@@ -145,6 +185,9 @@ impl Answerer for NoisyExpert {
         self.counts.questions += 1;
         let (new, other) = (&q.new.outcome, &q.other.outcome);
         let honest = self.expert.compare(new, other);
+        if let Noise::Myopic { .. } = self.noise {
+            return self.myopic(q, honest);
+        }
         if honest == Ordering::Equal {
             return Ok(Answer::Same);
         }
@@ -152,7 +195,7 @@ impl Answerer for NoisyExpert {
         let honest = Answer::from_ordering(honest);
         let gap = (new.true_return() - other.true_return()).abs();
         let answer = match self.noise {
-            Noise::None | Noise::Skip { .. } => honest,
+            Noise::None | Noise::Skip { .. } | Noise::Myopic { .. } => honest,
             Noise::Stochastic { beta } => {
                 if self.chance(logistic(beta * gap)) {
                     honest

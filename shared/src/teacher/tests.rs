@@ -11,6 +11,7 @@ fn reach(d: f64) -> Outcome {
         arrival: None,
         min_distance: d,
         horizon: 2000,
+        myopic: None,
     }
 }
 

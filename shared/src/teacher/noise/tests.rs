@@ -14,6 +14,7 @@ fn reach(d: f64) -> Outcome {
         arrival: None,
         min_distance: d,
         horizon: 2000,
+        myopic: None,
     }
 }
 
@@ -107,7 +108,10 @@ fn stochastic_follows_bradley_terry_on_the_true_returns_after_the_tie_rule() {
 #[test]
 fn equal_ties_strict_preferences_closer_than_the_threshold() {
     let mut e = NoisyExpert::new(EXACT, Noise::Equal { threshold: 30.0 }, 5);
-    let tiles = |t| Outcome::Tiles { tiles: t };
+    let tiles = |t| Outcome::Tiles {
+        tiles: t,
+        myopic: None,
+    };
     let mut tied = 0;
     for k in 0..N {
         // Gaps 1..=60 tiles, each 1/60 of the time: gaps < 30 tie.
@@ -167,4 +171,42 @@ fn noise_reads_from_toml_by_model_and_refuses_other_keys() {
     assert!(e.message().contains("unknown field `beta`"), "{e}");
     let e = n("noise = { model = \"flaky\" }").unwrap_err();
     assert!(e.message().contains("unknown variant `flaky`"), "{e}");
+}
+
+#[test]
+fn myopic_judges_by_the_view_that_favours_the_end() {
+    let seen = |d: f64, view: Option<f64>| Outcome::Reach {
+        arrival: None,
+        min_distance: d,
+        horizon: 2000,
+        myopic: view,
+    };
+    let mut e = NoisyExpert::new(MAZE_TIE, Noise::Myopic { gamma: 0.99 }, 1);
+    // Came closer (10 cm vs 100) but ended far (−300 vs −120): worse to a
+    // myopic expert.
+    let a = seen(10.0, Some(-300.0));
+    let b = seen(100.0, Some(-120.0));
+    assert_eq!(ask(&mut e, 0, a, b), Answer::Worse);
+    assert_eq!(ask(&mut e, 0, b, a), Answer::Better);
+    // Within the 50 cm tie on the view: a tie.
+    assert_eq!(ask(&mut e, 0, a, seen(100.0, Some(-280.0))), Answer::Same);
+    // An honest tie the view separates.
+    assert_eq!(
+        ask(&mut e, 0, seen(10.0, Some(-10.0)), seen(20.0, Some(-200.0))),
+        Answer::Better
+    );
+    let c = e.counts();
+    assert_eq!(
+        (c.questions, c.strict, c.flipped, c.tied, c.untied),
+        (4, 3, 2, 1, 1)
+    );
+    // Without the view (the world was not asked for it): an error, not a guess.
+    assert!(e
+        .answer(&Question {
+            alpha: None,
+            index: 0,
+            new: shown(2, reach(1.0)),
+            other: shown(1, reach(2.0)),
+        })
+        .is_err());
 }

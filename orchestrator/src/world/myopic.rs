@@ -1,0 +1,122 @@
+//! The myopic view of an episode (DESIGN §6, `expert.noise.model =
+//! "myopic"`): a sum over steps discounted towards the end, kept by the
+//! outcome trackers only when the expert asks for it.
+
+/// Σ_t γ^(T−t)·x_t and Σ_t γ^(T−t) over the steps t = 1..=T seen so far,
+/// kept by the recurrence S ← γ·S + x (no γ^(−t), which would overflow
+/// over H = 2000 steps).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Discounted {
+    gamma: f64,
+    sum: f64,
+    weight: f64,
+}
+
+impl Discounted {
+    /// An empty sum with discount `gamma`.
+    pub fn new(gamma: f64) -> Self {
+        Discounted {
+            gamma,
+            sum: 0.0,
+            weight: 0.0,
+        }
+    }
+
+    /// Start again (a new episode).
+    pub fn reset(&mut self) {
+        self.sum = 0.0;
+        self.weight = 0.0;
+    }
+
+    /// The next step, with value `x`.
+    pub fn step(&mut self, x: f64) {
+        self.sum = self.gamma * self.sum + x;
+        self.weight = self.gamma * self.weight + 1.0;
+    }
+
+    /// Add `x` to the current step's value (after [`Discounted::step`]).
+    pub fn add(&mut self, x: f64) {
+        self.sum += x;
+    }
+
+    /// Σ γ^(T−t)·x_t.
+    pub fn sum(&self) -> f64 {
+        self.sum
+    }
+
+    /// The weighted mean Σ γ^(T−t)·x_t / Σ γ^(T−t) (0 before any step).
+    pub fn mean(&self) -> f64 {
+        if self.weight > 0.0 {
+            self.sum / self.weight
+        } else {
+            0.0
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weights_favour_the_end() {
+        let mut d = Discounted::new(0.5);
+        for x in [8.0, 4.0, 2.0] {
+            d.step(x);
+        }
+        // 0.25·8 + 0.5·4 + 1·2 = 6 over weights 1.75.
+        assert_eq!(d.sum(), 6.0);
+        assert!((d.mean() - 6.0 / 1.75).abs() < 1e-12);
+        let mut flat = Discounted::new(1.0);
+        for x in [8.0, 4.0, 2.0] {
+            flat.step(x);
+        }
+        assert!((flat.mean() - 14.0 / 3.0).abs() < 1e-12);
+        let mut long = Discounted::new(0.9);
+        for _ in 0..2000 {
+            long.step(1.0);
+        }
+        assert!((long.mean() - 1.0).abs() < 1e-9, "{}", long.mean());
+    }
+
+    #[test]
+    fn reach_and_tiles_trackers_keep_the_view_only_when_asked() {
+        use super::super::reach::ReachTracker;
+        use super::super::tiles::TileTracker;
+        use swarm_ppl_shared::expert::Outcome;
+        use swarm_ppl_shared::scenario::Tiles;
+        // Goal at the origin, radius 1: edge distances 9, 4, 1 after steps 1..3.
+        let mut r = ReachTracker::new((0.0, 0.0), 1.0, 10).with_myopic(Some(0.5));
+        r.start((20.0, 0.0));
+        for x in [10.0, 5.0, 2.0] {
+            r.observe((x, 0.0));
+        }
+        let Outcome::Reach { myopic, .. } = r.outcome() else {
+            unreachable!()
+        };
+        let want = -(0.25 * 9.0 + 0.5 * 4.0 + 1.0) / 1.75;
+        assert!((myopic.unwrap() - want).abs() < 1e-12, "{myopic:?}");
+        let mut plain = ReachTracker::new((0.0, 0.0), 1.0, 10);
+        plain.start((20.0, 0.0));
+        plain.observe((10.0, 0.0));
+        assert_eq!(plain.outcome().myopic(), None);
+        // Two robots in adjacent rows moving right one 25 cm tile a step:
+        // 2 new tiles a step, weighted 0.25, 0.5, 1.
+        let tiles = Tiles {
+            size: 25.0,
+            proximity: 100.0,
+        };
+        let mut t = TileTracker::new(&tiles, 253.0, 2, 10).with_myopic(Some(0.5));
+        t.start(&[(10.0, 10.0), (10.0, 35.0)]);
+        for k in 1..=3 {
+            let x = 10.0 + 25.0 * k as f64;
+            t.observe(&[(x, 10.0), (x, 35.0)]);
+        }
+        let o = t.outcome();
+        let Outcome::Tiles { tiles, myopic } = o else {
+            unreachable!()
+        };
+        assert_eq!(tiles, 6);
+        assert_eq!(myopic, Some(2.0 * (0.25 + 0.5 + 1.0)));
+    }
+}
