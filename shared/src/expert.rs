@@ -122,10 +122,10 @@ impl Expert {
     /// ```
     /// use swarm_ppl_shared::expert::{Outcome, MAZE_TIE};
     /// use std::cmp::Ordering;
-    /// let near = Outcome::Reach { arrival: None, min_distance: 10.0, horizon: 2000 };
-    /// let far = Outcome::Reach { arrival: None, min_distance: 70.0, horizon: 2000 };
+    /// let reach = |d| Outcome::Reach { arrival: None, min_distance: d, horizon: 2000, myopic: None };
+    /// let (near, far) = (reach(10.0), reach(70.0));
     /// assert_eq!(MAZE_TIE.compare(&near, &far), Ordering::Greater);
-    /// let fairly_near = Outcome::Reach { arrival: None, min_distance: 40.0, horizon: 2000 };
+    /// let fairly_near = reach(40.0);
     /// assert_eq!(MAZE_TIE.compare(&near, &fairly_near), Ordering::Equal);
     /// ```
     pub fn compare(&self, a: &Outcome, b: &Outcome) -> Ordering {
