@@ -89,7 +89,8 @@ pub struct NoiseCounts {
     pub questions: u64,
     /// Of those, strict preferences of the honest expert.
     pub strict: u64,
-    /// Strict preferences answered the other way (`stochastic`, `mistake`).
+    /// Strict preferences answered the other way (`stochastic`, `mistake`,
+    /// `myopic`).
     pub flipped: u64,
     /// Strict preferences answered as a tie (`equal`, `myopic`).
     pub tied: u64,
