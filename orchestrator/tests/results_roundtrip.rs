@@ -31,6 +31,7 @@ fn summary(best: Option<f64>) -> RunSummary {
         wall_seconds: 2.75,
         rank_fits_at_pass_limit: 1,
         stopped_early: Some("the ES diverged".into()),
+        noise: None,
         files: Default::default(),
     }
 }
@@ -72,6 +73,7 @@ fn shown(call: usize) -> Archived {
             arrival: (call > 1).then_some(17),
             min_distance: 0.0,
             horizon: 300,
+            myopic: None,
         },
         true_return: 283.0,
     }

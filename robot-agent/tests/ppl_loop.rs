@@ -90,6 +90,7 @@ impl Demonstrator for Corridor {
                     arrival: arrival[l],
                     min_distance: if arrival[l].is_some() { 0.0 } else { min_d[l] },
                     horizon: H,
+                    myopic: None,
                 },
             })
             .collect())
@@ -134,6 +135,7 @@ fn spec(algorithm: Algorithm, seed: u64) -> RunSpec {
         expert,
         protocol: Default::default(),
         counting: Default::default(),
+        noise: Default::default(),
     }
 }
 

@@ -20,12 +20,51 @@ pub enum Outcome {
         min_distance: f64,
         /// The horizon H.
         horizon: u32,
+        /// The myopic view (DESIGN §6): minus the γ^(T−t)-weighted mean,
+        /// over steps t = 1..=T, of the distance to the goal disc's edge.
+        /// Computed only when the expert's noise is `myopic`; absent
+        /// otherwise (and then not written, so default files are as before).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        myopic: Option<f64>,
     },
     /// Explore together: distinct tiles counted under the proximity rule.
     Tiles {
         /// Number of distinct tiles.
         tiles: u32,
+        /// The myopic view (DESIGN §6): each counted tile weighted by
+        /// γ^(T−t), t the step it was first counted. Computed only when the
+        /// expert's noise is `myopic`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        myopic: Option<f64>,
     },
+}
+
+/// What a task's expert compares (DESIGN §6): the scenario's
+/// `expert.comparison`, fixed by the task and stated so a file says what it
+/// means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Comparison {
+    /// Arrival first (earlier is better), then the closest approach.
+    Reach,
+    /// More tiles is better.
+    Tiles,
+}
+
+impl Comparison {
+    /// The kebab-case name used in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Comparison::Reach => "reach",
+            Comparison::Tiles => "tiles",
+        }
+    }
+}
+
+impl std::fmt::Display for Comparison {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 impl Outcome {
@@ -43,7 +82,7 @@ impl Outcome {
                 min_distance,
                 ..
             } => -min_distance,
-            Outcome::Tiles { tiles } => f64::from(tiles),
+            Outcome::Tiles { tiles, .. } => f64::from(tiles),
         }
     }
 }
@@ -58,14 +97,15 @@ pub struct Expert {
     pub tie_distance: f64,
 }
 
-/// The maze expert's tie thresholds: 50 time steps, 50 cm (paper §4.3).
+/// The maze expert's tie thresholds: 50 time steps, 50 cm (paper §4.3);
+/// the default of a maze's `expert.tie_steps` and `expert.tie_distance`.
 pub const MAZE_TIE: Expert = Expert {
     tie_steps: 50.0,
     tie_distance: 50.0,
 };
 
 /// An expert without tie tolerance: equal values tie, nothing else
-/// (2-D RiverSwim, tile counts).
+/// (2-D RiverSwim, tile counts; the default of every task but the maze).
 pub const EXACT: Expert = Expert {
     tie_steps: 0.0,
     tie_distance: 0.0,
@@ -82,10 +122,10 @@ impl Expert {
     /// ```
     /// use swarm_ppl_shared::expert::{Outcome, MAZE_TIE};
     /// use std::cmp::Ordering;
-    /// let near = Outcome::Reach { arrival: None, min_distance: 10.0, horizon: 2000 };
-    /// let far = Outcome::Reach { arrival: None, min_distance: 70.0, horizon: 2000 };
+    /// let reach = |d| Outcome::Reach { arrival: None, min_distance: d, horizon: 2000, myopic: None };
+    /// let (near, far) = (reach(10.0), reach(70.0));
     /// assert_eq!(MAZE_TIE.compare(&near, &far), Ordering::Greater);
-    /// let fairly_near = Outcome::Reach { arrival: None, min_distance: 40.0, horizon: 2000 };
+    /// let fairly_near = reach(40.0);
     /// assert_eq!(MAZE_TIE.compare(&near, &fairly_near), Ordering::Equal);
     /// ```
     pub fn compare(&self, a: &Outcome, b: &Outcome) -> Ordering {
@@ -114,11 +154,34 @@ impl Expert {
                 let db = if ab.is_some() { 0.0 } else { db };
                 graded(db - da, self.tie_distance)
             }
-            (Outcome::Tiles { tiles: x }, Outcome::Tiles { tiles: y }) => {
+            (Outcome::Tiles { tiles: x, .. }, Outcome::Tiles { tiles: y, .. }) => {
                 graded(f64::from(x) - f64::from(y), 0.0)
             }
             _ => panic!("the expert compared outcomes of different tasks: {a:?} vs {b:?}"),
         }
+    }
+}
+
+impl Outcome {
+    /// The myopic view of the outcome, when the world computed it.
+    pub fn myopic(&self) -> Option<f64> {
+        match *self {
+            Outcome::Reach { myopic, .. } | Outcome::Tiles { myopic, .. } => myopic,
+        }
+    }
+}
+
+impl Expert {
+    /// Compare `a` with `b` by their myopic views (DESIGN §6): `Greater`
+    /// when the expert prefers `a`; ties within `tie_distance` for reach
+    /// (the view is a distance), only equal views for tiles. `None` when
+    /// an outcome carries no myopic view.
+    pub fn compare_myopic(&self, a: &Outcome, b: &Outcome) -> Option<Ordering> {
+        let tie = match a {
+            Outcome::Reach { .. } => self.tie_distance,
+            Outcome::Tiles { .. } => 0.0,
+        };
+        Some(graded(a.myopic()? - b.myopic()?, tie))
     }
 }
 
@@ -143,6 +206,7 @@ mod tests {
             arrival,
             min_distance: d,
             horizon: 2000,
+            myopic: None,
         }
     }
 
@@ -191,11 +255,29 @@ mod tests {
             Ordering::Equal
         );
         assert_eq!(
-            e.compare(&Outcome::Tiles { tiles: 3 }, &Outcome::Tiles { tiles: 2 }),
+            e.compare(
+                &Outcome::Tiles {
+                    tiles: 3,
+                    myopic: None
+                },
+                &Outcome::Tiles {
+                    tiles: 2,
+                    myopic: None
+                }
+            ),
             Ordering::Greater
         );
         assert_eq!(
-            e.compare(&Outcome::Tiles { tiles: 3 }, &Outcome::Tiles { tiles: 3 }),
+            e.compare(
+                &Outcome::Tiles {
+                    tiles: 3,
+                    myopic: None
+                },
+                &Outcome::Tiles {
+                    tiles: 3,
+                    myopic: None
+                }
+            ),
             Ordering::Equal
         );
     }
@@ -204,6 +286,13 @@ mod tests {
     fn true_returns() {
         assert_eq!(reach(Some(1200), 0.0).true_return(), 800.0);
         assert_eq!(reach(None, 33.0).true_return(), -33.0);
-        assert_eq!(Outcome::Tiles { tiles: 12 }.true_return(), 12.0);
+        assert_eq!(
+            Outcome::Tiles {
+                tiles: 12,
+                myopic: None
+            }
+            .true_return(),
+            12.0
+        );
     }
 }

@@ -5,7 +5,7 @@
 use super::archive::Archived;
 use super::params::{Algorithm, PplParams};
 use crate::expert::Expert;
-use crate::teacher::{Counting, Protocol};
+use crate::teacher::{Counting, Noise, Protocol};
 use crate::Result;
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +29,10 @@ pub struct RunSpec {
     /// the other algorithms ignore it).
     #[serde(default, skip_serializing_if = "Counting::is_default")]
     pub counting: Counting,
+    /// The scripted expert's noise (the scenario's `expert.noise`; its
+    /// stream derives from `seed`).
+    #[serde(default)]
+    pub noise: Noise,
 }
 
 /// One row of a run's trace: one expert call.

@@ -27,6 +27,7 @@
 //! ```
 
 mod arena_size;
+mod expert;
 pub mod schema;
 mod spans;
 #[cfg(test)]
@@ -82,6 +83,7 @@ pub fn parse(text: &str, origin: &str) -> Result<RobotScenario> {
     if lookup(doc.get_ref(), &["learning", "generations"]).is_none() {
         scenario.learning.generations = scenario.task.default_generations();
     }
+    scenario.resolve_defaults();
     scenario.check().map_err(|e| {
         let at = locate(doc.get_ref(), &e.path).map(|s| (text, s.start));
         to_error(origin, at, e)
