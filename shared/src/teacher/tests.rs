@@ -216,7 +216,13 @@ fn counting_names_round_trip_and_the_default_is_per_candidate() {
         );
     }
     assert_eq!(Counting::default(), Counting::PerCandidate);
-    // The default is left out of written settings (older manifests match).
+    // The default is left out of written settings (older files match).
     let json = serde_json::to_string(&ExpertSettings::default()).unwrap();
-    assert_eq!(json, r#"{"protocol":"all-pairs"}"#);
+    assert!(!json.contains("counting"), "{json}");
+    let per_iteration = ExpertSettings {
+        counting: Counting::PerIteration,
+        ..ExpertSettings::default()
+    };
+    let json = serde_json::to_string(&per_iteration).unwrap();
+    assert!(json.contains(r#""counting":"per-iteration""#), "{json}");
 }
