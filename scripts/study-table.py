@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""One Markdown row per (cell, algorithm) of published sweeps, both readings.
+
+Usage: scripts/study-table.py [--level L] [--at K,K,...] DIR [DIR ...]
+
+Each DIR is a sweep directory (ALG/run-XXX/calls.csv + summary.json, as
+`scripts/export-results.sh` publishes them). Per algorithm it prints:
+
+- runs × calls as run, and the total wall time and robot-steps/s of its runs;
+- the *per-run* reading: runs whose best true return reached LEVEL (maze:
+  0, the green zone) and their mean calls to get there;
+- the *mean-curve* reading (paper Fig. 3 plots the mean best-so-far curve
+  of 41 runs): the first call at which the mean over runs of the best true
+  return so far reaches LEVEL ("—" if never within the budget);
+- the mean ± sd best true return after each K of --at.
+
+Only runs with every call up to the budget count in the mean curve at a
+call (a run stopped early keeps its last best-so-far, as `plot` does).
+"""
+
+import csv
+import glob
+import json
+import math
+import os
+import sys
+
+
+def runs_of(alg_dir):
+    out = []
+    for summary in sorted(glob.glob(os.path.join(alg_dir, "run-[0-9][0-9][0-9]", "summary.json"))):
+        run = os.path.dirname(summary)
+        with open(summary) as f:
+            s = json.load(f)
+        with open(os.path.join(run, "calls.csv")) as f:
+            best = [float(r["best_so_far"]) for r in csv.DictReader(f)]
+        out.append((s, best))
+    return out
+
+
+def mean_sd(xs):
+    if not xs:
+        return None
+    m = sum(xs) / len(xs)
+    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else 0.0
+    return m, sd
+
+
+def at(best, k):
+    return best[min(k, len(best)) - 1]
+
+
+def row(cell, alg, runs, level, ks):
+    budget = max(len(b) for _, b in runs)
+    wall = sum(s["wall_seconds"] for s, _ in runs)
+    steps = sum(s["robot_steps"] for s, _ in runs)
+    reached = [next(i + 1 for i, v in enumerate(b) if v >= level) for _, b in runs if b[-1] >= level]
+    per_run = f"{len(reached)}/{len(runs)}"
+    if reached:
+        m, sd = mean_sd(reached)
+        per_run += f", call {m:.0f} ± {sd:.0f}"
+    curve = "—"
+    for k in range(1, budget + 1):
+        if sum(at(b, k) for _, b in runs) / len(runs) >= level:
+            curve = str(k)
+            break
+    cols = []
+    for k in ks:
+        if k > budget:
+            cols.append("")
+            continue
+        m, sd = mean_sd([at(b, k) for _, b in runs])
+        cols.append(f"{m:.1f} ± {sd:.1f}")
+    return (
+        f"| {cell} | {alg} | {len(runs)} × {budget} | {per_run} | {curve} | "
+        + " | ".join(cols)
+        + f" | {wall / 60:.0f} min, {steps / wall / 1e3:.0f} k/s |"
+    )
+
+
+def main(argv):
+    level, ks, dirs = 0.0, [10, 50, 100], []
+    it = iter(argv)
+    for a in it:
+        if a == "--level":
+            level = float(next(it))
+        elif a == "--at":
+            ks = [int(k) for k in next(it).split(",")]
+        else:
+            dirs.append(a)
+    print(
+        "| cell | algorithm | runs × calls | reached (per run: runs, mean call) | mean curve reaches it at call | "
+        + " | ".join(f"best after {k}" for k in ks)
+        + " | wall, robot-steps/s |"
+    )
+    print("|---" * (6 + len(ks)) + "|")
+    for d in dirs:
+        for alg_dir in sorted(glob.glob(os.path.join(d, "*/"))):
+            runs = runs_of(alg_dir)
+            if runs:
+                cell = os.path.basename(os.path.normpath(d))
+                alg = os.path.basename(os.path.normpath(alg_dir))
+                print(row(cell, alg, runs, level, ks))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
