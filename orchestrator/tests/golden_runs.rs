@@ -9,7 +9,6 @@ mod common;
 
 use common::short_scenario;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const ALGORITHMS: [&str; 5] = [
     "ppl-bvr",
@@ -23,19 +22,11 @@ fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
+/// `swarm-ppl args --out out`, which must succeed.
 fn swarm_ppl(args: &[&str], out: &Path) {
-    let o = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
-        .args(args)
-        .arg("--out")
-        .arg(out)
-        .env("RUST_LOG", "warn")
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "swarm-ppl {args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let mut args = args.to_vec();
+    args.extend(["--out", out.to_str().expect("a UTF-8 temporary path")]);
+    common::ok(&args);
 }
 
 /// Compare `produced` with the golden file `name`, or write it when blessing.

@@ -8,7 +8,6 @@ mod common;
 
 use common::short_scenario;
 use std::path::Path;
-use std::process::Command;
 
 /// Flip a strict preference 4 times in 10: enough to change a short run.
 const MISTAKE: [&str; 4] = [
@@ -18,20 +17,11 @@ const MISTAKE: [&str; 4] = [
     "expert.noise.epsilon=0.4",
 ];
 
+/// `swarm-ppl args extra --out out`, which must succeed.
 fn swarm_ppl(args: &[&str], extra: &[&str], out: &Path) {
-    let o = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
-        .args(args)
-        .args(extra)
-        .arg("--out")
-        .arg(out)
-        .env("RUST_LOG", "warn")
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "swarm-ppl {args:?} {extra:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let mut args = [args, extra].concat();
+    args.extend(["--out", out.to_str().expect("a UTF-8 temporary path")]);
+    common::ok(&args);
 }
 
 fn read(p: &Path) -> Vec<u8> {

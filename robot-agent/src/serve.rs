@@ -6,6 +6,7 @@ use crate::fault::Fault;
 use crate::handle::AgentServer;
 use crate::ports::{ControlPorts, HotPorts};
 use anyhow::{anyhow, bail, Result};
+use iceoryx2::port::listener::ListenerWaitError;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::wire::hot::{SensorBatch, WAKE_ME};
@@ -350,10 +351,12 @@ impl Agent<'_> {
                 self.send(last, ToOrchestrator::Heartbeat)?;
                 beat = Instant::now();
             }
-            self.control
-                .wake
-                .timed_wait(|_| {}, self.policy.park_slice)
-                .map_err(|e| anyhow!("cannot wait on the wake-up event: {e:?}"))?;
+            match self.control.wake.timed_wait(|_| {}, self.policy.park_slice) {
+                // A signal cut the block short: the loop re-checks the
+                // messages and `alive()` (the shutdown flag) first.
+                Ok(_) | Err(ListenerWaitError::InterruptSignal) => {}
+                Err(e) => bail!("cannot wait on the wake-up event: {e:?}"),
+            }
         }
     }
 

@@ -4,6 +4,7 @@
 use super::peer::{Awaiting, Exchange, Fault, Peer};
 use super::services::{iox, Link};
 use super::ProcessAgents;
+use iceoryx2::port::listener::ListenerWaitError;
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::codec;
 use swarm_ppl_shared::wire::hot::{MotorBatch, WAKE_ME};
@@ -170,10 +171,17 @@ impl ProcessAgents {
             }
             if parking {
                 self.check_liveness(scope)?;
-                iox!(
-                    self.link.wake.timed_wait(|_| {}, ORCHESTRATOR_PARK_SLICE),
-                    "wait on the wake-up event"
-                )?;
+                match self.link.wake.timed_wait(|_| {}, ORCHESTRATOR_PARK_SLICE) {
+                    // A signal (Ctrl-C) cut the block short: a wake-up like
+                    // any other; the liveness check above sees the shutdown
+                    // flag on the next turn and ends the wait as interrupted.
+                    Ok(_) | Err(ListenerWaitError::InterruptSignal) => {}
+                    Err(e) => {
+                        return Err(Fault::Fatal(Error::agent(format!(
+                            "iceoryx2: cannot wait on the wake-up event: {e:?}"
+                        ))))
+                    }
+                }
                 continue;
             }
             if poller.polls().is_multiple_of(CLOCK_EVERY_POLLS)
