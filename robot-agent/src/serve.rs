@@ -168,13 +168,8 @@ impl Agent<'_> {
             };
             if waiting_in == Phase::Busy {
                 // Inside an episode the next message is a sensor batch.
-                match parked {
-                    None => self.observed.record(&self.policy, Phase::Step, &poller),
-                    Some(p) => {
-                        self.observed
-                            .record_parked(&self.policy, Phase::Step, p + poller.elapsed())
-                    }
-                }
+                self.observed
+                    .record_wait(&self.policy, Phase::Step, &poller, parked);
             }
             if let Flow::Stop = flow {
                 return Ok(());

@@ -205,12 +205,7 @@ impl ThreadAgents {
                 first += 1;
             }
             if first == self.mailboxes.len() {
-                match parked {
-                    None => self.observed.record(&policy, phase, &poller),
-                    Some(p) => self
-                        .observed
-                        .record_parked(&policy, phase, p + poller.elapsed()),
-                }
+                self.observed.record_wait(&policy, phase, &poller, parked);
                 return Ok(());
             }
             if poller.polls().is_multiple_of(LIVENESS_EVERY_POLLS) {
@@ -434,10 +429,7 @@ fn serve(agent: usize, config: AgentConfig, mb: &Arc<Mailbox>, shared: &Shared) 
         } else {
             phase
         };
-        match parked {
-            None => observed.record(&policy, waited, &poller),
-            Some(p) => observed.record_parked(&policy, waited, p + poller.elapsed()),
-        }
+        observed.record_wait(&policy, waited, &poller, parked);
         seen += 1;
         let Some(request) = lock(&mb.inbox).pop_front() else {
             continue;
