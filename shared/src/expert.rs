@@ -210,89 +210,51 @@ mod tests {
         }
     }
 
+    fn tiles(tiles: u32) -> Outcome {
+        Outcome::Tiles {
+            tiles,
+            myopic: None,
+        }
+    }
+
+    /// Each row: the expert, a, b, and how the expert ranks a against b.
+    fn check(rows: &[(Expert, Outcome, Outcome, Ordering)]) {
+        for (i, (e, a, b, want)) in rows.iter().enumerate() {
+            assert_eq!(e.compare(a, b), *want, "row {i}: {a:?} vs {b:?}");
+        }
+    }
+
     #[test]
     fn maze_ties_and_preferences() {
+        use Ordering::*;
         let e = MAZE_TIE;
-        assert_eq!(
-            e.compare(&reach(Some(900), 0.0), &reach(Some(949), 0.0)),
-            Ordering::Equal
-        );
-        assert_eq!(
-            e.compare(&reach(Some(900), 0.0), &reach(Some(950), 0.0)),
-            Ordering::Greater
-        );
-        assert_eq!(
-            e.compare(&reach(Some(1500), 0.0), &reach(None, 60.0)),
-            Ordering::Greater
-        );
-        assert_eq!(
-            e.compare(&reach(Some(1500), 0.0), &reach(None, 49.0)),
-            Ordering::Equal
-        );
-        assert_eq!(
-            e.compare(&reach(None, 200.0), &reach(None, 100.0)),
-            Ordering::Less
-        );
+        check(&[
+            (e, reach(Some(900), 0.0), reach(Some(949), 0.0), Equal),
+            (e, reach(Some(900), 0.0), reach(Some(950), 0.0), Greater),
+            (e, reach(Some(1500), 0.0), reach(None, 60.0), Greater),
+            (e, reach(Some(1500), 0.0), reach(None, 49.0), Equal),
+            (e, reach(None, 200.0), reach(None, 100.0), Less),
+        ]);
     }
 
     #[test]
     fn exact_expert_ties_only_on_equal() {
+        use Ordering::*;
         let e = EXACT;
-        assert_eq!(
-            e.compare(&reach(Some(6), 0.0), &reach(Some(6), 0.0)),
-            Ordering::Equal
-        );
-        assert_eq!(
-            e.compare(&reach(Some(6), 0.0), &reach(Some(7), 0.0)),
-            Ordering::Greater
-        );
-        assert_eq!(
-            e.compare(&reach(None, 1.0), &reach(None, 2.0)),
-            Ordering::Greater
-        );
-        assert_eq!(
-            e.compare(&reach(None, 1.0), &reach(None, 1.0)),
-            Ordering::Equal
-        );
-        assert_eq!(
-            e.compare(
-                &Outcome::Tiles {
-                    tiles: 3,
-                    myopic: None
-                },
-                &Outcome::Tiles {
-                    tiles: 2,
-                    myopic: None
-                }
-            ),
-            Ordering::Greater
-        );
-        assert_eq!(
-            e.compare(
-                &Outcome::Tiles {
-                    tiles: 3,
-                    myopic: None
-                },
-                &Outcome::Tiles {
-                    tiles: 3,
-                    myopic: None
-                }
-            ),
-            Ordering::Equal
-        );
+        check(&[
+            (e, reach(Some(6), 0.0), reach(Some(6), 0.0), Equal),
+            (e, reach(Some(6), 0.0), reach(Some(7), 0.0), Greater),
+            (e, reach(None, 1.0), reach(None, 2.0), Greater),
+            (e, reach(None, 1.0), reach(None, 1.0), Equal),
+            (e, tiles(3), tiles(2), Greater),
+            (e, tiles(3), tiles(3), Equal),
+        ]);
     }
 
     #[test]
     fn true_returns() {
         assert_eq!(reach(Some(1200), 0.0).true_return(), 800.0);
         assert_eq!(reach(None, 33.0).true_return(), -33.0);
-        assert_eq!(
-            Outcome::Tiles {
-                tiles: 12,
-                myopic: None
-            }
-            .true_return(),
-            12.0
-        );
+        assert_eq!(tiles(12).true_return(), 12.0);
     }
 }
