@@ -20,57 +20,42 @@ pub const MOTORS: usize = 2;
 /// the motor batch; otherwise hot replies are not notified.
 pub const WAKE_ME: u32 = 1;
 
-/// Sensors of every lane of one agent for one step (orchestrator → agent).
-#[derive(Debug, Clone, Copy, ZeroCopySend)]
-#[repr(C)]
-#[type_name("swarm_ppl::wire::SensorBatch/v4")]
-pub struct SensorBatch {
-    /// Request sequence number (shared with control requests).
-    pub seq: u64,
-    /// Agent index it is meant for.
-    pub agent: u32,
-    /// Incarnation of that agent.
-    pub incarnation: u32,
-    /// World step.
-    pub step: u32,
-    /// Lane group (pipelining); 0 when all lanes form one group.
-    pub group: u32,
-    /// Lanes carried; lane l's readings at `sensors[l*8..(l+1)*8]`.
-    pub lanes: u32,
-    /// [`WAKE_ME`] or 0 (also keeps `sensors` 8-aligned).
-    pub flags: u32,
-    /// The IR readings, lane-major.
-    pub sensors: [f64; MAX_LANES * SENSORS],
-}
+/// Both batches, declared once: the same 32-byte header (the fields the
+/// wire pins by name and offset) followed by one lane-major array; they
+/// differ only in that array's name and width per lane, the accessor's name
+/// and the iceoryx2 type name.
+macro_rules! hot_batch {
+    (
+        $(#[$meta:meta])*
+        $batch:ident, $type_name:literal,
+        $values:ident: $width:expr, $values_doc:literal,
+        $accessor:ident, $what:literal, $accessor_doc:literal
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, ZeroCopySend)]
+        #[repr(C)]
+        #[type_name($type_name)]
+        pub struct $batch {
+            /// Request sequence number (shared with control requests); a
+            /// motor batch echoes the one of the sensor batch it answers.
+            pub seq: u64,
+            /// Agent index: the addressee of a sensor batch, the sender of a
+            /// motor batch.
+            pub agent: u32,
+            /// Incarnation of that agent.
+            pub incarnation: u32,
+            /// World step.
+            pub step: u32,
+            /// Lane group (pipelining); 0 when all lanes form one group.
+            pub group: u32,
+            /// Lanes carried; lane l's values at `[l*width..(l+1)*width]`.
+            pub lanes: u32,
+            /// [`WAKE_ME`] or 0 (also keeps the array 8-aligned).
+            pub flags: u32,
+            #[doc = $values_doc]
+            pub $values: [f64; MAX_LANES * $width],
+        }
 
-/// Motors of every lane of one agent for one step (agent → orchestrator).
-#[derive(Debug, Clone, Copy, ZeroCopySend)]
-#[repr(C)]
-#[type_name("swarm_ppl::wire::MotorBatch/v4")]
-pub struct MotorBatch {
-    /// Sequence number of the sensor batch answered.
-    pub seq: u64,
-    /// Agent index it comes from.
-    pub agent: u32,
-    /// Incarnation of that agent.
-    pub incarnation: u32,
-    /// World step (echoed).
-    pub step: u32,
-    /// Lane group (echoed).
-    pub group: u32,
-    /// Lanes carried; lane l's outputs at `motors[l*2..(l+1)*2]`.
-    pub lanes: u32,
-    /// None defined yet: 0 (keeps `motors` 8-aligned).
-    pub flags: u32,
-    /// The two outputs per lane, lane-major.
-    pub motors: [f64; MAX_LANES * MOTORS],
-}
-
-/// The methods both batches share, written once: they differ only in the
-/// name of the per-lane array, its width per lane and what the accessor is
-/// called (a header struct would move the fields the wire pins by name).
-macro_rules! batch_methods {
-    ($batch:ident, $values:ident, $width:expr, $accessor:ident, $what:literal, $doc:literal) => {
         impl $batch {
             /// An empty batch (all zeros).
             pub const fn zeroed() -> Self {
@@ -86,7 +71,7 @@ macro_rules! batch_methods {
                 }
             }
 
-            #[doc = $doc]
+            #[doc = $accessor_doc]
             pub fn $accessor(&self) -> Result<&[f64]> {
                 Ok(&self.$values[..checked_lanes(self.lanes, $what)? * $width])
             }
@@ -100,18 +85,23 @@ macro_rules! batch_methods {
     };
 }
 
-batch_methods!(
+hot_batch!(
+    /// Sensors of every lane of one agent for one step (orchestrator → agent).
     SensorBatch,
-    sensors,
-    SENSORS,
+    "swarm_ppl::wire::SensorBatch/v4",
+    sensors: SENSORS,
+    "The IR readings, lane-major (8 per lane).",
     readings,
     "sensor batch",
     "The readings of the lanes carried, after checking `lanes`."
 );
-batch_methods!(
+hot_batch!(
+    /// Motors of every lane of one agent for one step (agent → orchestrator);
+    /// its `flags` are always 0 (none defined yet).
     MotorBatch,
-    motors,
-    MOTORS,
+    "swarm_ppl::wire::MotorBatch/v4",
+    motors: MOTORS,
+    "The two outputs per lane, lane-major.",
     outputs,
     "motor batch",
     "The outputs of the lanes carried, after checking `lanes`."
