@@ -73,6 +73,21 @@ impl AgentFlags {
     }
 }
 
+/// The flag groups every robot run takes, `run` and `sweep` alike: where
+/// the agents run, live telemetry, scenario overrides.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RobotRunFlags {
+    /// Where the agents run, and how many robots.
+    #[command(flatten)]
+    pub agents: AgentFlags,
+    /// Live telemetry.
+    #[command(flatten)]
+    pub telemetry: crate::telemetry::TelemetryFlags,
+    /// Scenario overrides (recorded in each run.json).
+    #[command(flatten)]
+    pub sets: SetFlags,
+}
+
 /// `--set KEY=VALUE`, repeatable: scenario overrides (`run`, `sweep`,
 /// `scenario check`).
 #[derive(Debug, Clone, Default, clap::Args)]

@@ -4,7 +4,7 @@
 //! runs (`results/lock.rs`) and replaces a finished run only with `--force`.
 
 use super::riverswim::RiverSwimOptions;
-use crate::cli::values::{parse_algorithm, AgentFlags, SetFlags};
+use crate::cli::values::{parse_algorithm, RobotRunFlags};
 use crate::progress::Progress;
 use crate::results::{create_dir, run_dir, OutputLock, RunSummary};
 use crate::runner::riverswim::RiverSwimRequest;
@@ -41,15 +41,9 @@ pub struct RunArgs {
     /// Replace finished runs already in OUT (without it they are refused).
     #[arg(long)]
     pub force: bool,
-    /// Where the agents run, and how many robots (robot scenarios only).
+    /// Agents, telemetry and scenario overrides (robot scenarios only).
     #[command(flatten)]
-    pub agents: AgentFlags,
-    /// Live telemetry.
-    #[command(flatten)]
-    pub telemetry: crate::telemetry::TelemetryFlags,
-    /// Scenario overrides (robot scenarios only).
-    #[command(flatten)]
-    pub sets: SetFlags,
+    pub robot: RobotRunFlags,
     /// riverswim2d only: the learner's settings.
     #[command(flatten, next_help_heading = "riverswim2d only")]
     pub riverswim: RiverSwimOptions,
@@ -72,8 +66,8 @@ fn check(args: &RunArgs) -> Result<()> {
     }
     let (ignored, why) = match &args.target {
         RunTarget::RiverSwim2d => {
-            let mut given = args.agents.given();
-            if !args.sets.set.is_empty() {
+            let mut given = args.robot.agents.given();
+            if !args.robot.sets.set.is_empty() {
                 given.push("--set");
             }
             (
@@ -157,7 +151,7 @@ fn refuse_finished(args: &RunArgs) -> Result<()> {
 
 /// `--runs` runs of a robot scenario, one line of JSON per run.
 fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> {
-    let loaded = load_scenario(Some(path), args.agents.robots, &args.sets.set)?;
+    let loaded = load_scenario(Some(path), args.robot.agents.robots, &args.robot.sets.set)?;
     let _owner = own(args)?;
     let queries = args.queries.unwrap_or(DEFAULT_ROBOT_QUERIES);
     let progress = Progress::start(args.runs, (args.runs * queries) as u64);
@@ -168,9 +162,9 @@ fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> 
             seed: run_seed(args.seed, index, args.runs),
             queries,
             dir: run_dir(&args.out, args.algorithm.name(), index),
-            transport: args.agents.transport_kind(),
+            transport: args.robot.agents.transport_kind(),
             progress: Some(progress.clone()),
-            telemetry: args.telemetry.clone(),
+            telemetry: args.robot.telemetry.clone(),
         };
         let summary = run_one(&req, shutdown)?;
         progress.run_done(args.algorithm.name(), index);

@@ -22,7 +22,7 @@
 
 use super::shard::Shard;
 use super::sweep_manifest::{check_or_write, Manifest};
-use crate::cli::values::{parse_algorithm, AgentFlags, SetFlags};
+use crate::cli::values::{parse_algorithm, RobotRunFlags};
 use crate::progress::Progress;
 use crate::results::integrity::{set_aside, verify, BrokenRun, Need};
 use crate::results::{create_dir, OutputLock};
@@ -79,15 +79,9 @@ pub struct SweepArgs {
     /// a published sweep on another machine without making its runs again.
     #[arg(long)]
     pub keep_published: bool,
-    /// Where the agents run, and how many robots.
+    /// Agents, telemetry (of every run) and scenario overrides.
     #[command(flatten)]
-    pub agents: AgentFlags,
-    /// Live telemetry of every run.
-    #[command(flatten)]
-    pub telemetry: crate::telemetry::TelemetryFlags,
-    /// Scenario overrides (recorded in each run.json).
-    #[command(flatten)]
-    pub sets: SetFlags,
+    pub robot: RobotRunFlags,
 }
 
 /// One (algorithm, run) job.
@@ -130,8 +124,8 @@ fn parse_algorithms(list: &str) -> Result<Vec<Algorithm>> {
 /// Execute `sweep`.
 pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     let algorithms = parse_algorithms(&args.algorithms)?;
-    let loaded = load_scenario(Some(&args.scenario), args.agents.robots, &args.sets.set)?;
-    let transport = args.agents.transport_kind();
+    let loaded = load_scenario(Some(&args.scenario), args.robot.agents.robots, &args.robot.sets.set)?;
+    let transport = args.robot.agents.transport_kind();
     create_dir(&args.out)?;
     // Held to the end: the shards of one sweep share the directory, anyone
     // else is refused.
@@ -238,7 +232,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                     dir: partial(&job.dir),
                     transport,
                     progress: Some(progress.clone()),
-                    telemetry: args.telemetry.clone(),
+                    telemetry: args.robot.telemetry.clone(),
                 };
                 let outcome = run_one(&req, &stop).and_then(|_| {
                     std::fs::rename(&req.dir, &job.dir).with_context(|| {
