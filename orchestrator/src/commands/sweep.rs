@@ -124,7 +124,11 @@ fn parse_algorithms(list: &str) -> Result<Vec<Algorithm>> {
 /// Execute `sweep`.
 pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     let algorithms = parse_algorithms(&args.algorithms)?;
-    let loaded = load_scenario(Some(&args.scenario), args.robot.agents.robots, &args.robot.sets.set)?;
+    let loaded = load_scenario(
+        Some(&args.scenario),
+        args.robot.agents.robots,
+        &args.robot.sets.set,
+    )?;
     let transport = args.robot.agents.transport_kind();
     create_dir(&args.out)?;
     // Held to the end: the shards of one sweep share the directory, anyone

@@ -83,18 +83,18 @@ impl Cell {
     }
 }
 
-/// The four moves, numbered as in DESIGN §7 (the motor value of x_h).
+/// The four moves, numbered as in DESIGN §7 (the motor value of x_h) by
+/// their order here: Up 0, Down 1, Left 2, Right 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[repr(u8)]
 pub enum Action {
     /// Row + 1.
-    Up = 0,
+    Up,
     /// Row − 1.
-    Down = 1,
+    Down,
     /// Column − 1.
-    Left = 2,
+    Left,
     /// Column + 1.
-    Right = 3,
+    Right,
 }
 
 impl Action {
@@ -300,6 +300,22 @@ pub fn canonical_table() -> StateTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn actions_are_numbered_as_in_the_design() {
+        let numbered = [
+            (Action::Up, 0),
+            (Action::Down, 1),
+            (Action::Left, 2),
+            (Action::Right, 3),
+        ];
+        for (a, i) in numbered {
+            assert_eq!(
+                (a.index(), Action::ALL[i], Action::from_index(i)),
+                (i, a, Some(a))
+            );
+        }
+    }
 
     #[test]
     fn moves_and_walls() {

@@ -146,15 +146,17 @@ pub enum EventKind {
 impl EventKind {
     /// The kind of a [`RunEvent::kind`] value, if it is one.
     pub fn from_u32(v: u32) -> Option<Self> {
-        Some(match v {
-            1 => EventKind::Started,
-            2 => EventKind::InitDone,
-            3 => EventKind::CallShown,
-            4 => EventKind::Finished,
-            5 => EventKind::Failed,
-            _ => return None,
-        })
+        Self::ALL.into_iter().find(|k| *k as u32 == v)
     }
+
+    /// Every kind (the numbers are the enum's discriminants, written once).
+    pub const ALL: [EventKind; 5] = [
+        EventKind::Started,
+        EventKind::InitDone,
+        EventKind::CallShown,
+        EventKind::Finished,
+        EventKind::Failed,
+    ];
 
     /// Whether the run is over after this event.
     pub fn is_final(self) -> bool {

@@ -362,8 +362,7 @@ impl Observed {
                     self.probing_yield = false;
                     self.yield_after = FIRST_PROBE_AFTER;
                 }
-                self.yield_windows += 1;
-                if self.yield_windows >= self.probe_after {
+                if time_to_probe(&mut self.yield_windows, self.probe_after) {
                     self.probing = true;
                     PollMode::Spin
                 } else {
@@ -371,8 +370,7 @@ impl Observed {
                 }
             }
             PollMode::Block => {
-                self.block_windows += 1;
-                if self.block_windows >= self.yield_after {
+                if time_to_probe(&mut self.block_windows, self.yield_after) {
                     self.probing_yield = true;
                     PollMode::Yield
                 } else {
@@ -403,6 +401,13 @@ impl Observed {
         self.misses = 0;
         self.long = 0;
     }
+}
+
+/// One more window held in a slower mode (yield, block): whether it is
+/// time to probe the next faster one, `after` windows in.
+fn time_to_probe(windows: &mut u32, after: u32) -> bool {
+    *windows += 1;
+    *windows >= after
 }
 
 /// One wait: pause between polls until the budget is spent.
