@@ -8,6 +8,7 @@
 pub mod cli;
 pub mod commands;
 pub mod demonstrator;
+mod iox;
 pub mod logging;
 pub mod plotting;
 pub mod progress;

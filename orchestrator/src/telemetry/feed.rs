@@ -55,9 +55,10 @@ pub struct Feed {
     failures: Cell<u64>,
 }
 
+/// The feed's iceoryx2 errors are agent-kind, said as the telemetry's.
 macro_rules! iox {
     ($e:expr, $what:expr) => {
-        $e.map_err(|e| Error::agent(format!("telemetry: cannot {}: {e:?}", $what)))
+        crate::iox::iox!(agent, "telemetry", $e, $what)
     };
 }
 

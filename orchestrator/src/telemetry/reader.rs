@@ -5,7 +5,7 @@ use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use swarm_ppl_shared::telemetry::{CallSample, PoseSample, RunEvent, TelemetryInfo};
 use swarm_ppl_shared::wire::ipc as names;
-use swarm_ppl_shared::{Error, Result};
+use swarm_ppl_shared::Result;
 
 type Ipc = ipc::Service;
 
@@ -30,9 +30,11 @@ pub struct Drained {
     pub events: Vec<RunEvent>,
 }
 
+/// The reader's iceoryx2 errors are input-kind (a run to watch that is
+/// not there or not readable), said as the telemetry's.
 macro_rules! iox {
     ($e:expr, $what:expr) => {
-        $e.map_err(|e| Error::input(format!("telemetry: cannot {}: {e:?}", $what)))
+        crate::iox::iox!(input, "telemetry", $e, $what)
     };
 }
 

@@ -12,7 +12,7 @@ use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
 use swarm_ppl_shared::wire::ipc as names;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::{encode_frame, Envelope};
-use swarm_ppl_shared::{Error, Result};
+use swarm_ppl_shared::Result;
 
 pub use crate::world::groups::MAX_LANE_GROUPS;
 
@@ -66,13 +66,7 @@ pub struct Link {
     _node: Node<Ipc>,
 }
 
-/// Map an iceoryx2 error to an agent error saying what could not be done.
-macro_rules! iox {
-    ($e:expr, $what:expr) => {
-        $e.map_err(|e| Error::agent(format!("iceoryx2: cannot {}: {e:?}", $what)))
-    };
-}
-pub(crate) use iox;
+pub(crate) use crate::iox::iox;
 
 impl Link {
     /// Create the node and every service of a run of `agents` agents.
