@@ -162,6 +162,24 @@ impl Expert {
     }
 }
 
+/// The outcome in words, as a person reads it (the teach page, render's
+/// captions).
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Outcome::Reach {
+                arrival: Some(t), ..
+            } => write!(f, "reaches the goal at step {t}"),
+            Outcome::Reach {
+                arrival: None,
+                min_distance,
+                ..
+            } => write!(f, "comes within {min_distance:.1} cm of the goal"),
+            Outcome::Tiles { tiles, .. } => write!(f, "explores {tiles} tiles together"),
+        }
+    }
+}
+
 impl Outcome {
     /// The myopic view of the outcome, when the world computed it.
     pub fn myopic(&self) -> Option<f64> {

@@ -21,7 +21,6 @@ use crate::world::wall_follower::WallFollower;
 use anyhow::{anyhow, bail, Context};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
-use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::rng::{derive_seed, Role};
 use swarm_ppl_shared::scenario::{RobotScenario, Task};
 
@@ -166,7 +165,7 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
         let follower = WallFollower::default();
         let replay = run_episode(&scene.scenario, 0, |s, m| follower.control(s, m))?;
         scene.tracks.push(Track {
-            label: format!("wall follower: {}", describe(&replay.outcome)),
+            label: format!("wall follower: {}", replay.outcome),
             paths: replay.paths,
             reference: false,
         });
@@ -318,7 +317,7 @@ fn add_run(scene: &mut Scene, dir: &Path, pick: Pick) -> anyhow::Result<()> {
                 "{prefix}call {}: return {} ({})",
                 p.call,
                 legend_number(p.true_return, 2),
-                describe(&replay.outcome)
+                replay.outcome
             ),
             paths: replay.paths,
             reference: false,
@@ -364,20 +363,6 @@ pub(crate) fn counted_tiles(scenario: &RobotScenario, paths: &[Vec<P2>]) -> Vec<
     (0..tracker.tiling().count())
         .map(|i| tracker.is_counted(i))
         .collect()
-}
-
-fn describe(outcome: &Outcome) -> String {
-    match *outcome {
-        Outcome::Reach {
-            arrival: Some(t), ..
-        } => format!("arrives at step {t}"),
-        Outcome::Reach {
-            arrival: None,
-            min_distance,
-            ..
-        } => format!("misses by {min_distance:.1} cm"),
-        Outcome::Tiles { tiles, .. } => format!("{tiles} tiles"),
-    }
 }
 
 fn draw_to(output: &Path, width: u32, scene: &Scene) -> anyhow::Result<()> {

@@ -81,7 +81,7 @@ impl Replayer {
             "call": shown.call,
             "episode": shown.episode,
             "outcome": shown.outcome,
-            "describe": describe(&shown.outcome),
+            "describe": shown.outcome.to_string(),
             "replay_matches": matches,
             "replayed_outcome": replay.outcome,
             "paths": paths,
@@ -107,19 +107,4 @@ fn counted_tiles(scenario: &RobotScenario, replay: &Replay) -> Vec<usize> {
         .enumerate()
         .filter_map(|(i, counted)| counted.then_some(i))
         .collect()
-}
-
-/// The outcome in words, as a person reads it.
-pub fn describe(outcome: &Outcome) -> String {
-    match *outcome {
-        Outcome::Reach {
-            arrival: Some(t), ..
-        } => format!("reaches the goal at step {t}"),
-        Outcome::Reach {
-            arrival: None,
-            min_distance,
-            ..
-        } => format!("comes within {min_distance:.1} cm of the goal"),
-        Outcome::Tiles { tiles, .. } => format!("explores {tiles} tiles together"),
-    }
 }
