@@ -19,6 +19,11 @@ pub type Ipc = ipc::Service;
 /// First size of a reply buffer; it grows by powers of two.
 const INITIAL_REPLY_BYTES: usize = 4096;
 
+/// An iceoryx2 error as "cannot WHAT: {error:?}".
+fn cannot<E: std::fmt::Debug>(what: &'static str) -> impl FnOnce(E) -> anyhow::Error {
+    move |e| anyhow!("cannot {what}: {e:?}")
+}
+
 fn name(s: &str) -> Result<ServiceName> {
     names::service_name(s).map_err(|e| anyhow!("{e}"))
 }
@@ -59,7 +64,7 @@ pub fn node(config: &Config, agent: u32) -> Result<Node<Ipc>> {
         .config(config)
         .signal_handling_mode(SignalHandlingMode::Disabled)
         .create::<Ipc>()
-        .map_err(|e| anyhow!("cannot create the agent's iceoryx2 node: {e:?}"))
+        .map_err(cannot("create the agent's iceoryx2 node"))
 }
 
 impl ControlPorts {
@@ -95,21 +100,21 @@ impl ControlPorts {
             requests: requests_svc
                 .subscriber_builder()
                 .create()
-                .map_err(|e| anyhow!("cannot subscribe to requests: {e:?}"))?,
+                .map_err(cannot("subscribe to requests"))?,
             replies: replies_svc
                 .publisher_builder()
                 .initial_max_slice_len(INITIAL_REPLY_BYTES)
                 .allocation_strategy(AllocationStrategy::PowerOfTwo)
                 .create()
-                .map_err(|e| anyhow!("cannot publish replies: {e:?}"))?,
+                .map_err(cannot("publish replies"))?,
             wake: wake_svc
                 .listener_builder()
                 .create()
-                .map_err(|e| anyhow!("cannot listen to wake-ups: {e:?}"))?,
+                .map_err(cannot("listen to wake-ups"))?,
             orchestrator: orch_svc
                 .notifier_builder()
                 .create()
-                .map_err(|e| anyhow!("cannot notify the orchestrator: {e:?}"))?,
+                .map_err(cannot("notify the orchestrator"))?,
             _requests: requests_svc,
             _replies: replies_svc,
             _wake: wake_svc,
@@ -122,11 +127,11 @@ impl ControlPorts {
         let sample = self
             .replies
             .loan_slice_uninit(frame.len())
-            .map_err(|e| anyhow!("cannot loan a reply buffer: {e:?}"))?;
+            .map_err(cannot("loan a reply buffer"))?;
         sample
             .write_from_slice(frame)
             .send()
-            .map_err(|e| anyhow!("cannot send a reply: {e:?}"))?;
+            .map_err(cannot("send a reply"))?;
         Ok(())
     }
 
@@ -134,7 +139,7 @@ impl ControlPorts {
     pub fn notify(&self) -> Result<()> {
         self.orchestrator
             .notify()
-            .map_err(|e| anyhow!("cannot notify the orchestrator: {e:?}"))?;
+            .map_err(cannot("notify the orchestrator"))?;
         Ok(())
     }
 }
@@ -146,21 +151,17 @@ impl HotPorts {
             .service_builder(&name(&names::sensors_service(agent))?)
             .publish_subscribe::<SensorBatch>()
             .open()
-            .map_err(|e| anyhow!("cannot open the sensors service: {e:?}"))?;
+            .map_err(cannot("open the sensors service"))?;
         let motors_svc = node
             .service_builder(&name(names::MOTORS_SERVICE)?)
             .publish_subscribe::<MotorBatch>()
             .open()
-            .map_err(|e| anyhow!("cannot open the motors service: {e:?}"))?;
+            .map_err(cannot("open the motors service"))?;
+        let sensors = sensors_svc.subscriber_builder().create();
+        let motors = motors_svc.publisher_builder().create();
         Ok(HotPorts {
-            sensors: sensors_svc
-                .subscriber_builder()
-                .create()
-                .map_err(|e| anyhow!("cannot subscribe to sensors: {e:?}"))?,
-            motors: motors_svc
-                .publisher_builder()
-                .create()
-                .map_err(|e| anyhow!("cannot publish motors: {e:?}"))?,
+            sensors: sensors.map_err(cannot("subscribe to sensors"))?,
+            motors: motors.map_err(cannot("publish motors"))?,
             _sensors: sensors_svc,
             _motors: motors_svc,
         })
