@@ -243,29 +243,22 @@ mod tests {
     }
 
     #[test]
-    fn maze_ties_and_preferences() {
+    fn ties_and_preferences() {
         use Ordering::*;
-        let e = MAZE_TIE;
+        let (m, x) = (MAZE_TIE, EXACT);
         check(&[
-            (e, reach(Some(900), 0.0), reach(Some(949), 0.0), Equal),
-            (e, reach(Some(900), 0.0), reach(Some(950), 0.0), Greater),
-            (e, reach(Some(1500), 0.0), reach(None, 60.0), Greater),
-            (e, reach(Some(1500), 0.0), reach(None, 49.0), Equal),
-            (e, reach(None, 200.0), reach(None, 100.0), Less),
-        ]);
-    }
-
-    #[test]
-    fn exact_expert_ties_only_on_equal() {
-        use Ordering::*;
-        let e = EXACT;
-        check(&[
-            (e, reach(Some(6), 0.0), reach(Some(6), 0.0), Equal),
-            (e, reach(Some(6), 0.0), reach(Some(7), 0.0), Greater),
-            (e, reach(None, 1.0), reach(None, 2.0), Greater),
-            (e, reach(None, 1.0), reach(None, 1.0), Equal),
-            (e, tiles(3), tiles(2), Greater),
-            (e, tiles(3), tiles(3), Equal),
+            (m, reach(Some(900), 0.0), reach(Some(949), 0.0), Equal),
+            (m, reach(Some(900), 0.0), reach(Some(950), 0.0), Greater),
+            (m, reach(Some(1500), 0.0), reach(None, 60.0), Greater),
+            (m, reach(Some(1500), 0.0), reach(None, 49.0), Equal),
+            (m, reach(None, 200.0), reach(None, 100.0), Less),
+            // The exact expert ties only on equal outcomes.
+            (x, reach(Some(6), 0.0), reach(Some(6), 0.0), Equal),
+            (x, reach(Some(6), 0.0), reach(Some(7), 0.0), Greater),
+            (x, reach(None, 1.0), reach(None, 2.0), Greater),
+            (x, reach(None, 1.0), reach(None, 1.0), Equal),
+            (x, tiles(3), tiles(2), Greater),
+            (x, tiles(3), tiles(3), Equal),
         ]);
     }
 

@@ -24,9 +24,14 @@ pub fn run<D: Demonstrator>(l: &mut Learner<'_, D>) -> Result<()> {
     while l.has_calls_left() {
         let thetas = l.offspring(&parent.0);
         let demos = l.demonstrate(&thetas)?;
+        let it = Iteration {
+            parent: parent.1,
+            thetas: &thetas,
+            demos: &demos,
+        };
         let winner = match counting {
-            Counting::PerCandidate => per_candidate(l, parent.1, &thetas, &demos)?,
-            Counting::PerIteration => per_iteration(l, parent.1, &thetas, &demos)?,
+            Counting::PerCandidate => per_candidate(l, &it)?,
+            Counting::PerIteration => per_iteration(l, &it)?,
         };
         l.adapt_step(winner.is_some());
         if let Some((w, at)) = winner {
@@ -41,25 +46,28 @@ pub fn run<D: Demonstrator>(l: &mut Learner<'_, D>) -> Result<()> {
 /// (candidate, archive index).
 type Winner = Option<(usize, usize)>;
 
+/// One ES iteration to judge: the parent's archive index and the λ
+/// candidates with their demonstrations.
+struct Iteration<'a> {
+    parent: usize,
+    thetas: &'a [Vec<f64>],
+    demos: &'a [crate::demonstrator::Demonstration],
+}
+
 /// Every candidate is shown (one call each, while calls are left) and
 /// compared with the parent; the best candidate the expert preferred to
 /// the parent — each later one compared with the winner so far — wins.
 /// The comparison is the call's verdict from the teacher (under insertion,
 /// the one its order implies).
-fn per_candidate<D: Demonstrator>(
-    l: &mut Learner<'_, D>,
-    parent: usize,
-    thetas: &[Vec<f64>],
-    demos: &[crate::demonstrator::Demonstration],
-) -> Result<Winner> {
+fn per_candidate<D: Demonstrator>(l: &mut Learner<'_, D>, it: &Iteration<'_>) -> Result<Winner> {
     let mut winner: Winner = None;
-    for (k, d) in demos.iter().enumerate() {
+    for (k, d) in it.demos.iter().enumerate() {
         if !l.has_calls_left() {
             break;
         }
-        let bar = winner.map_or(parent, |(_, at)| at);
+        let bar = winner.map_or(it.parent, |(_, at)| at);
         let at = l.calls();
-        let verdict = l.show(&thetas[k], d)?;
+        let verdict = l.show(&it.thetas[k], d)?;
         if verdict.against[bar] == Ordering::Greater {
             winner = Some((k, at));
         }
@@ -71,16 +79,12 @@ fn per_candidate<D: Demonstrator>(
 /// the one it puts first is shown (archived, and its true return is the
 /// call's row) and wins if the call's verdict prefers it to the parent.
 /// When the parent stays best the call is spent all the same.
-fn per_iteration<D: Demonstrator>(
-    l: &mut Learner<'_, D>,
-    parent: usize,
-    thetas: &[Vec<f64>],
-    demos: &[crate::demonstrator::Demonstration],
-) -> Result<Winner> {
+fn per_iteration<D: Demonstrator>(l: &mut Learner<'_, D>, it: &Iteration<'_>) -> Result<Winner> {
     let call = l.calls() + 1;
-    let candidates: Vec<Shown<'_>> = thetas
+    let candidates: Vec<Shown<'_>> = it
+        .thetas
         .iter()
-        .zip(demos)
+        .zip(it.demos)
         .map(|(theta, d)| Shown {
             call,
             theta,
@@ -90,6 +94,6 @@ fn per_iteration<D: Demonstrator>(
         .collect();
     let k = l.choose(&candidates)?;
     let at = l.calls();
-    let verdict = l.show(&thetas[k], &demos[k])?;
-    Ok((verdict.against[parent] == Ordering::Greater).then_some((k, at)))
+    let verdict = l.show(&it.thetas[k], &it.demos[k])?;
+    Ok((verdict.against[it.parent] == Ordering::Greater).then_some((k, at)))
 }
