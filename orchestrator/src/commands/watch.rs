@@ -198,6 +198,32 @@ fn x_axis(calls: &[CallSample]) -> Axis<'static> {
         .labels(vec![Line::from("1"), Line::from(format!("{n}"))])
 }
 
+/// One series of points: a line or a scatter of one colour.
+fn series<'a>(points: &'a [(f64, f64)], graph: GraphType, colour: Color) -> Dataset<'a> {
+    let marker = match graph {
+        GraphType::Scatter => Marker::Dot,
+        _ => Marker::Braille,
+    };
+    Dataset::default()
+        .marker(marker)
+        .graph_type(graph)
+        .style(Style::default().fg(colour))
+        .data(points)
+}
+
+/// A chart of `data` against the expert call, titled, with its y range.
+fn by_call<'a>(
+    data: Vec<Dataset<'a>>,
+    y: [f64; 2],
+    title: &'a str,
+    calls: &[CallSample],
+) -> Chart<'a> {
+    Chart::new(data)
+        .block(Block::bordered().title(title))
+        .x_axis(x_axis(calls))
+        .y_axis(Axis::default().bounds(y).labels(axis_labels(y)))
+}
+
 fn draw_returns(f: &mut Frame, area: Rect, calls: &[CallSample]) {
     let best: Vec<(f64, f64)> = calls
         .iter()
@@ -208,23 +234,11 @@ fn draw_returns(f: &mut Frame, area: Rect, calls: &[CallSample]) {
         .map(|c| (c.call as f64, c.true_return))
         .collect();
     let y = bounds(best.iter().chain(&shown).map(|p| p.1));
-    let chart = Chart::new(vec![
-        Dataset::default()
-            .name("best so far")
-            .marker(Marker::Braille)
-            .graph_type(GraphType::Line)
-            .style(Style::default().fg(Color::Green))
-            .data(&best),
-        Dataset::default()
-            .name("shown")
-            .marker(Marker::Dot)
-            .graph_type(GraphType::Scatter)
-            .style(Style::default().fg(Color::Yellow))
-            .data(&shown),
-    ])
-    .block(Block::bordered().title(" true return by expert call "))
-    .x_axis(x_axis(calls))
-    .y_axis(Axis::default().bounds(y).labels(axis_labels(y)));
+    let data = vec![
+        series(&best, GraphType::Line, Color::Green).name("best so far"),
+        series(&shown, GraphType::Scatter, Color::Yellow).name("shown"),
+    ];
+    let chart = by_call(data, y, " true return by expert call ", calls);
     f.render_widget(chart, area);
 }
 
@@ -235,15 +249,8 @@ fn draw_alpha(f: &mut Frame, area: Rect, calls: &[CallSample]) {
         .map(|c| (c.call as f64, c.alpha.log10()))
         .collect();
     let y = bounds(points.iter().map(|p| p.1));
-    let chart = Chart::new(vec![Dataset::default()
-        .marker(Marker::Braille)
-        .graph_type(GraphType::Line)
-        .style(Style::default().fg(Color::Cyan))
-        .data(&points)])
-    .block(Block::bordered().title(" log10 α "))
-    .x_axis(x_axis(calls))
-    .y_axis(Axis::default().bounds(y).labels(axis_labels(y)));
-    f.render_widget(chart, area);
+    let data = vec![series(&points, GraphType::Line, Color::Cyan)];
+    f.render_widget(by_call(data, y, " log10 α ", calls), area);
 }
 
 /// One colour per robot (lanes share their robot's colour).
