@@ -25,7 +25,17 @@ MAX_POSES = 2048  # MAX_SWARM (64) x MAX_LANES (32)
 
 # The layouts of docs/TELEMETRY.md; the Rust test `records::tests` pins the
 # same sizes and offsets. The type names must match the Rust ones exactly.
-class CallSample(ctypes.Structure):
+class Record(ctypes.Structure):
+    """A fixed-layout telemetry record; iceoryx2 matches it by TYPE_NAME."""
+
+    TYPE_NAME = ""
+
+    @classmethod
+    def type_name(cls) -> str:
+        return cls.TYPE_NAME
+
+
+class CallSample(Record):
     _fields_ = [
         ("call", ctypes.c_uint64),
         ("true_return", ctypes.c_double),
@@ -41,20 +51,16 @@ class CallSample(ctypes.Structure):
         ("fit_at_pass_limit", ctypes.c_uint32),
     ]
 
-    @staticmethod
-    def type_name() -> str:
-        return "swarm_ppl::telemetry::CallSample/v1"
+    TYPE_NAME = "swarm_ppl::telemetry::CallSample/v1"
 
 
-class Pose(ctypes.Structure):
+class Pose(Record):
     _fields_ = [("x", ctypes.c_float), ("y", ctypes.c_float), ("heading", ctypes.c_float)]
 
-    @staticmethod
-    def type_name() -> str:
-        return "swarm_ppl::telemetry::Pose/v1"
+    TYPE_NAME = "swarm_ppl::telemetry::Pose/v1"
 
 
-class PoseSample(ctypes.Structure):
+class PoseSample(Record):
     _fields_ = [
         ("seq", ctypes.c_uint64),
         ("call", ctypes.c_uint32),
@@ -66,12 +72,10 @@ class PoseSample(ctypes.Structure):
         ("poses", Pose * MAX_POSES),
     ]
 
-    @staticmethod
-    def type_name() -> str:
-        return "swarm_ppl::telemetry::PoseSample/v1"
+    TYPE_NAME = "swarm_ppl::telemetry::PoseSample/v1"
 
 
-class RunEvent(ctypes.Structure):
+class RunEvent(Record):
     _fields_ = [
         ("kind", ctypes.c_uint32),
         ("robots", ctypes.c_uint32),
@@ -85,9 +89,7 @@ class RunEvent(ctypes.Structure):
         ("arena_height", ctypes.c_double),
     ]
 
-    @staticmethod
-    def type_name() -> str:
-        return "swarm_ppl::telemetry::RunEvent/v2"
+    TYPE_NAME = "swarm_ppl::telemetry::RunEvent/v2"
 
 
 EVENTS = {1: "started", 2: "init done", 3: "call shown", 4: "finished", 5: "failed"}

@@ -33,15 +33,10 @@ fn tcp(round_trips: usize) -> std::io::Result<Vec<Duration>> {
     let mut c = TcpStream::connect(addr)?;
     c.set_nodelay(true)?;
     let (request, mut reply) = ([2u8; REQUEST], [0u8; REPLY]);
-    let mut times = Vec::with_capacity(round_trips);
-    for i in 0..WARM_UP + round_trips {
-        let t = Instant::now();
+    let times = timed(round_trips, || {
         c.write_all(&request)?;
-        c.read_exact(&mut reply)?;
-        if i >= WARM_UP {
-            times.push(t.elapsed());
-        }
-    }
+        c.read_exact(&mut reply)
+    })?;
     server.join().expect("the server thread")?;
     Ok(times)
 }
@@ -60,16 +55,27 @@ fn udp(round_trips: usize) -> std::io::Result<Vec<Duration>> {
         Ok(())
     });
     let (request, mut reply) = ([2u8; REQUEST], [0u8; REPLY]);
+    let times = timed(round_trips, || {
+        client.send(&request)?;
+        client.recv(&mut reply).map(drop)
+    })?;
+    echo.join().expect("the echo thread")?;
+    Ok(times)
+}
+
+/// Times `round_trips` calls of `one` after [`WARM_UP`] untimed ones.
+fn timed(
+    round_trips: usize,
+    mut one: impl FnMut() -> std::io::Result<()>,
+) -> std::io::Result<Vec<Duration>> {
     let mut times = Vec::with_capacity(round_trips);
     for i in 0..WARM_UP + round_trips {
         let t = Instant::now();
-        client.send(&request)?;
-        client.recv(&mut reply)?;
+        one()?;
         if i >= WARM_UP {
             times.push(t.elapsed());
         }
     }
-    echo.join().expect("the echo thread")?;
     Ok(times)
 }
 
