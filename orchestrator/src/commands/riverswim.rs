@@ -124,22 +124,13 @@ pub fn run(req: &RiverSwimRequest) -> anyhow::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::commands::run_args::riverswim_request;
-    use crate::commands::RunArgs;
-    use clap::Parser;
+    use crate::commands::run_args::{parse_run_args, riverswim_request};
     use std::path::Path;
     use swarm_ppl_shared::ppl::{AlphaRule, CConvention};
-
-    #[derive(Parser)]
-    struct Cli {
-        #[command(flatten)]
-        args: RunArgs,
-    }
 
     /// `run riverswim2d --runs 3 --queries 12 --seed 7 EXTRA --out OUT`.
     fn request(extra: &[&str], out: &Path) -> RiverSwimRequest {
         let mut argv = vec![
-            "test",
             "riverswim2d",
             "--runs",
             "3",
@@ -150,7 +141,7 @@ mod tests {
         ];
         argv.extend_from_slice(extra);
         argv.extend_from_slice(&["--out", out.to_str().unwrap()]);
-        riverswim_request(&Cli::parse_from(argv).args)
+        riverswim_request(&parse_run_args(&argv))
     }
 
     fn read_dir_bytes(dir: &Path) -> Vec<(String, Vec<u8>)> {

@@ -187,21 +187,25 @@ pub fn riverswim_request(args: &RunArgs) -> RiverSwimRequest {
     )
 }
 
+/// `run ARGV…` parsed as the command line would (tests of `run`'s checks
+/// and of the commands it dispatches to).
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use clap::Parser;
-
-    #[derive(Parser)]
+pub(crate) fn parse_run_args(argv: &[&str]) -> RunArgs {
+    #[derive(clap::Parser)]
     struct Cli {
         #[command(flatten)]
         args: RunArgs,
     }
+    let full = std::iter::once("run").chain(argv.iter().copied());
+    <Cli as clap::Parser>::parse_from(full).args
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
 
     fn refusal(argv: &[&str]) -> String {
-        let mut full = vec!["test"];
-        full.extend_from_slice(argv);
-        let args = Cli::try_parse_from(full).unwrap().args;
+        let args = parse_run_args(argv);
         let e = check(&args).unwrap_err();
         let kind = e.downcast_ref::<Error>().map(|e| e.kind());
         assert_eq!(kind, Some(swarm_ppl_shared::ErrorKind::Input), "{e:#}");
@@ -227,9 +231,14 @@ mod tests {
         assert!(e.contains("--set"), "{e}");
         assert!(refusal(&["maze", "--queries", "0"]).contains("--queries 0"));
         assert!(refusal(&["riverswim2d", "--runs", "0"]).contains("--runs 0"));
-        let ok = Cli::try_parse_from(["t", "riverswim2d", "--c", "5", "--threads", "2"]).unwrap();
-        check(&ok.args).unwrap();
-        let ok = Cli::try_parse_from(["t", "maze", "--robots", "1", "--set", "a=1"]).unwrap();
-        check(&ok.args).unwrap();
+        check(&parse_run_args(&[
+            "riverswim2d",
+            "--c",
+            "5",
+            "--threads",
+            "2",
+        ]))
+        .unwrap();
+        check(&parse_run_args(&["maze", "--robots", "1", "--set", "a=1"])).unwrap();
     }
 }

@@ -7,6 +7,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
+use iceoryx2::service::builder::publish_subscribe as ps_builder;
 use iceoryx2::service::port_factory::{event, publish_subscribe};
 use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
 use swarm_ppl_shared::wire::ipc as names;
@@ -181,28 +182,39 @@ impl Link {
     }
 }
 
+/// The settings of a service from the orchestrator to one agent: one
+/// publisher (the orchestrator), the agent plus spare subscribers (a
+/// restarted agent's), buffers of `buffer` samples, no history.
+fn one_to_agent<P: std::fmt::Debug + IceoryxSend + ?Sized>(
+    builder: ps_builder::Builder<P, (), Ipc>,
+    buffer: usize,
+) -> ps_builder::Builder<P, (), Ipc> {
+    builder
+        .max_publishers(1)
+        .max_subscribers(1 + SPARE_PORTS)
+        .max_nodes(2 + SPARE_PORTS)
+        .subscriber_max_buffer_size(buffer)
+        .history_size(0)
+}
+
 impl Downstream {
     fn create(node: &Node<Ipc>, agent: usize) -> Result<Self> {
         let sensors_service = iox!(
-            node.service_builder(&names::service_name(&names::sensors_service(agent))?)
-                .publish_subscribe::<SensorBatch>()
-                .max_publishers(1)
-                .max_subscribers(1 + SPARE_PORTS)
-                .max_nodes(2 + SPARE_PORTS)
-                .subscriber_max_buffer_size(HOT_BUFFER)
-                .history_size(0)
-                .create(),
+            one_to_agent(
+                node.service_builder(&names::service_name(&names::sensors_service(agent))?)
+                    .publish_subscribe::<SensorBatch>(),
+                HOT_BUFFER
+            )
+            .create(),
             format!("create the sensors service of agent {agent}")
         )?;
         let requests_service = iox!(
-            node.service_builder(&names::service_name(&names::requests_service(agent))?)
-                .publish_subscribe::<[u8]>()
-                .max_publishers(1)
-                .max_subscribers(1 + SPARE_PORTS)
-                .max_nodes(2 + SPARE_PORTS)
-                .subscriber_max_buffer_size(REQUEST_BUFFER)
-                .history_size(0)
-                .create(),
+            one_to_agent(
+                node.service_builder(&names::service_name(&names::requests_service(agent))?)
+                    .publish_subscribe::<[u8]>(),
+                REQUEST_BUFFER
+            )
+            .create(),
             format!("create the requests service of agent {agent}")
         )?;
         let wake_service = iox!(
