@@ -36,6 +36,17 @@ use crate::{Error, Result};
 use insertion::{Placement, Ranking};
 use std::cmp::Ordering;
 
+/// The demonstration a call ranks and the α shown with it.
+#[derive(Clone, Copy)]
+struct Asking<'a> {
+    new: Shown<'a>,
+    alpha: Option<f64>,
+}
+
+/// What a protocol gives back: the verdict against each archived
+/// demonstration, and how many questions it asked.
+type Placed = (Vec<Ordering>, usize);
+
 /// A protocol and an answerer: what the loop asks (DESIGN §5 "show").
 pub struct Teacher {
     protocol: Protocol,
@@ -120,8 +131,8 @@ impl Teacher {
             )));
         }
         let (against, asked) = match self.protocol {
-            Protocol::AllPairs => self.all_pairs(archive, new, alpha)?,
-            Protocol::Insertion => self.insertion(archive, new, alpha)?,
+            Protocol::AllPairs => self.all_pairs(archive, Asking { new, alpha })?,
+            Protocol::Insertion => self.insertion(archive, Asking { new, alpha })?,
         };
         self.relations.push(against.clone());
         self.asked
@@ -143,14 +154,9 @@ impl Teacher {
     pub fn choose(&mut self, candidates: &[Shown<'_>], alpha: Option<f64>) -> Result<usize> {
         let mut first = 0;
         for (k, &new) in candidates.iter().enumerate().skip(1) {
-            let question = Question {
-                alpha,
-                index: self.asked_choosing,
-                new,
-                other: candidates[first],
-            };
+            let answer = self.ask(Asking { new, alpha }, 0, candidates[first])?;
             self.asked_choosing += 1;
-            match self.answerer.answer(&question)? {
+            match answer {
                 Answer::Better => first = k,
                 Answer::Worse | Answer::Same => {}
                 Answer::Skip => break,
@@ -159,21 +165,21 @@ impl Teacher {
         Ok(first)
     }
 
-    fn all_pairs(
-        &mut self,
-        archive: &[impl Showable],
-        new: Shown<'_>,
-        alpha: Option<f64>,
-    ) -> Result<(Vec<Ordering>, usize)> {
+    /// Put `call.new` against `other` as the call's question `asked`
+    /// (numbered after the call's [`Teacher::choose`] questions).
+    fn ask(&mut self, call: Asking<'_>, asked: usize, other: Shown<'_>) -> Result<Answer> {
+        self.answerer.answer(&Question {
+            alpha: call.alpha,
+            index: self.asked_choosing + asked,
+            new: call.new,
+            other,
+        })
+    }
+
+    fn all_pairs(&mut self, archive: &[impl Showable], call: Asking<'_>) -> Result<Placed> {
         let mut against = vec![Ordering::Equal; archive.len()];
         for (k, other) in archive.iter().enumerate() {
-            let question = Question {
-                alpha,
-                index: self.asked_choosing + k,
-                new,
-                other: other.shown(),
-            };
-            match self.answerer.answer(&question)? {
+            match self.ask(call, k, other.shown())? {
                 Answer::Better => against[k] = Ordering::Greater,
                 Answer::Worse => against[k] = Ordering::Less,
                 Answer::Same => {}
@@ -183,12 +189,7 @@ impl Teacher {
         Ok((against, archive.len()))
     }
 
-    fn insertion(
-        &mut self,
-        archive: &[impl Showable],
-        new: Shown<'_>,
-        alpha: Option<f64>,
-    ) -> Result<(Vec<Ordering>, usize)> {
+    fn insertion(&mut self, archive: &[impl Showable], call: Asking<'_>) -> Result<Placed> {
         let (mut lo, mut hi) = (0, self.ranking.tiers());
         let mut asked = 0;
         let placement = loop {
@@ -196,14 +197,10 @@ impl Teacher {
                 break Placement::NewTier { at: lo };
             }
             let mid = (lo + hi) / 2;
-            let question = Question {
-                alpha,
-                index: self.asked_choosing + asked,
-                new,
-                other: archive[self.ranking.representative(mid)].shown(),
-            };
+            let other = archive[self.ranking.representative(mid)].shown();
+            let answer = self.ask(call, asked, other)?;
             asked += 1;
-            match self.answerer.answer(&question)? {
+            match answer {
                 Answer::Better => hi = mid,
                 Answer::Worse => lo = mid + 1,
                 Answer::Same => break Placement::Join { tier: mid },
