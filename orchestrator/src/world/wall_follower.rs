@@ -4,15 +4,17 @@
 //! policies: no memory, no position.
 
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
+use swarm_ppl_shared::scenario::IR_HEADINGS_DEG;
 
-/// Ray indices in the default (e-puck) order of the scenarios:
-/// −15°, −45°, −90°, −150°, +150°, +90°, +45°, +15° (positive to the left).
-const FRONT_RIGHT: usize = 0;
-const RIGHT_45: usize = 1;
-const RIGHT: usize = 2;
-const BACK_RIGHT: usize = 3;
-const LEFT_45: usize = 6;
-const FRONT_LEFT: usize = 7;
+/// The index of the IR ray at `deg` in the scenarios' default order
+/// ([`IR_HEADINGS_DEG`], the e-puck's), so the follower names its rays by
+/// heading and the order has one home.
+fn ray(deg: f64) -> usize {
+    IR_HEADINGS_DEG
+        .iter()
+        .position(|&d| d == deg)
+        .expect("the wall follower reads default IR headings only")
+}
 
 /// Gains and set points of the right-hand wall follower; every value is a
 /// motor command in [−1, 1] or an IR reading in [0, 1].
@@ -51,18 +53,18 @@ impl WallFollower {
     pub fn control(&self, ir: &[f64], out: &mut [f64]) {
         debug_assert_eq!(ir.len(), SENSORS);
         debug_assert_eq!(out.len(), MOTORS);
-        let front = ir[FRONT_RIGHT].max(ir[FRONT_LEFT]).max(ir[LEFT_45]);
-        let side = ir[RIGHT_45].max(ir[RIGHT]);
+        // Headings in degrees, positive to the left.
+        let [front_right, right_45, right, back_right, left_45, front_left] =
+            [-15.0, -45.0, -90.0, -150.0, 45.0, 15.0].map(|deg| ir[ray(deg)]);
+        let front = front_right.max(front_left).max(left_45);
+        let side = right_45.max(right);
         let (v, w) = if front > self.front_limit {
             // Wall ahead: turn left.
             self.corner
         } else if side > 0.0 {
             // Hold the wall on the right at the set point.
-            (
-                1.0,
-                (self.gain * (ir[RIGHT_45] - self.target)).clamp(-1.0, 1.0),
-            )
-        } else if ir[BACK_RIGHT] > 0.0 {
+            (1.0, (self.gain * (right_45 - self.target)).clamp(-1.0, 1.0))
+        } else if back_right > 0.0 {
             self.pivot
         } else {
             self.open
