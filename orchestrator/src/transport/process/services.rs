@@ -83,25 +83,23 @@ impl Link {
         let publishers = agents + SPARE_PORTS;
         let nodes = agents + 1 + SPARE_PORTS;
         let motors_service = iox!(
-            node.service_builder(&names::service_name(names::MOTORS_SERVICE)?)
-                .publish_subscribe::<MotorBatch>()
-                .max_publishers(publishers)
-                .max_subscribers(1 + SPARE_PORTS)
-                .max_nodes(nodes)
-                .subscriber_max_buffer_size(HOT_BUFFER)
-                .history_size(0)
-                .create(),
+            pub_sub(
+                node.service_builder(&names::service_name(names::MOTORS_SERVICE)?)
+                    .publish_subscribe::<MotorBatch>(),
+                (publishers, nodes),
+                HOT_BUFFER
+            )
+            .create(),
             "create the motors service"
         )?;
         let replies_service = iox!(
-            node.service_builder(&names::service_name(names::REPLIES_SERVICE)?)
-                .publish_subscribe::<[u8]>()
-                .max_publishers(publishers)
-                .max_subscribers(1 + SPARE_PORTS)
-                .max_nodes(nodes)
-                .subscriber_max_buffer_size(REPLY_BUFFER)
-                .history_size(0)
-                .create(),
+            pub_sub(
+                node.service_builder(&names::service_name(names::REPLIES_SERVICE)?)
+                    .publish_subscribe::<[u8]>(),
+                (publishers, nodes),
+                REPLY_BUFFER
+            )
+            .create(),
             "create the replies service"
         )?;
         let wake_service = iox!(
@@ -113,18 +111,14 @@ impl Link {
                 .create(),
             "create the orchestrator's wake-up event"
         )?;
-        let motors = iox!(
-            motors_service.subscriber_builder().create(),
-            "subscribe to motors"
-        )?;
-        let replies = iox!(
-            replies_service.subscriber_builder().create(),
-            "subscribe to replies"
-        )?;
-        let wake = iox!(
-            wake_service.listener_builder().create(),
-            "listen to wake-ups"
-        )?;
+        let motors = motors_service.subscriber_builder().create();
+        let replies = replies_service.subscriber_builder().create();
+        let wake = wake_service.listener_builder().create();
+        let (motors, replies, wake) = (
+            iox!(motors, "subscribe to motors")?,
+            iox!(replies, "subscribe to replies")?,
+            iox!(wake, "listen to wake-ups")?,
+        );
         let down = (0..agents)
             .map(|a| Downstream::create(&node, a))
             .collect::<Result<Vec<_>>>()?;
@@ -182,36 +176,42 @@ impl Link {
     }
 }
 
-/// The settings of a service from the orchestrator to one agent: one
-/// publisher (the orchestrator), the agent plus spare subscribers (a
-/// restarted agent's), buffers of `buffer` samples, no history.
-fn one_to_agent<P: std::fmt::Debug + IceoryxSend + ?Sized>(
+/// The settings every publish-subscribe service of a run has: `publishers`
+/// publishers, one subscriber plus spares (a restarted agent's), `nodes`
+/// nodes, buffers of `buffer` samples, no history.
+fn pub_sub<P: std::fmt::Debug + IceoryxSend + ?Sized>(
     builder: ps_builder::Builder<P, (), Ipc>,
+    (publishers, nodes): (usize, usize),
     buffer: usize,
 ) -> ps_builder::Builder<P, (), Ipc> {
     builder
-        .max_publishers(1)
+        .max_publishers(publishers)
         .max_subscribers(1 + SPARE_PORTS)
-        .max_nodes(2 + SPARE_PORTS)
+        .max_nodes(nodes)
         .subscriber_max_buffer_size(buffer)
         .history_size(0)
 }
 
+/// Publishers and nodes of a service from the orchestrator to one agent.
+const TO_ONE_AGENT: (usize, usize) = (1, 2 + SPARE_PORTS);
+
 impl Downstream {
     fn create(node: &Node<Ipc>, agent: usize) -> Result<Self> {
         let sensors_service = iox!(
-            one_to_agent(
+            pub_sub(
                 node.service_builder(&names::service_name(&names::sensors_service(agent))?)
                     .publish_subscribe::<SensorBatch>(),
+                TO_ONE_AGENT,
                 HOT_BUFFER
             )
             .create(),
             format!("create the sensors service of agent {agent}")
         )?;
         let requests_service = iox!(
-            one_to_agent(
+            pub_sub(
                 node.service_builder(&names::service_name(&names::requests_service(agent))?)
                     .publish_subscribe::<[u8]>(),
+                TO_ONE_AGENT,
                 REQUEST_BUFFER
             )
             .create(),
@@ -226,26 +226,17 @@ impl Downstream {
                 .create(),
             format!("create the wake-up event of agent {agent}")
         )?;
-        let sensors = iox!(
-            sensors_service.publisher_builder().create(),
-            format!("publish sensors to agent {agent}")
-        )?;
-        let requests = iox!(
-            requests_service
-                .publisher_builder()
-                .initial_max_slice_len(INITIAL_CONTROL_BYTES)
-                .allocation_strategy(AllocationStrategy::PowerOfTwo)
-                .create(),
-            format!("publish requests to agent {agent}")
-        )?;
-        let wake = iox!(
-            wake_service.notifier_builder().create(),
-            format!("notify agent {agent}")
-        )?;
+        let sensors = sensors_service.publisher_builder().create();
+        let requests = requests_service
+            .publisher_builder()
+            .initial_max_slice_len(INITIAL_CONTROL_BYTES)
+            .allocation_strategy(AllocationStrategy::PowerOfTwo)
+            .create();
+        let wake = wake_service.notifier_builder().create();
         Ok(Downstream {
-            sensors,
-            requests,
-            wake,
+            sensors: iox!(sensors, format!("publish sensors to agent {agent}"))?,
+            requests: iox!(requests, format!("publish requests to agent {agent}"))?,
+            wake: iox!(wake, format!("notify agent {agent}"))?,
             sensors_service,
             requests_service,
             wake_service,
