@@ -6,23 +6,25 @@ use rand::SeedableRng;
 pub use rand_chacha::ChaCha12Rng as Rng;
 
 /// What a random stream is used for. Each role gets its own stream so that
-/// adding draws in one place never shifts the numbers of another.
+/// adding draws in one place never shifts the numbers of another. The
+/// roles are numbered from 1 in declaration order and every seed depends
+/// on those numbers: add new roles at the end only.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[repr(u64)]
 pub enum Role {
     /// The ES's Gaussian perturbations.
     Es = 1,
     /// Random initial policies (PPL w/o init, Novelty's first call).
-    Init = 2,
+    Init,
     /// Start positions and headings of the robots, per episode.
-    Starts = 3,
+    Starts,
     /// Tie breaking in argmaxes.
-    Ties = 4,
+    Ties,
     /// Seeds of the runs of a sweep.
-    Sweep = 5,
+    Sweep,
     /// The scripted expert's noise (DESIGN §6), index = the noise model,
     /// so each model draws from its own stream.
-    Noise = 6,
+    Noise,
 }
 
 /// SplitMix64 finaliser: a bijective mix of 64 bits.
@@ -101,4 +103,25 @@ pub fn argmax_ties(values: &[f64], rng: &mut impl rand::Rng) -> Option<usize> {
         return Some(tied[0]);
     }
     Some(tied[rng.random_range(0..tied.len())])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Role;
+
+    /// Every seed depends on these numbers: a role inserted in the middle
+    /// would change every result of the project.
+    #[test]
+    fn roles_keep_their_numbers() {
+        let roles = [
+            Role::Es,
+            Role::Init,
+            Role::Starts,
+            Role::Ties,
+            Role::Sweep,
+            Role::Noise,
+        ];
+        let numbers: Vec<u64> = roles.iter().map(|&r| r as u64).collect();
+        assert_eq!(numbers, [1, 2, 3, 4, 5, 6]);
+    }
 }

@@ -127,20 +127,21 @@ impl PoseSample {
     }
 }
 
-/// What a [`RunEvent`] reports.
+/// What a [`RunEvent`] reports; numbered from 1 in declaration order on
+/// the wire (add kinds at the end only).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(u32)]
 pub enum EventKind {
     /// The run began (its services exist).
     Started = 1,
     /// The two initial policies were shown (PPL variants).
-    InitDone = 2,
+    InitDone,
     /// An expert call was made (its [`CallSample`] is published).
-    CallShown = 3,
+    CallShown,
     /// The run finished normally (`summary.json` is written).
-    Finished = 4,
+    Finished,
     /// The run ended with an error (see its log).
-    Failed = 5,
+    Failed,
 }
 
 impl EventKind {
@@ -287,9 +288,10 @@ mod tests {
 
     #[test]
     fn kinds_round_trip() {
-        for k in 1..=5 {
-            assert_eq!(EventKind::from_u32(k).unwrap() as u32, k);
+        for (k, kind) in (1..).zip(EventKind::ALL) {
+            assert_eq!(EventKind::from_u32(k), Some(kind));
         }
+        assert_eq!(EventKind::Failed as u32, 5);
         assert_eq!(EventKind::from_u32(0), None);
         assert!(EventKind::Failed.is_final() && !EventKind::CallShown.is_final());
     }
