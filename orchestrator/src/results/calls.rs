@@ -1,27 +1,16 @@
 //! `calls.csv` (deterministic: one row per expert call) and `timing.csv`
 //! (its wall times), one record type each.
 
-use super::csv_fields::{display_f64, display_opt_f64, read_rows};
+use super::csv_fields::{curve_record, display_f64, display_opt_f64, read_rows};
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use swarm_ppl_shared::ppl;
 
+curve_record! {
 /// One row of `calls.csv`: what the learner's [`ppl::CallRecord`] holds
 /// that the same seed reproduces (no times).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CallRecord {
-    /// Expert call number (1-based).
-    pub call: usize,
-    /// True return of the policy shown at this call.
-    #[serde(serialize_with = "display_f64")]
-    pub true_return: f64,
-    /// Best true return shown so far.
-    #[serde(serialize_with = "display_f64")]
-    pub best_so_far: f64,
-    /// α_t after this call (empty for algorithms without α).
-    #[serde(serialize_with = "display_opt_f64")]
-    pub alpha: Option<f64>,
     /// σ of the ES after this call.
     #[serde(serialize_with = "display_f64")]
     pub sigma: f64,
@@ -34,6 +23,7 @@ pub struct CallRecord {
     pub fit_objective: Option<f64>,
     /// Pairs in (P) after the refit.
     pub pairs: usize,
+}
 }
 
 impl CallRecord {

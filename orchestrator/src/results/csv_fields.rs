@@ -69,3 +69,34 @@ pub(super) fn serde_header<T: serde::Serialize>(row: &T) -> Vec<String> {
     let first = text.lines().next().expect("a header line");
     first.split(',').map(str::to_string).collect()
 }
+
+/// A per-call CSV record: the learning-curve columns every run file starts
+/// with (`call,true_return,best_so_far,alpha`), declared once, then the
+/// file's own columns. Field order is column order.
+macro_rules! curve_record {
+    (
+        $(#[$meta:meta])*
+        pub struct $name:ident {
+            $($(#[$field_meta:meta])* pub $field:ident: $ty:ty,)*
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+        pub struct $name {
+            /// Expert call number (1-based).
+            pub call: usize,
+            /// True return of the policy (robots) or BvR (RiverSwim) shown at
+            /// this call.
+            #[serde(serialize_with = "super::csv_fields::display_f64")]
+            pub true_return: f64,
+            /// Best true return shown so far.
+            #[serde(serialize_with = "super::csv_fields::display_f64")]
+            pub best_so_far: f64,
+            /// α_t after this call (empty for algorithms without α).
+            #[serde(serialize_with = "super::csv_fields::display_opt_f64")]
+            pub alpha: Option<f64>,
+            $($(#[$field_meta])* pub $field: $ty,)*
+        }
+    };
+}
+pub(super) use curve_record;

@@ -2,32 +2,23 @@
 //! call, `call,true_return,best_so_far,alpha,optimal_a,optimal_b` (`alpha`
 //! is α_t after the call, empty for Novelty-Search; the flags are 0/1).
 
-use super::csv_fields::{display_f64, display_opt_f64, flag01, read_flag01, read_rows, writer};
+use super::csv_fields::{curve_record, flag01, read_flag01, read_rows, writer};
 use anyhow::Result;
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use std::path::Path;
 use swarm_ppl_shared::riverswim::experiment;
 
-/// One row of a 2-D RiverSwim run file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+curve_record! {
+/// One row of a 2-D RiverSwim run file (`alpha` is empty for
+/// Novelty-Search).
 pub struct RiverSwimCallRecord {
-    /// 1-based call number.
-    pub call: usize,
-    /// True return R of the BvR shown.
-    #[serde(serialize_with = "display_f64")]
-    pub true_return: f64,
-    /// Best R shown so far.
-    #[serde(serialize_with = "display_f64")]
-    pub best_so_far: f64,
-    /// α_t after this call (None for Novelty-Search).
-    #[serde(serialize_with = "display_opt_f64")]
-    pub alpha: Option<f64>,
     /// Optimal under definition A (DESIGN §7).
     #[serde(serialize_with = "flag01", deserialize_with = "read_flag01")]
     pub optimal_a: bool,
     /// Optimal under definition B.
     #[serde(serialize_with = "flag01", deserialize_with = "read_flag01")]
     pub optimal_b: bool,
+}
 }
 
 impl RiverSwimCallRecord {
