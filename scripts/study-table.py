@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """One Markdown row per (cell, algorithm) of published sweeps, both readings.
 
-Usage: scripts/study-table.py [--level L] [--at K,K,...] DIR [DIR ...]
+Usage: scripts/study-table.py [--level L] [--at K,K,...] [--runs N] [--calls C] DIR [DIR ...]
 
 Each DIR is a sweep directory (ALG/run-XXX/calls.csv + summary.json, as
 `scripts/export-results.sh` publishes them). Per algorithm it prints:
@@ -13,6 +13,11 @@ Each DIR is a sweep directory (ALG/run-XXX/calls.csv + summary.json, as
   of 41 runs): the first call at which the mean over runs of the best true
   return so far reaches LEVEL ("—" if never within the budget);
 - the mean ± sd best true return after each K of --at.
+
+--runs N keeps each algorithm's first N runs (run-000 …) and --calls C its
+first C calls: a smaller cell (the first N seeds of a sweep, C calls) is
+then compared with the same seeds and budget of a larger one (the wall
+time and robot-steps/s stay those of the whole runs).
 
 Only runs with every call up to the budget count in the mean curve at a
 call (a run stopped early keeps its last best-so-far, as `plot` does).
@@ -26,15 +31,17 @@ import os
 import sys
 
 
-def runs_of(alg_dir):
+def runs_of(alg_dir, max_runs=None, max_calls=None):
     out = []
     for summary in sorted(glob.glob(os.path.join(alg_dir, "run-[0-9][0-9][0-9]", "summary.json"))):
+        if max_runs is not None and int(os.path.basename(os.path.dirname(summary))[4:]) >= max_runs:
+            continue
         run = os.path.dirname(summary)
         with open(summary) as f:
             s = json.load(f)
         with open(os.path.join(run, "calls.csv")) as f:
             best = [float(r["best_so_far"]) for r in csv.DictReader(f)]
-        out.append((s, best))
+        out.append((s, best[:max_calls]))
     return out
 
 
@@ -79,11 +86,15 @@ def row(cell, alg, runs, level, ks):
 
 
 def main(argv):
-    level, ks, dirs = 0.0, [10, 50, 100], []
+    level, ks, dirs, max_runs, max_calls = 0.0, [10, 50, 100], [], None, None
     it = iter(argv)
     for a in it:
         if a == "--level":
             level = float(next(it))
+        elif a == "--runs":
+            max_runs = int(next(it))
+        elif a == "--calls":
+            max_calls = int(next(it))
         elif a == "--at":
             ks = [int(k) for k in next(it).split(",")]
         else:
@@ -96,7 +107,7 @@ def main(argv):
     print("|---" * (6 + len(ks)) + "|")
     for d in dirs:
         for alg_dir in sorted(glob.glob(os.path.join(d, "*/"))):
-            runs = runs_of(alg_dir)
+            runs = runs_of(alg_dir, max_runs, max_calls)
             if runs:
                 cell = os.path.basename(os.path.normpath(d))
                 alg = os.path.basename(os.path.normpath(alg_dir))
