@@ -1,7 +1,8 @@
-//! [`WorldDemonstrator`]: runs candidates in the physics world, lanes in
-//! parallel, with the robots' agents behind any [`Agents`] transport — the
-//! one step loop of the project (runs, sweeps, the bench and the transport
-//! tests all drive it).
+//! [`WorldDemonstrator`]: runs candidates in a world, lanes in parallel,
+//! with the robots' agents behind any [`Agents`] transport — the one step
+//! loop of the project (runs, sweeps, both benches and the transport tests
+//! all drive it). The world is the physics world ([`LaneGroups`]) or,
+//! for transport tests, any other [`StepWorld`].
 //!
 //! With G lane groups (DESIGN §10) the loop is pipelined: once the agents
 //! answered group g of step t, the world steps and senses group g and sends
@@ -9,8 +10,10 @@
 //! is the plain lockstep loop (sense, act, step).
 
 mod split;
+mod world;
 
 pub use split::StepSplit;
+pub use world::StepWorld;
 
 use crate::transport::{Agents, LaneGroup};
 use crate::world::groups::{default_groups, LaneGroups};
@@ -25,11 +28,13 @@ use swarm_ppl_shared::Result;
 /// Sees the world after each step of the step loop, once every lane group
 /// has stepped (telemetry's poses). It must not block: it runs on the step
 /// loop's thread.
-pub type StepHook = Box<dyn FnMut(u32, &LaneGroups)>;
+pub type StepHook<W = LaneGroups> = Box<dyn FnMut(u32, &W)>;
 
 /// The world plus the agents: one [`Demonstrator`] for every transport.
-pub struct WorldDemonstrator<A: Agents> {
-    world: LaneGroups,
+/// The world is a type parameter, not a trait object: the step loop calls
+/// it with static dispatch.
+pub struct WorldDemonstrator<A: Agents, W: StepWorld = LaneGroups> {
+    world: W,
     agents: A,
     seed: u64,
     next_episode: u64,
@@ -38,7 +43,7 @@ pub struct WorldDemonstrator<A: Agents> {
     /// Per group: its sensors and motors, robot-major over its lanes.
     sensors: Vec<Vec<f64>>,
     motors: Vec<Vec<f64>>,
-    step_hook: Option<StepHook>,
+    step_hook: Option<StepHook<W>>,
     /// Where the step time goes, when asked for ([`Self::measure_split`]).
     split: Option<StepSplit>,
 }
@@ -60,15 +65,30 @@ impl<A: Agents> WorldDemonstrator<A> {
     /// [`WorldDemonstrator::new`] with `groups` lane groups (1: no
     /// pipelining). The numbers are the same for every G.
     pub fn with_groups(world: World, agents: A, seed: u64, groups: usize) -> Result<Self> {
-        if world.robots() != agents.count() {
-            return Err(swarm_ppl_shared::Error::input(format!(
-                "{} agents for {} robots per lane: one agent per robot",
-                agents.count(),
-                world.robots()
-            )));
-        }
+        check_agents(world.robots(), &agents)?;
+        Self::in_world(LaneGroups::from_world(world, groups)?, agents, seed)
+    }
+}
+
+/// One agent per robot of a lane.
+fn check_agents(robots: usize, agents: &impl Agents) -> Result<()> {
+    if robots != agents.count() {
+        return Err(swarm_ppl_shared::Error::input(format!(
+            "{} agents for {robots} robots per lane: one agent per robot",
+            agents.count(),
+        )));
+    }
+    Ok(())
+}
+
+impl<A: Agents, W: StepWorld> WorldDemonstrator<A, W> {
+    /// Demonstrate in `world`, in the lane groups it has, through `agents`;
+    /// episode start positions derive from `seed` (DESIGN §11).
+    pub fn in_world(world: W, agents: A, seed: u64) -> Result<Self> {
+        check_agents(world.robots(), &agents)?;
+        let groups = world.groups();
         Ok(WorldDemonstrator {
-            world: LaneGroups::from_world(world, groups)?,
+            world,
             agents,
             seed,
             next_episode: 0,
@@ -82,17 +102,17 @@ impl<A: Agents> WorldDemonstrator<A> {
     }
 
     /// The world's lanes, in their groups.
-    pub fn world(&self) -> &LaneGroups {
+    pub fn world(&self) -> &W {
         &self.world
     }
 
     /// Lane groups G.
     pub fn groups(&self) -> usize {
-        self.world.count()
+        self.world.groups()
     }
 
     /// Call `hook` after every world step from now on.
-    pub fn set_step_hook(&mut self, hook: StepHook) {
+    pub fn set_step_hook(&mut self, hook: StepHook<W>) {
         self.step_hook = Some(hook);
     }
 
@@ -136,7 +156,7 @@ impl<A: Agents> WorldDemonstrator<A> {
             .collect();
         self.agents.begin(&lanes)?;
         // A short batch may leave a group empty: it takes no part.
-        let groups: Vec<LaneGroup> = (0..self.world.count())
+        let groups: Vec<LaneGroup> = (0..self.world.groups())
             .map(|g| {
                 let (first, lanes) = self.world.range(g);
                 LaneGroup {
@@ -152,7 +172,7 @@ impl<A: Agents> WorldDemonstrator<A> {
             let i = g.index as usize;
             self.sensors[i].resize(robots * g.lanes * SENSORS, 0.0);
             self.motors[i].resize(robots * g.lanes * MOTORS, 0.0);
-            self.world.world_mut(i).sense(&mut self.sensors[i]);
+            self.world.sense(i, &mut self.sensors[i]);
             self.agents.send(0, *g, &self.sensors[i])?;
         }
         let mut split = self.split.unwrap_or_default();
@@ -162,10 +182,9 @@ impl<A: Agents> WorldDemonstrator<A> {
                 let i = g.index as usize;
                 self.agents.receive(step, *g, &mut self.motors[i])?;
                 lap.lap(&mut split.wait);
-                let world = self.world.world_mut(i);
-                world.step(&self.motors[i]);
+                self.world.step(i, &self.motors[i]);
                 if step + 1 < horizon {
-                    world.sense(&mut self.sensors[i]);
+                    self.world.sense(i, &mut self.sensors[i]);
                     lap.lap(&mut split.world);
                     self.agents.send(step + 1, *g, &self.sensors[i])?;
                     lap.lap(&mut split.send);
@@ -195,7 +214,7 @@ impl<A: Agents> WorldDemonstrator<A> {
     }
 }
 
-impl<A: Agents> Demonstrator for WorldDemonstrator<A> {
+impl<A: Agents, W: StepWorld> Demonstrator for WorldDemonstrator<A, W> {
     fn robots(&self) -> usize {
         self.world.robots()
     }
