@@ -1,15 +1,17 @@
 //! Same inputs → same outputs: the single-thread loop, agent threads and
 //! agent processes give bit-identical motors, scores and μ's on a
-//! synthetic lockstep workload with feedback, and whole PPL runs through
-//! the production step loop write byte-identical calls.csv and
+//! synthetic workload with feedback (the fake world, and the physics
+//! world), and whole PPL runs write byte-identical calls.csv and
 //! archive.jsonl for every transport and lane-group count, also when an
-//! agent is killed with two lane groups in flight.
+//! agent is killed with two lane groups in flight. Everything here drives
+//! the production step loop (`WorldDemonstrator`).
 
 use orchestrator::demonstrator::WorldDemonstrator;
 use orchestrator::results::RunFiles;
-use orchestrator::test_support::synthetic::{run_workload, run_workload_in, Trace, Workload};
+use orchestrator::test_support::workload::{run_workload, run_workload_in, Trace, Workload};
 use orchestrator::transport::{Agents, LaneGroup};
 use orchestrator::transport::{LocalAgents, ProcessAgents, ThreadAgents};
+use orchestrator::world::groups::LaneGroups;
 use orchestrator::world::World;
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
@@ -127,17 +129,18 @@ fn blocking_waiters_give_the_same_numbers() {
 
 #[test]
 fn the_physics_world_gives_the_same_numbers_through_processes() {
-    let scenario = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();
+    let text = TWO_ROBOT_TOML.replace("horizon = 2000", "horizon = 120");
+    let scenario = parse(&text, "two-robot.toml").unwrap();
     let w = Workload {
         robots: scenario.robots,
         lanes: 3,
-        steps: 120,
+        steps: scenario.horizon,
         batches: 2,
         seed: 4,
     };
-    let run = |agents: &mut dyn orchestrator::transport::Agents| {
-        let mut world = World::new(&scenario, w.lanes).unwrap();
-        run_workload_in(agents, &mut world, &w, &mut |_, _| {}).unwrap()
+    let run = |agents: &mut dyn Agents| {
+        let world = LaneGroups::new(&scenario, w.lanes, 1).unwrap();
+        run_workload_in(agents, world, &w, &mut |_, _| {}).unwrap()
     };
     let expected = run(&mut LocalAgents::new(w.robots, w.agent_config()));
     let dir = tempfile::tempdir().unwrap();

@@ -3,7 +3,8 @@
 //! undisturbed run; an agent that cannot come back, speaks another version,
 //! sends garbage or hangs is an error naming it — never a panic or a hang.
 
-use orchestrator::test_support::synthetic::{run_episode, run_workload, FakeWorld, Workload};
+use orchestrator::test_support::synthetic::FakeWorld;
+use orchestrator::test_support::workload::{run_batch, run_workload, Workload};
 use orchestrator::transport::{Agents, LocalAgents, ProcessAgents};
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::ErrorKind;
@@ -103,12 +104,12 @@ fn an_agent_that_cannot_be_restarted_is_an_error_naming_it() {
         process_options(AGENT, dir.path()),
     )
     .unwrap();
-    let mut world = FakeWorld::new(w.robots, w.lanes);
-    run_episode(&mut procs, &mut world, w.lanes, 10, 1).unwrap();
+    let world = || FakeWorld::new(w.robots, w.lanes, 10);
+    run_batch(&mut procs, world(), 1).unwrap();
     procs.set_agent_env(FAULT, "fail-at-start");
     let pid = procs.pids()[1];
     signal(pid, libc::SIGKILL);
-    let err = run_episode(&mut procs, &mut world, w.lanes, 10, 2).unwrap_err();
+    let err = run_batch(&mut procs, world(), 2).unwrap_err();
     assert_eq!(err.kind(), ErrorKind::Agent);
     let msg = err.to_string();
     assert!(msg.contains(&format!("agent 1 (pid {pid})")), "{msg}");

@@ -3,7 +3,7 @@
 //! neither when dropped, nor on Ctrl-C, nor (after the next run's cleanup)
 //! when its orchestrator crashed.
 
-use orchestrator::test_support::synthetic::{run_workload, Workload};
+use orchestrator::test_support::workload::{run_workload, Workload};
 use orchestrator::transport::process::domain::shm_segments;
 use orchestrator::transport::{LocalAgents, ProcessAgents};
 use std::io::{BufRead, BufReader};

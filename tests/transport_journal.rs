@@ -8,14 +8,15 @@
 
 use orchestrator::demonstrator::WorldDemonstrator;
 use orchestrator::results::RunFiles;
-use orchestrator::test_support::synthetic::{FakeWorld, LockstepWorld};
+use orchestrator::test_support::synthetic::FakeWorld;
+use orchestrator::test_support::tap::Tap;
 use orchestrator::transport::{Agents, LaneGroup, LocalAgents, ProcessAgents};
 use orchestrator::world::World;
 use std::cell::Cell;
 use std::rc::Rc;
 use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
-use swarm_ppl_shared::policy::{MOTORS, SENSORS, THETA_LEN};
+use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId, Demonstrator};
+use swarm_ppl_shared::policy::THETA_LEN;
 use swarm_ppl_shared::ppl::{self, Algorithm, RunSpec};
 use swarm_ppl_shared::scenario::{parse, RobotScenario, SWARM_TOML};
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
@@ -42,32 +43,18 @@ type Phase = (Vec<Vec<Vec<AgentScores>>>, Vec<Vec<Mu>>);
 /// checkpoint between them (their candidates stay pending), then the
 /// phase's choice — a candidate of the first batch — archived.
 /// `hook(episode, step)` runs before each step.
-fn phase(agents: &mut dyn Agents, hook: &mut dyn FnMut(usize, u32)) -> Result<Phase> {
-    let mut world = FakeWorld::new(ROBOTS, LANES);
-    let mut sensors = vec![0.0; ROBOTS * LANES * SENSORS];
-    let mut motors = vec![0.0; ROBOTS * LANES * MOTORS];
-    let mut scores = Vec::new();
+fn phase<A: Agents + ?Sized>(agents: &mut A, hook: &mut dyn FnMut(usize, u32)) -> Result<Phase> {
+    let world = FakeWorld::new(ROBOTS, LANES, STEPS);
+    let mut demo = WorldDemonstrator::in_world(world, Tap::with_hook(agents, hook), 1000)?;
     for e in 0..EPISODES {
-        let ids: Vec<u64> = (0..LANES).map(|l| (e * LANES + l) as u64).collect();
-        let thetas: Vec<Vec<f64>> = ids.iter().map(|&id| theta(id)).collect();
-        let lanes: Vec<(CandidateId, &[f64])> = ids
-            .iter()
-            .zip(&thetas)
-            .map(|(&id, t)| (id, t.as_slice()))
-            .collect();
-        agents.begin(&lanes)?;
-        let seeds: Vec<u64> = ids.iter().map(|&id| 1000 + id).collect();
-        LockstepWorld::reset(&mut world, &seeds)?;
-        for step in 0..STEPS {
-            hook(e, step);
-            LockstepWorld::sense(&mut world, step, &mut sensors);
-            agents.act(step, &sensors, &mut motors)?;
-            LockstepWorld::step(&mut world, &motors);
-        }
-        scores.push(agents.end()?);
+        // Candidate ids count from 0 over the phase: lane l of episode e
+        // is candidate e·LANES + l.
+        let thetas: Vec<Vec<f64>> = (0..LANES).map(|l| theta((e * LANES + l) as u64)).collect();
+        demo.demonstrate(&thetas)?;
     }
-    let archived = vec![agents.archive(1)?];
-    agents.discard_pending()?;
+    let archived = vec![demo.archive(1)?];
+    demo.discard_pending()?;
+    let (_, scores) = demo.into_agents().into_record();
     Ok((scores, archived))
 }
 

@@ -1,7 +1,7 @@
 //! Agents log through tracing with their id in every line, to the file and
 //! in the format the orchestrator asks for, filtered by `RUST_LOG`.
 
-use orchestrator::test_support::synthetic::{run_episode, FakeWorld, Workload};
+use orchestrator::test_support::workload::{run_batch, Workload};
 use orchestrator::transport::process::LogFormat;
 use orchestrator::transport::ProcessAgents;
 use swarm_ppl_tests::process_options;
@@ -24,14 +24,7 @@ fn run_and_read_logs(format: LogFormat) -> Vec<String> {
     options.log_format = format;
     options.env.push(("RUST_LOG".into(), "debug".into()));
     let mut procs = ProcessAgents::spawn(w.robots, w.agent_config(), w.lanes, options).unwrap();
-    run_episode(
-        &mut procs,
-        &mut FakeWorld::new(w.robots, w.lanes),
-        w.lanes,
-        w.steps,
-        1,
-    )
-    .unwrap();
+    run_batch(&mut procs, w.world(), 1).unwrap();
     drop(procs);
     (0..w.robots)
         .map(|a| std::fs::read_to_string(logs.join(format!("agent-{a}.log"))).unwrap())

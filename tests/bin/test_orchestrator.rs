@@ -6,7 +6,8 @@
 //! SIGTERM and tears everything down.
 
 use orchestrator::test_support::signals;
-use orchestrator::test_support::synthetic::{run_episode, FakeWorld};
+use orchestrator::test_support::synthetic::FakeWorld;
+use orchestrator::test_support::workload::run_batch;
 use orchestrator::transport::process::ProcessOptions;
 use orchestrator::transport::ProcessAgents;
 use std::io::Write;
@@ -43,7 +44,7 @@ fn main() -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    if let Err(e) = run_episode(&mut run, &mut FakeWorld::new(agents, 2), 2, 20, 5) {
+    if let Err(e) = run_batch(&mut run, FakeWorld::new(agents, 2, 20), 5) {
         eprintln!("episode failed: {e}");
         return ExitCode::from(1);
     }

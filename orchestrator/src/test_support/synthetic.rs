@@ -1,16 +1,14 @@
-//! A synthetic lockstep workload for the transports' tests and benches: a
-//! fake world whose sensors are a deterministic function of the step, the
-//! lane, the robot and the motors it applied before — so the agents'
-//! outputs feed back into their inputs, as in the real world, and any
-//! divergence between transports shows up at once.
+//! A fake world for the transports' tests: sensors that are a
+//! deterministic function of the step, the lane, the robot and the motors
+//! it applied before — so the agents' outputs feed back into their inputs,
+//! as in the real world, and any divergence between transports shows up at
+//! once. It costs no physics, and the production step loop drives it
+//! through [`StepWorld`] like the physics world.
 
-use crate::transport::Agents;
-use swarm_ppl_shared::bvr::{Mu, DEFAULT_EPSILON};
-use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
-use swarm_ppl_shared::policy::{random_theta, MOTORS, SENSORS};
-use swarm_ppl_shared::rng::{derive_seed, stream, Role};
-use swarm_ppl_shared::wire::to_agent::AgentConfig;
-use swarm_ppl_shared::Result;
+use crate::demonstrator::StepWorld;
+use swarm_ppl_shared::expert::Outcome;
+use swarm_ppl_shared::policy::{MOTORS, SENSORS};
+use swarm_ppl_shared::{Error, Result};
 
 /// Per robot and lane: position x, y and heading.
 const POSE: usize = 3;
@@ -21,29 +19,81 @@ const OMEGA_MAX: f64 = 0.2;
 /// Readings below this read as nothing in range, like a short IR ray.
 const IR_FLOOR: f64 = 0.35;
 
-/// The fake world: `robots` per lane, `lanes` independent lanes.
+/// The fake world: `robots` per lane, up to `lanes` independent lanes,
+/// episodes of `horizon` steps, all lanes in one lane group.
 #[derive(Debug, Clone)]
 pub struct FakeWorld {
     robots: usize,
     lanes: usize,
+    horizon: u32,
+    /// Lanes of the current batch.
+    active: usize,
+    /// Steps since the last reset (a term of every reading).
+    steps: u32,
+    /// Robot-major over the active lanes: `(robot * active + lane) * POSE`.
     poses: Vec<f64>,
+    /// Per lane: robot 0's least distance to the torus's centre so far
+    /// (the lane's outcome).
+    closest: Vec<f64>,
 }
 
 impl FakeWorld {
-    /// A world of `robots` robots in each of `lanes` lanes.
-    pub fn new(robots: usize, lanes: usize) -> Self {
+    /// A world of `robots` robots in each of up to `lanes` lanes, episodes
+    /// of `horizon` steps.
+    pub fn new(robots: usize, lanes: usize, horizon: u32) -> Self {
         FakeWorld {
             robots,
             lanes,
-            poses: vec![0.0; robots * lanes * POSE],
+            horizon,
+            active: 0,
+            steps: 0,
+            poses: Vec::with_capacity(robots * lanes * POSE),
+            closest: Vec::with_capacity(lanes),
         }
     }
 
-    /// Start positions from `seed` (one per lane).
-    pub fn reset(&mut self, seeds: &[u64]) {
+    /// Lane `lane`'s robot 0 distance to the centre now.
+    fn distance(&self, lane: usize) -> f64 {
+        let i = lane * POSE;
+        let (dx, dy) = (self.poses[i] - SIDE / 2.0, self.poses[i + 1] - SIDE / 2.0);
+        dx.hypot(dy)
+    }
+}
+
+impl StepWorld for FakeWorld {
+    fn robots(&self) -> usize {
+        self.robots
+    }
+
+    fn lanes(&self) -> usize {
+        self.lanes
+    }
+
+    fn horizon(&self) -> u32 {
+        self.horizon
+    }
+
+    fn groups(&self) -> usize {
+        1
+    }
+
+    /// Start positions from the seeds (one per lane).
+    fn reset(&mut self, seeds: &[u64]) -> Result<()> {
+        if seeds.len() > self.lanes {
+            return Err(Error::input(format!(
+                "fake world: {} episodes for {} lanes",
+                seeds.len(),
+                self.lanes
+            ))
+            .with_hint("make the fake world with as many lanes as a batch has candidates"));
+        }
+        self.active = seeds.len();
+        self.steps = 0;
+        self.poses.clear();
+        self.poses.resize(self.robots * self.active * POSE, 0.0);
         for r in 0..self.robots {
-            for (l, &seed) in seeds.iter().enumerate().take(self.lanes) {
-                let i = (r * self.lanes + l) * POSE;
+            for (l, &seed) in seeds.iter().enumerate() {
+                let i = (r * self.active + l) * POSE;
                 let s = seed
                     .wrapping_mul(0x9E37_79B9_7F4A_7C15)
                     .wrapping_add(r as u64);
@@ -52,11 +102,25 @@ impl FakeWorld {
                 self.poses[i + 2] = ((s >> 40) % 628) as f64 / 100.0;
             }
         }
+        self.closest = (0..self.active).map(|l| self.distance(l)).collect();
+        Ok(())
+    }
+
+    fn range(&self, g: usize) -> (usize, usize) {
+        assert_eq!(g, 0, "the fake world has one lane group");
+        (0, self.active)
     }
 
     /// Sensors of every robot and lane, robot-major:
-    /// `out[(robot * lanes + lane) * 8 + k]`.
-    pub fn sense(&self, step: u32, out: &mut [f64]) {
+    /// `out[(robot * active + lane) * 8 + k]`.
+    fn sense(&mut self, g: usize, out: &mut [f64]) {
+        assert_eq!(g, 0, "the fake world has one lane group");
+        assert_eq!(
+            out.len(),
+            self.poses.len() / POSE * SENSORS,
+            "sense: readings"
+        );
+        let step = self.steps;
         for (i, (pose, s)) in self
             .poses
             .chunks_exact(POSE)
@@ -78,7 +142,13 @@ impl FakeWorld {
     }
 
     /// Apply motors (same layout, 2 per robot and lane).
-    pub fn step(&mut self, motors: &[f64]) {
+    fn step(&mut self, g: usize, motors: &[f64]) {
+        assert_eq!(g, 0, "the fake world has one lane group");
+        assert_eq!(
+            motors.len(),
+            self.poses.len() / POSE * MOTORS,
+            "step: motors"
+        );
         for (pose, m) in self
             .poses
             .chunks_exact_mut(POSE)
@@ -88,246 +158,19 @@ impl FakeWorld {
             pose[0] = (pose[0] + m[0] * pose[2].cos()).rem_euclid(SIDE);
             pose[1] = (pose[1] + m[0] * pose[2].sin()).rem_euclid(SIDE);
         }
-    }
-}
-
-/// A world the lockstep loop can drive: the fake world here, or the
-/// physics world ([`crate::world::World`]). Layouts are robot-major, as
-/// [`Agents::act`] takes them.
-pub trait LockstepWorld {
-    /// Robots per lane.
-    fn robots(&self) -> usize;
-    /// Start one episode per seed (the active lanes).
-    fn reset(&mut self, seeds: &[u64]) -> Result<()>;
-    /// Sensors of step `step`, 8 per robot and active lane.
-    fn sense(&mut self, step: u32, out: &mut [f64]);
-    /// Apply motors, 2 per robot and active lane, and advance.
-    fn step(&mut self, motors: &[f64]);
-}
-
-impl LockstepWorld for FakeWorld {
-    fn robots(&self) -> usize {
-        self.robots
-    }
-    fn reset(&mut self, seeds: &[u64]) -> Result<()> {
-        FakeWorld::reset(self, seeds);
-        Ok(())
-    }
-    fn sense(&mut self, step: u32, out: &mut [f64]) {
-        FakeWorld::sense(self, step, out);
-    }
-    fn step(&mut self, motors: &[f64]) {
-        FakeWorld::step(self, motors);
-    }
-}
-
-impl LockstepWorld for crate::world::World {
-    fn robots(&self) -> usize {
-        crate::world::World::robots(self)
-    }
-    fn reset(&mut self, seeds: &[u64]) -> Result<()> {
-        self.try_reset(seeds)
-    }
-    fn sense(&mut self, _step: u32, out: &mut [f64]) {
-        crate::world::World::sense(self, out);
-    }
-    fn step(&mut self, motors: &[f64]) {
-        crate::world::World::step(self, motors);
-    }
-}
-
-/// One run of the workload.
-#[derive(Debug, Clone, Copy)]
-pub struct Workload {
-    /// Agents (robots per lane).
-    pub robots: usize,
-    /// Lanes per episode batch.
-    pub lanes: usize,
-    /// Steps per episode (H).
-    pub steps: u32,
-    /// Episode batches.
-    pub batches: usize,
-    /// Seed of the candidates and start positions.
-    pub seed: u64,
-}
-
-impl Workload {
-    /// The agents' settings for this workload.
-    pub fn agent_config(&self) -> AgentConfig {
-        AgentConfig {
-            epsilon: DEFAULT_EPSILON,
-            horizon: self.steps,
-            knn: 1,
-        }
-    }
-}
-
-/// Everything the agents said, for bit-for-bit comparisons.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Trace {
-    /// Bits of every motor output, in order.
-    pub motors: Vec<u64>,
-    /// Scores per batch, `[batch][agent][lane]`.
-    pub scores: Vec<Vec<Vec<AgentScores>>>,
-    /// μ's of the archived candidate per batch, `[batch][agent]`.
-    pub archived: Vec<Vec<Mu>>,
-}
-
-impl Trace {
-    /// Index of the first motor value where `self` and `other` differ.
-    pub fn first_motor_difference(&self, other: &Trace) -> Option<usize> {
-        self.motors
-            .iter()
-            .zip(&other.motors)
-            .position(|(a, b)| a != b)
-            .or((self.motors.len() != other.motors.len())
-                .then(|| self.motors.len().min(other.motors.len())))
-    }
-}
-
-/// Run `w` on `agents`: each batch begins `lanes` random candidates, steps
-/// the fake world `steps` times, ends, archives one candidate, installs new
-/// weights, checkpoints and discards the rest. `hook(batch, step)` runs
-/// before every step (tests kill agents there).
-pub fn run_workload<A: Agents + ?Sized>(
-    agents: &mut A,
-    w: &Workload,
-    hook: &mut dyn FnMut(usize, u32),
-) -> Result<Trace> {
-    run_workload_in(agents, &mut FakeWorld::new(w.robots, w.lanes), w, hook)
-}
-
-/// [`run_workload`] in another world (`w.robots` must be its robots).
-pub fn run_workload_in<A: Agents + ?Sized>(
-    agents: &mut A,
-    world: &mut dyn LockstepWorld,
-    w: &Workload,
-    hook: &mut dyn FnMut(usize, u32),
-) -> Result<Trace> {
-    let mut sensors = vec![0.0; w.robots * w.lanes * SENSORS];
-    let mut motors = vec![0.0; w.robots * w.lanes * MOTORS];
-    let mut trace = Trace::default();
-    for batch in 0..w.batches {
-        let mut rng = stream(w.seed, Role::Es, batch as u64);
-        let thetas: Vec<Vec<f64>> = (0..w.lanes).map(|_| random_theta(&mut rng)).collect();
-        let ids: Vec<CandidateId> = (0..w.lanes)
-            .map(|l| (batch * w.lanes + l) as CandidateId)
-            .collect();
-        let lanes: Vec<(CandidateId, &[f64])> = ids
-            .iter()
-            .zip(&thetas)
-            .map(|(&id, t)| (id, t.as_slice()))
-            .collect();
-        agents.begin(&lanes)?;
-        let seeds: Vec<u64> = ids
-            .iter()
-            .map(|&id| derive_seed(w.seed, Role::Starts, id))
-            .collect();
-        world.reset(&seeds)?;
-        for step in 0..w.steps {
-            hook(batch, step);
-            world.sense(step, &mut sensors);
-            agents.act(step, &sensors, &mut motors)?;
-            trace.motors.extend(motors.iter().map(|m| m.to_bits()));
-            world.step(&motors);
-        }
-        let scores = agents.end()?;
-        trace.scores.push(scores);
-        let chosen = ids[batch % w.lanes];
-        let mus = agents.archive(chosen)?;
-        let dim = mus.iter().map(Mu::support_end).max().unwrap_or(0);
-        let slices: Vec<Vec<f64>> = (0..w.robots)
-            .map(|a| {
-                (0..dim)
-                    .map(|i| ((i * 7 + a * 3 + batch) % 11) as f64 / 10.0 - 0.5)
-                    .collect()
-            })
-            .collect();
-        trace.archived.push(mus);
-        // The PPL loop's order after an expert call: archive, refit,
-        // checkpoint, and only then discard the phase's candidates.
-        agents.set_weights(&slices)?;
-        agents.checkpoint()?;
-        agents.discard_pending()?;
-    }
-    Ok(trace)
-}
-
-/// Run `steps` steps of one batch of `lanes` random candidates on
-/// `agents` in `world` (the bench's unit of work); robot-steps done.
-pub fn run_episode<A: Agents + ?Sized>(
-    agents: &mut A,
-    world: &mut dyn LockstepWorld,
-    lanes: usize,
-    steps: u32,
-    seed: u64,
-) -> Result<u64> {
-    let robots = world.robots();
-    let mut sensors = vec![0.0; robots * lanes * SENSORS];
-    let mut motors = vec![0.0; robots * lanes * MOTORS];
-    let mut rng = stream(seed, Role::Es, 0);
-    let thetas: Vec<Vec<f64>> = (0..lanes).map(|_| random_theta(&mut rng)).collect();
-    let lanes_in: Vec<(CandidateId, &[f64])> = thetas
-        .iter()
-        .enumerate()
-        .map(|(l, t)| (l as CandidateId, t.as_slice()))
-        .collect();
-    agents.begin(&lanes_in)?;
-    let seeds: Vec<u64> = (0..lanes as u64)
-        .map(|l| derive_seed(seed, Role::Starts, l))
-        .collect();
-    world.reset(&seeds)?;
-    for step in 0..steps {
-        world.sense(step, &mut sensors);
-        agents.act(step, &sensors, &mut motors)?;
-        world.step(&motors);
-    }
-    agents.end()?;
-    agents.discard_pending()?;
-    Ok((robots * lanes) as u64 * u64::from(steps))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::transport::{LocalAgents, ThreadAgents};
-
-    fn workload(robots: usize) -> Workload {
-        Workload {
-            robots,
-            lanes: 3,
-            steps: 40,
-            batches: 3,
-            seed: 11,
+        self.steps += 1;
+        for l in 0..self.active {
+            self.closest[l] = self.closest[l].min(self.distance(l));
         }
     }
 
-    #[test]
-    fn feedback_matters_and_runs_repeat() {
-        let w = workload(2);
-        let mut a = LocalAgents::new(w.robots, w.agent_config());
-        let t1 = run_workload(&mut a, &w, &mut |_, _| {}).unwrap();
-        let mut b = LocalAgents::new(w.robots, w.agent_config());
-        let t2 = run_workload(&mut b, &w, &mut |_, _| {}).unwrap();
-        assert_eq!(t1, t2);
-        // Distinct motors: the policies and the world do something.
-        let mut distinct = t1.motors.clone();
-        distinct.sort_unstable();
-        distinct.dedup();
-        assert!(distinct.len() > t1.motors.len() / 4);
-        assert!(a.cores()[0].table().len() > 3);
-    }
-
-    #[test]
-    fn threads_match_the_single_thread_loop() {
-        for robots in [1, 3] {
-            let w = workload(robots);
-            let mut local = LocalAgents::new(w.robots, w.agent_config());
-            let expected = run_workload(&mut local, &w, &mut |_, _| {}).unwrap();
-            let mut threads = ThreadAgents::new(w.robots, w.agent_config()).unwrap();
-            let got = run_workload(&mut threads, &w, &mut |_, _| {}).unwrap();
-            assert_eq!(got.first_motor_difference(&expected), None);
-            assert_eq!(got, expected);
+    /// Robot 0's least distance to the centre, as a goal never reached.
+    fn outcome(&self, lane: usize) -> Outcome {
+        Outcome::Reach {
+            arrival: None,
+            min_distance: self.closest[lane],
+            horizon: self.horizon,
+            myopic: None,
         }
     }
 }
