@@ -110,6 +110,39 @@ fn spin_then_block_gives_the_same_numbers() {
     );
 }
 
+/// The pipelined loop on the fake world, two lane groups in flight: the
+/// threads and the processes answer as the single-thread loop does, and
+/// the scores are those of one group.
+#[test]
+fn two_lane_groups_give_the_same_numbers() {
+    let w = Workload {
+        robots: 2,
+        lanes: 5,
+        steps: 40,
+        batches: 2,
+        seed: 6,
+    };
+    let run = |agents: &mut dyn Agents| {
+        let world = w.world().with_groups(2).unwrap();
+        run_workload_in(agents, world, &w, &mut |_, _| {}).unwrap()
+    };
+    let expected = run(&mut LocalAgents::new(w.robots, w.agent_config()));
+    assert_eq!(expected.scores, local(&w).scores, "G = 2 vs G = 1");
+    let mut threads = ThreadAgents::new(w.robots, w.agent_config()).unwrap();
+    assert_same(&run(&mut threads), &expected, "threads, G = 2");
+    drop(threads);
+    let dir = tempfile::tempdir().unwrap();
+    let mut procs = ProcessAgents::spawn(
+        w.robots,
+        w.agent_config(),
+        w.lanes,
+        process_options(AGENT, dir.path()),
+    )
+    .unwrap();
+    assert_same(&run(&mut procs), &expected, "processes, G = 2");
+    assert!(procs.restarts().is_empty());
+}
+
 /// The observing policy's last resort under load, from the first wait:
 /// both sides park after a short spin, and every wake-up must arrive
 /// (a lost one would stall a step for a whole park slice, or hang).

@@ -6,6 +6,7 @@
 //! through [`StepWorld`] like the physics world.
 
 use crate::demonstrator::StepWorld;
+use crate::world::groups::{split, MAX_LANE_GROUPS};
 use swarm_ppl_shared::expert::Outcome;
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::{Error, Result};
@@ -20,7 +21,9 @@ const OMEGA_MAX: f64 = 0.2;
 const IR_FLOOR: f64 = 0.35;
 
 /// The fake world: `robots` per lane, up to `lanes` independent lanes,
-/// episodes of `horizon` steps, all lanes in one lane group.
+/// episodes of `horizon` steps, in 1 or 2 lane groups split as the
+/// physics world's ([`split`]). A reading depends on the lane's index in
+/// the whole batch, never on its group, so every G gives the same numbers.
 #[derive(Debug, Clone)]
 pub struct FakeWorld {
     robots: usize,
@@ -28,9 +31,11 @@ pub struct FakeWorld {
     horizon: u32,
     /// Lanes of the current batch.
     active: usize,
-    /// Steps since the last reset (a term of every reading).
-    steps: u32,
-    /// Robot-major over the active lanes: `(robot * active + lane) * POSE`.
+    /// First lane of each group in the current batch, and one past the last.
+    bounds: Vec<usize>,
+    /// Per group: steps since the last reset (a term of every reading).
+    steps: Vec<u32>,
+    /// Robot-major over the batch's lanes: `(robot * active + lane) * POSE`.
     poses: Vec<f64>,
     /// Per lane: robot 0's least distance to the torus's centre so far
     /// (the lane's outcome).
@@ -39,17 +44,41 @@ pub struct FakeWorld {
 
 impl FakeWorld {
     /// A world of `robots` robots in each of up to `lanes` lanes, episodes
-    /// of `horizon` steps.
+    /// of `horizon` steps, one lane group.
     pub fn new(robots: usize, lanes: usize, horizon: u32) -> Self {
         FakeWorld {
             robots,
             lanes,
             horizon,
             active: 0,
-            steps: 0,
+            bounds: vec![0; 2],
+            steps: vec![0],
             poses: Vec::with_capacity(robots * lanes * POSE),
             closest: Vec::with_capacity(lanes),
         }
+    }
+
+    /// The same world in `groups` lane groups (1..=2, at most one per lane).
+    pub fn with_groups(mut self, groups: usize) -> Result<Self> {
+        if !(1..=MAX_LANE_GROUPS).contains(&groups) || groups > self.lanes.max(1) {
+            return Err(Error::input(format!(
+                "fake world: {groups} lane groups for {} lanes; accepted 1..={MAX_LANE_GROUPS}, at most one per lane",
+                self.lanes
+            )));
+        }
+        self.bounds = vec![0; groups + 1];
+        self.steps = vec![0; groups];
+        Ok(self)
+    }
+
+    /// For every robot and lane of group `g`, robot-major over the group's
+    /// lanes: its index in the batch (`robot * active + lane`, the poses'
+    /// layout) and in the group's arrays.
+    fn slots(&self, g: usize) -> impl Iterator<Item = (usize, usize)> {
+        let (first, len) = self.range(g);
+        let active = self.active;
+        (0..self.robots)
+            .flat_map(move |r| (0..len).map(move |l| (r * active + first + l, r * len + l)))
     }
 
     /// Lane `lane`'s robot 0 distance to the centre now.
@@ -74,7 +103,7 @@ impl StepWorld for FakeWorld {
     }
 
     fn groups(&self) -> usize {
-        1
+        self.steps.len()
     }
 
     /// Start positions from the seeds (one per lane).
@@ -88,7 +117,12 @@ impl StepWorld for FakeWorld {
             .with_hint("make the fake world with as many lanes as a batch has candidates"));
         }
         self.active = seeds.len();
-        self.steps = 0;
+        let groups = self.steps.len();
+        for g in 0..groups {
+            self.bounds[g] = split(self.active, groups, g).0;
+            self.steps[g] = 0;
+        }
+        self.bounds[groups] = self.active;
         self.poses.clear();
         self.poses.resize(self.robots * self.active * POSE, 0.0);
         for r in 0..self.robots {
@@ -107,28 +141,19 @@ impl StepWorld for FakeWorld {
     }
 
     fn range(&self, g: usize) -> (usize, usize) {
-        assert_eq!(g, 0, "the fake world has one lane group");
-        (0, self.active)
+        (self.bounds[g], self.bounds[g + 1] - self.bounds[g])
     }
 
-    /// Sensors of every robot and lane, robot-major:
-    /// `out[(robot * active + lane) * 8 + k]`.
+    /// Sensors of group `g`'s robots and lanes: robot r of batch lane l
+    /// reads with `i = r * active + l`, whatever the group.
     fn sense(&mut self, g: usize, out: &mut [f64]) {
-        assert_eq!(g, 0, "the fake world has one lane group");
-        assert_eq!(
-            out.len(),
-            self.poses.len() / POSE * SENSORS,
-            "sense: readings"
-        );
-        let step = self.steps;
-        for (i, (pose, s)) in self
-            .poses
-            .chunks_exact(POSE)
-            .zip(out.chunks_exact_mut(SENSORS))
-            .enumerate()
-        {
+        let n = self.robots * self.range(g).1;
+        assert_eq!(out.len(), n * SENSORS, "sense: readings");
+        let step = self.steps[g];
+        for (i, at) in self.slots(g) {
+            let pose = &self.poses[i * POSE..(i + 1) * POSE];
             let (x, y, h) = (pose[0], pose[1], pose[2]);
-            for (k, v) in s.iter_mut().enumerate() {
+            for (k, v) in out[at * SENSORS..(at + 1) * SENSORS].iter_mut().enumerate() {
                 let kf = k as f64;
                 let phase = x * (0.37 + 0.05 * kf)
                     + y * (0.23 - 0.03 * kf)
@@ -141,25 +166,19 @@ impl StepWorld for FakeWorld {
         }
     }
 
-    /// Apply motors (same layout, 2 per robot and lane).
+    /// Apply group `g`'s motors (2 per robot and lane, its layout).
     fn step(&mut self, g: usize, motors: &[f64]) {
-        assert_eq!(g, 0, "the fake world has one lane group");
-        assert_eq!(
-            motors.len(),
-            self.poses.len() / POSE * MOTORS,
-            "step: motors"
-        );
-        for (pose, m) in self
-            .poses
-            .chunks_exact_mut(POSE)
-            .zip(motors.chunks_exact(MOTORS))
-        {
+        let n = self.robots * self.range(g).1;
+        assert_eq!(motors.len(), n * MOTORS, "step: motors");
+        for (i, at) in self.slots(g) {
+            let pose = &mut self.poses[i * POSE..(i + 1) * POSE];
+            let m = &motors[at * MOTORS..(at + 1) * MOTORS];
             pose[2] += m[1] * OMEGA_MAX;
             pose[0] = (pose[0] + m[0] * pose[2].cos()).rem_euclid(SIDE);
             pose[1] = (pose[1] + m[0] * pose[2].sin()).rem_euclid(SIDE);
         }
-        self.steps += 1;
-        for l in 0..self.active {
+        self.steps[g] += 1;
+        for l in self.bounds[g]..self.bounds[g + 1] {
             self.closest[l] = self.closest[l].min(self.distance(l));
         }
     }

@@ -152,6 +152,7 @@ pub fn run_batch<A: Agents + ?Sized, W: StepWorld>(
 mod tests {
     use super::*;
     use crate::transport::{LocalAgents, ThreadAgents};
+    use crate::world::groups::split;
 
     fn workload(robots: usize) -> Workload {
         Workload {
@@ -191,6 +192,61 @@ mod tests {
             let got = run_workload(&mut threads, &w, &mut |_, _| {}).unwrap();
             assert_eq!(got.first_motor_difference(&expected), None);
             assert_eq!(got, expected);
+        }
+    }
+
+    /// Motor bits per (batch, step, lane, robot) of a trace recorded with
+    /// `groups` lane groups (each step's groups in turn, each robot-major
+    /// over its lanes).
+    fn by_lane(t: &Trace, w: &Workload, groups: usize) -> Vec<[u64; 2]> {
+        let mut out = vec![[0; 2]; t.motors.len() / 2];
+        let mut m = t.motors.chunks_exact(2);
+        for batch_step in 0..w.batches * w.steps as usize {
+            for g in 0..groups {
+                let (first, len) = split(w.lanes, groups, g);
+                for r in 0..w.robots {
+                    for l in 0..len {
+                        let pair = m.next().expect("a motor pair per robot and lane");
+                        out[(batch_step * w.lanes + first + l) * w.robots + r] = [pair[0], pair[1]];
+                    }
+                }
+            }
+        }
+        assert!(m.next().is_none());
+        out
+    }
+
+    /// Two lane groups pipeline the fake world as they do the physics
+    /// world, and change no number: the same motors per lane and step, the
+    /// same scores and μ's.
+    #[test]
+    fn two_lane_groups_change_no_number() {
+        let w = Workload {
+            robots: 2,
+            lanes: 5,
+            steps: 30,
+            batches: 3,
+            seed: 7,
+        };
+        let run = |groups| {
+            let mut agents = LocalAgents::new(w.robots, w.agent_config());
+            let world = w.world().with_groups(groups).unwrap();
+            run_workload_in(&mut agents, world, &w, &mut |_, _| {}).unwrap()
+        };
+        let (one, two) = (run(1), run(2));
+        assert_eq!(two.scores, one.scores);
+        assert_eq!(two.archived, one.archived);
+        assert_eq!(by_lane(&two, &w, 2), by_lane(&one, &w, 1));
+        assert_ne!(two.motors, one.motors, "G = 2 records in another order");
+    }
+
+    #[test]
+    fn bad_group_counts_are_refused() {
+        for (lanes, groups) in [(3, 0), (3, 3), (1, 2)] {
+            let e = FakeWorld::new(1, lanes, 10)
+                .with_groups(groups)
+                .unwrap_err();
+            assert_eq!(e.kind(), swarm_ppl_shared::ErrorKind::Input, "{e}");
         }
     }
 
