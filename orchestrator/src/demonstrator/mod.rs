@@ -1,8 +1,9 @@
 //! [`WorldDemonstrator`]: runs candidates in a world, lanes in parallel,
 //! with the robots' agents behind any [`Agents`] transport — the one step
-//! loop of the project (runs, sweeps, both benches and the transport tests
-//! all drive it). The world is the physics world ([`LaneGroups`]) or,
-//! for transport tests, any other [`StepWorld`].
+//! loop of the project (runs, sweeps, `swarm-ppl bench`, the criterion
+//! transport bench and the transport tests all drive it). The world is the
+//! physics world ([`LaneGroups`]) or, for transport tests, any other
+//! [`StepWorld`].
 //!
 //! With G lane groups (DESIGN §10) the loop is pipelined: once the agents
 //! answered group g of step t, the world steps and senses group g and sends
@@ -16,7 +17,7 @@ pub use split::StepSplit;
 pub use world::StepWorld;
 
 use crate::transport::{Agents, LaneGroup};
-use crate::world::groups::{default_groups, LaneGroups};
+use crate::world::groups::{default_groups, LaneGroups, MAX_LANE_GROUPS};
 use crate::world::World;
 use split::Lap;
 use swarm_ppl_shared::bvr::Mu;
@@ -87,6 +88,12 @@ impl<A: Agents, W: StepWorld> WorldDemonstrator<A, W> {
     pub fn in_world(world: W, agents: A, seed: u64) -> Result<Self> {
         check_agents(world.robots(), &agents)?;
         let groups = world.groups();
+        if !(1..=MAX_LANE_GROUPS).contains(&groups) {
+            return Err(swarm_ppl_shared::Error::input(format!(
+                "a world of {groups} lane groups; the step loop runs 1..={MAX_LANE_GROUPS}"
+            ))
+            .with_hint("build the world with 1 group (no pipelining) or 2"));
+        }
         Ok(WorldDemonstrator {
             world,
             agents,

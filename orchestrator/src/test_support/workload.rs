@@ -250,6 +250,52 @@ mod tests {
         }
     }
 
+    /// A fake world that claims `.1` lane groups.
+    struct Claims(FakeWorld, usize);
+
+    impl StepWorld for Claims {
+        fn robots(&self) -> usize {
+            self.0.robots()
+        }
+        fn lanes(&self) -> usize {
+            self.0.lanes()
+        }
+        fn horizon(&self) -> u32 {
+            self.0.horizon()
+        }
+        fn groups(&self) -> usize {
+            self.1
+        }
+        fn reset(&mut self, seeds: &[u64]) -> Result<()> {
+            self.0.reset(seeds)
+        }
+        fn range(&self, g: usize) -> (usize, usize) {
+            self.0.range(g)
+        }
+        fn sense(&mut self, g: usize, out: &mut [f64]) {
+            self.0.sense(g, out)
+        }
+        fn step(&mut self, g: usize, motors: &[f64]) {
+            self.0.step(g, motors)
+        }
+        fn outcome(&self, lane: usize) -> swarm_ppl_shared::expert::Outcome {
+            self.0.outcome(lane)
+        }
+    }
+
+    #[test]
+    fn the_step_loop_refuses_a_world_of_no_or_too_many_groups() {
+        let w = workload(1);
+        for groups in [0, 3] {
+            let agents = LocalAgents::new(w.robots, w.agent_config());
+            let world = Claims(w.world(), groups);
+            let e = WorldDemonstrator::in_world(world, agents, 1).err().unwrap();
+            assert_eq!(e.kind(), swarm_ppl_shared::ErrorKind::Input, "{e}");
+        }
+        let agents = LocalAgents::new(w.robots, w.agent_config());
+        assert!(WorldDemonstrator::in_world(Claims(w.world(), 1), agents, 1).is_ok());
+    }
+
     #[test]
     fn the_hook_sees_every_step_of_every_batch_once() {
         let w = workload(1);
