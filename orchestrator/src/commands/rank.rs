@@ -4,7 +4,7 @@
 //!
 //! Prints one JSON object to stdout: the objective of (P) under the chosen
 //! C convention, its certified duality gap, the sizes, the time and the
-//! dense w (w[0] is feature 1's weight). `--model` also writes the model,
+//! dense w (`w[0]` is feature 1's weight). `--model` also writes the model,
 //! dual variables included, as JSON.
 
 use crate::cli::values::CConventionArg;
@@ -64,7 +64,7 @@ pub struct FitReport {
     pub iterations: usize,
     /// Wall time of the fit alone, in seconds.
     pub seconds: f64,
-    /// The weights; w[0] is feature 1's.
+    /// The weights; `w[0]` is feature 1's.
     pub w: Vec<f64>,
 }
 

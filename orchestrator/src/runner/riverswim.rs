@@ -25,7 +25,7 @@ pub struct RiverSwimRequest {
     pub seed: u64,
     /// Worker threads (the output does not depend on them).
     pub threads: usize,
-    /// Output directory; files go to OUT/<algorithm>/.
+    /// Output directory; files go to `OUT/<algorithm>/`.
     pub out: PathBuf,
 }
 

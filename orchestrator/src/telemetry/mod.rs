@@ -4,7 +4,7 @@
 //! expert call and the run's events through it, and [`PoseHook`] — set on
 //! the demonstrator's step loop — publishes the robots' poses every K
 //! steps. [`reader`] is the subscribing side (`watch`, tests), [`discover`]
-//! finds running runs, [`bench`] measures what publishing costs the step
+//! finds running runs, [`bench`](mod@bench) measures what publishing costs the step
 //! loop.
 
 pub mod bench;

@@ -92,7 +92,7 @@ pub struct ProcessOptions {
     pub journal_limit_bytes: Option<usize>,
     /// Extra environment of the agent processes (e.g. `RUST_LOG`).
     pub env: Vec<(OsString, OsString)>,
-    /// A shutdown request (e.g. set by [`super::signals`] on Ctrl-C):
+    /// A shutdown request (e.g. set by [`crate::shutdown::Shutdown`] on Ctrl-C):
     /// every wait returns an error once it is true, and dropping the
     /// agents then tears them down. `None`: waits ignore signals, and the
     /// caller stops between operations.
