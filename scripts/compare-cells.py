@@ -2,6 +2,7 @@
 """Is one published algorithm cell better than another? Two tests, no tuning.
 
 Usage: scripts/compare-cells.py [--level L] [--runs N] --at K A_DIR B_DIR
+       scripts/compare-cells.py [--runs N] --speedup K A_DIR B_DIR
 
 A_DIR and B_DIR are algorithm directories of published sweeps
 (ALG/run-XXX/calls.csv, as `scripts/export-results.sh` publishes them).
@@ -14,6 +15,10 @@ is compared with the same seeds of a 41-run one. It prints:
   with the common-language effect size P(A > B) + ½ P(A = B);
 - runs whose best reached LEVEL by call K (default 0: the maze's green
   zone), and the two-sided Fisher exact test on those counts.
+
+With --speedup K it prints the paper's speed-up instead: the level of A's
+mean best-so-far curve at call K, the first call at which B's mean curve
+reaches that level (— if never within B's budget), and their ratio.
 
 Standard library only (the same as scripts/study-table.py).
 """
@@ -37,6 +42,31 @@ def bests(alg_dir, k, max_runs):
     if not out:
         sys.exit(f"{alg_dir}: no run-XXX/calls.csv (an algorithm directory of a published sweep?)")
     return out
+
+
+def mean_curve(alg_dir, max_runs):
+    runs = []
+    for path in sorted(glob.glob(os.path.join(alg_dir, "run-[0-9][0-9][0-9]", "calls.csv"))):
+        if max_runs is not None and int(os.path.basename(os.path.dirname(path))[4:]) >= max_runs:
+            continue
+        with open(path) as f:
+            runs.append([float(r["best_so_far"]) for r in csv.DictReader(f)])
+    if not runs:
+        sys.exit(f"{alg_dir}: no run-XXX/calls.csv (an algorithm directory of a published sweep?)")
+    budget = max(len(b) for b in runs)
+    return [sum(b[min(k, len(b)) - 1] for b in runs) / len(runs) for k in range(1, budget + 1)], len(runs)
+
+
+def speedup(k, a_dir, b_dir, max_runs):
+    a, na = mean_curve(a_dir, max_runs)
+    b, nb = mean_curve(b_dir, max_runs)
+    level = a[k - 1]
+    first = next((i + 1 for i, v in enumerate(b) if v >= level), None)
+    ratio = f"{first / k:.1f}" if first else f"> {len(b) / k:.1f}"
+    print(
+        f"A {a_dir} ({na} runs): mean curve {level:.2f} at call {k}; "
+        f"B {b_dir} ({nb} runs) reaches it at call {first or '—'} of {len(b)}; speed-up {ratio}"
+    )
 
 
 def mann_whitney(x, y):
@@ -67,17 +97,21 @@ def fisher(a, n1, b, n2):
 
 
 def main(argv):
-    level, k, max_runs, dirs = 0.0, None, None, []
+    level, k, max_runs, dirs, speed_at = 0.0, None, None, [], None
     it = iter(argv)
     for a in it:
         if a == "--level":
             level = float(next(it))
         elif a == "--at":
             k = int(next(it))
+        elif a == "--speedup":
+            speed_at = int(next(it))
         elif a == "--runs":
             max_runs = int(next(it))
         else:
             dirs.append(a)
+    if len(dirs) == 2 and speed_at is not None:
+        return speedup(speed_at, dirs[0], dirs[1], max_runs)
     if k is None or len(dirs) != 2:
         sys.exit(__doc__)
     x, y = (bests(d, k, max_runs) for d in dirs)
