@@ -40,11 +40,15 @@ fn split_label(label: &str) -> (Option<&str>, &str) {
     }
 }
 
-/// One series: label, colour, dashed, best curve, α curve.
+/// Dash (length, gap) in pixels of the 2nd, 3rd, … overlaid directory (the
+/// first is solid); past the last pattern they repeat.
+const DASHES: [(i32, i32); 3] = [(8, 5), (2, 4), (16, 6)];
+
+/// One series: label, colour, dash pattern (None: solid), best curve, α curve.
 struct Series<'a> {
     label: &'a str,
     color: RGBColor,
-    dashed: bool,
+    dash: Option<(i32, i32)>,
     best: Vec<(f64, f64)>,
     alpha: Vec<(f64, f64)>,
 }
@@ -72,7 +76,10 @@ impl<'a> Picture<'a> {
                 Series {
                     label,
                     color: algorithm_color(alg),
-                    dashed: dir.is_some_and(|d| dirs.first() != Some(&d)),
+                    dash: dir
+                        .and_then(|d| dirs.iter().position(|&x| x == d))
+                        .and_then(|i| i.checked_sub(1))
+                        .map(|i| DASHES[i % DASHES.len()]),
                     best: mean_sd(&runs.iter().map(|t| t.best.as_slice()).collect::<Vec<_>>()),
                     alpha: mean_sd(&runs.iter().map(|t| t.alpha.as_slice()).collect::<Vec<_>>()),
                 }
@@ -231,7 +238,8 @@ impl<'a> Picture<'a> {
         mesh.draw().map_err(plot_err)
     }
 
-    /// A series' line, solid or dashed, labelled once (in the upper chart).
+    /// A series' line, solid or in its dash pattern, labelled once (in the
+    /// upper chart, where the legend draws the same pattern).
     fn line<DB: DrawingBackend>(
         &self,
         chart: &mut Chart<'_, DB>,
@@ -239,11 +247,11 @@ impl<'a> Picture<'a> {
         points: Vec<(i32, f64)>,
         legend: bool,
     ) -> Result<()> {
-        let (color, dashed) = (s.color, s.dashed);
+        let (color, dash) = (s.color, s.dash);
         let style = color.stroke_width(2);
-        let anno = if dashed {
+        let anno = if let Some((size, gap)) = dash {
             chart
-                .draw_series(DashedLineSeries::new(points, 8, 5, style))
+                .draw_series(DashedLineSeries::new(points, size, gap, style))
                 .map_err(plot_err)?
         } else {
             chart
@@ -252,8 +260,14 @@ impl<'a> Picture<'a> {
         };
         if legend && self.text {
             anno.label(s.label).legend(move |(x, y)| {
-                let end = if dashed { x + 10 } else { x + 20 };
-                PathElement::new(vec![(x, y), (end, y)], color.stroke_width(2))
+                let style = color.stroke_width(2);
+                let (size, gap) = dash.unwrap_or((20, 0));
+                plotters::element::DashedPathElement::new(
+                    vec![(x, y), (x + 20, y)],
+                    size,
+                    gap,
+                    style,
+                )
             });
         }
         Ok(())
