@@ -23,49 +23,27 @@ reaches that level (— if never within B's budget), and their ratio.
 Standard library only (the same as scripts/study-table.py).
 """
 
-import csv
-import glob
+import argparse
 import math
-import os
-import sys
 from math import comb
+
+from published import at, mean_curve, runs_or_exit
 
 
 def bests(alg_dir, k, max_runs):
-    out = []
-    for path in sorted(glob.glob(os.path.join(alg_dir, "run-[0-9][0-9][0-9]", "calls.csv"))):
-        if max_runs is not None and int(os.path.basename(os.path.dirname(path))[4:]) >= max_runs:
-            continue
-        with open(path) as f:
-            best = [float(r["best_so_far"]) for r in csv.DictReader(f)]
-        out.append(best[min(k, len(best)) - 1])
-    if not out:
-        sys.exit(f"{alg_dir}: no run-XXX/calls.csv (an algorithm directory of a published sweep?)")
-    return out
-
-
-def mean_curve(alg_dir, max_runs):
-    runs = []
-    for path in sorted(glob.glob(os.path.join(alg_dir, "run-[0-9][0-9][0-9]", "calls.csv"))):
-        if max_runs is not None and int(os.path.basename(os.path.dirname(path))[4:]) >= max_runs:
-            continue
-        with open(path) as f:
-            runs.append([float(r["best_so_far"]) for r in csv.DictReader(f)])
-    if not runs:
-        sys.exit(f"{alg_dir}: no run-XXX/calls.csv (an algorithm directory of a published sweep?)")
-    budget = max(len(b) for b in runs)
-    return [sum(b[min(k, len(b)) - 1] for b in runs) / len(runs) for k in range(1, budget + 1)], len(runs)
+    return [at(b, k) for _, b in runs_or_exit(alg_dir, max_runs)]
 
 
 def speedup(k, a_dir, b_dir, max_runs):
-    a, na = mean_curve(a_dir, max_runs)
-    b, nb = mean_curve(b_dir, max_runs)
+    a_runs, b_runs = runs_or_exit(a_dir, max_runs), runs_or_exit(b_dir, max_runs)
+    a = mean_curve([b for _, b in a_runs])
+    b = mean_curve([b for _, b in b_runs])
     level = a[k - 1]
     first = next((i + 1 for i, v in enumerate(b) if v >= level), None)
     ratio = f"{first / k:.1f}" if first else f"> {len(b) / k:.1f}"
     print(
-        f"A {a_dir} ({na} runs): mean curve {level:.2f} at call {k}; "
-        f"B {b_dir} ({nb} runs) reaches it at call {first or '—'} of {len(b)}; speed-up {ratio}"
+        f"A {a_dir} ({len(a_runs)} runs): mean curve {level:.2f} at call {k}; "
+        f"B {b_dir} ({len(b_runs)} runs) reaches it at call {first or '—'} of {len(b)}; speed-up {ratio}"
     )
 
 
@@ -96,31 +74,29 @@ def fisher(a, n1, b, n2):
     return sum(p(x) for x in range(max(0, k - n2), min(k, n1) + 1) if p(x) <= p0 * (1 + 1e-9))
 
 
-def main(argv):
-    level, k, max_runs, dirs, speed_at = 0.0, None, None, [], None
-    it = iter(argv)
-    for a in it:
-        if a == "--level":
-            level = float(next(it))
-        elif a == "--at":
-            k = int(next(it))
-        elif a == "--speedup":
-            speed_at = int(next(it))
-        elif a == "--runs":
-            max_runs = int(next(it))
-        else:
-            dirs.append(a)
-    if len(dirs) == 2 and speed_at is not None:
-        return speedup(speed_at, dirs[0], dirs[1], max_runs)
-    if k is None or len(dirs) != 2:
-        sys.exit(__doc__)
-    x, y = (bests(d, k, max_runs) for d in dirs)
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--level", type=float, default=0.0)
+    p.add_argument("--runs", type=int, dest="max_runs")
+    what = p.add_mutually_exclusive_group(required=True)
+    what.add_argument("--at", type=int, metavar="K")
+    what.add_argument("--speedup", type=int, metavar="K")
+    p.add_argument("a_dir")
+    p.add_argument("b_dir")
+    a = p.parse_args()
+    if a.speedup is not None:
+        return speedup(a.speedup, a.a_dir, a.b_dir, a.max_runs)
+    x, y = bests(a.a_dir, a.at, a.max_runs), bests(a.b_dir, a.at, a.max_runs)
     effect, p_u = mann_whitney(x, y)
-    ra, rb = sum(v >= level for v in x), sum(v >= level for v in y)
-    print(f"A {dirs[0]}: {len(x)} runs, mean best at call {k} {sum(x) / len(x):.1f}, {ra} at level {level:g}")
-    print(f"B {dirs[1]}: {len(y)} runs, mean best at call {k} {sum(y) / len(y):.1f}, {rb} at level {level:g}")
-    print(f"Mann-Whitney: P(A > B) = {effect:.2f}, p = {p_u:.3f}; Fisher on runs at the level: p = {fisher(ra, len(x), rb, len(y)):.3f}")
+    ra, rb = sum(v >= a.level for v in x), sum(v >= a.level for v in y)
+    k = a.at
+    print(f"A {a.a_dir}: {len(x)} runs, mean best at call {k} {sum(x) / len(x):.1f}, {ra} at level {a.level:g}")
+    print(f"B {a.b_dir}: {len(y)} runs, mean best at call {k} {sum(y) / len(y):.1f}, {rb} at level {a.level:g}")
+    print(
+        f"Mann-Whitney: P(A > B) = {effect:.2f}, p = {p_u:.3f}; "
+        f"Fisher on runs at the level: p = {fisher(ra, len(x), rb, len(y)):.3f}"
+    )
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()

@@ -23,26 +23,12 @@ Only runs with every call up to the budget count in the mean curve at a
 call (a run stopped early keeps its last best-so-far, as `plot` does).
 """
 
-import csv
+import argparse
 import glob
-import json
 import math
 import os
-import sys
 
-
-def runs_of(alg_dir, max_runs=None, max_calls=None):
-    out = []
-    for summary in sorted(glob.glob(os.path.join(alg_dir, "run-[0-9][0-9][0-9]", "summary.json"))):
-        if max_runs is not None and int(os.path.basename(os.path.dirname(summary))[4:]) >= max_runs:
-            continue
-        run = os.path.dirname(summary)
-        with open(summary) as f:
-            s = json.load(f)
-        with open(os.path.join(run, "calls.csv")) as f:
-            best = [float(r["best_so_far"]) for r in csv.DictReader(f)]
-        out.append((s, best[:max_calls]))
-    return out
+from published import at, runs as runs_of
 
 
 def mean_sd(xs):
@@ -51,10 +37,6 @@ def mean_sd(xs):
     m = sum(xs) / len(xs)
     sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else 0.0
     return m, sd
-
-
-def at(best, k):
-    return best[min(k, len(best)) - 1]
 
 
 def row(cell, alg, runs, level, ks):
@@ -85,34 +67,29 @@ def row(cell, alg, runs, level, ks):
     )
 
 
-def main(argv):
-    level, ks, dirs, max_runs, max_calls = 0.0, [10, 50, 100], [], None, None
-    it = iter(argv)
-    for a in it:
-        if a == "--level":
-            level = float(next(it))
-        elif a == "--runs":
-            max_runs = int(next(it))
-        elif a == "--calls":
-            max_calls = int(next(it))
-        elif a == "--at":
-            ks = [int(k) for k in next(it).split(",")]
-        else:
-            dirs.append(a)
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--level", type=float, default=0.0)
+    p.add_argument("--at", default="10,50,100", help="comma-separated calls")
+    p.add_argument("--runs", type=int, dest="max_runs")
+    p.add_argument("--calls", type=int, dest="max_calls")
+    p.add_argument("dirs", nargs="+")
+    a = p.parse_args()
+    ks = [int(k) for k in a.at.split(",")]
     print(
         "| cell | algorithm | runs × calls | reached (per run: runs, mean call) | mean curve reaches it at call | "
         + " | ".join(f"best after {k}" for k in ks)
         + " | wall, robot-steps/s |"
     )
     print("|---" * (6 + len(ks)) + "|")
-    for d in dirs:
+    for d in a.dirs:
         for alg_dir in sorted(glob.glob(os.path.join(d, "*/"))):
-            runs = runs_of(alg_dir, max_runs, max_calls)
+            runs = runs_of(alg_dir, a.max_runs, a.max_calls)
             if runs:
                 cell = os.path.basename(os.path.normpath(d))
                 alg = os.path.basename(os.path.normpath(alg_dir))
-                print(row(cell, alg, runs, level, ks))
+                print(row(cell, alg, runs, a.level, ks))
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()
