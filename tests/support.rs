@@ -1,7 +1,8 @@
 //! Helpers for the end-to-end tests.
 
+use orchestrator::test_support::workload::Workload;
 use orchestrator::transport::process::domain::shm_segments;
-use orchestrator::transport::ProcessOptions;
+use orchestrator::transport::{ProcessAgents, ProcessOptions};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -13,6 +14,23 @@ pub fn process_options(agent_bin: &str, ipc_dir: &Path) -> ProcessOptions {
         ipc_dir: Some(ipc_dir.to_path_buf()),
         ..ProcessOptions::default()
     }
+}
+
+/// `robots` agent processes of `agent_bin` for workload `w` (its agent
+/// configuration and lanes), in their own iceoryx2 directory `ipc_dir`.
+pub fn spawn_workload(
+    agent_bin: &str,
+    w: &Workload,
+    robots: usize,
+    ipc_dir: &Path,
+) -> ProcessAgents {
+    ProcessAgents::spawn(
+        robots,
+        w.agent_config(),
+        w.lanes,
+        process_options(agent_bin, ipc_dir),
+    )
+    .unwrap()
 }
 
 /// Whether process `pid` exists and is not a zombie.

@@ -21,7 +21,7 @@ use swarm_ppl_shared::scenario::{parse, TWO_ROBOT_TOML};
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::wait::{WaitPolicy, SPIN_THEN_BLOCK_BUDGET};
 use swarm_ppl_shared::ErrorKind;
-use swarm_ppl_tests::{assert_nothing_left, process_options};
+use swarm_ppl_tests::{assert_nothing_left, process_options, spawn_workload};
 
 const AGENT: &str = env!("CARGO_BIN_EXE_swarm-ppl-test-agent");
 
@@ -132,13 +132,7 @@ fn two_lane_groups_give_the_same_numbers() {
     assert_same(&run(&mut threads), &expected, "threads, G = 2");
     drop(threads);
     let dir = tempfile::tempdir().unwrap();
-    let mut procs = ProcessAgents::spawn(
-        w.robots,
-        w.agent_config(),
-        w.lanes,
-        process_options(AGENT, dir.path()),
-    )
-    .unwrap();
+    let mut procs = spawn_workload(AGENT, &w, w.robots, dir.path());
     assert_same(&run(&mut procs), &expected, "processes, G = 2");
     assert!(procs.restarts().is_empty());
 }
@@ -177,13 +171,7 @@ fn the_physics_world_gives_the_same_numbers_through_processes() {
     };
     let expected = run(&mut LocalAgents::new(w.robots, w.agent_config()));
     let dir = tempfile::tempdir().unwrap();
-    let mut procs = ProcessAgents::spawn(
-        w.robots,
-        w.agent_config(),
-        w.lanes,
-        process_options(AGENT, dir.path()),
-    )
-    .unwrap();
+    let mut procs = spawn_workload(AGENT, &w, w.robots, dir.path());
     assert_same(
         &run(&mut procs),
         &expected,

@@ -8,7 +8,7 @@ use orchestrator::test_support::workload::{run_batch, run_workload, Workload};
 use orchestrator::transport::{Agents, LocalAgents, ProcessAgents};
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::ErrorKind;
-use swarm_ppl_tests::{assert_nothing_left, pid_alive, process_options, signal};
+use swarm_ppl_tests::{assert_nothing_left, pid_alive, process_options, signal, spawn_workload};
 
 const AGENT: &str = env!("CARGO_BIN_EXE_swarm-ppl-test-agent");
 const FAULT: &str = robot_agent::fault::FAULT_ENV;
@@ -35,13 +35,7 @@ fn kill_and_compare(victim: usize, batch: usize, step: u32, replayed: usize) {
     let expected = run_workload(&mut local, &w, &mut |_, _| {}).unwrap();
 
     let dir = tempfile::tempdir().unwrap();
-    let mut procs = ProcessAgents::spawn(
-        w.robots,
-        w.agent_config(),
-        w.lanes,
-        process_options(AGENT, dir.path()),
-    )
-    .unwrap();
+    let mut procs = spawn_workload(AGENT, &w, w.robots, dir.path());
     let pid = procs.pids()[victim];
     let mut killed_at = None;
     let got = {
@@ -97,13 +91,7 @@ fn an_agent_killed_before_any_checkpoint_is_replayed_from_scratch() {
 fn an_agent_that_cannot_be_restarted_is_an_error_naming_it() {
     let w = workload();
     let dir = tempfile::tempdir().unwrap();
-    let mut procs = ProcessAgents::spawn(
-        w.robots,
-        w.agent_config(),
-        w.lanes,
-        process_options(AGENT, dir.path()),
-    )
-    .unwrap();
+    let mut procs = spawn_workload(AGENT, &w, w.robots, dir.path());
     let world = || FakeWorld::new(w.robots, w.lanes, 10);
     run_batch(&mut procs, world(), 1).unwrap();
     procs.set_agent_env(FAULT, "fail-at-start");
@@ -166,13 +154,7 @@ fn a_hung_agent_is_killed_and_reported() {
 fn act_with_the_wrong_layout_is_an_input_error() {
     let w = workload();
     let dir = tempfile::tempdir().unwrap();
-    let mut procs = ProcessAgents::spawn(
-        1,
-        w.agent_config(),
-        w.lanes,
-        process_options(AGENT, dir.path()),
-    )
-    .unwrap();
+    let mut procs = spawn_workload(AGENT, &w, 1, dir.path());
     let theta = vec![0.0; swarm_ppl_shared::policy::THETA_LEN];
     procs.begin(&[(0, &theta)]).unwrap();
     let err = procs.act(0, &[0.0; 3], &mut [0.0; 2]).unwrap_err();
