@@ -7,7 +7,7 @@
 mod common;
 
 use common::short_scenario;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Flip a strict preference 4 times in 10: enough to change a short run.
 const MISTAKE: [&str; 4] = [
@@ -16,6 +16,31 @@ const MISTAKE: [&str; 4] = [
     "--set",
     "expert.noise.epsilon=0.4",
 ];
+
+/// `swarm-ppl run SCENARIO --algorithm expert-only --seed 4 --queries Q
+/// --transport T EXTRA --out OUT`, which must succeed; its run directory.
+fn expert_only(
+    scenario: &str,
+    queries: &str,
+    transport: &str,
+    extra: &[&str],
+    out: &Path,
+) -> PathBuf {
+    let args = [
+        "run",
+        scenario,
+        "--algorithm",
+        "expert-only",
+        "--seed",
+        "4",
+        "--queries",
+        queries,
+        "--transport",
+        transport,
+    ];
+    swarm_ppl(&args, extra, out);
+    out.join("expert-only/run-000")
+}
 
 /// `swarm-ppl args extra --out out`, which must succeed.
 fn swarm_ppl(args: &[&str], extra: &[&str], out: &Path) {
@@ -39,20 +64,7 @@ fn a_noisy_run_is_the_same_through_agent_processes_and_differs_from_the_honest_o
     let scenario = scenario.to_str().unwrap();
     let run = |transport: &str, extra: &[&str]| {
         let out = tmp.path().join(format!("{transport}-{}", extra.len()));
-        let args = [
-            "run",
-            scenario,
-            "--algorithm",
-            "expert-only",
-            "--seed",
-            "4",
-            "--queries",
-            "15",
-            "--transport",
-            transport,
-        ];
-        swarm_ppl(&args, extra, &out);
-        let dir = out.join("expert-only/run-000");
+        let dir = expert_only(scenario, "15", transport, extra, &out);
         let files = (
             read(&dir.join("calls.csv")),
             read(&dir.join("archive.jsonl")),
@@ -128,20 +140,7 @@ fn a_myopic_expert_gets_the_view_in_the_archive_and_the_honest_one_does_not() {
     let scenario = scenario.to_str().unwrap();
     let run = |extra: &[&str]| {
         let out = tmp.path().join(format!("run-{}", extra.len()));
-        let args = [
-            "run",
-            scenario,
-            "--algorithm",
-            "expert-only",
-            "--seed",
-            "4",
-            "--queries",
-            "8",
-            "--transport",
-            "local",
-        ];
-        swarm_ppl(&args, extra, &out);
-        let dir = out.join("expert-only/run-000");
+        let dir = expert_only(scenario, "8", "local", extra, &out);
         let archive = String::from_utf8(read(&dir.join("archive.jsonl"))).unwrap();
         (archive, summary(&dir))
     };
