@@ -216,10 +216,11 @@ fn graded(advantage: f64, tie: f64) -> Ordering {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn reach(arrival: Option<u32>, d: f64) -> Outcome {
+    /// A maze outcome of horizon 2000 (the other tests' shorthand too).
+    pub(crate) fn reach(arrival: Option<u32>, d: f64) -> Outcome {
         Outcome::Reach {
             arrival,
             min_distance: d,

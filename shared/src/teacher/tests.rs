@@ -7,12 +7,7 @@ use super::*;
 use crate::expert::{Outcome, EXACT};
 
 fn reach(d: f64) -> Outcome {
-    Outcome::Reach {
-        arrival: None,
-        min_distance: d,
-        horizon: 2000,
-        myopic: None,
-    }
+    crate::expert::tests::reach(None, d)
 }
 
 /// A shown demonstration as the teacher sees it.

@@ -10,12 +10,7 @@ use crate::teacher::Shown;
 const N: usize = 10_000;
 
 fn reach(d: f64) -> Outcome {
-    Outcome::Reach {
-        arrival: None,
-        min_distance: d,
-        horizon: 2000,
-        myopic: None,
-    }
+    crate::expert::tests::reach(None, d)
 }
 
 fn shown(call: usize, outcome: Outcome) -> Shown<'static> {
