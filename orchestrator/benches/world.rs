@@ -113,14 +113,7 @@ fn sense_step(c: &mut Criterion<CpuTime>) {
                     if i % horizon == 0 {
                         world.reset(&seeds);
                     }
-                    world.sense(&mut ir);
-                    for (x, m) in ir
-                        .chunks_exact(SENSORS)
-                        .zip(motors.chunks_exact_mut(MOTORS))
-                    {
-                        braitenberg(x, m);
-                    }
-                    world.step(&motors);
+                    world.step_scripted(&mut ir, &mut motors, braitenberg);
                 }
                 CpuTime { wall: wall_clock() }.end(start)
             })
@@ -142,14 +135,7 @@ fn rays(c: &mut Criterion<CpuTime>) {
         let (mut ir, mut motors) = (vec![0.0; n * SENSORS], vec![0.0; n * MOTORS]);
         // Move away from the start so rays see walls and robots.
         for _ in 0..300 {
-            world.sense(&mut ir);
-            for (x, m) in ir
-                .chunks_exact(SENSORS)
-                .zip(motors.chunks_exact_mut(MOTORS))
-            {
-                braitenberg(x, m);
-            }
-            world.step(&motors);
+            world.step_scripted(&mut ir, &mut motors, braitenberg);
         }
         group.throughput(Throughput::Elements(n as u64));
         group.bench_function(BenchmarkId::new("analytic", name), |b| {

@@ -395,6 +395,28 @@ impl World {
         }
     }
 
+    /// One step under a hand-written controller: [`World::sense`], then
+    /// `controller(sensors, motors)` for every robot of every active lane
+    /// (8 readings in, 2 outputs out), then [`World::step`]. `sensors` and
+    /// `motors` are the caller's scratch, sized as `sense` and `step` want.
+    /// Replays and the world bench drive the world this way; the learning
+    /// loop goes through the agents instead.
+    pub fn step_scripted(
+        &mut self,
+        sensors: &mut [f64],
+        motors: &mut [f64],
+        mut controller: impl FnMut(&[f64], &mut [f64]),
+    ) {
+        self.sense(sensors);
+        for (s, m) in sensors
+            .chunks_exact(SENSORS)
+            .zip(motors.chunks_exact_mut(MOTORS))
+        {
+            controller(s, m);
+        }
+        self.step(motors);
+    }
+
     /// What the expert sees of lane `lane`'s episode so far.
     pub fn outcome(&self, lane: usize) -> Outcome {
         assert!(lane < self.active, "lane {lane} is not active");

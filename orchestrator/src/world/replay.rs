@@ -39,14 +39,7 @@ pub fn run_episode(
     let mut sensors = vec![0.0; n * SENSORS];
     let mut motors = vec![0.0; n * MOTORS];
     for _ in 0..horizon {
-        world.sense(&mut sensors);
-        for (s, m) in sensors
-            .chunks_exact(SENSORS)
-            .zip(motors.chunks_exact_mut(MOTORS))
-        {
-            controller(s, m);
-        }
-        world.step(&motors);
+        world.step_scripted(&mut sensors, &mut motors, &mut controller);
         for (r, path) in paths.iter_mut().enumerate() {
             let (x, y, _) = world.pose(0, r);
             path.push((x, y));
