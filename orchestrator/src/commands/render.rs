@@ -21,7 +21,6 @@ use crate::world::wall_follower::WallFollower;
 use anyhow::{anyhow, bail, Context};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
-use swarm_ppl_shared::rng::{derive_seed, Role};
 use swarm_ppl_shared::scenario::{RobotScenario, Task};
 
 /// Arguments of `render`.
@@ -294,7 +293,11 @@ fn add_run(scene: &mut Scene, dir: &Path, pick: Pick) -> anyhow::Result<()> {
         }
     };
     for (rank, p) in chosen.iter().enumerate() {
-        let seed = derive_seed(info.seed, Role::Starts, p.episode);
+        let seed = scene
+            .scenario
+            .starts
+            .mode
+            .episode_seed(info.seed, p.episode);
         let replay: Replay = replay_policy(&scene.scenario, &p.theta, seed)
             .with_context(|| format!("{}: call {}", path.display(), p.call))?;
         let replayed = replay.outcome.true_return();

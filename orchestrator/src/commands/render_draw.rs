@@ -158,7 +158,7 @@ pub(super) fn draw<DB: DrawingBackend>(
             if !track.reference {
                 if let (Some(&a), Some(&b)) = (path.first(), path.last()) {
                     let solid = series_or_robot(i, robot, per_robot);
-                    if s.starts.mode == StartMode::Random {
+                    if s.starts.mode != StartMode::Fixed {
                         draw_robot(&mut chart, a, None, s.robot.radius, solid)?;
                     }
                     if scene.moving {

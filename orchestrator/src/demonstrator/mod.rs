@@ -23,7 +23,6 @@ use split::Lap;
 use swarm_ppl_shared::bvr::Mu;
 use swarm_ppl_shared::demonstrator::{CandidateId, Demonstration, Demonstrator};
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
-use swarm_ppl_shared::rng::{derive_seed, Role};
 use swarm_ppl_shared::Result;
 
 /// Sees the world after each step of the step loop, once every lane group
@@ -149,8 +148,9 @@ impl<A: Agents, W: StepWorld> WorldDemonstrator<A, W> {
         let active = thetas.len();
         let robots = self.world.robots();
         let first_episode = self.next_episode;
+        let mode = self.world.start_mode();
         let seeds: Vec<u64> = (0..active as u64)
-            .map(|l| derive_seed(self.seed, Role::Starts, first_episode + l))
+            .map(|l| mode.episode_seed(self.seed, first_episode + l))
             .collect();
         let ids: Vec<CandidateId> = (0..active as u64).map(|l| self.next_id + l).collect();
         self.next_episode += active as u64;
@@ -260,7 +260,7 @@ mod tests {
     use super::*;
     use crate::transport::LocalAgents;
     use swarm_ppl_shared::policy::random_theta;
-    use swarm_ppl_shared::rng::stream;
+    use swarm_ppl_shared::rng::{stream, Role};
     use swarm_ppl_shared::scenario::{parse, TWO_ROBOT_TOML};
     use swarm_ppl_shared::wire::to_agent::AgentConfig;
 

@@ -8,6 +8,7 @@
 
 use crate::world::groups::LaneGroups;
 use swarm_ppl_shared::expert::Outcome;
+use swarm_ppl_shared::scenario::StartMode;
 use swarm_ppl_shared::Result;
 
 /// A world of lanes (independent episodes) in G lane groups, each sensed
@@ -45,6 +46,13 @@ pub trait StepWorld {
 
     /// What the expert sees of batch lane `lane`'s episode so far.
     fn outcome(&self, lane: usize) -> Outcome;
+
+    /// How the scenario starts its episodes, which decides the seed each
+    /// episode's lane is reset with ([`StartMode::episode_seed`]). Default:
+    /// a seed per episode (the fake worlds of the tests).
+    fn start_mode(&self) -> StartMode {
+        StartMode::Random
+    }
 }
 
 impl StepWorld for LaneGroups {
@@ -84,5 +92,9 @@ impl StepWorld for LaneGroups {
 
     fn outcome(&self, lane: usize) -> Outcome {
         LaneGroups::outcome(self, lane)
+    }
+
+    fn start_mode(&self) -> StartMode {
+        self.scenario().starts.mode
     }
 }

@@ -8,7 +8,6 @@ use anyhow::Result;
 use serde_json::{json, Value};
 use std::collections::HashMap;
 use swarm_ppl_shared::expert::Outcome;
-use swarm_ppl_shared::rng::{derive_seed, Role};
 use swarm_ppl_shared::scenario::RobotScenario;
 use swarm_ppl_shared::teacher::Shown;
 
@@ -52,7 +51,11 @@ impl Replayer {
 
     /// Replay `shown` (the episode seed its demonstration used).
     pub fn replay(&self, shown: &Shown<'_>) -> Result<Replay> {
-        let episode_seed = derive_seed(self.seed, Role::Starts, shown.episode);
+        let episode_seed = self
+            .scenario
+            .starts
+            .mode
+            .episode_seed(self.seed, shown.episode);
         Ok(replay_policy(&self.scenario, shown.theta, episode_seed)?)
     }
 

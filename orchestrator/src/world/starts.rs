@@ -52,7 +52,7 @@ pub fn start_poses(
             }
             Ok(())
         }
-        StartMode::Random => {
+        StartMode::Random | StartMode::RandomPerRun => {
             let c = scenario.starts.clearance;
             let (lo, x_hi, y_hi) = (r + c, arena.size.width - r - c, arena.size.height - r - c);
             let mut rng = Rng::seed_from_u64(seed);

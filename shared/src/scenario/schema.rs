@@ -6,6 +6,7 @@ pub use super::arena_size::ArenaSize;
 use crate::limits::{self, Count};
 use crate::policy::SENSORS;
 use crate::ppl::PplParams;
+use crate::rng::{derive_seed, Role};
 use crate::teacher::ExpertSettings;
 use serde::{Deserialize, Serialize};
 
@@ -264,18 +265,44 @@ pub enum StartMode {
     /// Distinct uniform random collision-free positions and uniform
     /// headings, drawn from the episode's seed (DESIGN §6).
     Random,
+    /// Drawn as [`StartMode::Random`] draws them, once per run: every
+    /// episode of a run starts where its first episode does (DESIGN §6; a
+    /// third reading of the paper's "start in (distinct) random positions").
+    RandomPerRun,
+}
+
+impl StartMode {
+    /// The seed episode `episode` of the run with `run_seed` places its
+    /// robots from (DESIGN §11): its own stream for random starts, episode
+    /// 0's for every episode with per-run starts (fixed starts ignore it).
+    pub fn episode_seed(self, run_seed: u64, episode: u64) -> u64 {
+        let episode = match self {
+            StartMode::RandomPerRun => 0,
+            StartMode::Fixed | StartMode::Random => episode,
+        };
+        derive_seed(run_seed, Role::Starts, episode)
+    }
+
+    /// The name in scenario files (`starts.mode`).
+    pub fn name(self) -> &'static str {
+        match self {
+            StartMode::Fixed => "fixed",
+            StartMode::Random => "random",
+            StartMode::RandomPerRun => "random-per-run",
+        }
+    }
 }
 
 /// Start poses.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Starts {
-    /// Fixed or random.
+    /// Fixed, random per episode, or random per run.
     pub mode: StartMode,
     /// Fixed mode: one (x cm, y cm, heading rad) per robot.
     #[serde(default)]
     pub poses: Vec<[f64; 3]>,
-    /// Random mode: gap kept between a robot and any wall or other robot, cm.
+    /// Random modes: gap kept between a robot and any wall or other robot, cm.
     #[serde(default = "default_clearance")]
     pub clearance: f64,
 }

@@ -559,3 +559,26 @@ fn myopic_gamma_is_checked() {
     let m = err(&with("noise = { model = \"myopic\", gamma = 1.5 }"));
     assert!(m.contains("expert.noise.gamma: 1.5 is out of range"), "{m}");
 }
+
+#[test]
+fn per_run_starts_are_random_starts_checked_alike() {
+    let s = parse(
+        &TWO_ROBOT_TOML.replace("mode = \"random\"", "mode = \"random-per-run\""),
+        "t.toml",
+    )
+    .unwrap();
+    assert_eq!(s.starts.mode, StartMode::RandomPerRun);
+    let m = err(&MAZE_TOML.replace("mode = \"fixed\"", "mode = \"random-per-run\""));
+    assert!(
+        m.contains("starts.mode: \"random-per-run\" in a maze: accepted \"fixed\""),
+        "{m}"
+    );
+    let m = err(&TWO_ROBOT_TOML.replace(
+        "mode = \"random\"",
+        "mode = \"random-per-run\"\nposes = [[60.0, 126.5, 0.0], [193.0, 126.5, 0.0]]",
+    ));
+    assert!(
+        m.contains("starts.poses: is set with mode = \"random-per-run\""),
+        "{m}"
+    );
+}

@@ -270,17 +270,22 @@ impl RobotScenario {
                 }
                 Ok(())
             }
-            StartMode::Random => {
+            StartMode::Random | StartMode::RandomPerRun => {
+                let mode = s.mode.name();
                 if self.task == Task::Maze {
                     return Err(field_err(
                         "starts.mode",
-                        "\"random\" in a maze: accepted \"fixed\" (DESIGN §9 fixes the start)",
+                        format!(
+                            "\"{mode}\" in a maze: accepted \"fixed\" (DESIGN §9 fixes the start)"
+                        ),
                     ));
                 }
                 if !s.poses.is_empty() {
                     return Err(field_err(
                         "starts.poses",
-                        "is set with mode = \"random\": accepted only with mode = \"fixed\"",
+                        format!(
+                            "is set with mode = \"{mode}\": accepted only with mode = \"fixed\""
+                        ),
                     ));
                 }
                 self.check_random_room()
