@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{ok, refused};
+use common::{local_run, ok, refused};
 use std::path::Path;
 
 /// Frames and size (width, height) of a GIF, as the `gif` crate decodes it.
@@ -25,20 +25,7 @@ fn decode(path: &Path) -> (usize, (u16, u16)) {
 #[test]
 fn a_gif_replay_decodes_frame_by_frame() {
     let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("exp");
-    ok(&[
-        "run",
-        "maze",
-        "--transport",
-        "local",
-        "--queries",
-        "3",
-        "--set",
-        "horizon=60",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let run = out.join("ppl-bvr/run-000");
+    let run = local_run("maze", 3, &["--set", "horizon=60"], &tmp.path().join("exp"));
     let run = run.to_str().unwrap();
     let gif = tmp.path().join("final.gif");
     let printed = ok(&[

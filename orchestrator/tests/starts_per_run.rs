@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{ok, short_scenario, swarm_ppl};
+use common::{local_run, run_info, short_scenario, swarm_ppl};
 use orchestrator::demonstrator::WorldDemonstrator;
 use orchestrator::transport::LocalAgents;
 use orchestrator::world::World;
@@ -81,23 +81,16 @@ fn the_seed_of_an_episode_follows_the_mode() {
 fn render_replays_a_per_run_run_to_its_recorded_returns() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = short_scenario(dir.path(), "two-robot.toml", 300);
-    let out = dir.path().join("run");
-    ok(&[
-        "run",
+    let run = local_run(
         scenario.to_str().unwrap(),
-        "--queries",
-        "3",
-        "--transport",
-        "local",
-        "--set",
-        "starts.mode=random-per-run",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let run = out.join("ppl-bvr/run-000");
-    let info: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(run.join("run.json")).unwrap()).unwrap();
-    assert_eq!(info["parameters"]["starts"]["mode"], "random-per-run");
+        3,
+        &["--set", "starts.mode=random-per-run"],
+        &dir.path().join("run"),
+    );
+    assert_eq!(
+        run_info(&run)["parameters"]["starts"]["mode"],
+        "random-per-run"
+    );
     let png = dir.path().join("best.png");
     let done = swarm_ppl(&[
         "render",

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{ok, repo_root, short_scenario};
+use common::{local_run, ok, repo_root, run_info, short_scenario};
 use orchestrator::commands::scenario::summary;
 use orchestrator::world::arena::ArenaGeometry;
 use orchestrator::world::oracle::maze_oracle;
@@ -124,24 +124,11 @@ fn scenario_check_prints_the_same_fields_as_for_the_hard_maze() {
 fn a_short_run_on_the_rectangular_arena_end_to_end() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = short_scenario(dir.path(), "medium-maze.toml", 150);
-    let out = dir.path().join("out");
-    ok(&[
-        "run",
-        scenario.to_str().unwrap(),
-        "--queries",
-        "3",
-        "--transport",
-        "local",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let run = out.join("ppl-bvr/run-000");
+    let run = local_run(scenario.to_str().unwrap(), 3, &[], &dir.path().join("out"));
     let calls = std::fs::read_to_string(run.join("calls.csv")).unwrap();
     assert_eq!(calls.lines().count(), 1 + 3, "{calls}");
-    let info: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(run.join("run.json")).unwrap()).unwrap();
     assert_eq!(
-        info["parameters"]["arena"]["size"],
+        run_info(&run)["parameters"]["arena"]["size"],
         serde_json::json!([380.0, 172.0])
     );
     // The run's best replays and draws in the arena's aspect.

@@ -58,3 +58,29 @@ pub fn refused(args: &[&str]) -> String {
     assert!(!o.status.success(), "{args:?} was accepted");
     String::from_utf8(o.stderr).unwrap()
 }
+
+/// `swarm-ppl run SCENARIO --queries Q --transport local EXTRA… --out OUT`
+/// (PPL_BvR, one run), which must succeed: its run directory
+/// `OUT/ppl-bvr/run-000`.
+#[allow(dead_code)]
+pub fn local_run(scenario: &str, queries: usize, extra: &[&str], out: &Path) -> PathBuf {
+    let queries = queries.to_string();
+    let mut args = vec![
+        "run",
+        scenario,
+        "--queries",
+        &queries,
+        "--transport",
+        "local",
+    ];
+    args.extend(extra);
+    args.extend(["--out", out.to_str().unwrap()]);
+    ok(&args);
+    out.join("ppl-bvr/run-000")
+}
+
+/// `run.json` of run directory `run`, parsed.
+#[allow(dead_code)]
+pub fn run_info(run: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(run.join("run.json")).unwrap()).unwrap()
+}
