@@ -40,7 +40,18 @@ fn split_label(label: &str) -> (Option<&str>, &str) {
     }
 }
 
-/// Dash (length, gap) in pixels of the 2nd, 3rd, … overlaid directory (the
+/// The experiment an overlaid series belongs to: its directory, or the
+/// directory above when it was given as the algorithm's own (`OUT/ALG`), so
+/// that `plot A/expert-only A/ppl-bvr B/expert-only B/ppl-bvr` draws A's
+/// two algorithms in one dash and B's in another.
+fn experiment<'l>(dir: &'l str, alg: &str) -> &'l str {
+    dir.strip_suffix(alg)
+        .and_then(|d| d.strip_suffix('/'))
+        .filter(|d| !d.is_empty())
+        .unwrap_or(dir)
+}
+
+/// Dash (length, gap) in pixels of the 2nd, 3rd, … overlaid experiment (the
 /// first is solid); past the last pattern they repeat.
 const DASHES: [(i32, i32); 3] = [(8, 5), (2, 4), (16, 6)];
 
@@ -65,8 +76,15 @@ impl<'a> Picture<'a> {
     /// The picture of `sweep` (series by label); `text` when a font exists.
     pub fn new(sweep: &'a BTreeMap<String, Vec<Trace>>, seen: &Seen, text: bool) -> Self {
         let dirs: Vec<&str> = {
-            let mut d: Vec<&str> = sweep.keys().filter_map(|l| split_label(l).0).collect();
-            d.dedup();
+            let mut d: Vec<&str> = Vec::new();
+            for label in sweep.keys() {
+                if let (Some(dir), alg) = split_label(label) {
+                    let e = experiment(dir, alg);
+                    if !d.contains(&e) {
+                        d.push(e);
+                    }
+                }
+            }
             d
         };
         let series = sweep
@@ -77,7 +95,7 @@ impl<'a> Picture<'a> {
                     label,
                     color: algorithm_color(alg),
                     dash: dir
-                        .and_then(|d| dirs.iter().position(|&x| x == d))
+                        .and_then(|d| dirs.iter().position(|&x| x == experiment(d, alg)))
                         .and_then(|i| i.checked_sub(1))
                         .map(|i| DASHES[i % DASHES.len()]),
                     best: mean_sd(&runs.iter().map(|t| t.best.as_slice()).collect::<Vec<_>>()),
@@ -279,3 +297,20 @@ type Chart<'b, DB> = ChartContext<
     DB,
     Cartesian2d<plotters::coord::types::RangedCoordi32, plotters::coord::types::RangedCoordf64>,
 >;
+
+#[cfg(test)]
+mod tests {
+    use super::experiment;
+
+    #[test]
+    fn an_algorithm_directory_belongs_to_the_experiment_above_it() {
+        assert_eq!(experiment("study/cell/ppl-bvr", "ppl-bvr"), "study/cell");
+        assert_eq!(experiment("study/cell", "ppl-bvr"), "study/cell");
+        // Only a whole last component is the algorithm's directory.
+        assert_eq!(
+            experiment("study/my-ppl-bvr", "ppl-bvr"),
+            "study/my-ppl-bvr"
+        );
+        assert_eq!(experiment("ppl-bvr", "ppl-bvr"), "ppl-bvr");
+    }
+}
