@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """One Markdown row per (cell, algorithm) of published sweeps, both readings.
 
-Usage: scripts/study-table.py [--level L] [--at K,K,...] [--runs N] [--calls C] DIR [DIR ...]
+Usage: scripts/study-table.py [--level L] [--at K,K,...] [--runs N] [--calls C] [--algorithms A,B] DIR [DIR ...]
 
 Each DIR is a sweep directory (ALG/run-XXX/calls.csv + summary.json, as
 `scripts/export-results.sh` publishes them). Per algorithm it prints:
@@ -17,7 +17,9 @@ Each DIR is a sweep directory (ALG/run-XXX/calls.csv + summary.json, as
 --runs N keeps each algorithm's first N runs (run-000 …) and --calls C its
 first C calls: a smaller cell (the first N seeds of a sweep, C calls) is
 then compared with the same seeds and budget of a larger one (the wall
-time and robot-steps/s stay those of the whole runs).
+time and robot-steps/s stay those of the whole runs). --algorithms keeps
+only the algorithms named (a table about one question need not list every
+algorithm of a full-budget directory).
 
 Only runs with every call up to the budget count in the mean curve at a
 call (a run stopped early keeps its last best-so-far, as `plot` does).
@@ -73,9 +75,11 @@ def main():
     p.add_argument("--at", default="10,50,100", help="comma-separated calls")
     p.add_argument("--runs", type=int, dest="max_runs")
     p.add_argument("--calls", type=int, dest="max_calls")
+    p.add_argument("--algorithms", help="comma-separated; default: every algorithm")
     p.add_argument("dirs", nargs="+")
     a = p.parse_args()
     ks = [int(k) for k in a.at.split(",")]
+    keep = set(a.algorithms.split(",")) if a.algorithms else None
     print(
         "| cell | algorithm | runs × calls | reached (per run: runs, mean call) | mean curve reaches it at call | "
         + " | ".join(f"best after {k}" for k in ks)
@@ -88,7 +92,8 @@ def main():
             if runs:
                 cell = os.path.basename(os.path.normpath(d))
                 alg = os.path.basename(os.path.normpath(alg_dir))
-                print(row(cell, alg, runs, a.level, ks))
+                if keep is None or alg in keep:
+                    print(row(cell, alg, runs, a.level, ks))
 
 
 if __name__ == "__main__":
