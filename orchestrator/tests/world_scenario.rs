@@ -122,7 +122,7 @@ fn wrong_types_and_shapes_name_the_field() {
     let text = TWO_ROBOT_TOML.replace("mode = \"random\"", "mode = \"scattered\"");
     let (m, _) = load_err(&text);
     assert!(
-        m.contains("starts.mode: unknown variant `scattered`, expected `fixed` or `random`"),
+        m.contains("starts.mode: unknown variant `scattered`, expected one of `fixed`, `random`, `random-per-run`"),
         "{m}"
     );
     let text = TWO_ROBOT_TOML.replace("[learning]", "[learning]\nsigma = 3");
