@@ -18,7 +18,6 @@ use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
 use swarm_ppl_shared::ppl::{self, Algorithm, RunSpec};
 use swarm_ppl_shared::scenario::RobotScenario;
 use swarm_ppl_shared::scenario::{parse, TWO_ROBOT_TOML};
-use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::wait::{WaitPolicy, SPIN_THEN_BLOCK_BUDGET};
 use swarm_ppl_shared::ErrorKind;
 use swarm_ppl_tests::{assert_nothing_left, process_options, spawn_workload};
@@ -223,14 +222,6 @@ fn short_two_robot() -> RobotScenario {
     parse(&text, "two-robot.toml").unwrap()
 }
 
-fn agent_config(s: &RobotScenario) -> AgentConfig {
-    AgentConfig {
-        epsilon: s.learning.epsilon,
-        horizon: s.horizon,
-        knn: s.learning.knn,
-    }
-}
-
 /// Run PPL_BvR for 3 expert calls through `agents` with `groups` lane
 /// groups; calls.csv and archive.jsonl as written, and the agents back.
 fn ppl_files<A: Agents>(s: &RobotScenario, agents: A, groups: usize) -> (Vec<u8>, Vec<u8>, A) {
@@ -264,7 +255,7 @@ fn ppl_files<A: Agents>(s: &RobotScenario, agents: A, groups: usize) -> (Vec<u8>
 fn processes(s: &RobotScenario, dir: &std::path::Path) -> ProcessAgents {
     ProcessAgents::spawn(
         s.robots,
-        agent_config(s),
+        s.agent_config(),
         s.lanes,
         process_options(AGENT, dir),
     )
@@ -274,13 +265,13 @@ fn processes(s: &RobotScenario, dir: &std::path::Path) -> ProcessAgents {
 #[test]
 fn every_transport_and_group_count_writes_the_same_files() {
     let s = short_two_robot();
-    let (calls, archive, _) = ppl_files(&s, LocalAgents::new(s.robots, agent_config(&s)), 1);
+    let (calls, archive, _) = ppl_files(&s, LocalAgents::new(s.robots, s.agent_config()), 1);
     assert!(calls.split(|&b| b == b'\n').count() > 3, "calls were made");
     for groups in [1, 2] {
         let what = |t: &str| format!("{t}, G = {groups}");
-        let (c, a, _) = ppl_files(&s, LocalAgents::new(s.robots, agent_config(&s)), groups);
+        let (c, a, _) = ppl_files(&s, LocalAgents::new(s.robots, s.agent_config()), groups);
         assert!(c == calls && a == archive, "{}", what("local"));
-        let threads = ThreadAgents::new(s.robots, agent_config(&s)).unwrap();
+        let threads = ThreadAgents::new(s.robots, s.agent_config()).unwrap();
         let (c, a, _) = ppl_files(&s, threads, groups);
         assert!(c == calls && a == archive, "{}", what("threads"));
         let dir = tempfile::tempdir().unwrap();
@@ -349,7 +340,7 @@ impl Agents for KillBefore {
 #[test]
 fn a_killed_agent_with_two_lane_groups_changes_nothing() {
     let s = short_two_robot();
-    let (calls, archive, _) = ppl_files(&s, LocalAgents::new(s.robots, agent_config(&s)), 1);
+    let (calls, archive, _) = ppl_files(&s, LocalAgents::new(s.robots, s.agent_config()), 1);
     let dir = tempfile::tempdir().unwrap();
     let agents = KillBefore {
         inner: processes(&s, dir.path()),

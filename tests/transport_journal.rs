@@ -185,14 +185,6 @@ fn swarm64() -> RobotScenario {
     s
 }
 
-fn agent_config(s: &RobotScenario) -> AgentConfig {
-    AgentConfig {
-        epsilon: s.learning.epsilon,
-        horizon: s.horizon,
-        knn: s.learning.knn,
-    }
-}
-
 /// PPL_BvR for 2 expert calls through `agents`: calls.csv, archive.jsonl,
 /// the batches begun when call 1 was recorded, and the agents back.
 fn ppl_files<A: Agents>(
@@ -237,7 +229,7 @@ fn ppl_files<A: Agents>(
 #[test]
 fn sixty_four_agents_one_killed_late_in_call_one_write_the_same_files() {
     let s = swarm64();
-    let local = KillAt::new(LocalAgents::new(s.robots, agent_config(&s)), None, (0, 0));
+    let local = KillAt::new(LocalAgents::new(s.robots, s.agent_config()), None, (0, 0));
     let (calls, archive, call_one, _) = ppl_files(&s, local);
     // One episode here is ~0.6 MB (64 agents × 7 lanes × 8 readings × 8 B
     // × 20 steps): a 2 MiB journal holds three, fewer than call 1's.
@@ -249,7 +241,7 @@ fn sixty_four_agents_one_killed_late_in_call_one_write_the_same_files() {
     let dir = tempfile::tempdir().unwrap();
     let mut options = process_options(AGENT, dir.path());
     options.journal_limit_bytes = Some(2 << 20);
-    let procs = ProcessAgents::spawn(s.robots, agent_config(&s), s.lanes, options).unwrap();
+    let procs = ProcessAgents::spawn(s.robots, s.agent_config(), s.lanes, options).unwrap();
     let victim = procs.pids()[37];
     // Mid-episode in call 1's last batch.
     let agents = KillAt::new(procs, Some(victim), (call_one, s.horizon / 2));

@@ -24,7 +24,6 @@ use swarm_ppl_shared::demonstrator::Demonstrator;
 use swarm_ppl_shared::policy::random_theta;
 use swarm_ppl_shared::rng::{stream, Role};
 use swarm_ppl_shared::scenario::{parse, RobotScenario, MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};
-use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::wait::{WaitPolicy, SPIN_THEN_BLOCK_BUDGET};
 
 const LANES: usize = 7;
@@ -89,11 +88,7 @@ fn bench(c: &mut Criterion) {
         group.throughput(Throughput::Elements(
             (robots * LANES) as u64 * u64::from(HORIZON),
         ));
-        let config = AgentConfig {
-            epsilon: scenario.learning.epsilon,
-            horizon: scenario.horizon,
-            knn: scenario.learning.knn,
-        };
+        let config = scenario.agent_config();
         let policy = default_policy(robots + 1);
         let id = |transport: &str| BenchmarkId::new(transport, name);
         bench_transport(

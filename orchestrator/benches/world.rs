@@ -21,7 +21,7 @@
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use orchestrator::world::World;
-use robot_agent::core::{AgentConfig, AgentCore};
+use robot_agent::core::AgentCore;
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::policy::{random_theta, MOTORS, SENSORS};
 use swarm_ppl_shared::rng::{stream, Role};
@@ -163,11 +163,7 @@ fn episodes(c: &mut Criterion<CpuTime>) {
         .measurement_time(Duration::from_secs(8));
     for (name, scenario, lanes) in cases().into_iter().skip(1) {
         let robots = scenario.robots;
-        let config = AgentConfig {
-            epsilon: scenario.learning.epsilon,
-            horizon: scenario.horizon,
-            knn: scenario.learning.knn,
-        };
+        let config = scenario.agent_config();
         let mut agents = vec![AgentCore::new(config); robots];
         let mut world = World::new(&scenario, lanes).unwrap();
         let n = robots * lanes;

@@ -9,7 +9,6 @@ use common::{local_run, run_info, short_scenario, swarm_ppl};
 use orchestrator::demonstrator::WorldDemonstrator;
 use orchestrator::transport::LocalAgents;
 use orchestrator::world::World;
-use robot_agent::core::AgentConfig;
 use std::cell::RefCell;
 use std::rc::Rc;
 use swarm_ppl_shared::demonstrator::Demonstrator;
@@ -25,11 +24,7 @@ fn first_poses(mode: &str, seed: u64, batches: usize) -> Vec<Vec<(f64, f64, f64)
         .replace("horizon = 2000", "horizon = 5")
         .replace("mode = \"random\"", &format!("mode = \"{mode}\""));
     let s = parse(&text, "two-robot.toml").unwrap();
-    let config = AgentConfig {
-        epsilon: s.learning.epsilon,
-        horizon: s.horizon,
-        knn: s.learning.knn,
-    };
+    let config = s.agent_config();
     let world = World::new(&s, s.lanes).unwrap();
     let mut demo = WorldDemonstrator::new(world, LocalAgents::new(s.robots, config), seed).unwrap();
     let seen = Rc::new(RefCell::new(Vec::new()));

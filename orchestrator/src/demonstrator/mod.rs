@@ -262,7 +262,6 @@ mod tests {
     use swarm_ppl_shared::policy::random_theta;
     use swarm_ppl_shared::rng::{stream, Role};
     use swarm_ppl_shared::scenario::{parse, TWO_ROBOT_TOML};
-    use swarm_ppl_shared::wire::to_agent::AgentConfig;
 
     /// The same candidates in 1 and in 2 lane groups, also in batches that
     /// leave group 1 empty or short: the same scores and outcomes.
@@ -270,11 +269,7 @@ mod tests {
     fn lane_groups_change_no_number() {
         let text = TWO_ROBOT_TOML.replace("horizon = 2000", "horizon = 60");
         let s = parse(&text, "two-robot.toml").unwrap();
-        let config = AgentConfig {
-            epsilon: s.learning.epsilon,
-            horizon: s.horizon,
-            knn: s.learning.knn,
-        };
+        let config = s.agent_config();
         let mut rng = stream(3, Role::Es, 0);
         let thetas: Vec<Vec<f64>> = (0..s.lanes + 2).map(|_| random_theta(&mut rng)).collect();
         let run = |groups: usize| {
@@ -295,11 +290,7 @@ mod tests {
     #[test]
     fn bad_group_counts_and_agent_counts_are_refused() {
         let s = parse(TWO_ROBOT_TOML, "two-robot.toml").unwrap();
-        let config = AgentConfig {
-            epsilon: s.learning.epsilon,
-            horizon: s.horizon,
-            knn: s.learning.knn,
-        };
+        let config = s.agent_config();
         let demo = |groups: usize, agents: usize| {
             let world = World::new(&s, 3).unwrap();
             WorldDemonstrator::with_groups(world, LocalAgents::new(agents, config), 1, groups)

@@ -27,7 +27,6 @@ use anyhow::Result;
 use std::path::PathBuf;
 use swarm_ppl_shared::ppl::Algorithm;
 use swarm_ppl_shared::teacher::Teacher;
-use swarm_ppl_shared::wire::to_agent::AgentConfig;
 
 /// One robot run to make.
 #[derive(Debug, Clone)]
@@ -66,11 +65,7 @@ pub fn run_one_with(
     let span = tracing::info_span!("run", scenario = %scenario.name, algorithm = %req.algorithm, seed = req.seed);
     let _enter = span.enter();
     let world = World::new(scenario, scenario.lanes)?;
-    let config = AgentConfig {
-        epsilon: scenario.learning.epsilon,
-        horizon: scenario.horizon,
-        knn: scenario.learning.knn,
-    };
+    let config = scenario.agent_config();
     let robots = world.robots();
     match req.transport {
         TransportKind::Local => drive::drive(

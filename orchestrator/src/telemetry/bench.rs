@@ -19,7 +19,6 @@ use std::time::Instant;
 use swarm_ppl_shared::demonstrator::Demonstrator;
 use swarm_ppl_shared::policy::random_theta;
 use swarm_ppl_shared::rng::{stream, Role};
-use swarm_ppl_shared::wire::to_agent::AgentConfig;
 
 /// Rounds of (off, default, every step), interleaved.
 const ROUNDS: usize = 20;
@@ -130,11 +129,7 @@ impl ModeBench {
         dir: &std::path::Path,
     ) -> Result<Self> {
         let world = World::new(scenario, scenario.lanes)?;
-        let config = AgentConfig {
-            epsilon: scenario.learning.epsilon,
-            horizon: scenario.horizon,
-            knn: scenario.learning.knn,
-        };
+        let config = scenario.agent_config();
         let agents = LocalAgents::new(world.robots(), config);
         let mut demo = WorldDemonstrator::new(world, agents, SEED)?;
         let telemetry = match flags {

@@ -8,6 +8,7 @@ use crate::policy::SENSORS;
 use crate::ppl::PplParams;
 use crate::rng::{derive_seed, Role};
 use crate::teacher::ExpertSettings;
+use crate::wire::to_agent::AgentConfig;
 use serde::{Deserialize, Serialize};
 
 /// The hard maze (DESIGN §9), as shipped in `scenarios/maze.toml`.
@@ -333,6 +334,16 @@ impl Default for Tiles {
 }
 
 impl RobotScenario {
+    /// What each robot's agent is configured with (the `Configure` message):
+    /// the BvR's ε, the horizon H and Novelty's k, as the scenario sets them.
+    pub fn agent_config(&self) -> AgentConfig {
+        AgentConfig {
+            epsilon: self.learning.epsilon,
+            horizon: self.horizon,
+            knn: self.learning.knn,
+        }
+    }
+
     /// The thickness of line wall `wall`.
     pub fn wall_thickness(&self, wall: &SegmentWall) -> f64 {
         wall.thickness.unwrap_or(self.arena.wall_thickness)
