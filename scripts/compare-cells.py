@@ -27,7 +27,7 @@ import argparse
 import math
 from math import comb
 
-from published import at, mean_curve, runs_or_exit
+from published import at, first_reaching, mean_curve, runs_or_exit
 
 
 def bests(alg_dir, k, max_runs):
@@ -39,7 +39,7 @@ def speedup(k, a_dir, b_dir, max_runs):
     a = mean_curve([b for _, b in a_runs])
     b = mean_curve([b for _, b in b_runs])
     level = a[k - 1]
-    first = next((i + 1 for i, v in enumerate(b) if v >= level), None)
+    first = first_reaching(b, level)
     ratio = f"{first / k:.1f}" if first else f"> {len(b) / k:.1f}"
     print(
         f"A {a_dir} ({len(a_runs)} runs): mean curve {level:.2f} at call {k}; "

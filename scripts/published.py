@@ -39,6 +39,11 @@ def at(best, k):
     return best[min(k, len(best)) - 1]
 
 
+def first_reaching(curve, level):
+    """The first call (from 1) at which `curve` reaches `level`, or None."""
+    return next((k for k, v in enumerate(curve, start=1) if v >= level), None)
+
+
 def mean_curve(bests):
     """Mean over runs of the best so far, call by call, to the longest run."""
     budget = max(len(b) for b in bests)

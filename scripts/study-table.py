@@ -30,7 +30,7 @@ import glob
 import math
 import os
 
-from published import at, runs as runs_of
+from published import at, first_reaching, mean_curve, runs as runs_of
 
 
 def mean_sd(xs):
@@ -45,16 +45,12 @@ def row(cell, alg, runs, level, ks):
     budget = max(len(b) for _, b in runs)
     wall = sum(s["wall_seconds"] for s, _ in runs)
     steps = sum(s["robot_steps"] for s, _ in runs)
-    reached = [next(i + 1 for i, v in enumerate(b) if v >= level) for _, b in runs if b[-1] >= level]
+    reached = [first_reaching(b, level) for _, b in runs if b[-1] >= level]
     per_run = f"{len(reached)}/{len(runs)}"
     if reached:
         m, sd = mean_sd(reached)
         per_run += f", call {m:.0f} ± {sd:.0f}"
-    curve = "—"
-    for k in range(1, budget + 1):
-        if sum(at(b, k) for _, b in runs) / len(runs) >= level:
-            curve = str(k)
-            break
+    curve = first_reaching(mean_curve([b for _, b in runs]), level) or "—"
     cols = []
     for k in ks:
         if k > budget:
