@@ -20,11 +20,12 @@ import time
 
 import iceoryx2 as iox
 
-MAX_POSES = 2048  # MAX_SWARM (64) x MAX_LANES (32)
+# The records' C layouts come from the run itself: its telemetry.json
+# carries them under `layouts` (docs/TELEMETRY.md), so this script declares
+# no structure by hand: it reads the fields by name, whatever their offsets.
+SCALARS = {"u32": ctypes.c_uint32, "u64": ctypes.c_uint64, "f32": ctypes.c_float, "f64": ctypes.c_double}
 
 
-# The layouts of docs/TELEMETRY.md; the Rust test `records::tests` pins the
-# same sizes and offsets. The type names must match the Rust ones exactly.
 class Record(ctypes.Structure):
     """A fixed-layout telemetry record; iceoryx2 matches it by TYPE_NAME."""
 
@@ -35,61 +36,23 @@ class Record(ctypes.Structure):
         return cls.TYPE_NAME
 
 
-class CallSample(Record):
-    _fields_ = [
-        ("call", ctypes.c_uint64),
-        ("true_return", ctypes.c_double),
-        ("best_so_far", ctypes.c_double),
-        ("alpha", ctypes.c_double),
-        ("sigma", ctypes.c_double),
-        ("bvr_states", ctypes.c_uint64),
-        ("pairs", ctypes.c_uint64),
-        ("fit_objective", ctypes.c_double),
-        ("robot_steps", ctypes.c_uint64),
-        ("wall_seconds", ctypes.c_double),
-        ("queries", ctypes.c_uint32),
-        ("fit_at_pass_limit", ctypes.c_uint32),
-    ]
-
-    TYPE_NAME = "swarm_ppl::telemetry::CallSample/v1"
-
-
-class Pose(Record):
-    _fields_ = [("x", ctypes.c_float), ("y", ctypes.c_float), ("heading", ctypes.c_float)]
-
-    TYPE_NAME = "swarm_ppl::telemetry::Pose/v1"
-
-
-class PoseSample(Record):
-    _fields_ = [
-        ("seq", ctypes.c_uint64),
-        ("call", ctypes.c_uint32),
-        ("step", ctypes.c_uint32),
-        ("robots", ctypes.c_uint32),
-        ("lanes", ctypes.c_uint32),
-        ("count", ctypes.c_uint32),
-        ("reserved", ctypes.c_uint32),
-        ("poses", Pose * MAX_POSES),
-    ]
-
-    TYPE_NAME = "swarm_ppl::telemetry::PoseSample/v1"
-
-
-class RunEvent(Record):
-    _fields_ = [
-        ("kind", ctypes.c_uint32),
-        ("robots", ctypes.c_uint32),
-        ("calls", ctypes.c_uint64),
-        ("queries", ctypes.c_uint64),
-        ("wall_seconds", ctypes.c_double),
-        ("best_so_far", ctypes.c_double),
-        ("arena_width", ctypes.c_double),
-        ("lanes", ctypes.c_uint32),
-        ("reserved", ctypes.c_uint32),
-        ("arena_height", ctypes.c_double),
-    ]
-
-    TYPE_NAME = "swarm_ppl::telemetry::RunEvent/v2"
+def record_types(info, path):
+    """A ctypes structure per record of info["layouts"], checked against the
+    sizes and offsets stated there."""
+    if not info.get("layouts"):
+        sys.exit(f"{path}: no `layouts`: the run was made by a swarm-ppl older than this script")
+    types = {}
+    for layout in info["layouts"]:
+        fields = []
+        for f in layout["fields"]:
+            ctype = SCALARS.get(f["type"]) or types[f["type"]]
+            fields.append((f["name"], ctype * f["count"] if "count" in f else ctype))
+        cls = type(layout["name"], (Record,), {"_fields_": fields, "TYPE_NAME": layout["type_name"]})
+        wrong = [f["name"] for f in layout["fields"] if getattr(cls, f["name"]).offset != f["offset"]]
+        if ctypes.sizeof(cls) != layout["size"] or ctypes.alignment(cls) != layout["align"] or wrong:
+            sys.exit(f"{path}: {layout['name']}: ctypes lays it out otherwise ({wrong or 'size'})")
+        types[layout["name"]] = cls
+    return types
 
 
 EVENTS = {1: "started", 2: "init done", 3: "call shown", 4: "finished", 5: "failed"}
@@ -112,7 +75,7 @@ def telemetry_of(run_dir, wait):
             time.sleep(0.005)
 
 
-def subscribe(info, wait):
+def subscribe(info, types, wait):
     """A node in the run's domain and a subscriber to each service."""
     config = iox.config.default()
     config.global_cfg.prefix = iox.FileName.new(info["prefix"])
@@ -123,9 +86,9 @@ def subscribe(info, wait):
     while True:
         try:
             subs = {}
-            for key, ctype in (("calls", CallSample), ("poses", PoseSample), ("events", RunEvent)):
+            for key, record in (("calls", "CallSample"), ("poses", "PoseSample"), ("events", "RunEvent")):
                 name = iox.ServiceName.new(info[key + "_service"])
-                service = node.service_builder(name).publish_subscribe(ctype).open()
+                service = node.service_builder(name).publish_subscribe(types[record]).open()
                 subs[key] = service.subscriber_builder().create()
             return node, subs
         except Exception as e:  # the run has not created its services yet
@@ -146,7 +109,8 @@ def main():
     args = parser.parse_args()
     iox.set_log_level_from_env_or(iox.LogLevel.Error)
     info = telemetry_of(args.run_dir, args.wait)
-    node, subs = subscribe(info, args.wait)
+    types = record_types(info, os.path.join(args.run_dir, "telemetry.json"))
+    node, subs = subscribe(info, types, args.wait)
     curve, last_pose_print, ended = [], 0.0, None
     while ended is None:
         # Events first: a call published before an event is already buffered.
@@ -167,7 +131,7 @@ def main():
         while (s := subs["poses"].receive()) is not None:
             p = s.payload().contents
             latest = (p.seq, p.call, p.step, p.robots, p.lanes,
-                      [(q.x, q.y, q.heading) for q in p.poses[: min(p.count, MAX_POSES)]])
+                      [(q.x, q.y, q.heading) for q in p.poses[: min(p.count, len(p.poses))]])
         now = time.monotonic()
         if latest is not None and now - last_pose_print > 1.0:
             seq, call, step, robots, lanes, poses = latest

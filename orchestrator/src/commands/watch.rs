@@ -379,6 +379,7 @@ mod tests {
             pose_every: 0,
             min_interval_ms: 10,
             run_dir: "/results/live".into(),
+            layouts: Vec::new(),
         }
     }
 

@@ -16,9 +16,9 @@ use std::path::Path;
 use std::time::Instant;
 use swarm_ppl_shared::scenario::ArenaSize;
 use swarm_ppl_shared::telemetry::{
-    CallSample, EventKind, PoseSample, RunEvent, TelemetryInfo, CALLS_HISTORY, CALLS_SERVICE,
-    EVENTS_HISTORY, EVENTS_SERVICE, MAX_POSES, MAX_SUBSCRIBERS, POSES_BUFFER, POSES_SERVICE,
-    TELEMETRY_FILE,
+    record_layouts, CallSample, EventKind, PoseSample, RunEvent, TelemetryInfo, CALLS_HISTORY,
+    CALLS_SERVICE, EVENTS_HISTORY, EVENTS_SERVICE, MAX_POSES, MAX_SUBSCRIBERS, POSES_BUFFER,
+    POSES_SERVICE, TELEMETRY_FILE,
 };
 use swarm_ppl_shared::wire::ipc as names;
 use swarm_ppl_shared::{Error, Result};
@@ -99,6 +99,7 @@ impl Feed {
             pose_every,
             min_interval_ms,
             run_dir,
+            layouts: record_layouts().to_vec(),
         };
         let json = serde_json::to_vec_pretty(&info).map_err(|e| Error::input(e.to_string()))?;
         for dir in [domain.root(), &info.run_dir] {

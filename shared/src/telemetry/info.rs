@@ -1,5 +1,6 @@
 //! Where a run's telemetry is: its iceoryx2 domain and service names.
 
+use super::RecordLayout;
 use crate::wire::ipc;
 use crate::{Error, Result};
 use iceoryx2::prelude::Config;
@@ -34,6 +35,12 @@ pub struct TelemetryInfo {
     pub min_interval_ms: u32,
     /// The run's directory.
     pub run_dir: PathBuf,
+    /// The C layout of every record the services carry
+    /// ([`super::record_layouts`]): a reader in another language builds its
+    /// structures from these. Empty in files written before they were
+    /// added.
+    #[serde(default)]
+    pub layouts: Vec<RecordLayout>,
 }
 
 impl TelemetryInfo {

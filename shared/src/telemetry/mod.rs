@@ -12,19 +12,24 @@
 //! | [`EVENTS_SERVICE`] | [`RunEvent`] | run started, init done, call shown, finished, failed |
 //!
 //! The payloads are fixed-layout `#[repr(C)]` records with explicit type
-//! names: a reader in another language declares the same layout (the
-//! ctypes of docs/TELEMETRY.md) and iceoryx2 refuses to connect a reader
-//! whose name, size or alignment differ. The layout test pins every field
-//! offset so a change breaks the build rather than the readers.
+//! names: a reader in another language declares the same layout and
+//! iceoryx2 refuses to connect a reader whose name, size or alignment
+//! differ. The layouts are also data ([`record_layouts`], from
+//! `layouts.json`), carried by every run's [`TelemetryInfo`], so a reader
+//! can build its structures from the run itself; the layout tests check
+//! the Rust types against that file, so a change breaks the build rather
+//! than the readers.
 //!
 //! [`TelemetryInfo`] is how a subscriber finds a run's services: it is
 //! written as [`TELEMETRY_FILE`] into the run's directory and the domain's
 //! root; `run.json` records the service names (key `telemetry`).
 
 mod info;
+mod layout;
 mod records;
 
 pub use info::{TelemetryInfo, TELEMETRY_FILE};
+pub use layout::{record_layouts, FieldLayout, RecordLayout};
 pub use records::{CallSample, EventKind, Pose, PoseSample, RunEvent, MAX_POSES};
 
 /// Per expert call: one [`CallSample`].

@@ -1,7 +1,7 @@
 //! The telemetry payloads: fixed-layout records, every field 4- or 8-byte
 //! aligned with explicit padding, so their C layout is the same in Rust,
 //! ctypes and any other reader (docs/TELEMETRY.md lists every offset; the
-//! test below pins them).
+//! tests in `records/tests.rs` check them against `layouts.json`).
 //!
 //! Numbers that do not exist for a call (α of a baseline, the fit objective
 //! of Expert-Only) are NaN rather than an extra flag.
@@ -205,94 +205,4 @@ pub struct RunEvent {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use std::mem::{align_of, offset_of, size_of};
-
-    // docs/TELEMETRY.md gives these layouts as ctypes structures; Python
-    // readers depend on every number here. Change them only with the doc,
-    // the example and a new `/vN` type name.
-    #[test]
-    fn call_sample_layout() {
-        assert_eq!(size_of::<CallSample>(), 88);
-        assert_eq!(align_of::<CallSample>(), 8);
-        assert_eq!(offset_of!(CallSample, call), 0);
-        assert_eq!(offset_of!(CallSample, true_return), 8);
-        assert_eq!(offset_of!(CallSample, best_so_far), 16);
-        assert_eq!(offset_of!(CallSample, alpha), 24);
-        assert_eq!(offset_of!(CallSample, sigma), 32);
-        assert_eq!(offset_of!(CallSample, bvr_states), 40);
-        assert_eq!(offset_of!(CallSample, pairs), 48);
-        assert_eq!(offset_of!(CallSample, fit_objective), 56);
-        assert_eq!(offset_of!(CallSample, robot_steps), 64);
-        assert_eq!(offset_of!(CallSample, wall_seconds), 72);
-        assert_eq!(offset_of!(CallSample, queries), 80);
-        assert_eq!(offset_of!(CallSample, fit_at_pass_limit), 84);
-    }
-
-    #[test]
-    fn pose_sample_layout() {
-        assert_eq!(size_of::<Pose>(), 12);
-        assert_eq!(align_of::<Pose>(), 4);
-        assert_eq!(offset_of!(Pose, x), 0);
-        assert_eq!(offset_of!(Pose, y), 4);
-        assert_eq!(offset_of!(Pose, heading), 8);
-        assert_eq!(MAX_POSES, 2048);
-        assert_eq!(size_of::<PoseSample>(), 32 + 12 * 2048);
-        assert_eq!(align_of::<PoseSample>(), 8);
-        assert_eq!(offset_of!(PoseSample, seq), 0);
-        assert_eq!(offset_of!(PoseSample, call), 8);
-        assert_eq!(offset_of!(PoseSample, step), 12);
-        assert_eq!(offset_of!(PoseSample, robots), 16);
-        assert_eq!(offset_of!(PoseSample, lanes), 20);
-        assert_eq!(offset_of!(PoseSample, count), 24);
-        assert_eq!(offset_of!(PoseSample, reserved), 28);
-        assert_eq!(offset_of!(PoseSample, poses), 32);
-    }
-
-    #[test]
-    fn run_event_layout() {
-        assert_eq!(size_of::<RunEvent>(), 64);
-        assert_eq!(align_of::<RunEvent>(), 8);
-        assert_eq!(offset_of!(RunEvent, kind), 0);
-        assert_eq!(offset_of!(RunEvent, robots), 4);
-        assert_eq!(offset_of!(RunEvent, calls), 8);
-        assert_eq!(offset_of!(RunEvent, queries), 16);
-        assert_eq!(offset_of!(RunEvent, wall_seconds), 24);
-        assert_eq!(offset_of!(RunEvent, best_so_far), 32);
-        assert_eq!(offset_of!(RunEvent, arena_width), 40);
-        assert_eq!(offset_of!(RunEvent, lanes), 48);
-        assert_eq!(offset_of!(RunEvent, reserved), 52);
-        assert_eq!(offset_of!(RunEvent, arena_height), 56);
-    }
-
-    #[test]
-    fn type_names_carry_a_version() {
-        // SAFETY: type_name only returns the attribute's string.
-        let names = unsafe {
-            [
-                CallSample::type_name(),
-                PoseSample::type_name(),
-                RunEvent::type_name(),
-            ]
-        };
-        assert_eq!(
-            names,
-            [
-                "swarm_ppl::telemetry::CallSample/v1",
-                "swarm_ppl::telemetry::PoseSample/v1",
-                "swarm_ppl::telemetry::RunEvent/v2",
-            ]
-        );
-    }
-
-    #[test]
-    fn kinds_round_trip() {
-        for (k, kind) in (1..).zip(EventKind::ALL) {
-            assert_eq!(EventKind::from_u32(k), Some(kind));
-        }
-        assert_eq!(EventKind::Failed as u32, 5);
-        assert_eq!(EventKind::from_u32(0), None);
-        assert!(EventKind::Failed.is_final() && !EventKind::CallShown.is_final());
-    }
-}
+mod tests;
