@@ -61,6 +61,21 @@ pub struct SweepArgs {
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
+    /// Agents, telemetry (of every run) and scenario overrides.
+    #[command(flatten)]
+    pub robot: RobotRunFlags,
+    /// Threads and cluster shards.
+    #[command(flatten, next_help_heading = "Spreading the runs")]
+    pub spread: Spread,
+    /// What to do with the runs already in --out.
+    #[command(flatten, next_help_heading = "Runs already made")]
+    pub existing: ExistingRuns,
+}
+
+/// How a sweep's runs are spread: over threads, and over a cluster's
+/// machines.
+#[derive(Debug, Clone, clap::Args)]
+pub struct Spread {
     /// Runs at once (default: the number of online cores).
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -68,6 +83,34 @@ pub struct SweepArgs {
     /// shards may share --out or each have their own (then `merge`).
     #[arg(long, value_name = "I/N")]
     pub shard: Option<Shard>,
+}
+
+impl Spread {
+    /// The share of the pairs this sweep makes.
+    fn shard(&self) -> Shard {
+        self.shard.unwrap_or(Shard::WHOLE)
+    }
+
+    /// Ownership of `out` for the whole sweep: the shards of one sweep
+    /// share the directory, anyone else is refused.
+    fn own(&self, out: &Path) -> Result<OutputLock, swarm_ppl_shared::Error> {
+        match self.shard {
+            Some(_) => OutputLock::shared(out),
+            None => OutputLock::exclusive(out),
+        }
+    }
+
+    /// Worker threads for `total` runs.
+    fn workers(&self, total: usize) -> usize {
+        self.jobs
+            .unwrap_or_else(online_cores)
+            .clamp(1, total.max(1))
+    }
+}
+
+/// What a sweep started again does with the runs already in its directory.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ExistingRuns {
     /// Move each broken finished run (files that no longer match its
     /// summary.json, or no summary.json) aside to run-XXX.broken-N/ and
     /// make it again; without it a broken run stops the sweep.
@@ -79,9 +122,17 @@ pub struct SweepArgs {
     /// a published sweep on another machine without making its runs again.
     #[arg(long)]
     pub keep_published: bool,
-    /// Agents, telemetry (of every run) and scenario overrides.
-    #[command(flatten)]
-    pub robot: RobotRunFlags,
+}
+
+impl ExistingRuns {
+    /// The files a finished run must hold, whole, to be skipped.
+    fn need(&self) -> Need {
+        if self.keep_published {
+            Need::Calls
+        } else {
+            Need::Whole
+        }
+    }
 }
 
 /// One (algorithm, run) job.
@@ -131,12 +182,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     )?;
     let transport = args.robot.agents.transport_kind();
     create_dir(&args.out)?;
-    // Held to the end: the shards of one sweep share the directory, anyone
-    // else is refused.
-    let _owner = match args.shard {
-        Some(_) => OutputLock::shared(&args.out)?,
-        None => OutputLock::exclusive(&args.out)?,
-    };
+    let _owner = args.spread.own(&args.out)?; // held to the end
     let scenario = serde_json::to_value(&loaded.scenario)?;
     for &algorithm in &algorithms {
         let manifest = Manifest {
@@ -148,12 +194,8 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         };
         check_or_write(&args.out.join(algorithm.name()), &manifest)?;
     }
-    let shard = args.shard.unwrap_or(Shard::WHOLE);
-    let need = if args.keep_published {
-        Need::Calls
-    } else {
-        Need::Whole
-    };
+    let shard = args.spread.shard();
+    let need = args.existing.need();
     let mut jobs = Vec::new();
     let mut broken = Vec::new();
     let mut skipped = 0;
@@ -167,7 +209,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                         skipped += 1;
                         continue;
                     }
-                    Err(b) if !args.repair => broken.push(b),
+                    Err(b) if !args.existing.repair => broken.push(b),
                     Err(_) => {} // moved aside when its job starts
                 }
             }
@@ -193,10 +235,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         .into());
     }
     let total = jobs.len();
-    let workers = args
-        .jobs
-        .unwrap_or_else(online_cores)
-        .clamp(1, total.max(1));
+    let workers = args.spread.workers(total);
     tracing::info!(total, skipped, workers, shard = %shard, "sweep starting");
     if skipped > 0 {
         tracing::info!(skipped, "resuming: finished runs are skipped");
@@ -216,7 +255,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
                 };
                 // The run is ours alone while we write it (shards that
                 // overlap are refused here).
-                let owned = match claim(&job, args.repair, need) {
+                let owned = match claim(&job, args.existing.repair, need) {
                     Ok(owned) => owned,
                     Err(e) => {
                         first_error.lock().expect("error slot").get_or_insert(e);
