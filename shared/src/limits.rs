@@ -9,13 +9,16 @@
 //!
 //! Bounds relative to another field (a point inside the arena, a tile no
 //! larger than the arena) are checked by the validator from the fields
-//! these bounds accept.
+//! these bounds accept. The bounds of a scenario table are in a module
+//! named after it (`learning.es.lambda`: [`learning::es::LAMBDA`]); the
+//! bounds that span tables (lanes, robots, horizon, the world's capacities)
+//! are at the top.
 //!
 //! ```
-//! use swarm_ppl_shared::limits::{LANES, OMEGA_MAX};
+//! use swarm_ppl_shared::limits::{robot, LANES};
 //! assert!(LANES.contains(16) && !LANES.contains(17));
 //! assert_eq!(LANES.check(20).unwrap_err(), "20 is out of range: accepted 1..=16");
-//! assert!(OMEGA_MAX.check(4.0).unwrap_err().contains("accepted (0, 3.14"));
+//! assert!(robot::OMEGA_MAX.check(4.0).unwrap_err().contains("accepted (0, 3.14"));
 //! ```
 
 use std::f64::consts::PI;
@@ -168,51 +171,8 @@ pub const SWARM_ROBOTS: Count = Count::new(2, ROBOTS.max);
 const _: () = assert!(LANES.max <= WORLD_LANES && LANES.max <= WIRE_LANES);
 const _: () = assert!(ROBOTS.contains(SWARM_ROBOTS.min) && ROBOTS.contains(SWARM_ROBOTS.max));
 
-// ---- episodes and the robot ---------------------------------------------
-
-/// Episode length H, in steps.
+/// Episode length H, in steps (`horizon`).
 pub const HORIZON: Count = Count::new(1, 100_000).with_unit("steps");
-
-/// Translational speed v_max: a robot must not move farther in one step
-/// than the physics' contact prediction distance (2 cm), or it could tunnel
-/// into a 2 cm wall.
-pub const V_MAX: Real = Real::open_low(0.0, 2.0, "cm/step");
-
-/// Rotational speed ω_max: at most half a turn per step.
-pub const OMEGA_MAX: Real = Real::open_low(0.0, PI, "rad/step");
-
-/// Robot radius.
-pub const ROBOT_RADIUS: Real = Real::open_low(0.0, 50.0, "cm");
-
-/// IR range from the body edge.
-pub const IR_RANGE: Real = Real::open_low(0.0, 100.0, "cm");
-
-/// IR ray heading relative to the robot's heading.
-pub const IR_HEADING: Real = Real::closed(-180.0, 180.0, "degrees");
-
-/// Heading of a fixed start pose.
-pub const START_HEADING: Real = Real::closed(-2.0 * PI, 2.0 * PI, "rad");
-
-/// Gap kept between random start positions and any obstacle.
-pub const START_CLEARANCE: Real = Real::closed(0.0, 50.0, "cm");
-
-// ---- the arena and the tiles --------------------------------------------
-
-/// Each side of the arena (`arena.size`: one number for a square, or
-/// `[width, height]`).
-pub const ARENA_SIZE: Real = Real::closed(10.0, 10_000.0, "cm");
-
-/// Thickness of a line wall.
-pub const WALL_THICKNESS: Real = Real::open_low(0.0, 50.0, "cm");
-
-/// Line walls of a scenario (`arena.walls`). The bound keeps building
-/// the world (its IR wall index, the start sampler, `scenario check`'s
-/// narrowest gap) within seconds and lets the index number a wall in 16
-/// bits; the shipped scenarios have a handful.
-pub const WALLS: Count = Count::new(0, 10_000).with_unit("walls");
-
-/// Boxes of a scenario (`arena.boxes`), bounded for the reasons of [`WALLS`].
-pub const BOXES: Count = Count::new(0, 10_000).with_unit("boxes");
 
 /// Entries (wall, cell) of the IR rays' wall index at most: each 8 cm cell
 /// lists the walls a ray from it can reach, so huge overlapping walls in a
@@ -229,70 +189,164 @@ pub const ORACLE_OBSTACLES: usize = 128;
 
 /// The walls and boxes of a scenario, plus the four outer walls, numbered
 /// in the 16 bits of the IR wall index.
-pub const OBSTACLES_MAX: usize = 4 + WALLS.max + BOXES.max;
+pub const OBSTACLES_MAX: usize = 4 + arena::WALLS.max + arena::BOXES.max;
 const _: () = assert!(OBSTACLES_MAX <= u16::MAX as usize + 1);
 
-/// Radius of the maze's goal disc, in an arena whose shorter side is `arena`.
-pub fn goal_radius(arena: f64) -> Real {
-    Real::open_low(0.0, arena, "cm")
+// The bounds of each scenario table, in a module named after it: the bound
+// of field `learning.es.lambda` is `learning::es::LAMBDA`.
+
+/// `[arena]`.
+pub mod arena {
+    use super::{Count, Real};
+
+    /// Each side of the arena (`arena.size`: one number for a square, or
+    /// `[width, height]`).
+    pub const SIZE: Real = Real::closed(10.0, 10_000.0, "cm");
+
+    /// Thickness of a line wall (`arena.wall_thickness`, and a wall's own
+    /// `thickness`).
+    pub const WALL_THICKNESS: Real = Real::open_low(0.0, 50.0, "cm");
+
+    /// Line walls of a scenario (`arena.walls`). The bound keeps building
+    /// the world (its IR wall index, the start sampler, `scenario check`'s
+    /// narrowest gap) within seconds and lets the index number a wall in 16
+    /// bits; the shipped scenarios have a handful.
+    pub const WALLS: Count = Count::new(0, 10_000).with_unit("walls");
+
+    /// Boxes of a scenario (`arena.boxes`), bounded for the reasons of
+    /// [`WALLS`].
+    pub const BOXES: Count = Count::new(0, 10_000).with_unit("boxes");
 }
 
-/// Tiles per side of the arena at most: the tile tracker keeps one bit per
-/// tile, so a tiny tile must not ask for 10¹⁴ of them.
-pub const MAX_TILES_PER_SIDE: usize = 1000;
+/// `[robot]`.
+pub mod robot {
+    use super::{Real, PI};
 
-/// Side of an exploration tile in an arena whose longer side is `arena`:
-/// at most that side, at least 1/[`MAX_TILES_PER_SIDE`] of it (so neither
-/// a row nor a column has more than [`MAX_TILES_PER_SIDE`] tiles).
-pub fn tile_size(arena: f64) -> Real {
-    Real::closed(arena / MAX_TILES_PER_SIDE as f64, arena, "cm")
+    /// Translational speed v_max: a robot must not move farther in one step
+    /// than the physics' contact prediction distance (2 cm), or it could
+    /// tunnel into a 2 cm wall.
+    pub const V_MAX: Real = Real::open_low(0.0, 2.0, "cm/step");
+
+    /// Rotational speed ω_max: at most half a turn per step.
+    pub const OMEGA_MAX: Real = Real::open_low(0.0, PI, "rad/step");
+
+    /// Robot radius.
+    pub const RADIUS: Real = Real::open_low(0.0, 50.0, "cm");
+
+    /// `[robot.ir]`.
+    pub mod ir {
+        use super::super::Real;
+
+        /// IR range from the body edge.
+        pub const RANGE: Real = Real::open_low(0.0, 100.0, "cm");
+
+        /// An IR ray's heading relative to the robot's (`headings_deg[k]`).
+        pub const HEADING_DEG: Real = Real::closed(-180.0, 180.0, "degrees");
+    }
 }
 
-/// The proximity radius of the exploration tasks.
-pub const PROXIMITY: Real = Real::open_low(0.0, 1e6, "cm");
+/// `[goal]`.
+pub mod goal {
+    use super::Real;
 
-// ---- learning -----------------------------------------------------------
+    /// Radius of the maze's goal disc, in an arena whose shorter side is
+    /// `arena`.
+    pub fn radius(arena: f64) -> Real {
+        Real::open_low(0.0, arena, "cm")
+    }
+}
 
-/// ε of the BvR clustering.
-pub const EPSILON: Real = Real::open_low(0.0, 1e3, "");
-/// C of problem (P).
-pub const RANK_C: Real = Real::open_low(0.0, 1e9, "");
-/// α₀.
-pub const ALPHA0: Real = Real::closed(0.0, 1e9, "");
-/// α's factor c.
-pub const ALPHA_FACTOR: Real = Real::closed(1.0, 1e3, "");
-/// α's p.
-pub const ALPHA_P: Real = Real::open_low(0.0, 1e3, "");
-/// ES iterations per self-training phase, n_g.
-pub const GENERATIONS: Count = Count::new(1, 100_000);
-/// ES iterations of each initial policy.
-pub const INIT_GENERATIONS: Count = Count::new(0, 100_000);
-/// k of Novelty-Search.
-pub const KNN: Count = Count::new(1, 10_000);
-/// Offspring per ES iteration, λ.
-pub const ES_LAMBDA: Count = Count::new(1, 10_000);
-/// σ₀ of the ES.
-pub const ES_SIGMA0: Real = Real::open_low(0.0, 1e6, "");
-/// σ's factor.
-pub const ES_SIGMA_FACTOR: Real = Real::closed(1.0, 1e3, "");
-/// σ's p.
-pub const ES_FAILURE_ROOT: Real = Real::open_low(0.0, 1e3, "");
+/// `[starts]`.
+pub mod starts {
+    use super::{Real, PI};
 
-// ---- the scripted expert (DESIGN §6) -----------------------------------
+    /// Heading of a fixed start pose (`poses[i][2]`).
+    pub const HEADING: Real = Real::closed(-2.0 * PI, 2.0 * PI, "rad");
 
-/// The maze expert's tie on arrival steps, `expert.tie_steps`.
-pub const TIE_STEPS: Real = Real::closed(0.0, 100_000.0, "steps");
-/// The maze expert's tie on distances, `expert.tie_distance`.
-pub const TIE_DISTANCE: Real = Real::closed(0.0, 1e6, "cm");
-/// A noise model's probability ε (`mistake`, `skip`).
-pub const NOISE_EPSILON: Real = Real::closed(0.0, 1.0, "");
-/// The Bradley–Terry rationality β (`stochastic`): finite, since β = ∞ is
-/// the noiseless expert (`model = "none"`) and JSON has no infinity.
-pub const NOISE_BETA: Real = Real::open_low(0.0, 1e9, "");
-/// The `equal` model's threshold on true returns.
-pub const NOISE_THRESHOLD: Real = Real::closed(0.0, 1e9, "");
-/// The `myopic` model's discount γ.
-pub const NOISE_GAMMA: Real = Real::open_low(0.0, 1.0, "");
+    /// Gap kept between random start positions and any obstacle.
+    pub const CLEARANCE: Real = Real::closed(0.0, 50.0, "cm");
+}
+
+/// `[tiles]`.
+pub mod tiles {
+    use super::Real;
+
+    /// Tiles per side of the arena at most: the tile tracker keeps one bit
+    /// per tile, so a tiny tile must not ask for 10¹⁴ of them.
+    pub const MAX_PER_SIDE: usize = 1000;
+
+    /// Side of an exploration tile in an arena whose longer side is
+    /// `arena`: at most that side, at least 1/[`MAX_PER_SIDE`] of it (so
+    /// neither a row nor a column has more than [`MAX_PER_SIDE`] tiles).
+    pub fn size(arena: f64) -> Real {
+        Real::closed(arena / MAX_PER_SIDE as f64, arena, "cm")
+    }
+
+    /// The proximity radius of the exploration tasks.
+    pub const PROXIMITY: Real = Real::open_low(0.0, 1e6, "cm");
+}
+
+/// `[learning]`.
+pub mod learning {
+    use super::{Count, Real};
+
+    /// ES iterations per self-training phase, n_g.
+    pub const GENERATIONS: Count = Count::new(1, 100_000);
+    /// ES iterations of each initial policy.
+    pub const INIT_GENERATIONS: Count = Count::new(0, 100_000);
+    /// k of Novelty-Search.
+    pub const KNN: Count = Count::new(1, 10_000);
+    /// ε of the BvR clustering.
+    pub const EPSILON: Real = Real::open_low(0.0, 1e3, "");
+    /// C of problem (P).
+    pub const C: Real = Real::open_low(0.0, 1e9, "");
+    /// α₀.
+    pub const ALPHA0: Real = Real::closed(0.0, 1e9, "");
+    /// α's factor c.
+    pub const ALPHA_FACTOR: Real = Real::closed(1.0, 1e3, "");
+    /// α's p.
+    pub const ALPHA_P: Real = Real::open_low(0.0, 1e3, "");
+
+    /// `[learning.es]`.
+    pub mod es {
+        use super::super::{Count, Real};
+
+        /// Offspring per ES iteration, λ.
+        pub const LAMBDA: Count = Count::new(1, 10_000);
+        /// σ₀ of the ES.
+        pub const SIGMA0: Real = Real::open_low(0.0, 1e6, "");
+        /// σ's factor.
+        pub const SIGMA_FACTOR: Real = Real::closed(1.0, 1e3, "");
+        /// σ's p.
+        pub const FAILURE_ROOT: Real = Real::open_low(0.0, 1e3, "");
+    }
+}
+
+/// `[expert]`: the scripted expert (DESIGN §6).
+pub mod expert {
+    use super::Real;
+
+    /// The maze expert's tie on arrival steps.
+    pub const TIE_STEPS: Real = Real::closed(0.0, 100_000.0, "steps");
+    /// The maze expert's tie on distances.
+    pub const TIE_DISTANCE: Real = Real::closed(0.0, 1e6, "cm");
+
+    /// `[expert.noise]`: each model's parameter.
+    pub mod noise {
+        use super::super::Real;
+
+        /// A probability ε (`mistake`, `skip`).
+        pub const EPSILON: Real = Real::closed(0.0, 1.0, "");
+        /// The Bradley–Terry rationality β (`stochastic`): finite, since
+        /// β = ∞ is the noiseless expert (`model = "none"`) and JSON has no
+        /// infinity.
+        pub const BETA: Real = Real::open_low(0.0, 1e9, "");
+        /// The `equal` model's threshold on true returns.
+        pub const THRESHOLD: Real = Real::closed(0.0, 1e9, "");
+        /// The `myopic` model's discount γ.
+        pub const GAMMA: Real = Real::open_low(0.0, 1.0, "");
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -316,14 +370,15 @@ mod tests {
     #[test]
     fn reals_say_their_interval_and_unit() {
         assert_eq!(
-            V_MAX.check(-1.0).unwrap_err(),
+            robot::V_MAX.check(-1.0).unwrap_err(),
             "-1 is out of range: accepted (0, 2] cm/step"
         );
-        assert!(V_MAX.check(0.0).is_err() && V_MAX.check(2.0).is_ok());
-        assert!(START_CLEARANCE.check(0.0).is_ok());
-        assert!(!OMEGA_MAX.contains(f64::NAN) && !OMEGA_MAX.contains(f64::INFINITY));
-        assert_eq!(EPSILON.to_string(), "(0, 1000]");
+        assert!(robot::V_MAX.check(0.0).is_err() && robot::V_MAX.check(2.0).is_ok());
+        assert!(starts::CLEARANCE.check(0.0).is_ok());
+        let omega = robot::OMEGA_MAX;
+        assert!(!omega.contains(f64::NAN) && !omega.contains(f64::INFINITY));
+        assert_eq!(learning::EPSILON.to_string(), "(0, 1000]");
         assert_eq!(HORIZON.to_string(), "1..=100000 steps");
-        assert_eq!(tile_size(1000.0).to_string(), "[1, 1000] cm");
+        assert_eq!(tiles::size(1000.0).to_string(), "[1, 1000] cm");
     }
 }

@@ -13,7 +13,7 @@
 //! o₂·ω_max, applied along the current heading. `length_unit = 100` (cm per
 //! metre) scales rapier's metre-tuned tolerances to centimetres; its contact
 //! prediction distance is then 2 cm, above the largest accepted v_max
-//! ([`swarm_ppl_shared::limits::V_MAX`]), so a robot never moves past
+//! ([`swarm_ppl_shared::limits::robot::V_MAX`]), so a robot never moves past
 //! a wall between two contact updates. Gravity is zero (a top view). Rapier
 //! computes in f32: positions are exact to ~2·10⁻⁵ cm over the arena.
 //!

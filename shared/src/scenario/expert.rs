@@ -67,8 +67,12 @@ impl RobotScenario {
             }
         }
         let ties = [
-            ("expert.tie_steps", limits::TIE_STEPS, e.tie_steps),
-            ("expert.tie_distance", limits::TIE_DISTANCE, e.tie_distance),
+            ("expert.tie_steps", limits::expert::TIE_STEPS, e.tie_steps),
+            (
+                "expert.tie_distance",
+                limits::expert::TIE_DISTANCE,
+                e.tie_distance,
+            ),
         ];
         for (path, bound, value) in ties {
             let Some(value) = value else { continue };
@@ -86,14 +90,22 @@ impl RobotScenario {
         }
         match e.noise {
             Noise::None => Ok(()),
-            Noise::Stochastic { beta } => real("expert.noise.beta", limits::NOISE_BETA, beta),
-            Noise::Mistake { epsilon } | Noise::Skip { epsilon } => {
-                real("expert.noise.epsilon", limits::NOISE_EPSILON, epsilon)
+            Noise::Stochastic { beta } => {
+                real("expert.noise.beta", limits::expert::noise::BETA, beta)
             }
-            Noise::Equal { threshold } => {
-                real("expert.noise.threshold", limits::NOISE_THRESHOLD, threshold)
+            Noise::Mistake { epsilon } | Noise::Skip { epsilon } => real(
+                "expert.noise.epsilon",
+                limits::expert::noise::EPSILON,
+                epsilon,
+            ),
+            Noise::Equal { threshold } => real(
+                "expert.noise.threshold",
+                limits::expert::noise::THRESHOLD,
+                threshold,
+            ),
+            Noise::Myopic { gamma } => {
+                real("expert.noise.gamma", limits::expert::noise::GAMMA, gamma)
             }
-            Noise::Myopic { gamma } => real("expert.noise.gamma", limits::NOISE_GAMMA, gamma),
         }
     }
 }

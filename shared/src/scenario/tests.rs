@@ -225,26 +225,35 @@ fn every_bound_is_enforced_naming_its_field_and_range() {
         count("lanes", limits::LANES),
         count("robots", limits::SWARM_ROBOTS),
         count("horizon", limits::HORIZON),
-        real("robot.v_max", limits::V_MAX),
-        real("robot.omega_max", limits::OMEGA_MAX),
-        real("robot.radius", limits::ROBOT_RADIUS),
-        real("robot.ir.range", limits::IR_RANGE),
-        real("starts.clearance", limits::START_CLEARANCE),
-        real("tiles.size", limits::tile_size(arena)),
-        real("tiles.proximity", limits::PROXIMITY),
-        real("arena.wall_thickness", limits::WALL_THICKNESS),
-        real("learning.epsilon", limits::EPSILON),
-        real("learning.c", limits::RANK_C),
-        real("learning.alpha0", limits::ALPHA0),
-        real("learning.alpha_factor", limits::ALPHA_FACTOR),
-        real("learning.alpha_p", limits::ALPHA_P),
-        count("learning.generations", limits::GENERATIONS),
-        count("learning.init_generations", limits::INIT_GENERATIONS),
-        count("learning.knn", limits::KNN),
-        count("learning.es.lambda", limits::ES_LAMBDA),
-        real("learning.es.sigma0", limits::ES_SIGMA0),
-        real("learning.es.sigma_factor", limits::ES_SIGMA_FACTOR),
-        real("learning.es.failure_root", limits::ES_FAILURE_ROOT),
+        real("robot.v_max", limits::robot::V_MAX),
+        real("robot.omega_max", limits::robot::OMEGA_MAX),
+        real("robot.radius", limits::robot::RADIUS),
+        real("robot.ir.range", limits::robot::ir::RANGE),
+        real("starts.clearance", limits::starts::CLEARANCE),
+        real("tiles.size", limits::tiles::size(arena)),
+        real("tiles.proximity", limits::tiles::PROXIMITY),
+        real("arena.wall_thickness", limits::arena::WALL_THICKNESS),
+        real("learning.epsilon", limits::learning::EPSILON),
+        real("learning.c", limits::learning::C),
+        real("learning.alpha0", limits::learning::ALPHA0),
+        real("learning.alpha_factor", limits::learning::ALPHA_FACTOR),
+        real("learning.alpha_p", limits::learning::ALPHA_P),
+        count("learning.generations", limits::learning::GENERATIONS),
+        count(
+            "learning.init_generations",
+            limits::learning::INIT_GENERATIONS,
+        ),
+        count("learning.knn", limits::learning::KNN),
+        count("learning.es.lambda", limits::learning::es::LAMBDA),
+        real("learning.es.sigma0", limits::learning::es::SIGMA0),
+        real(
+            "learning.es.sigma_factor",
+            limits::learning::es::SIGMA_FACTOR,
+        ),
+        real(
+            "learning.es.failure_root",
+            limits::learning::es::FAILURE_ROOT,
+        ),
     ];
     for (top, bad, accepted, key) in cases {
         // The largest accepted value passes (the arena's size is
@@ -325,9 +334,12 @@ fn random_starts_without_room_are_refused_naming_the_clearance() {
 fn wall_and_box_counts_are_bounded() {
     let wall = "\n[[arena.walls]]\nfrom = [1.0, 1.0]\nto = [2.0, 2.0]\n";
     // two-robot.toml has two walls of its own.
-    let many = format!("{TWO_ROBOT_TOML}{}", wall.repeat(limits::WALLS.max - 2));
+    let many = format!(
+        "{TWO_ROBOT_TOML}{}",
+        wall.repeat(limits::arena::WALLS.max - 2)
+    );
     let n = parse(&many, "t.toml").unwrap().arena.walls.len();
-    assert_eq!(n, limits::WALLS.max);
+    assert_eq!(n, limits::arena::WALLS.max);
     let too_many = format!("{many}{wall}");
     let m = err(&too_many);
     assert!(
@@ -337,7 +349,7 @@ fn wall_and_box_counts_are_bounded() {
     let boxed = "\n[[arena.boxes]]\nmin = [1.0, 1.0]\nmax = [2.0, 2.0]\n";
     let m = err(&format!(
         "{TWO_ROBOT_TOML}{}",
-        boxed.repeat(limits::BOXES.max)
+        boxed.repeat(limits::arena::BOXES.max)
     ));
     assert!(m.contains("arena.boxes: 10003 is out of range"), "{m}");
 }

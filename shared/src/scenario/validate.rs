@@ -37,19 +37,21 @@ fn count(path: &str, bound: Count, n: usize) -> Checked {
     bound.check(n).map_err(|m| field_err(path, m))
 }
 
-/// Each `(path, bound, value)` in order, as [`real`]: the first field out
-/// of bounds is the one reported.
-fn reals(fields: &[(&str, Real, f64)]) -> Checked {
-    fields
-        .iter()
-        .try_for_each(|&(path, bound, value)| real(path, bound, value))
+/// A field with a path and a bound of its own, and its value.
+enum Scalar {
+    /// A real field.
+    Real(&'static str, Real, f64),
+    /// A count (an integer field, or the length of a list).
+    Count(&'static str, Count, usize),
 }
 
-/// Each `(path, bound, n)` in order, as [`count`].
-fn counts(fields: &[(&str, Count, usize)]) -> Checked {
-    fields
-        .iter()
-        .try_for_each(|&(path, bound, n)| count(path, bound, n))
+impl Scalar {
+    fn check(&self) -> Checked {
+        match *self {
+            Scalar::Real(path, bound, value) => real(path, bound, value),
+            Scalar::Count(path, bound, n) => count(path, bound, n),
+        }
+    }
 }
 
 /// A point inside the arena, at least `margin` from its edge.
@@ -104,7 +106,6 @@ impl RobotScenario {
             return Err(field_err("name", "is empty: accepted a non-empty string"));
         }
         self.check_robots()?;
-        count("horizon", limits::HORIZON, self.horizon as usize)?;
         count("lanes", limits::LANES, self.lanes).map_err(|e| FieldError {
             message: format!(
                 "{} (an agent's lanes travel in one fixed-size wire message)",
@@ -112,17 +113,70 @@ impl RobotScenario {
             ),
             ..e
         })?;
+        self.check_arena_size()?;
+        self.scalars().iter().try_for_each(Scalar::check)?;
         self.check_arena()?;
         self.check_robot()?;
         self.check_goal()?;
         self.check_starts()?;
-        let longer = self.arena.size.longer();
-        reals(&[
-            ("tiles.size", limits::tile_size(longer), self.tiles.size),
-            ("tiles.proximity", limits::PROXIMITY, self.tiles.proximity),
-        ])?;
-        self.check_expert()?;
-        self.check_learning()
+        self.check_expert()
+    }
+
+    /// Every field whose path and bound are fixed, once the arena's size is
+    /// known, in the order they are checked (the first out of bounds is the
+    /// one reported). The section checks after it take the fields whose
+    /// path or bound depend on others: a wall's points, the IR headings,
+    /// the goal, the start poses, the expert's ties and noise parameter.
+    fn scalars(&self) -> [Scalar; 23] {
+        use limits::{arena, learning, robot, starts, tiles};
+        use Scalar::{Count as C, Real as R};
+        let (a, r, l) = (&self.arena, &self.robot, &self.learning);
+        let tile = tiles::size(a.size.longer());
+        [
+            C("horizon", limits::HORIZON, self.horizon as usize),
+            R(
+                "arena.wall_thickness",
+                arena::WALL_THICKNESS,
+                a.wall_thickness,
+            ),
+            C("arena.walls", arena::WALLS, a.walls.len()),
+            C("arena.boxes", arena::BOXES, a.boxes.len()),
+            R("robot.radius", robot::RADIUS, r.radius),
+            R("robot.v_max", robot::V_MAX, r.v_max),
+            R("robot.omega_max", robot::OMEGA_MAX, r.omega_max),
+            R("robot.ir.range", robot::ir::RANGE, r.ir.range),
+            R("starts.clearance", starts::CLEARANCE, self.starts.clearance),
+            R("tiles.size", tile, self.tiles.size),
+            R("tiles.proximity", tiles::PROXIMITY, self.tiles.proximity),
+            R("learning.epsilon", learning::EPSILON, l.epsilon),
+            R("learning.c", learning::C, l.c),
+            R("learning.alpha0", learning::ALPHA0, l.alpha0),
+            R(
+                "learning.alpha_factor",
+                learning::ALPHA_FACTOR,
+                l.alpha_factor,
+            ),
+            R("learning.alpha_p", learning::ALPHA_P, l.alpha_p),
+            C("learning.generations", learning::GENERATIONS, l.generations),
+            C(
+                "learning.init_generations",
+                learning::INIT_GENERATIONS,
+                l.init_generations,
+            ),
+            C("learning.knn", learning::KNN, l.knn as usize),
+            C("learning.es.lambda", learning::es::LAMBDA, l.es.lambda),
+            R("learning.es.sigma0", learning::es::SIGMA0, l.es.sigma0),
+            R(
+                "learning.es.sigma_factor",
+                learning::es::SIGMA_FACTOR,
+                l.es.sigma_factor,
+            ),
+            R(
+                "learning.es.failure_root",
+                learning::es::FAILURE_ROOT,
+                l.es.failure_root,
+            ),
+        ]
     }
 
     fn check_robots(&self) -> Checked {
@@ -146,25 +200,19 @@ impl RobotScenario {
         ))
     }
 
+    /// The arena's sides: one (`arena.size`) for a square, else two.
+    fn check_arena_size(&self) -> Checked {
+        let size = self.arena.size;
+        if size.is_square() {
+            return real("arena.size", limits::arena::SIZE, size.width);
+        }
+        real("arena.size[0]", limits::arena::SIZE, size.width)?;
+        real("arena.size[1]", limits::arena::SIZE, size.height)
+    }
+
+    /// The walls' and boxes' corners inside the arena.
     fn check_arena(&self) -> Checked {
         let a = &self.arena;
-        if a.size.is_square() {
-            real("arena.size", limits::ARENA_SIZE, a.size.width)?;
-        } else {
-            reals(&[
-                ("arena.size[0]", limits::ARENA_SIZE, a.size.width),
-                ("arena.size[1]", limits::ARENA_SIZE, a.size.height),
-            ])?;
-        }
-        reals(&[(
-            "arena.wall_thickness",
-            limits::WALL_THICKNESS,
-            a.wall_thickness,
-        )])?;
-        counts(&[
-            ("arena.walls", limits::WALLS, a.walls.len()),
-            ("arena.boxes", limits::BOXES, a.boxes.len()),
-        ])?;
         for (i, w) in a.walls.iter().enumerate() {
             let p = format!("arena.walls[{i}]");
             point(&format!("{p}.from"), w.from, a.size, 0.0)?;
@@ -176,7 +224,7 @@ impl RobotScenario {
                 ));
             }
             if let Some(t) = w.thickness {
-                real(&format!("{p}.thickness"), limits::WALL_THICKNESS, t)?;
+                real(&format!("{p}.thickness"), limits::arena::WALL_THICKNESS, t)?;
             }
         }
         for (i, b) in a.boxes.iter().enumerate() {
@@ -196,14 +244,9 @@ impl RobotScenario {
         Ok(())
     }
 
+    /// The IR headings: one per policy input, each a heading.
     fn check_robot(&self) -> Checked {
         let r = &self.robot;
-        reals(&[
-            ("robot.radius", limits::ROBOT_RADIUS, r.radius),
-            ("robot.v_max", limits::V_MAX, r.v_max),
-            ("robot.omega_max", limits::OMEGA_MAX, r.omega_max),
-            ("robot.ir.range", limits::IR_RANGE, r.ir.range),
-        ])?;
         if r.ir.headings_deg.len() != SENSORS {
             return Err(field_err(
                 "robot.ir.headings_deg",
@@ -216,7 +259,7 @@ impl RobotScenario {
         for (k, h) in r.ir.headings_deg.iter().enumerate() {
             real(
                 &format!("robot.ir.headings_deg[{k}]"),
-                limits::IR_HEADING,
+                limits::robot::ir::HEADING_DEG,
                 *h,
             )?;
         }
@@ -233,7 +276,7 @@ impl RobotScenario {
                 point("goal.center", g.center, self.arena.size, 0.0)?;
                 real(
                     "goal.radius",
-                    limits::goal_radius(self.arena.size.shorter()),
+                    limits::goal::radius(self.arena.size.shorter()),
                     g.radius,
                 )
             }
@@ -250,7 +293,6 @@ impl RobotScenario {
 
     fn check_starts(&self) -> Checked {
         let s = &self.starts;
-        real("starts.clearance", limits::START_CLEARANCE, s.clearance)?;
         match s.mode {
             StartMode::Fixed => {
                 if s.poses.len() != self.robots {
@@ -266,7 +308,7 @@ impl RobotScenario {
                 for (i, p) in s.poses.iter().enumerate() {
                     let path = format!("starts.poses[{i}]");
                     point(&path, [p[0], p[1]], self.arena.size, self.robot.radius)?;
-                    real(&format!("{path}[2]"), limits::START_HEADING, p[2])?;
+                    real(&format!("{path}[2]"), limits::starts::HEADING, p[2])?;
                 }
                 Ok(())
             }
@@ -322,43 +364,5 @@ impl RobotScenario {
             ));
         }
         Ok(())
-    }
-
-    fn check_learning(&self) -> Checked {
-        let l = &self.learning;
-        reals(&[
-            ("learning.epsilon", limits::EPSILON, l.epsilon),
-            ("learning.c", limits::RANK_C, l.c),
-            ("learning.alpha0", limits::ALPHA0, l.alpha0),
-            (
-                "learning.alpha_factor",
-                limits::ALPHA_FACTOR,
-                l.alpha_factor,
-            ),
-            ("learning.alpha_p", limits::ALPHA_P, l.alpha_p),
-        ])?;
-        counts(&[
-            ("learning.generations", limits::GENERATIONS, l.generations),
-            (
-                "learning.init_generations",
-                limits::INIT_GENERATIONS,
-                l.init_generations,
-            ),
-            ("learning.knn", limits::KNN, l.knn as usize),
-            ("learning.es.lambda", limits::ES_LAMBDA, l.es.lambda),
-        ])?;
-        reals(&[
-            ("learning.es.sigma0", limits::ES_SIGMA0, l.es.sigma0),
-            (
-                "learning.es.sigma_factor",
-                limits::ES_SIGMA_FACTOR,
-                l.es.sigma_factor,
-            ),
-            (
-                "learning.es.failure_root",
-                limits::ES_FAILURE_ROOT,
-                l.es.failure_root,
-            ),
-        ])
     }
 }

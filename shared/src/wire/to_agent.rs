@@ -24,9 +24,9 @@ impl AgentConfig {
     /// or NaN would trip the state table's assertion).
     pub fn check(&self) -> Result<()> {
         let checks = [
-            ("epsilon", limits::EPSILON.check(self.epsilon)),
+            ("epsilon", limits::learning::EPSILON.check(self.epsilon)),
             ("horizon", limits::HORIZON.check(self.horizon as usize)),
-            ("knn", limits::KNN.check(self.knn as usize)),
+            ("knn", limits::learning::KNN.check(self.knn as usize)),
         ];
         for (field, verdict) in checks {
             if let Err(m) = verdict {
