@@ -14,7 +14,7 @@ use orchestrator::transport::{LocalAgents, ProcessAgents, ThreadAgents};
 use orchestrator::world::groups::LaneGroups;
 use orchestrator::world::World;
 use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
+use swarm_ppl_shared::demonstrator::{AgentMemory, AgentScores, CandidateId};
 use swarm_ppl_shared::ppl::{self, Algorithm, RunSpec};
 use swarm_ppl_shared::scenario::RobotScenario;
 use swarm_ppl_shared::scenario::{parse, TWO_ROBOT_TOML};
@@ -323,6 +323,9 @@ impl Agents for KillBefore {
     fn end(&mut self) -> swarm_ppl_shared::Result<Vec<Vec<AgentScores>>> {
         self.inner.end()
     }
+}
+
+impl AgentMemory for KillBefore {
     fn archive(&mut self, id: CandidateId) -> swarm_ppl_shared::Result<Vec<Mu>> {
         self.inner.archive(id)
     }

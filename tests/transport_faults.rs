@@ -7,6 +7,7 @@ use orchestrator::test_support::synthetic::FakeWorld;
 use orchestrator::test_support::workload::{run_batch, run_workload, Workload};
 use orchestrator::transport::{Agents, LocalAgents, ProcessAgents};
 use std::time::{Duration, Instant};
+use swarm_ppl_shared::demonstrator::AgentMemory;
 use swarm_ppl_shared::ErrorKind;
 use swarm_ppl_tests::{assert_nothing_left, pid_alive, process_options, signal, spawn_workload};
 

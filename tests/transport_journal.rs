@@ -15,7 +15,7 @@ use orchestrator::world::World;
 use std::cell::Cell;
 use std::rc::Rc;
 use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId, Demonstrator};
+use swarm_ppl_shared::demonstrator::{AgentMemory, AgentScores, CandidateId, Demonstrator};
 use swarm_ppl_shared::policy::THETA_LEN;
 use swarm_ppl_shared::ppl::{self, Algorithm, RunSpec};
 use swarm_ppl_shared::scenario::{parse, RobotScenario, SWARM_TOML};
@@ -52,8 +52,8 @@ fn phase<A: Agents + ?Sized>(agents: &mut A, hook: &mut dyn FnMut(usize, u32)) -
         let thetas: Vec<Vec<f64>> = (0..LANES).map(|l| theta((e * LANES + l) as u64)).collect();
         demo.demonstrate(&thetas)?;
     }
-    let archived = vec![demo.archive(1)?];
-    demo.discard_pending()?;
+    let archived = vec![demo.memory().archive(1)?];
+    demo.memory().discard_pending()?;
     let (_, scores) = demo.into_agents().into_record();
     Ok((scores, archived))
 }
@@ -160,6 +160,9 @@ impl<A: Agents> Agents for KillAt<A> {
     fn end(&mut self) -> Result<Vec<Vec<AgentScores>>> {
         self.inner.end()
     }
+}
+
+impl<A: Agents> AgentMemory for KillAt<A> {
     fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
         self.inner.archive(id)
     }

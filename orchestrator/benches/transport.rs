@@ -68,7 +68,7 @@ fn bench_transport<A: Agents>(
     group.bench_function(id, |b| {
         b.iter(|| {
             demo.demonstrate(&thetas).expect("demonstrate");
-            demo.discard_pending().expect("discard");
+            demo.memory().discard_pending().expect("discard");
         })
     });
 }

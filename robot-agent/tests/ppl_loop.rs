@@ -4,7 +4,7 @@
 
 use robot_agent::core::{AgentConfig, AgentCore};
 use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::demonstrator::{CandidateId, Demonstration, Demonstrator};
+use swarm_ppl_shared::demonstrator::{AgentMemory, CandidateId, Demonstration, Demonstrator};
 use swarm_ppl_shared::expert::{Outcome, MAZE_TIE};
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::ppl::{run, run_with, Algorithm, CallRecord, PplParams, RunSpec};
@@ -96,22 +96,26 @@ impl Demonstrator for Corridor {
             .collect())
     }
 
+    fn robot_steps(&self) -> u64 {
+        self.steps
+    }
+
+    fn memory(&mut self) -> &mut dyn AgentMemory {
+        self
+    }
+}
+
+impl AgentMemory for Corridor {
     fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
         Ok(vec![self.agent.archive(id)?])
     }
-
     fn discard_pending(&mut self) -> Result<()> {
         self.agent.discard_pending();
         Ok(())
     }
-
     fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
         self.agent.set_weights(slices[0].clone());
         Ok(())
-    }
-
-    fn robot_steps(&self) -> u64 {
-        self.steps
     }
 }
 

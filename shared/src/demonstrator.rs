@@ -68,17 +68,12 @@ fn mean(it: impl ExactSizeIterator<Item = f64>) -> f64 {
     it.sum::<f64>() / n as f64
 }
 
-/// Runs candidate policies and keeps the robots' learner state.
-pub trait Demonstrator {
-    /// Robots per episode (agents whose μ's are concatenated).
-    fn robots(&self) -> usize;
-
-    /// Run one episode per candidate θ (all robots run the same θ) and
-    /// return their demonstrations, in order. The agents keep each
-    /// candidate's μ as *pending* until [`Demonstrator::archive`] or
-    /// [`Demonstrator::discard_pending`].
-    fn demonstrate(&mut self, candidates: &[Vec<f64>]) -> Result<Vec<Demonstration>>;
-
+/// What the learner asks of the robots' own state between demonstrations:
+/// each agent keeps the μ of the candidates it ran (pending) and of the
+/// policies shown (its archive), and the weights of its slice of J_t. One
+/// interface for the learner's side ([`Demonstrator::memory`]) and the
+/// orchestrator's transports, which carry these requests to every agent.
+pub trait AgentMemory {
     /// Add the pending candidate `id` to every agent's archive; returns the
     /// robots' μ's of it, in robot order.
     fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>>;
@@ -94,6 +89,38 @@ pub trait Demonstrator {
     fn checkpoint(&mut self) -> Result<()> {
         Ok(())
     }
+}
+
+/// Any boxed memory (a boxed transport).
+impl<M: AgentMemory + ?Sized> AgentMemory for Box<M> {
+    fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
+        (**self).archive(id)
+    }
+    fn discard_pending(&mut self) -> Result<()> {
+        (**self).discard_pending()
+    }
+    fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
+        (**self).set_weights(slices)
+    }
+    fn checkpoint(&mut self) -> Result<()> {
+        (**self).checkpoint()
+    }
+}
+
+/// Runs candidate policies and keeps the robots' learner state.
+pub trait Demonstrator {
+    /// Robots per episode (agents whose μ's are concatenated).
+    fn robots(&self) -> usize;
+
+    /// Run one episode per candidate θ (all robots run the same θ) and
+    /// return their demonstrations, in order. The agents keep each
+    /// candidate's μ as *pending* until the learner archives or discards
+    /// it through [`Demonstrator::memory`].
+    fn demonstrate(&mut self, candidates: &[Vec<f64>]) -> Result<Vec<Demonstration>>;
+
+    /// The robots' own state: archive a candidate, forget the pending ones,
+    /// take new weights, checkpoint.
+    fn memory(&mut self) -> &mut dyn AgentMemory;
 
     /// Robot-steps simulated so far (robots × steps over all episodes).
     fn robot_steps(&self) -> u64;

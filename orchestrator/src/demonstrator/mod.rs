@@ -20,8 +20,7 @@ use crate::transport::{Agents, LaneGroup};
 use crate::world::groups::{default_groups, LaneGroups, MAX_LANE_GROUPS};
 use crate::world::World;
 use split::Lap;
-use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::demonstrator::{CandidateId, Demonstration, Demonstrator};
+use swarm_ppl_shared::demonstrator::{AgentMemory, CandidateId, Demonstration, Demonstrator};
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::Result;
 
@@ -234,20 +233,8 @@ impl<A: Agents, W: StepWorld> Demonstrator for WorldDemonstrator<A, W> {
         Ok(out)
     }
 
-    fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
-        self.agents.archive(id)
-    }
-
-    fn discard_pending(&mut self) -> Result<()> {
-        self.agents.discard_pending()
-    }
-
-    fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
-        self.agents.set_weights(slices)
-    }
-
-    fn checkpoint(&mut self) -> Result<()> {
-        self.agents.checkpoint()
+    fn memory(&mut self) -> &mut dyn AgentMemory {
+        &mut self.agents
     }
 
     fn robot_steps(&self) -> u64 {

@@ -152,7 +152,7 @@ impl ModeBench {
         let t0 = Instant::now();
         self.demo.demonstrate(thetas)?;
         let seconds = t0.elapsed().as_secs_f64();
-        self.demo.discard_pending()?;
+        self.demo.memory().discard_pending()?;
         Ok((self.demo.robot_steps() - before) as f64 / seconds.max(1e-9))
     }
 }

@@ -7,7 +7,7 @@
 
 use crate::transport::{Agents, LaneGroup};
 use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
+use swarm_ppl_shared::demonstrator::{AgentMemory, AgentScores, CandidateId};
 use swarm_ppl_shared::Result;
 
 /// What the agents answered: motor bits in the order returned, and scores
@@ -78,6 +78,9 @@ impl<A: Agents + ?Sized> Agents for Tap<'_, A> {
         self.scores.push(scores.clone());
         Ok(scores)
     }
+}
+
+impl<A: Agents + ?Sized> AgentMemory for Tap<'_, A> {
     fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
         self.inner.archive(id)
     }

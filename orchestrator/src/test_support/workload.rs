@@ -107,7 +107,7 @@ pub fn run_workload_in<A: Agents + ?Sized, W: StepWorld>(
         let mut rng = stream(w.seed, Role::Es, batch as u64);
         let thetas: Vec<Vec<f64>> = (0..w.lanes).map(|_| random_theta(&mut rng)).collect();
         let shown = demo.demonstrate(&thetas)?;
-        let mus = demo.archive(shown[batch % w.lanes].id)?;
+        let mus = demo.memory().archive(shown[batch % w.lanes].id)?;
         let dim = mus.iter().map(Mu::support_end).max().unwrap_or(0);
         let slices: Vec<Vec<f64>> = (0..w.robots)
             .map(|a| {
@@ -119,9 +119,9 @@ pub fn run_workload_in<A: Agents + ?Sized, W: StepWorld>(
         archived.push(mus);
         // The PPL loop's order after an expert call: archive, refit,
         // checkpoint, and only then discard the phase's candidates.
-        demo.set_weights(&slices)?;
-        demo.checkpoint()?;
-        demo.discard_pending()?;
+        demo.memory().set_weights(&slices)?;
+        demo.memory().checkpoint()?;
+        demo.memory().discard_pending()?;
     }
     let (motors, scores) = demo.into_agents().into_record();
     Ok(Trace {
@@ -144,7 +144,7 @@ pub fn run_batch<A: Agents + ?Sized, W: StepWorld>(
     let mut rng = stream(seed, Role::Es, 0);
     let thetas: Vec<Vec<f64>> = (0..lanes).map(|_| random_theta(&mut rng)).collect();
     demo.demonstrate(&thetas)?;
-    demo.discard_pending()?;
+    demo.memory().discard_pending()?;
     Ok(demo.robot_steps())
 }
 

@@ -290,8 +290,8 @@ fn batch(demo: &mut WorldDemonstrator<Box<dyn Agents>>, thetas: &[Vec<f64>]) -> 
     if shown.len() != thetas.len() {
         return Err(Error::agent("the bench batch lost candidates"));
     }
-    demo.checkpoint()?;
-    demo.discard_pending()?;
+    demo.memory().checkpoint()?;
+    demo.memory().discard_pending()?;
     Ok((demo.robot_steps() - before) as f64 / elapsed.max(1e-9))
 }
 

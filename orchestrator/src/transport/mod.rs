@@ -17,7 +17,7 @@ pub use threads::ThreadAgents;
 use crate::world::groups::MAX_LANE_GROUPS;
 use robot_agent::core::{AgentConfig, AgentCore};
 use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
+use swarm_ppl_shared::demonstrator::{AgentMemory, AgentScores, CandidateId};
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::{Error, Result};
 
@@ -93,7 +93,7 @@ impl LaneGroup {
 ///
 /// Array layouts are robot-major: agent a's lanes are contiguous, lane l of
 /// agent a at `(a * lanes + l) * width`.
-pub trait Agents {
+pub trait Agents: AgentMemory {
     /// Number of agents (robots per lane).
     fn count(&self) -> usize;
 
@@ -133,20 +133,6 @@ pub trait Agents {
 
     /// End the batch: scores per agent, per lane (`[agent][lane]`).
     fn end(&mut self) -> Result<Vec<Vec<AgentScores>>>;
-
-    /// Archive pending candidate `id` on every agent; its μ per agent.
-    fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>>;
-
-    /// Forget the pending candidates on every agent.
-    fn discard_pending(&mut self) -> Result<()>;
-
-    /// Send agent a its weight slice `slices[a]`.
-    fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()>;
-
-    /// Snapshot every agent's state (after an expert call).
-    fn checkpoint(&mut self) -> Result<()> {
-        Ok(())
-    }
 }
 
 /// Any boxed transport (the bench picks one per column).
@@ -168,18 +154,6 @@ impl<A: Agents + ?Sized> Agents for Box<A> {
     }
     fn end(&mut self) -> Result<Vec<Vec<AgentScores>>> {
         (**self).end()
-    }
-    fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
-        (**self).archive(id)
-    }
-    fn discard_pending(&mut self) -> Result<()> {
-        (**self).discard_pending()
-    }
-    fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
-        (**self).set_weights(slices)
-    }
-    fn checkpoint(&mut self) -> Result<()> {
-        (**self).checkpoint()
     }
 }
 
@@ -267,16 +241,16 @@ impl Agents for LocalAgents {
     fn end(&mut self) -> Result<Vec<Vec<AgentScores>>> {
         Ok(self.cores.iter_mut().map(|c| c.end()).collect())
     }
+}
 
+impl AgentMemory for LocalAgents {
     fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
         self.cores.iter_mut().map(|c| c.archive(id)).collect()
     }
-
     fn discard_pending(&mut self) -> Result<()> {
         self.cores.iter_mut().for_each(|c| c.discard_pending());
         Ok(())
     }
-
     fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
         for (core, w) in self.cores.iter_mut().zip(slices) {
             core.set_weights(w.clone());

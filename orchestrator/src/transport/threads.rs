@@ -16,7 +16,7 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::{self, JoinHandle, Thread};
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
+use swarm_ppl_shared::demonstrator::{AgentMemory, AgentScores, CandidateId};
 use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
@@ -351,7 +351,9 @@ impl Agents for ThreadAgents {
             .map(|(agent, r)| replies::scores(agent, lanes, r))
             .collect()
     }
+}
 
+impl AgentMemory for ThreadAgents {
     fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
         let replies = self.control(|_| ToAgent::Archive { id })?;
         replies
@@ -360,7 +362,6 @@ impl Agents for ThreadAgents {
             .map(|(agent, r)| replies::archived(agent, r))
             .collect()
     }
-
     fn discard_pending(&mut self) -> Result<()> {
         let replies = self.control(|_| ToAgent::DiscardPending)?;
         for (agent, r) in replies.into_iter().enumerate() {
@@ -368,7 +369,6 @@ impl Agents for ThreadAgents {
         }
         Ok(())
     }
-
     fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
         if slices.len() != self.mailboxes.len() {
             return Err(Error::input(format!(

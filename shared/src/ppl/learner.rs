@@ -158,7 +158,7 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
 
     /// End a phase: the agents forget the candidates not archived.
     pub fn discard_pending(&mut self) -> Result<()> {
-        self.demo.discard_pending()
+        self.demo.memory().discard_pending()
     }
 
     /// λ offspring of `parent` under the run's ES, from the ES stream.
@@ -276,11 +276,11 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         let verdict = Verdict {
             against: self.teacher.judge(self.archive.items(), new, alpha)?,
         };
-        let mu = self.demo.archive(d.id)?;
+        let mu = self.demo.memory().archive(d.id)?;
         let item = archived(self.calls() + 1, theta, d, mu);
         let learned = learn(self.demo, &item, &verdict)?;
         self.archive.push(item);
-        self.demo.checkpoint()?;
+        self.demo.memory().checkpoint()?;
         let shown = self.archive.items().last().expect("just pushed");
         let record = CallRecord {
             call: shown.call,

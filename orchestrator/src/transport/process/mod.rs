@@ -43,7 +43,7 @@ use services::Link;
 use services::MAX_LANE_GROUPS;
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::demonstrator::{AgentScores, CandidateId};
+use swarm_ppl_shared::demonstrator::{AgentMemory, AgentScores, CandidateId};
 use swarm_ppl_shared::policy::SENSORS;
 use swarm_ppl_shared::wire::hot::SensorBatch;
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
@@ -447,7 +447,9 @@ impl Agents for ProcessAgents {
         self.lanes = 0;
         Ok(scores)
     }
+}
 
+impl AgentMemory for ProcessAgents {
     fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
         let replies = self.control_round(&|_| ToAgent::Archive { id })?;
         let mus = replies
@@ -458,7 +460,6 @@ impl Agents for ProcessAgents {
         self.journal.archive(id);
         Ok(mus)
     }
-
     fn discard_pending(&mut self) -> Result<()> {
         let replies = self.control_round(&|_| ToAgent::DiscardPending)?;
         for (agent, r) in replies.into_iter().enumerate() {
@@ -467,7 +468,6 @@ impl Agents for ProcessAgents {
         self.journal.discard();
         Ok(())
     }
-
     fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
         self.expect_slices(slices)?;
         let replies = self.control_round(&|agent| ToAgent::SetWeights {
@@ -479,7 +479,6 @@ impl Agents for ProcessAgents {
         self.journal.set_weights(slices);
         Ok(())
     }
-
     /// Snapshot every agent; the snapshots become the base of the replay
     /// and the journal restarts. A snapshot holds the agent's whole state
     /// between episodes, pending candidates included, so it is a base

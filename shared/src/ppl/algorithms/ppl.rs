@@ -75,7 +75,8 @@ impl Preferences {
                 Fitted::PassLimit { model, .. } => (model, true),
             };
         if !self.on_theta {
-            demo.set_weights(&weight_slices(&model.w, demo.robots()))?;
+            let slices = weight_slices(&model.w, demo.robots());
+            demo.memory().set_weights(&slices)?;
         }
         let fit_objective = Some(model.objective);
         self.model = Some(model);
