@@ -4,7 +4,9 @@
 
 use robot_agent::core::{AgentConfig, AgentCore};
 use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::demonstrator::{AgentMemory, CandidateId, Demonstration, Demonstrator};
+use swarm_ppl_shared::demonstrator::{
+    numbered, AgentMemory, CandidateId, Demonstration, Demonstrator,
+};
 use swarm_ppl_shared::expert::{Outcome, MAZE_TIE};
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::ppl::{run, run_with, Algorithm, CallRecord, PplParams, RunSpec};
@@ -45,16 +47,8 @@ impl Demonstrator for Corridor {
     }
 
     fn demonstrate(&mut self, candidates: &[Vec<f64>]) -> Result<Vec<Demonstration>> {
-        let ids: Vec<CandidateId> = (0..candidates.len() as u64)
-            .map(|k| self.next_id + k)
-            .collect();
-        self.next_id += candidates.len() as u64;
         self.batches += 1;
-        let lanes: Vec<(CandidateId, &[f64])> = ids
-            .iter()
-            .copied()
-            .zip(candidates.iter().map(Vec::as_slice))
-            .collect();
+        let lanes = numbered(&mut self.next_id, candidates);
         self.agent.begin(&lanes)?;
         let n = candidates.len();
         let mut x = vec![0.0f64; n];
@@ -83,8 +77,8 @@ impl Demonstrator for Corridor {
         let scores = self.agent.end();
         Ok((0..n)
             .map(|l| Demonstration {
-                id: ids[l],
-                episode: ids[l],
+                id: lanes[l].0,
+                episode: lanes[l].0,
                 scores: vec![scores[l]],
                 outcome: Outcome::Reach {
                     arrival: arrival[l],

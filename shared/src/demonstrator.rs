@@ -15,6 +15,17 @@ use serde::{Deserialize, Serialize};
 /// Identifies one candidate run (one episode of one θ) within a run.
 pub type CandidateId = u64;
 
+/// A batch of candidates numbered from `*next` on (which it advances): the
+/// `(id, θ)` lanes an agent's batch begins with, in the candidates' order.
+pub fn numbered<'a>(
+    next: &mut CandidateId,
+    thetas: &'a [Vec<f64>],
+) -> Vec<(CandidateId, &'a [f64])> {
+    let lanes = (*next..).zip(thetas.iter().map(Vec::as_slice)).collect();
+    *next += thetas.len() as u64;
+    lanes
+}
+
 /// What one robot's agent says of one candidate it ran: the agent sends
 /// it as plain data, so its one home is the wire.
 pub use crate::wire::to_orchestrator::AgentScores;

@@ -20,7 +20,9 @@ use crate::transport::{Agents, LaneGroup};
 use crate::world::groups::{default_groups, LaneGroups, MAX_LANE_GROUPS};
 use crate::world::World;
 use split::Lap;
-use swarm_ppl_shared::demonstrator::{AgentMemory, CandidateId, Demonstration, Demonstrator};
+use swarm_ppl_shared::demonstrator::{
+    numbered, AgentMemory, CandidateId, Demonstration, Demonstrator,
+};
 use swarm_ppl_shared::policy::{MOTORS, SENSORS};
 use swarm_ppl_shared::Result;
 
@@ -151,15 +153,9 @@ impl<A: Agents, W: StepWorld> WorldDemonstrator<A, W> {
         let seeds: Vec<u64> = (0..active as u64)
             .map(|l| mode.episode_seed(self.seed, first_episode + l))
             .collect();
-        let ids: Vec<CandidateId> = (0..active as u64).map(|l| self.next_id + l).collect();
         self.next_episode += active as u64;
-        self.next_id += active as u64;
         self.world.reset(&seeds)?;
-        let lanes: Vec<(CandidateId, &[f64])> = ids
-            .iter()
-            .copied()
-            .zip(thetas.iter().map(Vec::as_slice))
-            .collect();
+        let lanes = numbered(&mut self.next_id, thetas);
         self.agents.begin(&lanes)?;
         // A short batch may leave a group empty: it takes no part.
         let groups: Vec<LaneGroup> = (0..self.world.groups())
@@ -210,7 +206,7 @@ impl<A: Agents, W: StepWorld> WorldDemonstrator<A, W> {
         let scores = self.agents.end()?;
         for lane in 0..active {
             out.push(Demonstration {
-                id: ids[lane],
+                id: lanes[lane].0,
                 episode: first_episode + lane as u64,
                 scores: scores.iter().map(|per_agent| per_agent[lane]).collect(),
                 outcome: self.world.outcome(lane),
