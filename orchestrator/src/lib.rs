@@ -5,9 +5,11 @@
 //! `main` is thin: it parses the [`cli::Cli`] and calls [`run`] with a
 //! [`Shutdown`] it sets on Ctrl-C.
 
+pub mod bench;
 pub mod cli;
 pub mod commands;
 pub mod demonstrator;
+pub mod flags;
 mod iox;
 pub mod logging;
 pub mod plotting;
@@ -83,8 +85,8 @@ fn stops_at_once(command: &Command) -> bool {
 /// The default experiment: PPL_BvR on the embedded two-robot task, two
 /// robot-agent processes, results under `results/default`.
 fn default_experiment(shutdown: &Shutdown) -> Result<()> {
-    use cli::values::TransportKind;
     use runner::{load_scenario, run_one, RunRequest};
+    use transport::TransportKind;
     let loaded = load_scenario(None, None, &[])?;
     let dir = std::path::PathBuf::from("results/default");
     results::create_dir(&dir)?;

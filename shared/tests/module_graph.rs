@@ -1,6 +1,8 @@
-//! No import circles in the crate: between its top-level modules
-//! (`crate::a` ↔ `crate::b`), and between the files of one module
-//! (`ppl/learner.rs` ↔ `ppl/algorithms/ppl.rs`).
+//! No import circles in any crate of the workspace (`shared`, `robot-agent`,
+//! `orchestrator`): between a crate's top-level modules (`crate::a` ↔
+//! `crate::b`), and between the files of one module (`ppl/learner.rs` ↔
+//! `ppl/algorithms/ppl.rs`, `commands/plot.rs` ↔ `commands/plot_draw.rs`).
+//! Between the crates, Cargo itself refuses a circle.
 //!
 //! The check reads the sources: every `crate::…` and `super::…` path in a
 //! file (in `use` lines and inline, comments stripped) is resolved to the
@@ -188,12 +190,23 @@ fn cycle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
         .find_map(|n| visit(n, graph, &mut done, &mut Vec::new()))
 }
 
-fn graphs() -> [BTreeMap<String, BTreeSet<String>>; 2] {
-    // MODULE_GRAPH_SRC checks another tree (e.g. an older checkout's src/).
-    let src = std::env::var_os("MODULE_GRAPH_SRC")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("src"));
-    let files = modules(&src);
+/// The `src/` of every crate of the workspace, or the one tree
+/// MODULE_GRAPH_SRC names (e.g. an older checkout's src/).
+fn crate_sources() -> Vec<std::path::PathBuf> {
+    if let Some(src) = std::env::var_os("MODULE_GRAPH_SRC") {
+        return vec![src.into()];
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    ["shared", "robot-agent", "orchestrator"]
+        .iter()
+        .map(|c| root.join(c).join("src"))
+        .collect()
+}
+
+/// The graphs of the crate in `src`: between its top-level modules, and
+/// between files under one top-level module.
+fn graphs_of(src: &Path) -> [BTreeMap<String, BTreeSet<String>>; 2] {
+    let files = modules(src);
     let known: BTreeSet<Module> = files.keys().cloned().collect();
     let (mut top, mut within) = (BTreeMap::new(), BTreeMap::new());
     for (me, text) in &files {
@@ -216,11 +229,39 @@ fn graphs() -> [BTreeMap<String, BTreeSet<String>>; 2] {
     [top, within]
 }
 
+/// The shared crate's graphs (or MODULE_GRAPH_SRC's).
+fn graphs() -> [BTreeMap<String, BTreeSet<String>>; 2] {
+    graphs_of(&crate_sources()[0])
+}
+
 #[test]
 fn no_import_circles_between_modules_or_files() {
-    let [top, within] = graphs();
-    assert!(cycle(&top).is_none(), "modules: {:?}", cycle(&top));
-    assert!(cycle(&within).is_none(), "files: {:?}", cycle(&within));
+    for src in crate_sources() {
+        let [top, within] = graphs_of(&src);
+        let at = src.display();
+        assert!(cycle(&top).is_none(), "{at}: modules: {:?}", cycle(&top));
+        assert!(
+            cycle(&within).is_none(),
+            "{at}: files: {:?}",
+            cycle(&within)
+        );
+    }
+}
+
+#[test]
+fn the_check_reads_every_crate() {
+    let sources = crate_sources();
+    if sources.len() == 1 {
+        return; // MODULE_GRAPH_SRC: one tree only
+    }
+    let [top, within] = graphs_of(&sources[2]);
+    assert!(top["runner"].contains("transport"), "{top:?}");
+    assert!(
+        within["commands::plot"].contains("commands::plot_stats"),
+        "{within:?}"
+    );
+    let [agent_top, _] = graphs_of(&sources[1]);
+    assert!(agent_top["serve"].contains("handle"), "{agent_top:?}");
 }
 
 #[test]

@@ -1,13 +1,11 @@
 //! The command line (clap). `main` parses it and hands it to [`crate::run`].
 //! Each subcommand's arguments live with its command in `commands/`; the
-//! values several commands take are declared once in [`values`].
+//! values several commands take are declared once in [`crate::flags`].
 
 use crate::commands;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use swarm_ppl_shared::log_format::LogFormat;
-
-pub mod values;
 
 /// swarm-ppl: Preference-based Policy Learning on simulated robot swarms.
 ///

@@ -5,8 +5,8 @@
 //! count (a line each, as soon as it is measured). `--load K` keeps K
 //! CPU-bound busy loops running for the duration.
 
+use crate::bench::transports::{bench_process_options, bench_robots, BenchSpec};
 use crate::shutdown::Shutdown;
-use crate::transport::bench::{bench_process_options, bench_robots, BenchSpec};
 use anyhow::{ensure, Context, Result};
 use std::io::Write;
 use std::process::{Child, Command, Stdio};

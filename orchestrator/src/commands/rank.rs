@@ -7,7 +7,7 @@
 //! dense w (`w[0]` is feature 1's weight). `--model` also writes the model,
 //! dual variables included, as JSON.
 
-use crate::cli::values::CConventionArg;
+use crate::flags::CConventionArg;
 use crate::Shutdown;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;

@@ -9,19 +9,19 @@
 //! is drawn without text.
 
 use super::render_draw::{draw, layout};
+use super::render_scene::{Scene, Track};
 use crate::plotting::legend_number;
 use crate::results::{read_archive, RunInfo};
 use crate::runner::load_scenario;
 use crate::runner::scenario::parse_with_robots;
-use crate::world::arena::P2;
 use crate::world::oracle::maze_oracle;
 use crate::world::replay::{replay_policy, run_episode, Replay};
-use crate::world::tiles::TileTracker;
+use crate::world::tiles::counted_tiles;
 use crate::world::wall_follower::WallFollower;
 use anyhow::{anyhow, bail, Context};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
-use swarm_ppl_shared::scenario::{RobotScenario, Task};
+use swarm_ppl_shared::scenario::Task;
 
 /// Arguments of `render`.
 #[derive(Debug, Clone, clap::Args)]
@@ -71,28 +71,6 @@ pub struct RenderArgs {
     /// Width of the picture in pixels (default 800, 480 for a GIF).
     #[arg(long)]
     pub width: Option<u32>,
-}
-
-/// A set of paths drawn in one colour, with its legend.
-#[derive(Debug, Clone)]
-pub(super) struct Track {
-    pub(super) label: String,
-    pub(super) paths: Vec<Vec<P2>>,
-    /// Thin, dashed-looking reference (oracle) rather than a trajectory.
-    pub(super) reference: bool,
-}
-
-/// Everything a picture shows.
-#[derive(Debug, Clone)]
-pub(super) struct Scene {
-    pub(super) scenario: RobotScenario,
-    pub(super) title: String,
-    pub(super) tracks: Vec<Track>,
-    /// Tiles counted in the best replay (exploration tasks).
-    pub(super) counted: Vec<bool>,
-    /// A frame of a replay in motion: the paths end where the robots are
-    /// now, drawn as discs, not as end crosses.
-    pub(super) moving: bool,
 }
 
 /// `render`: draw the picture.
@@ -344,28 +322,6 @@ fn short_seed(seed: u64) -> String {
     } else {
         s
     }
-}
-
-/// The tiles the proximity rule counted along `paths`.
-pub(crate) fn counted_tiles(scenario: &RobotScenario, paths: &[Vec<P2>]) -> Vec<bool> {
-    let mut tracker = TileTracker::new(
-        &scenario.tiles,
-        scenario.arena.size,
-        paths.len(),
-        scenario.horizon,
-    );
-    let steps = paths.iter().map(Vec::len).min().unwrap_or(0);
-    let mut at: Vec<P2> = paths.iter().map(|p| p[0]).collect();
-    tracker.start(&at);
-    for h in 1..steps {
-        for (a, p) in at.iter_mut().zip(paths) {
-            *a = p[h];
-        }
-        tracker.observe(&at);
-    }
-    (0..tracker.tiling().count())
-        .map(|i| tracker.is_counted(i))
-        .collect()
 }
 
 fn draw_to(output: &Path, width: u32, scene: &Scene) -> anyhow::Result<()> {

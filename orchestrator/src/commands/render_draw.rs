@@ -2,7 +2,7 @@
 //! legend band, the arena (walls, tiles, goal, starts, scale bar) and the
 //! tracks with their robots.
 
-use super::render::{Scene, Track};
+use super::render_scene::{Scene, Track};
 use crate::plotting::{robot_color, series_color};
 use crate::world::arena::{ArenaGeometry, P2};
 use crate::world::tiles::Tiling;

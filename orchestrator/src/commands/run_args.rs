@@ -4,7 +4,7 @@
 //! runs (`results/lock.rs`) and replaces a finished run only with `--force`.
 
 use super::riverswim::RiverSwimOptions;
-use crate::cli::values::{parse_algorithm, RobotRunFlags};
+use crate::flags::{parse_algorithm, RobotRunFlags};
 use crate::progress::Progress;
 use crate::results::{create_dir, run_dir, OutputLock, RunSummary};
 use crate::runner::riverswim::RiverSwimRequest;

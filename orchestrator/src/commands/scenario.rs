@@ -24,7 +24,7 @@ pub struct ScenarioCheckArgs {
     pub robots: Option<usize>,
     /// Scenario overrides, checked like `run` checks them.
     #[command(flatten)]
-    pub sets: crate::cli::values::SetFlags,
+    pub sets: crate::flags::SetFlags,
 }
 
 /// The JSON summary of `scenario` (what `scenario check` prints).

@@ -22,7 +22,7 @@
 
 use super::shard::Shard;
 use super::sweep_manifest::{check_or_write, Manifest};
-use crate::cli::values::{parse_algorithm, RobotRunFlags};
+use crate::flags::{parse_algorithm, RobotRunFlags};
 use crate::progress::Progress;
 use crate::results::integrity::{set_aside, verify, BrokenRun, Need};
 use crate::results::{create_dir, OutputLock};

@@ -2,7 +2,7 @@
 //! a browser; `swarm-ppl teach --review DIR` shows a finished run.
 
 use super::run_args::DEFAULT_ROBOT_QUERIES;
-use crate::cli::values::{parse_algorithm, AgentFlags};
+use crate::flags::{parse_algorithm, AgentFlags};
 use crate::shutdown::Shutdown;
 use crate::teach::session::{review, teach, SessionPlan};
 use anyhow::{bail, Result};

@@ -1,7 +1,7 @@
 //! `summary.json`: how a run ended. Written last and atomically, so its
 //! presence marks a finished run.
 
-use super::integrity::FileCheck;
+use super::file_check::FileCheck;
 use super::schema::{read_json, to_json_bytes, unversioned};
 use anyhow::Result;
 use serde::{Deserialize, Serialize};

@@ -17,11 +17,11 @@ pub use scenario::{embedded_names, embedded_text, load_scenario, LoadedScenario}
 pub use swarm_ppl_shared::rng::run_seed;
 pub use target::RunTarget;
 
-use crate::cli::values::TransportKind;
 use crate::demonstrator::WorldDemonstrator;
 use crate::results::RunSummary;
 use crate::shutdown::Shutdown;
 use crate::transport::LocalAgents;
+use crate::transport::TransportKind;
 use crate::world::World;
 use anyhow::Result;
 use std::path::PathBuf;

@@ -7,7 +7,7 @@ use super::human::HumanAnswerer;
 use super::review::Review;
 use super::server::{new_token, Server, Source};
 use super::view::{arena, Replayer};
-use crate::cli::values::AgentFlags;
+use crate::flags::AgentFlags;
 use crate::runner::{load_scenario, run_one_with, RunRequest};
 use crate::shutdown::Shutdown;
 use anyhow::{bail, Result};

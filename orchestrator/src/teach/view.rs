@@ -105,7 +105,7 @@ fn counted_tiles(scenario: &RobotScenario, replay: &Replay) -> Vec<usize> {
     if replay.paths.len() < 2 || !matches!(replay.outcome, Outcome::Tiles { .. }) {
         return Vec::new();
     }
-    crate::commands::render::counted_tiles(scenario, &replay.paths)
+    crate::world::tiles::counted_tiles(scenario, &replay.paths)
         .into_iter()
         .enumerate()
         .filter_map(|(i, counted)| counted.then_some(i))

@@ -6,11 +6,12 @@
 //! `robot-agent` process per robot over iceoryx2). docs/TRANSPORT.md
 //! describes the protocol and what each costs.
 
-pub mod bench;
+mod kind;
 pub mod process;
 mod replies;
 pub mod threads;
 
+pub use kind::TransportKind;
 pub use process::{ProcessAgents, ProcessOptions};
 pub use threads::ThreadAgents;
 

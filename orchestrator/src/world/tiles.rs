@@ -4,7 +4,7 @@
 use super::arena::P2;
 use super::myopic::Discounted;
 use swarm_ppl_shared::expert::Outcome;
-use swarm_ppl_shared::scenario::{ArenaSize, Tiles};
+use swarm_ppl_shared::scenario::{ArenaSize, RobotScenario, Tiles};
 
 /// The grid of tiles over the arena `[0, width] × [0, height]`, aligned on
 /// (0, 0); the last row and column are cut by the arena's edge (253 cm →
@@ -159,4 +159,26 @@ impl TileTracker {
             myopic: self.myopic.map(|m| m.sum()),
         }
     }
+}
+
+/// The tiles the proximity rule counted along `paths`.
+pub fn counted_tiles(scenario: &RobotScenario, paths: &[Vec<P2>]) -> Vec<bool> {
+    let mut tracker = TileTracker::new(
+        &scenario.tiles,
+        scenario.arena.size,
+        paths.len(),
+        scenario.horizon,
+    );
+    let steps = paths.iter().map(Vec::len).min().unwrap_or(0);
+    let mut at: Vec<P2> = paths.iter().map(|p| p[0]).collect();
+    tracker.start(&at);
+    for h in 1..steps {
+        for (a, p) in at.iter_mut().zip(paths) {
+            *a = p[h];
+        }
+        tracker.observe(&at);
+    }
+    (0..tracker.tiling().count())
+        .map(|i| tracker.is_counted(i))
+        .collect()
 }

@@ -12,9 +12,11 @@
 //! (`processes_g1`, `processes_g2`), and optionally processes under each
 //! wait strategy of docs/TRANSPORT.md.
 
-use super::process::{default_policy, find_agent_binary, online_cores, other_running_tasks};
-use super::{Agents, LocalAgents, ProcessAgents, ProcessOptions, ThreadAgents};
 use crate::demonstrator::{StepSplit, WorldDemonstrator};
+use crate::transport::process::{
+    default_policy, find_agent_binary, online_cores, other_running_tasks,
+};
+use crate::transport::{Agents, LocalAgents, ProcessAgents, ProcessOptions, ThreadAgents};
 use crate::world::groups::default_groups;
 use crate::world::World;
 use serde_json::{json, Value};

@@ -1,33 +1,12 @@
 //! The values and flag groups of the command line, declared once and used
-//! by every subcommand that takes them: the transport and agent flags of
+//! by every subcommand that takes them (a module of its own, below both the
+//! command line and the commands, so neither imports the other back): the transport and agent flags of
 //! `run` and `sweep`, the RankSVM's C convention of `rank fit` and
 //! `run riverswim2d`, α's rule, and the algorithm names. (`LogFormat` is
 //! the one in `swarm_ppl_shared::log_format`, which the agents parse too.)
 
+use crate::transport::TransportKind;
 use swarm_ppl_shared::ppl::{Algorithm, AlphaRule, CConvention};
-
-/// How the orchestrator reaches the agents.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TransportKind {
-    /// Agents called in order from the step loop (one thread).
-    Local,
-    /// One thread per agent.
-    Threads,
-    /// One `robot-agent` process per robot over iceoryx2 (the default).
-    Processes,
-}
-
-impl TransportKind {
-    /// The name on the command line and in run.json.
-    pub fn name(self) -> &'static str {
-        match self {
-            TransportKind::Local => "local",
-            TransportKind::Threads => "threads",
-            TransportKind::Processes => "processes",
-        }
-    }
-}
 
 /// The agent flags `run` and `sweep` share.
 #[derive(Debug, Clone, clap::Args)]

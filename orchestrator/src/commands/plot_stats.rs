@@ -1,0 +1,49 @@
+//! What `plot` computes from the runs it reads, for its table
+//! (`plot.rs`) and its picture (`plot_draw.rs`): a run's trace and the
+//! mean ± sd across runs.
+
+/// One run's trace, as read from its calls.csv.
+#[derive(Debug, Clone, Default)]
+pub struct Trace {
+    /// Best true return so far, per call.
+    pub best: Vec<f64>,
+    /// α per call (NaN where the algorithm has none).
+    pub alpha: Vec<f64>,
+    /// First call whose policy reached the goal (from summary.json).
+    pub calls_to_goal: Option<usize>,
+}
+
+/// Mean and sample standard deviation of `v` (NaN, NaN when empty).
+pub fn mean_and_sd(v: &[f64]) -> (f64, f64) {
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    let var = if v.len() > 1 {
+        v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64
+    } else {
+        0.0
+    };
+    (m, var.sqrt())
+}
+
+/// Mean and standard deviation across runs, per call (runs shorter than
+/// the longest are left out of the later calls).
+pub fn mean_sd(series: &[&[f64]]) -> Vec<(f64, f64)> {
+    let len = series.iter().map(|s| s.len()).max().unwrap_or(0);
+    (0..len)
+        .map(|k| {
+            let v: Vec<f64> = series
+                .iter()
+                .filter_map(|s| s.get(k).copied())
+                .filter(|x| x.is_finite())
+                .collect();
+            mean_and_sd(&v)
+        })
+        .collect()
+}
+
+/// First call (1-based) at which a mean curve reaches `level`.
+pub fn calls_to_level(curve: &[(f64, f64)], level: f64) -> Option<usize> {
+    curve.iter().position(|&(m, _)| m >= level).map(|k| k + 1)
+}
