@@ -78,6 +78,15 @@ pub fn force_teardown() -> usize {
     for d in &domains {
         remove_domain_files(&d.prefix, &d.root);
     }
+    // The run's own threads go on until the process exits, so one in the
+    // middle of an iceoryx2 call may recreate a file of its domain just
+    // after the removal (likely what CI saw once: a node's `global_mgmt`
+    // segment left after a second Ctrl-C, not reproduced in 8 local runs).
+    // They give up at their next wait (shutdown requested); remove again.
+    std::thread::sleep(std::time::Duration::from_millis(50));
+    for d in &domains {
+        remove_domain_files(&d.prefix, &d.root);
+    }
     killed
 }
 
