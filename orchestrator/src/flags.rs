@@ -1,9 +1,10 @@
 //! The values and flag groups of the command line, declared once and used
-//! by every subcommand that takes them (a module of its own, below both the
-//! command line and the commands, so neither imports the other back): the transport and agent flags of
+//! by every subcommand that takes them: the transport and agent flags of
 //! `run` and `sweep`, the RankSVM's C convention of `rank fit` and
-//! `run riverswim2d`, α's rule, and the algorithm names. (`LogFormat` is
-//! the one in `swarm_ppl_shared::log_format`, which the agents parse too.)
+//! `run riverswim2d`, α's rule, and the algorithm names. A module of its
+//! own, below the command line, the commands and `teach`, so none of them
+//! imports another back. (`LogFormat` is the one in
+//! `swarm_ppl_shared::log_format`, which the agents parse too.)
 
 use crate::transport::TransportKind;
 use swarm_ppl_shared::ppl::{Algorithm, AlphaRule, CConvention};
