@@ -28,6 +28,7 @@ const CANCEL: &str = r#"scancel "${job}_1""#;
 const REQUEUE: &str = r#"scontrol requeue "${job}_1""#;
 const START_NOW: &str = r#"scontrol update JobId="${job}_1" StartTime=now"#;
 const MERGE: &str = r#""$SWARM_PPL" merge "$SHARED/maze" --out "$SHARED/maze-checked""#;
+const PLOT: &str = r#""$SWARM_PPL" plot "$SHARED/maze" -o "$SHARED/maze-curves.svg""#;
 const RERUN: &str = r#"rerun=$(sbatch --parsable --export=ALL,SWEEP_OUT=$SHARED/maze,SWEEP_ALGORITHMS=$ALGORITHMS,SWEEP_SHARD=1,SWEEP_SHARDS=$SHARDS scripts/slurm-sweep.sh)"#;
 const SCRATCH_SUBMIT: &str = r#"job=$(sbatch --parsable --array=0-$((SHARDS - 1)) --export=ALL,SWEEP_OUT=$SCRATCH/maze-shard-{shard},SWEEP_COPY_BACK=$SHARED/maze-shards,SWEEP_ALGORITHMS=$ALGORITHMS scripts/slurm-sweep.sh)"#;
 const SCRATCH_MERGE: &str =
@@ -35,7 +36,10 @@ const SCRATCH_MERGE: &str =
 
 /// Why no cluster can be used, if none can.
 fn no_cluster() -> Option<String> {
-    let sinfo = match Command::new("sinfo").args(["-h", "-N", "-o", "%N %T"]).output() {
+    let sinfo = match Command::new("sinfo")
+        .args(["-h", "-N", "-o", "%N %T"])
+        .output()
+    {
         Ok(o) => o,
         Err(e) => return Some(format!("cannot run sinfo ({e}): Slurm is not installed")),
     };
@@ -66,12 +70,16 @@ struct Walk {
 }
 
 impl Walk {
+    /// Straight to stderr, past the test harness's capture: CI's log
+    /// shows the job ids and states of a passing run too.
     fn say(&self, what: impl AsRef<str>) {
-        eprintln!(
-            "slurm_cluster [{:5.1} s] {}",
+        use std::io::Write;
+        let line = format!(
+            "slurm_cluster [{:5.1} s] {}\n",
             self.started.elapsed().as_secs_f64(),
             what.as_ref()
         );
+        let _ = std::io::stderr().write_all(line.as_bytes());
     }
 
     /// `bash -c COMMAND` as docs/CLUSTER.md writes it; `var`, when given,
@@ -234,7 +242,7 @@ fn watch(
             "job {id} did not get there within {limit:?}:\n{}",
             show_job(id)
         );
-        std::thread::sleep(Duration::from_millis(100));
+        std::thread::sleep(Duration::from_millis(50));
     }
 }
 
@@ -311,7 +319,11 @@ fn assert_same_sweep(walk: &Walk, merged: &Path, whole: &Path) {
         "{}: the same files as the unsharded sweep",
         merged.display()
     );
-    assert_eq!(m.len(), 2 * (1 + RUNS * 6), "sweep.json + 6 files a run");
+    assert_eq!(
+        m.len(),
+        2 * (1 + RUNS * 8),
+        "sweep.json + 6 files and 2 agent logs a run"
+    );
     let mut bytes_same = 0;
     for (rel, bytes) in &m {
         let expected = &w[rel];
@@ -323,7 +335,11 @@ fn assert_same_sweep(walk: &Walk, merged: &Path, whole: &Path) {
             }
             "run.json" => {
                 let cl = ["provenance", "command_line"];
-                assert_eq!(json_without(bytes, &cl), json_without(expected, &cl), "{rel}");
+                assert_eq!(
+                    json_without(bytes, &cl),
+                    json_without(expected, &cl),
+                    "{rel}"
+                );
             }
             "telemetry.json" => {
                 let mut a: serde_json::Value = serde_json::from_slice(bytes).unwrap();
@@ -349,6 +365,8 @@ fn assert_same_sweep(walk: &Walk, merged: &Path, whole: &Path) {
                 let rows = |b: &[u8]| String::from_utf8_lossy(b).lines().count();
                 assert_eq!(rows(bytes), rows(expected), "{rel}: one row per call");
             }
+            // What the agents logged, with their domain's name.
+            _ if rel.contains("/agent-logs/agent-") => {}
             _ => panic!("{rel}: a file docs/CLUSTER.md does not list"),
         }
     }
@@ -401,8 +419,11 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
     let root = tmp.path();
     let checkout = root.join("checkout");
     std::fs::create_dir(&checkout).unwrap();
-    std::os::unix::fs::symlink(common::repo_root().join("scripts"), checkout.join("scripts"))
-        .unwrap();
+    std::os::unix::fs::symlink(
+        common::repo_root().join("scripts"),
+        checkout.join("scripts"),
+    )
+    .unwrap();
     let scenario = common::short_scenario(root, "two-robot.toml", 200);
     let (shared, scratch) = (root.join("shared"), root.join("scratch"));
     // Exported from the "submitting session" (sbatch's --export=ALL): a
@@ -463,21 +484,26 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
     walk.say(format!("submitted array job {job}"));
     let shard_1 = share_of_shard_1();
     let maze = shared.join("maze");
-    let begun = |pair: &String| {
-        maze.join(format!("{pair}.partial")).exists() || maze.join(pair).exists()
-    };
-    watch(&walk, &job, Duration::from_secs(60), |t| {
-        let running = t.get("1").is_some_and(|t| t.state == "RUNNING");
-        (running && shard_1.iter().any(begun)) || t.get("1").is_some_and(|t| t.state == "COMPLETED")
+    let begun =
+        |pair: &String| maze.join(format!("{pair}.partial")).exists() || maze.join(pair).exists();
+    let ended = |p: &String| maze.join(p).join("summary.json").is_file();
+    // Cancelled once it has finished a run and begun the next.
+    let before = watch(&walk, &job, Duration::from_secs(60), |t| {
+        let state = t.get("1").map(|t| t.state.as_str());
+        (state == Some("RUNNING")
+            && shard_1.iter().any(ended)
+            && shard_1.iter().any(|p| !ended(p) && begun(p)))
+            || state.is_some_and(|s| DONE.contains(&s))
     });
+    assert_eq!(
+        before["1"].state, "RUNNING",
+        "task 1 ended before it could be cancelled"
+    );
     walk.run(CANCEL, None);
     let after_cancel = watch(&walk, &job, Duration::from_secs(30), |t| {
         t.get("1").is_some_and(|t| DONE.contains(&t.state.as_str()))
     });
-    let finished: Vec<&String> = shard_1
-        .iter()
-        .filter(|p| maze.join(p).join("summary.json").is_file())
-        .collect();
+    let finished: Vec<&String> = shard_1.iter().filter(|p| ended(p)).collect();
     walk.say(format!(
         "task 1 is {} with {} of its {} runs finished ({finished:?})",
         after_cancel["1"].state,
@@ -526,12 +552,23 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
         "--open-mode=append keeps both runs' logs:\n{log_text}"
     );
     let ids: Vec<String> = done.values().map(|t| t.job_id.clone()).collect();
-    assert_eq!(ipc_dirs_left(&ids), Vec::<String>::new(), "IPC dirs removed");
+    assert_eq!(
+        ipc_dirs_left(&ids),
+        Vec::<String>::new(),
+        "IPC dirs removed"
+    );
 
     walk.run(MERGE, None);
     let checked = shared.join("maze-checked");
     assert_same_sweep(&walk, &checked, &whole);
     assert_own_ipc_dirs(&checked);
+    // `plot DIR` writes DIR/summary.csv (point 9, documented).
+    walk.run(PLOT, None);
+    assert!(shared.join("maze-curves.svg").is_file());
+    assert!(
+        maze.join("summary.csv").is_file(),
+        "plot writes DIR/summary.csv"
+    );
 
     // Shard 1 again, as a job of its own: it finds its runs done.
     let rerun = walk.run(RERUN, Some("rerun"));
@@ -547,8 +584,15 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
     let one = walk.bash(
         "sbatch --parsable --array=1 --export=ALL,SWEEP_OUT=$SHARED/wrong scripts/slurm-sweep.sh",
     );
-    assert!(one.status.success(), "{}", String::from_utf8_lossy(&one.stderr));
+    assert!(
+        one.status.success(),
+        "{}",
+        String::from_utf8_lossy(&one.stderr)
+    );
     let one = String::from_utf8(one.stdout).unwrap().trim().to_string();
+    walk.say(format!(
+        "submitted job {one}: --array=1 alone, to be refused"
+    ));
     let done = watch(&walk, &one, Duration::from_secs(60), all_done);
     assert_eq!(done["1"].state, "FAILED");
     assert_eq!(done["1"].exit_code, "2:0");
