@@ -46,9 +46,9 @@
 #                    job without --array; with SWEEP_SHARDS alone, an array
 #                    task runs shard SLURM_ARRAY_TASK_ID of SWEEP_SHARDS
 #                    (--array=1,4: shards 1 and 4 again)
-#   SWARM_PPL_IPC_DIR  where agent processes meet (iceoryx2); default: a
-#                    directory of this task's own in the node's /tmp,
-#                    removed when the task ends
+#   SWARM_PPL_IPC_DIR  where agent processes meet (iceoryx2), a short
+#                    node-local path; default: a directory of this task's
+#                    own, /tmp/spp.XXXXXX, removed when the task ends
 #
 # One core, no memory or time request: the job fits any node and
 # partition. Ask for more on the command line (sbatch --cpus-per-task=8
@@ -148,10 +148,11 @@ jobs=${SWEEP_JOBS:-$((cores / per_run > 0 ? cores / per_run : 1))}
 # under $XDG_RUNTIME_DIR — which sbatch --export=ALL brings from the
 # submitting session, where it names a directory of that session, not
 # one this task may use on this node. So: a directory of this task's own
-# on node-local storage, removed at the end.
+# on node-local storage, removed at the end. Short: iceoryx2 makes Unix
+# sockets under it, whose paths have at most 107 bytes (docs/CLUSTER.md).
 ipc=
 if [ -z "${SWARM_PPL_IPC_DIR:-}" ]; then
-  ipc=$(mktemp -d "/tmp/swarm-ppl-ipc-${SLURM_JOB_ID:-$$}.XXXXXX")
+  ipc=$(mktemp -d /tmp/spp.XXXXXX)
   export SWARM_PPL_IPC_DIR=$ipc
 fi
 if [ -n "$copy_back" ]; then
@@ -169,7 +170,7 @@ fi
 trap 'signalled=1' TERM INT
 signalled=0
 echo "slurm-sweep: shard ${index}/${count} of ${algorithms} x ${runs} runs into ${out}," \
-  "${jobs} at once on ${host} (job ${SLURM_JOB_ID:-none})" >&2
+  "${jobs} at once on ${host} (job ${SLURM_JOB_ID:-none}, IPC in ${SWARM_PPL_IPC_DIR})" >&2
 status=0
 "$swarm_ppl" sweep "$scenario" \
   --algorithms "$algorithms" --runs "$runs" --queries "$queries" --seed "$seed" \

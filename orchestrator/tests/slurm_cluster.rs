@@ -377,26 +377,24 @@ fn assert_same_sweep(walk: &Walk, merged: &Path, whole: &Path) {
     ));
 }
 
-/// The agents of a task met under the task's own directory in /tmp.
+/// The agents of each task met under the task's own short directory in
+/// /tmp, which is gone now (point 6).
 fn assert_own_ipc_dirs(merged: &Path) {
     for (rel, bytes) in files(merged) {
         if rel.ends_with("telemetry.json") {
             let v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
-            let root = v["root"].as_str().unwrap();
-            assert!(root.starts_with("/tmp/swarm-ppl-ipc-"), "{rel}: {root}");
+            let root = Path::new(v["root"].as_str().unwrap());
+            let own = root.parent().unwrap();
+            assert!(
+                own.to_str().unwrap().starts_with("/tmp/spp."),
+                "{rel}: {root:?}"
+            );
+            assert!(
+                !own.exists(),
+                "{rel}: the task's IPC dir {own:?} is removed"
+            );
         }
     }
-}
-
-fn ipc_dirs_left(ids: &[String]) -> Vec<String> {
-    std::fs::read_dir("/tmp")
-        .unwrap()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| {
-            ids.iter()
-                .any(|id| n.starts_with(&format!("swarm-ppl-ipc-{id}.")))
-        })
-        .collect()
 }
 
 #[test]
@@ -551,12 +549,6 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
         2,
         "--open-mode=append keeps both runs' logs:\n{log_text}"
     );
-    let ids: Vec<String> = done.values().map(|t| t.job_id.clone()).collect();
-    assert_eq!(
-        ipc_dirs_left(&ids),
-        Vec::<String>::new(),
-        "IPC dirs removed"
-    );
 
     walk.run(MERGE, None);
     let checked = shared.join("maze-checked");
@@ -622,6 +614,7 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
     walk.run(SCRATCH_MERGE, None);
     let merged = shared.join("maze-merged");
     assert_same_sweep(&walk, &merged, &whole);
+    assert_own_ipc_dirs(&merged);
     let elapsed = started.elapsed();
     walk.say(format!("done in {:.1} s", elapsed.as_secs_f64()));
     assert!(
