@@ -3,7 +3,7 @@
 # and for trying docs/CLUSTER.md's commands (.ci/run starts and stops it).
 #
 #   eval "$(scripts/slurm-local-cluster.sh start)"   # prints: export SLURM_CONF=…
-#   scripts/slurm-local-cluster.sh status
+#   scripts/slurm-local-cluster.sh status   # exit status 0 when it is up
 #   scripts/slurm-local-cluster.sh stop
 #
 # Needs root (slurmd runs jobs as their users) and Debian's slurm-wlm and
@@ -158,12 +158,21 @@ stop() {
   say "stopped"
 }
 
-status() {
-  local name
+status() { # exit status 0: every daemon of ours runs and the node is up
+  local name up=0
   for name in "${daemons[@]}"; do
-    if alive "$name"; then say "$name runs (pid $(cat "$dir/$name.pid"))"; else say "$name is not running"; fi
+    if alive "$name"; then
+      say "$name runs (pid $(cat "$dir/$name.pid"))"
+    else
+      say "$name is not running"
+      up=1
+    fi
   done
-  node_up && SLURM_CONF=$conf sinfo -N
+  if ((up == 0)) && node_up; then
+    SLURM_CONF=$conf sinfo -N >&2
+  else
+    return 1
+  fi
 }
 
 case ${1:-} in
