@@ -24,6 +24,7 @@ const ALGORITHMS: &str = "ppl-bvr:expert-only";
 /// docs/CLUSTER.md's commands, run as written by `bash -c` in a directory
 /// that stands for the checkout (its `scripts` links to the real one).
 const SUBMIT: &str = r#"job=$(sbatch --parsable --array=0-$((SHARDS - 1)) --export=ALL,SWEEP_OUT=$SHARED/maze,SWEEP_ALGORITHMS=$ALGORITHMS scripts/slurm-sweep.sh)"#;
+const QUEUE: &str = r#"squeue -j "$job""#;
 const CANCEL: &str = r#"scancel "${job}_1""#;
 const REQUEUE: &str = r#"scontrol requeue "${job}_1""#;
 const START_NOW: &str = r#"scontrol update JobId="${job}_1" StartTime=now"#;
@@ -406,7 +407,9 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
                  scripts/slurm-local-cluster.sh (root, apt-get install slurm-wlm munge)"
             );
         }
-        eprintln!(
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
             "slurm_cluster: skipped, no Slurm cluster: {why} \
              (start one with: eval \"$(sudo scripts/slurm-local-cluster.sh start)\")"
         );
@@ -480,6 +483,7 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
     let job = walk.run(SUBMIT, Some("job"));
     walk.with("job", &job);
     walk.say(format!("submitted array job {job}"));
+    walk.say(walk.run(QUEUE, None));
     let shard_1 = share_of_shard_1();
     let maze = shared.join("maze");
     let begun =
@@ -588,6 +592,16 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
     let done = watch(&walk, &one, Duration::from_secs(60), all_done);
     assert_eq!(done["1"].state, "FAILED");
     assert_eq!(done["1"].exit_code, "2:0");
+    // --requeue or not, a task that failed stays so (point 2).
+    std::thread::sleep(Duration::from_secs(2));
+    let later = tasks(&one);
+    assert_eq!(
+        (later["1"].state.as_str(), later["1"].restarts.as_str()),
+        ("FAILED", "0"),
+        "{:?}",
+        later["1"]
+    );
+    walk.say(format!("job {one}_1 stays FAILED, Restarts=0"));
     let log = std::fs::read_to_string(checkout.join(format!("slurm-sweep-{one}_1.log"))).unwrap();
     assert!(log.contains("an array of one task"), "{log}");
     assert!(!shared.join("wrong").exists());
