@@ -15,8 +15,9 @@
 # `slurmd -C` finds, one partition `debug`, no accounting, no cgroups.
 # The daemons listen on 127.0.0.1 only, on ports $SWARM_PPL_SLURM_PORT and
 # the next one (default 16817, 16818: not Slurm's 6817/6818, so a real
-# cluster on this host is left alone). `stop` ends only the daemons whose
-# pid files `start` wrote, and removes the state directory.
+# cluster on this host is left alone). `stop` cancels the jobs still
+# queued or running on it, ends only the daemons whose pid files `start`
+# wrote, and removes the state directory.
 set -euo pipefail
 
 dir=${SWARM_PPL_SLURM_DIR:-/tmp/swarm-ppl-slurm}
@@ -153,6 +154,19 @@ stop_daemons() {
 
 stop() {
   [ -d "$dir" ] || return 0
+  # Jobs left behind (a test that failed half way): cancel them, so that
+  # none of their processes outlives slurmd.
+  if alive slurmctld; then
+    local jobs
+    jobs=$(SLURM_CONF=$conf squeue -h -o %A 2>/dev/null | sort -u) || true
+    if [ -n "$jobs" ]; then
+      say "cancelling jobs left: $(echo "$jobs" | tr '\n' ' ')"
+      # shellcheck disable=SC2086
+      SLURM_CONF=$conf scancel $jobs || true
+      wait_for 30 "the jobs to end" bash -c "[ -z \"\$(SLURM_CONF=$conf squeue -h)\" ]" ||
+        say "jobs still listed after 30 s: $(SLURM_CONF=$conf squeue -h | tr '\n' ';')"
+    fi
+  fi
   stop_daemons
   rm -rf "$dir"
   say "stopped"

@@ -52,6 +52,22 @@ fn no_cluster() -> Option<String> {
             String::from_utf8_lossy(&sinfo.stderr).trim()
         ));
     }
+    // The jobs read and write this host's /tmp: the cluster must be this
+    // host alone (the single-node cluster of scripts/slurm-local-cluster.sh).
+    let host = Command::new("hostname").arg("-s").output().ok();
+    let host = host.map_or(String::new(), |h| {
+        String::from_utf8_lossy(&h.stdout).trim().to_string()
+    });
+    let nodes: Vec<&str> = states
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    if nodes.iter().any(|n| *n != host) {
+        return Some(format!(
+            "the cluster's nodes {nodes:?} are not this host ({host:?}) alone; \
+             the test's files live in this host's /tmp"
+        ));
+    }
     let up = ["idle", "mixed", "allocated"];
     if !states
         .lines()
@@ -121,6 +137,25 @@ impl Walk {
     fn with(&mut self, name: &str, value: &str) {
         self.env.retain(|(k, _)| k != name);
         self.env.push((name.into(), value.into()));
+    }
+}
+
+/// The jobs the test submitted: cancelled when it ends, passed or not.
+struct Submitted(std::cell::RefCell<Vec<String>>);
+
+impl Submitted {
+    fn add(&self, id: &str) {
+        self.0.borrow_mut().push(id.to_string());
+    }
+}
+
+impl Drop for Submitted {
+    fn drop(&mut self) {
+        let ids = self.0.borrow();
+        if !ids.is_empty() {
+            // Finished jobs are not touched; running ones end.
+            let _ = Command::new("scancel").args(ids.iter()).output();
+        }
     }
 }
 
@@ -417,6 +452,8 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
     }
     let started = Instant::now();
     let tmp = tempfile::tempdir().unwrap();
+    // Dropped before `tmp`: no job of the test outlives its directory.
+    let submitted = Submitted(std::cell::RefCell::new(Vec::new()));
     let root = tmp.path();
     let checkout = root.join("checkout");
     std::fs::create_dir(&checkout).unwrap();
@@ -481,6 +518,7 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
 
     // The array into one shared directory; task 1 cancelled while it runs.
     let job = walk.run(SUBMIT, Some("job"));
+    submitted.add(&job);
     walk.with("job", &job);
     walk.say(format!("submitted array job {job}"));
     walk.say(walk.run(QUEUE, None));
@@ -568,6 +606,7 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
 
     // Shard 1 again, as a job of its own: it finds its runs done.
     let rerun = walk.run(RERUN, Some("rerun"));
+    submitted.add(&rerun);
     walk.say(format!("submitted job {rerun}: shard 1 again"));
     let done = watch(&walk, &rerun, Duration::from_secs(60), all_done);
     assert_eq!(done["-"].state, "COMPLETED", "{:?}", done["-"]);
@@ -586,6 +625,7 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
         String::from_utf8_lossy(&one.stderr)
     );
     let one = String::from_utf8(one.stdout).unwrap().trim().to_string();
+    submitted.add(&one);
     walk.say(format!(
         "submitted job {one}: --array=1 alone, to be refused"
     ));
@@ -608,6 +648,7 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
 
     // Node-local scratch, copied back, merged.
     let job = walk.run(SCRATCH_SUBMIT, Some("job"));
+    submitted.add(&job);
     walk.with("job", &job);
     walk.say(format!("submitted array job {job} (scratch)"));
     let done = watch(&walk, &job, Duration::from_secs(90), all_done);
