@@ -150,9 +150,10 @@ jobs=${SWEEP_JOBS:-$((cores / per_run > 0 ? cores / per_run : 1))}
 # one this task may use on this node. So: a directory of this task's own
 # on node-local storage, removed at the end. Short: iceoryx2 makes Unix
 # sockets under it, whose paths have at most 107 bytes (docs/CLUSTER.md).
-ipc=
 if [ -z "${SWARM_PPL_IPC_DIR:-}" ]; then
   ipc=$(mktemp -d /tmp/spp.XXXXXX)
+  # shellcheck disable=SC2064 # the path is fixed now
+  trap "rm -rf '$ipc'" EXIT
   export SWARM_PPL_IPC_DIR=$ipc
 fi
 if [ -n "$copy_back" ]; then
@@ -166,7 +167,8 @@ if [ -n "$copy_back" ]; then
 fi
 
 # Slurm signals every process of the task (scancel, preemption, time
-# limit): swarm-ppl stops at its next expert call. Wait for it, then clean up.
+# limit): swarm-ppl stops at its next expert call. Wait for it; the IPC
+# directory goes at exit.
 trap 'signalled=1' TERM INT
 signalled=0
 echo "slurm-sweep: shard ${index}/${count} of ${algorithms} x ${runs} runs into ${out}," \
@@ -176,9 +178,6 @@ status=0
   --algorithms "$algorithms" --runs "$runs" --queries "$queries" --seed "$seed" \
   --transport "$transport" --out "$out" --jobs "$jobs" --shard "${index}/${count}" "$@" ||
   status=$?
-if [ -n "$ipc" ]; then
-  rm -rf "$ipc"
-fi
 if ((status == 0 && signalled == 0)) && [ -n "$copy_back" ]; then
   # Copy aside, then rename into place: the copy is whole or absent.
   mkdir -p "$copy_back"
