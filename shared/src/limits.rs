@@ -141,6 +141,27 @@ fn unit(f: &mut fmt::Formatter<'_>, unit: &str) -> fmt::Result {
     }
 }
 
+// ---- inputs ------------------------------------------------------------
+
+/// Bytes a scenario file (or text) may have at most; a larger one is
+/// refused before it is read whole or parsed, naming the file and this
+/// bound. A scenario with the most walls and boxes the bounds accept
+/// ([`arena::WALLS`], [`arena::BOXES`]), one table each, every wall with
+/// its own thickness and coordinates of 17 digits, is about 2.4 MB; the
+/// shipped ones are a few KB.
+pub const SCENARIO_BYTES: usize = 4 << 20;
+
+/// TOML tokens a scenario may have at most, counted before it is parsed
+/// (`scenario::tokens`: a token that may open a table counts 8, a
+/// header's `[` 4, an array's 2). The TOML parser holds every token, its
+/// event and the document tree at once — up to ≈ 133 bytes per token so
+/// counted (measured on the worst shapes tried: arrays of escaped strings,
+/// one-key tables, dotted keys; 160 MB of heap at this bound) — so this
+/// bound keeps `scenario check`'s peak memory within 200 MB on any input
+/// (`shared/tests/scenario_memory.rs`).
+/// The scenario of [`SCENARIO_BYTES`]'s example counts about 1.1 million.
+pub const SCENARIO_TOKENS: usize = 1_200_000;
+
 // ---- lanes and robots --------------------------------------------------
 
 /// Lanes one world can hold: lane l owns rapier collision-group bit l.

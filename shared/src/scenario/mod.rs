@@ -13,7 +13,15 @@
 //! as a dotted path (`robot.v_max`, `arena.walls[2].from`) and the values it
 //! accepts ([`crate::limits`]).
 //!
+//! Inputs are bounded before they are allocated (`input`): a file larger
+//! than [`crate::limits::SCENARIO_BYTES`] is refused before it is read
+//! whole, a text larger or of more than [`crate::limits::SCENARIO_TOKENS`]
+//! before it is parsed; and the lists (walls, boxes, start poses, IR
+//! headings) while they are deserialised (`bounded`).
+//!
 //! - [`schema`]: the types and their defaults (re-exported here);
+//! - `input`: reading a file, the text's size bounds;
+//! - `bounded`: the lists' bounds while deserialising;
 //! - `validate`: the range and consistency checks;
 //! - `spans`: from a dotted field path to its place in the text, and back.
 //!
@@ -27,7 +35,9 @@
 //! ```
 
 mod arena_size;
+mod bounded;
 mod expert;
+mod input;
 pub mod schema;
 mod spans;
 #[cfg(test)]
@@ -35,6 +45,8 @@ mod tests;
 mod validate;
 
 pub use schema::*;
+
+pub use input::{read, tokens};
 
 use crate::{Error, Result};
 use spans::{join, line_col, locate, lookup, path_at};
@@ -45,41 +57,21 @@ use validate::{field_err, FieldError};
 /// Read and check the scenario file at `path`.
 pub fn load(path: impl AsRef<Path>) -> Result<RobotScenario> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = read(path)?;
     parse(&text, &path.display().to_string())
 }
 
 /// Parse and check scenario `text`; `origin` names it in errors (a file
 /// name). Fills `learning.generations` with the task's n_g when unset.
+/// A text larger than [`limits::SCENARIO_BYTES`] or of more than
+/// [`limits::SCENARIO_TOKENS`] is refused before it is parsed.
 pub fn parse(text: &str, origin: &str) -> Result<RobotScenario> {
-    let doc = DeTable::parse(text).map_err(|e| {
-        let span = e.span();
-        to_error(
-            origin,
-            span.map(|s| (text, s.start)),
-            field_err("(syntax)", e.message().trim().to_string()),
-        )
-    })?;
-    let mut scenario: RobotScenario = toml::from_str(text).map_err(|e| {
-        let span = e.span().unwrap_or(0..0);
-        let mut path = path_at(doc.get_ref(), span.start);
-        // serde names a missing field but points at its table: add the name.
-        if let Some(missing) = e
-            .message()
-            .strip_prefix("missing field `")
-            .and_then(|m| m.split('`').next())
-        {
-            path = join(&path, missing);
-        }
-        if path.is_empty() {
-            path = "(document)".to_string();
-        }
-        to_error(
-            origin,
-            Some((text, span.start)),
-            field_err(path, e.message().trim().to_string()),
-        )
-    })?;
+    input::check(text, origin)?;
+    // One document tree at a time: the deserialiser parses its own and
+    // drops it before the spans' tree is parsed (for errors and lookups).
+    let mut scenario: RobotScenario =
+        toml::from_str(text).map_err(|e| deserialize_error(text, origin, e))?;
+    let doc = DeTable::parse(text).map_err(|e| syntax_error(text, origin, e))?;
     if lookup(doc.get_ref(), &["learning", "generations"]).is_none() {
         scenario.learning.generations = scenario.task.default_generations();
     }
@@ -89,6 +81,46 @@ pub fn parse(text: &str, origin: &str) -> Result<RobotScenario> {
         to_error(origin, at, e)
     })?;
     Ok(scenario)
+}
+
+/// A syntax error of `text`, at its place.
+fn syntax_error(text: &str, origin: &str, e: toml::de::Error) -> Error {
+    to_error(
+        origin,
+        e.span().map(|s| (text, s.start)),
+        field_err("(syntax)", e.message().trim().to_string()),
+    )
+}
+
+/// The deserialiser's error `e`: a syntax error, or the field at its span
+/// by its dotted path.
+fn deserialize_error(text: &str, origin: &str, e: toml::de::Error) -> Error {
+    let doc = match DeTable::parse(text) {
+        Ok(doc) => doc,
+        Err(e) => return syntax_error(text, origin, e),
+    };
+    if let Some((path, message)) = bounded::split(e.message()) {
+        let at = locate(doc.get_ref(), path).map(|s| (text, s.start));
+        return to_error(origin, at, field_err(path, message.trim()));
+    }
+    let span = e.span().unwrap_or(0..0);
+    let mut path = path_at(doc.get_ref(), span.start);
+    // serde names a missing field but points at its table: add the name.
+    if let Some(missing) = e
+        .message()
+        .strip_prefix("missing field `")
+        .and_then(|m| m.split('`').next())
+    {
+        path = join(&path, missing);
+    }
+    if path.is_empty() {
+        path = "(document)".to_string();
+    }
+    to_error(
+        origin,
+        Some((text, span.start)),
+        field_err(path, e.message().trim().to_string()),
+    )
 }
 
 fn to_error(origin: &str, at: Option<(&str, usize)>, e: FieldError) -> Error {

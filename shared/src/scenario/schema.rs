@@ -158,10 +158,10 @@ pub struct Arena {
     /// Line walls: a rectangle of the given thickness centred on the
     /// segment, extended by half the thickness past each end (square caps),
     /// so walls meeting at a point close the corner.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::bounded::walls")]
     pub walls: Vec<SegmentWall>,
     /// Axis-aligned rectangular obstacles.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::bounded::boxes")]
     pub boxes: Vec<BoxWall>,
 }
 
@@ -230,6 +230,7 @@ pub struct IrSpec {
     pub range: f64,
     /// Ray headings relative to the robot's heading, degrees, positive to
     /// the left; ray k of the sensor vector is `headings_deg[k]`.
+    #[serde(deserialize_with = "super::bounded::headings")]
     pub headings_deg: Vec<f64>,
 }
 
@@ -301,7 +302,7 @@ pub struct Starts {
     /// Fixed, random per episode, or random per run.
     pub mode: StartMode,
     /// Fixed mode: one (x cm, y cm, heading rad) per robot.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::bounded::poses")]
     pub poses: Vec<[f64; 3]>,
     /// Random modes: gap kept between a robot and any wall or other robot, cm.
     #[serde(default = "default_clearance")]

@@ -594,3 +594,92 @@ fn per_run_starts_are_random_starts_checked_alike() {
         "{m}"
     );
 }
+
+#[test]
+fn a_text_past_the_size_bounds_is_refused_before_it_is_parsed() {
+    // Issue 27: before, a 50 MB file took 3.77 GB in the parser before
+    // its walls were counted.
+    let padded = format!("{MAZE_TOML}\n#{}\n", "x".repeat(limits::SCENARIO_BYTES));
+    let m = err(&padded);
+    assert!(m.starts_with("t.toml: "), "{m}");
+    assert!(
+        m.contains("is too large for a scenario: accepted at most 4194304 bytes (4 MiB, limits::SCENARIO_BYTES)"),
+        "{m}"
+    );
+    let many = format!(
+        "{MAZE_TOML}\nx = [{}]\n",
+        "1,".repeat(limits::SCENARIO_TOKENS / 2)
+    );
+    assert!(many.len() < limits::SCENARIO_BYTES);
+    let m = err(&many);
+    assert!(
+        m.starts_with("t.toml: more than 1200000 TOML tokens are too many for a scenario")
+            && m.contains("limits::SCENARIO_TOKENS"),
+        "{m}"
+    );
+}
+
+#[test]
+fn lists_past_their_bound_are_refused_while_deserialised_naming_the_list() {
+    let wall = "\n[[arena.walls]]\nfrom = [1.0, 1.0]\nto = [2.0, 2.0]\n";
+    // The maze's 7 walls and 15 000 more: counted past the bound, not kept.
+    let text = format!("{MAZE_TOML}{}", wall.repeat(15_000));
+    let m = err(&text);
+    let first = MAZE_TOML
+        .lines()
+        .position(|l| l == "[[arena.walls]]")
+        .unwrap()
+        + 1;
+    assert!(
+        m.starts_with(&format!(
+            "t.toml:{first}:1: arena.walls: 15007 is out of range: accepted 0..=10000 walls"
+        )),
+        "{m}"
+    );
+    let headings = MAZE_TOML.replace("headings_deg = [", "headings_deg = [0.0, ");
+    assert_ne!(headings, MAZE_TOML, "the maze sets its headings");
+    let m = err(&headings);
+    assert!(
+        m.contains(
+            "robot.ir.headings_deg: has 9 headings: accepted exactly 8 (the policy has 8 inputs)"
+        ),
+        "{m}"
+    );
+    let pose = "[10.0, 10.0, 0.0], ";
+    let poses = MAZE_TOML.replacen("poses = [", &format!("poses = [{}", pose.repeat(64)), 1);
+    assert_ne!(poses, MAZE_TOML, "the maze sets its poses");
+    let m = err(&poses);
+    assert!(
+        m.contains(
+            "starts.poses: has 65 poses: accepted at most 64 (one (x, y, heading) per robot)"
+        ),
+        "{m}"
+    );
+}
+
+#[test]
+fn a_file_not_in_utf8_is_named_with_the_offset_of_its_first_bad_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("noise.toml");
+    std::fs::write(&path, b"name = \"x\"\n\xff\xfe garbage").unwrap();
+    let e = load(&path).unwrap_err();
+    assert_eq!(
+        e.message(),
+        format!(
+            "{}:2:1: not UTF-8 text: the byte at offset 11 (0xff) is not valid UTF-8",
+            path.display()
+        )
+    );
+    let big = dir.path().join("big.toml");
+    let file = std::fs::File::create(&big).unwrap();
+    file.set_len(50 << 20).unwrap();
+    let e = load(&big).unwrap_err();
+    assert_eq!(
+        e.message(),
+        format!(
+            "{}: 52428800 bytes is too large for a scenario: accepted at most 4194304 bytes \
+             (4 MiB, limits::SCENARIO_BYTES)",
+            big.display()
+        )
+    );
+}

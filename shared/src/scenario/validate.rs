@@ -250,10 +250,7 @@ impl RobotScenario {
         if r.ir.headings_deg.len() != SENSORS {
             return Err(field_err(
                 "robot.ir.headings_deg",
-                format!(
-                    "has {} headings: accepted exactly {SENSORS} (the policy has {SENSORS} inputs)",
-                    r.ir.headings_deg.len()
-                ),
+                super::bounded::headings_message(r.ir.headings_deg.len()),
             ));
         }
         for (k, h) in r.ir.headings_deg.iter().enumerate() {
