@@ -53,9 +53,9 @@ pub fn load_scenario(
         Some(p) => match embedded(p) {
             Some((name, text)) => (text.to_string(), format!("<embedded {name}.toml>")),
             None => (
-                std::fs::read_to_string(p).map_err(|e| {
-                    let e = swarm_ppl_shared::Error::io(p, e);
-                    if p.components().count() == 1 {
+                swarm_ppl_shared::scenario::read(p).map_err(|e| {
+                    let missing = e.io_kind() == Some(std::io::ErrorKind::NotFound);
+                    if missing && p.components().count() == 1 {
                         e.with_hint(format!(
                             "a bare name is one of the embedded scenarios: {}",
                             embedded_names().join(", ")
