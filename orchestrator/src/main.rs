@@ -17,13 +17,18 @@ fn main() -> ExitCode {
     if let Err(e) = shutdown.install_signal_handlers() {
         eprintln!("warning: no Ctrl-C handler ({e}); Ctrl-C will stop without cleanup");
     }
-    match orchestrator::run(cli, shutdown) {
+    // Every command stopped by a signal exits 130 (README), whether it
+    // returned an interrupt, another error on its way out, or `Ok` with its
+    // work cut short (`bench`, `teach --review`).
+    let interrupted = ExitCode::from(orchestrator::EXIT_INTERRUPTED);
+    match orchestrator::run(cli, shutdown.clone()) {
+        Ok(()) if shutdown.signalled() => interrupted,
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            if orchestrator::is_interrupted(&e) {
-                ExitCode::from(orchestrator::EXIT_INTERRUPTED)
+            if orchestrator::is_interrupted(&e) || shutdown.signalled() {
+                interrupted
             } else {
                 ExitCode::FAILURE
             }

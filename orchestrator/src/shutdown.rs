@@ -5,7 +5,8 @@
 //! Three ways a signal ends a command:
 //! - **Finish, then stop** (the default: `run`, `sweep`, `bench`, `teach`,
 //!   `rank fit`): the first signal sets the flag; the command keeps what is
-//!   finished and exits 130.
+//!   finished and exits 130 (main exits 130 whenever a signal asked for the
+//!   stop, [`Shutdown::signalled`], whatever the command returned).
 //! - **At once** ([`Shutdown::stop_at_once`]: `scenario check`, `plot`,
 //!   `render`, `enumerate`): commands with nothing to finish or keep — no
 //!   agents, no results being written — exit 130 on the first signal.
@@ -21,6 +22,7 @@ use std::sync::Arc;
 struct Flags {
     requested: AtomicBool,
     at_once: AtomicBool,
+    signalled: AtomicBool,
 }
 
 /// Shared flag: has shutdown been requested?
@@ -41,6 +43,20 @@ impl Shutdown {
     /// Has shutdown been requested?
     pub fn is_requested(&self) -> bool {
         self.0.requested.load(Ordering::SeqCst)
+    }
+
+    /// Did a signal (Ctrl-C, SIGTERM) ask for the shutdown? Unlike
+    /// [`Shutdown::is_requested`], not set by a command stopping its own
+    /// work (a sweep whose run failed): main exits 130 when it is set,
+    /// whatever the command returned.
+    pub fn signalled(&self) -> bool {
+        self.0.signalled.load(Ordering::SeqCst)
+    }
+
+    /// Record a signal and ask everything to stop.
+    fn signal(&self) {
+        self.0.signalled.store(true, Ordering::SeqCst);
+        self.request();
     }
 
     /// The running command has nothing to finish or keep: the first signal
@@ -82,14 +98,14 @@ impl Shutdown {
                             _ = term.recv() => {}
                         }
                         if flag.is_requested() || flag.stops_at_once() {
-                            flag.request();
+                            flag.signal();
                             force_exit();
                         }
                         tracing::warn!(
                             "shutdown requested: finishing the current step of work \
                              (send the signal again to stop at once)"
                         );
-                        flag.request();
+                        flag.signal();
                     }
                 })
             })?;

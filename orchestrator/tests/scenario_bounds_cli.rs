@@ -10,6 +10,8 @@ use std::process::{Command, Stdio};
 
 /// `swarm-ppl scenario check FILE`: its exit code, stderr and peak memory
 /// (max RSS in KiB, from `wait4`).
+// The child is waited for by `wait4` (for its rusage), not `Child::wait`.
+#[allow(clippy::zombie_processes)]
 fn check(file: &Path) -> (Option<i32>, String, i64) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
         .args(["scenario", "check"])

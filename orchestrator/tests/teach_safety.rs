@@ -192,16 +192,20 @@ fn answers_of_another_run_are_refused() {
     );
 }
 
-#[test]
-fn a_shutdown_ends_the_wait_for_an_answer_cleanly() {
+/// `teach` waiting for an answer, sent `signal`: it ends cleanly with exit
+/// 130 (README's "stopped by Ctrl-C or SIGTERM"), saying once how to
+/// resume; the run has no end marker and its log only the header.
+fn a_signal_ends_the_wait_for_an_answer_with_exit_130(signal: libc::c_int) {
     let tmp = tempfile::tempdir().unwrap();
     let sc = scenario(tmp.path(), "maze.toml", 100, "insertion");
     let out = tmp.path().join("teach");
-    let mut t = Teach::start(&sc, 2, 4, &out);
+    let log = tmp.path().join("stderr.log");
+    let stderr = std::fs::File::create(&log).unwrap();
+    let mut t = Teach::start_with_stderr(&sc, 2, 4, &out, stderr);
     pending_id(&t);
-    // SIGTERM, as Ctrl-C would: the waiting loop sees the shutdown flag.
+    // The waiting loop sees the shutdown flag the signal sets.
     let pid = t.child.id() as libc::pid_t;
-    assert_eq!(unsafe { libc::kill(pid, libc::SIGTERM) }, 0);
+    assert_eq!(unsafe { libc::kill(pid, signal) }, 0);
     let t0 = Instant::now();
     let status = loop {
         if let Some(s) = t.child.try_wait().unwrap() {
@@ -209,16 +213,36 @@ fn a_shutdown_ends_the_wait_for_an_answer_cleanly() {
         }
         assert!(
             t0.elapsed() < Duration::from_secs(20),
-            "teach still waits after SIGTERM"
+            "teach still waits after signal {signal}"
         );
         std::thread::sleep(Duration::from_millis(50));
     };
-    // An orderly exit with an error (the run is unfinished), not death by signal.
-    assert_eq!(status.code(), Some(1), "{status:?}");
+    // An orderly exit as an interrupt (was: 1), not death by signal.
+    let said = std::fs::read_to_string(&log).unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}: {said}");
+    assert_eq!(
+        said.matches("run the same command again to resume").count(),
+        1,
+        "{said}"
+    );
+    assert!(
+        said.contains("teach stopped (shut down while call 2 question 1 waited for an answer)"),
+        "{said}"
+    );
     assert!(
         !out.join("summary.json").exists(),
         "an unfinished run has no end marker"
     );
     let log = std::fs::read_to_string(out.join("answers.jsonl")).unwrap();
     assert_eq!(log.lines().count(), 1, "only the header: {log}");
+}
+
+#[test]
+fn sigterm_ends_the_wait_for_an_answer_with_exit_130() {
+    a_signal_ends_the_wait_for_an_answer_with_exit_130(libc::SIGTERM);
+}
+
+#[test]
+fn sigint_ends_the_wait_for_an_answer_with_exit_130() {
+    a_signal_ends_the_wait_for_an_answer_with_exit_130(libc::SIGINT);
 }

@@ -99,13 +99,12 @@ impl Answerer for HumanAnswerer {
         });
         match self.board.ask(key, q.alpha, question, &self.shutdown) {
             Asked::Answer(a) => Ok(a),
-            Asked::Shutdown => Err(Error::input(format!(
-                "shut down while call {} question {} waited for an answer; \
-                 the answers so far are in answers.jsonl",
+            // The session says where the answers are and how to resume.
+            Asked::Shutdown => Err(Error::interrupted(format!(
+                "shut down while call {} question {} waited for an answer",
                 q.new.call,
                 q.index + 1
-            ))
-            .with_hint("run the same command again to resume at this question")),
+            ))),
         }
     }
 }

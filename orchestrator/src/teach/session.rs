@@ -10,7 +10,7 @@ use super::view::{arena, Replayer};
 use crate::flags::AgentFlags;
 use crate::runner::{load_scenario, run_one_with, RunRequest};
 use crate::shutdown::Shutdown;
-use anyhow::{bail, Result};
+use anyhow::Result;
 use std::io::Write;
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
@@ -142,10 +142,13 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
             );
             Ok(())
         }
-        Err(e) if shutdown.is_requested() => bail!(
-            "teach stopped ({e:#}); every answer given is in {}: run the same command again to resume",
+        // An interrupt (exit 130), said once with where to resume from.
+        Err(e) if shutdown.is_requested() => Err(swarm_ppl_shared::Error::interrupted(format!(
+            "teach stopped ({e:#}); every answer given is in {}: run the same command again to \
+             resume at this question",
             plan.out.join(super::answers::ANSWERS_FILE).display()
-        ),
+        ))
+        .into()),
         Err(e) => Err(e),
     }
 }

@@ -72,6 +72,18 @@ impl Teach {
     /// `swarm-ppl teach SCENARIO --seed S --queries Q --transport local
     /// --listen 127.0.0.1:0 --out OUT`, waiting for its URL.
     pub fn start(scenario: &Path, seed: u64, queries: usize, out: &Path) -> Teach {
+        Self::start_with_stderr(scenario, seed, queries, out, Stdio::inherit())
+    }
+
+    /// [`Teach::start`] with its stderr sent to `stderr` (a file, to read
+    /// what it said).
+    pub fn start_with_stderr(
+        scenario: &Path,
+        seed: u64,
+        queries: usize,
+        out: &Path,
+        stderr: impl Into<Stdio>,
+    ) -> Teach {
         let mut child = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
             .arg("teach")
             .arg(scenario)
@@ -85,7 +97,7 @@ impl Teach {
             .arg(out)
             .env("RUST_LOG", "warn")
             .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
+            .stderr(stderr)
             .spawn()
             .unwrap();
         let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
