@@ -73,6 +73,7 @@ impl Feed {
         pose_every: u32,
         min_interval_ms: u32,
     ) -> Result<Self> {
+        let _in_use = crate::transport::process::domain::enter()?;
         let domain = RunDomain::create(ipc_dir)?;
         let node = iox!(
             NodeBuilder::new()

@@ -8,7 +8,7 @@
 
 use iceoryx2::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Mutex;
 use swarm_ppl_shared::wire::ipc as names;
 use swarm_ppl_shared::{Error, Result};
@@ -37,6 +37,46 @@ static TEARING_DOWN: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBo
 /// Is the process tearing its domains down to exit (a second Ctrl-C)?
 pub fn tearing_down() -> bool {
     TEARING_DOWN.load(Ordering::SeqCst)
+}
+
+/// Calls of this process's threads into iceoryx2 on a live domain now
+/// ([`enter`]): [`force_teardown`] waits for none to be left before it
+/// removes the domains' files.
+static IN_USE: AtomicUsize = AtomicUsize::new(0);
+
+/// Longest wait of [`force_teardown`] for the run's threads to leave
+/// iceoryx2: they see the teardown at their next liveness check (≤ 2 ms
+/// into any wait) or their next call; past this the files are removed
+/// anyway.
+const LEAVE_DEADLINE: std::time::Duration = std::time::Duration::from_secs(2);
+
+/// A call into iceoryx2 on a live domain in progress ([`enter`]).
+#[derive(Debug)]
+#[must_use = "the call is in progress only while this is held"]
+pub struct InUse(());
+
+impl Drop for InUse {
+    fn drop(&mut self) {
+        IN_USE.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+/// Begin a call into iceoryx2 (creating or using a domain's nodes, ports
+/// and services): refused once [`force_teardown`] began, which waits for
+/// the calls begun before to end (their [`InUse`] dropped) and only then
+/// removes the files, so no thread of the run recreates one afterwards.
+pub fn enter() -> Result<InUse> {
+    // Counted first, then the flag read; the teardown sets the flag, then
+    // reads the count (both SeqCst): a call either sees the flag or is
+    // counted by the teardown.
+    IN_USE.fetch_add(1, Ordering::SeqCst);
+    let guard = InUse(());
+    if tearing_down() {
+        return Err(Error::interrupted(
+            "stopping at once: the run's iceoryx2 domains are being removed",
+        ));
+    }
+    Ok(guard)
 }
 
 fn live() -> std::sync::MutexGuard<'static, Vec<LiveDomain>> {
@@ -75,15 +115,23 @@ pub fn force_teardown() -> usize {
             }
         }
     }
-    for d in &domains {
-        remove_domain_files(&d.prefix, &d.root);
+    // The run's own threads go on until the process exits: wait until
+    // none is inside iceoryx2 (one in the middle of a call could recreate
+    // a file of its domain after the removal: what CI once saw, a node's
+    // `global_mgmt` segment left after a second Ctrl-C). New calls are
+    // refused (`enter`); those in progress end at their next liveness
+    // check, which sees the teardown.
+    let deadline = std::time::Instant::now() + LEAVE_DEADLINE;
+    while IN_USE.load(Ordering::SeqCst) > 0 && std::time::Instant::now() < deadline {
+        std::thread::sleep(std::time::Duration::from_millis(1));
     }
-    // The run's own threads go on until the process exits, so one in the
-    // middle of an iceoryx2 call may recreate a file of its domain just
-    // after the removal (likely what CI saw once: a node's `global_mgmt`
-    // segment left after a second Ctrl-C, not reproduced in 8 local runs).
-    // They give up at their next wait (shutdown requested); remove again.
-    std::thread::sleep(std::time::Duration::from_millis(50));
+    let left = IN_USE.load(Ordering::SeqCst);
+    if left > 0 {
+        tracing::warn!(
+            calls = left,
+            "iceoryx2 calls still in progress after {LEAVE_DEADLINE:?}: removing the domains anyway"
+        );
+    }
     for d in &domains {
         remove_domain_files(&d.prefix, &d.root);
     }
@@ -102,6 +150,7 @@ pub struct RunDomain {
 impl RunDomain {
     /// A new domain under `dir`, after cleaning up domains of dead runs.
     pub fn create(dir: &Path) -> Result<Self> {
+        let _in_use = enter()?;
         private_dir(dir)?;
         let cleaned = clean_stale_domains(dir);
         if cleaned > 0 {

@@ -201,6 +201,12 @@ impl ProcessAgents {
 
     /// Fail on a shutdown request; detect dead or hung agents of `scope`.
     pub(super) fn check_liveness(&mut self, scope: Scope) -> Exchange<()> {
+        if super::domain::tearing_down() {
+            // A second Ctrl-C: leave iceoryx2 so its files can be removed.
+            return Err(Fault::Fatal(Error::interrupted(
+                "stopping at once: the agents were killed",
+            )));
+        }
         if let Some(flag) = &self.options.shutdown {
             if flag.load(std::sync::atomic::Ordering::SeqCst) {
                 return Err(Fault::Fatal(Error::interrupted(

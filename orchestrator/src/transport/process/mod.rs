@@ -122,7 +122,9 @@ pub struct ProcessAgents {
     in_flight: [Option<InFlight>; MAX_LANE_GROUPS],
     spare_sensors: [Vec<f64>; MAX_LANE_GROUPS],
     next_ordinal: u64,
-    link: Link,
+    /// Not dropped after a forced teardown began: its ports' and node's
+    /// drops would touch the domain being removed (the process exits).
+    link: std::mem::ManuallyDrop<Link>,
     domain: RunDomain,
 }
 
@@ -144,6 +146,7 @@ impl ProcessAgents {
             )));
         }
         let bin = find_agent_binary(options.agent_bin.as_deref())?;
+        let _in_use = domain::enter()?;
         let domain = RunDomain::create(&options.ipc_dir())?;
         let link = Link::create(domain.config(), count)?;
         swarm_ppl_shared::wire::ipc::quiet_iceoryx_logs();
@@ -172,7 +175,7 @@ impl ProcessAgents {
             in_flight: Default::default(),
             spare_sensors: Default::default(),
             next_ordinal: 0,
-            link,
+            link: std::mem::ManuallyDrop::new(link),
             domain,
         };
         agents.start_all()?;
@@ -336,6 +339,7 @@ impl Agents for ProcessAgents {
     }
 
     fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()> {
+        let _in_use = domain::enter()?;
         if lanes.len() > self.max_lanes {
             return Err(Error::input(format!(
                 "an episode batch of {} lanes; these agents were spawned for {}",
@@ -358,6 +362,7 @@ impl Agents for ProcessAgents {
     }
 
     fn send(&mut self, step: u32, group: LaneGroup, sensors: &[f64]) -> Result<()> {
+        let _in_use = domain::enter()?;
         let n = self.peers.len();
         let g = group.checked_index(self.lanes)?;
         if let Some(sent) = &self.in_flight[g] {
@@ -395,6 +400,7 @@ impl Agents for ProcessAgents {
     }
 
     fn receive(&mut self, step: u32, group: LaneGroup, motors: &mut [f64]) -> Result<()> {
+        let _in_use = domain::enter()?;
         let g = group.index as usize;
         match self.in_flight.get(g).and_then(Option::as_ref) {
             Some(f) if f.step == step && f.group == group => {}
@@ -436,6 +442,7 @@ impl Agents for ProcessAgents {
     }
 
     fn end(&mut self) -> Result<Vec<Vec<AgentScores>>> {
+        let _in_use = domain::enter()?;
         let lanes = self.lanes;
         let replies = self.control_round(&|_| ToAgent::End)?;
         let scores = replies
@@ -451,6 +458,7 @@ impl Agents for ProcessAgents {
 
 impl AgentMemory for ProcessAgents {
     fn archive(&mut self, id: CandidateId) -> Result<Vec<Mu>> {
+        let _in_use = domain::enter()?;
         let replies = self.control_round(&|_| ToAgent::Archive { id })?;
         let mus = replies
             .into_iter()
@@ -461,6 +469,7 @@ impl AgentMemory for ProcessAgents {
         Ok(mus)
     }
     fn discard_pending(&mut self) -> Result<()> {
+        let _in_use = domain::enter()?;
         let replies = self.control_round(&|_| ToAgent::DiscardPending)?;
         for (agent, r) in replies.into_iter().enumerate() {
             replies::ack(agent, "discard_pending", r)?;
@@ -469,6 +478,7 @@ impl AgentMemory for ProcessAgents {
         Ok(())
     }
     fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
+        let _in_use = domain::enter()?;
         self.expect_slices(slices)?;
         let replies = self.control_round(&|agent| ToAgent::SetWeights {
             weights: slices[agent].clone(),
@@ -485,6 +495,7 @@ impl AgentMemory for ProcessAgents {
     /// whenever it is taken (the loop takes one after each expert call;
     /// `begin` takes more when the journal grows large).
     fn checkpoint(&mut self) -> Result<()> {
+        let _in_use = domain::enter()?;
         let replies = self.control_round(&|_| ToAgent::Checkpoint)?;
         let snapshots = replies
             .into_iter()
@@ -499,7 +510,14 @@ impl AgentMemory for ProcessAgents {
 
 impl Drop for ProcessAgents {
     fn drop(&mut self) {
+        // After a forced teardown began, the agents are killed and the
+        // domain's files are being removed: touch none of it.
+        let Ok(_in_use) = domain::enter() else {
+            return;
+        };
         self.shutdown();
+        // SAFETY: dropped once, here; `self.link` is not used after it.
+        unsafe { std::mem::ManuallyDrop::drop(&mut self.link) };
     }
 }
 
