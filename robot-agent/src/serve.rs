@@ -163,7 +163,7 @@ impl Agent<'_> {
                         return Ok(());
                     }
                     *parked.get_or_insert(Duration::ZERO) += before + at.elapsed();
-                    poller = self.observed.poller(&self.policy, self.phase);
+                    poller = self.observed.resumed(&self.policy, self.phase, &poller);
                 }
             };
             if waiting_in == Phase::Busy {

@@ -220,7 +220,7 @@ impl ThreadAgents {
                     .park(self.shared.policy.park_slice, || pending.iter().all(done));
                 *parked.get_or_insert(Duration::ZERO) += before + at.elapsed();
                 self.check_alive()?;
-                poller = self.observed.poller(&policy, phase);
+                poller = self.observed.resumed(&policy, phase, &poller);
             }
         }
     }
@@ -420,7 +420,7 @@ fn serve(agent: usize, config: AgentConfig, mb: &Arc<Mailbox>, shared: &Shared) 
                     mb.posted.load(Ordering::SeqCst) != seen
                 });
                 *parked.get_or_insert(Duration::ZERO) += before + at.elapsed();
-                poller = observed.poller(&policy, phase);
+                poller = observed.resumed(&policy, phase, &poller);
             }
         }
         // Inside an episode the next request is a sensor batch.

@@ -8,6 +8,12 @@
 //!
 //! The policy decided by the orchestrator travels to the agents in
 //! `Configure`, so both sides of a run wait the same way.
+//!
+//! Escalation: within one wait, spin → `sched_yield()` → park when a yield
+//! hands the core away for a slice (CPU-bound neighbours; [`SLOW_YIELD`]);
+//! across waits, [`Observed`] moves a waiter between spinning, yielding and
+//! blocking from what its recent waits saw, and probes the faster mode
+//! again with a back-off. A waiter whose replies come never parks.
 
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
@@ -173,6 +179,21 @@ pub const LONG_WAIT: Duration = Duration::from_millis(1);
 /// load).
 const LONG_TO_BLOCK: u32 = 16;
 
+/// A few `sched_yield()`s (between two clock reads) that took this long
+/// handed the core to another task for a whole scheduler slice: an
+/// unloaded yield returns within a microsecond, and none of a run's own
+/// processes computes this long between two of its waits below 64 robots
+/// (a world step of 64 robots × 7 lanes is ≈ 0.8 ms, DESIGN §10). Polling
+/// on would lose a slice per yield while the reply may have come long ago;
+/// an observing waiter parks at once instead ([`Poller::pause`]).
+pub const SLOW_YIELD: Duration = LONG_WAIT;
+
+/// Waits of a window with a slow yield ([`SLOW_YIELD`]) that move a
+/// yielding waiter to blocking: each cost at least a slice, so four are
+/// proof enough (against [`LONG_TO_BLOCK`] long waits, which may be a
+/// slow peer).
+const SLOW_TO_BLOCK: u32 = 4;
+
 /// Polls between two clock reads while spinning (a `spin_loop` is a few ns).
 const SPIN_POLLS_PER_CLOCK: u32 = 64;
 
@@ -230,6 +251,8 @@ pub struct Observed {
     probing: bool,
     /// Long waits ([`LONG_WAIT`]) in this window.
     long: u32,
+    /// Waits with a slow yield ([`SLOW_YIELD`]) in this window.
+    slow: u32,
     /// Windows spent blocking since the last switch.
     block_windows: u32,
     /// Windows to block before the next yield probe.
@@ -251,6 +274,7 @@ impl Observed {
             probe_after: FIRST_PROBE_AFTER,
             probing: false,
             long: 0,
+            slow: 0,
             block_windows: 0,
             yield_after: FIRST_PROBE_AFTER,
             probing_yield: false,
@@ -268,6 +292,15 @@ impl Observed {
         self.switches
     }
 
+    /// May this waiter park during its next wait? When it blocks, and
+    /// when a wait of this window had a slow yield (it then parks as soon
+    /// as a yield is slow again). A peer is asked to notify its replies
+    /// only then (the orchestrator's `WAKE_ME`): a notification costs a
+    /// system call that a polling waiter does not need.
+    pub fn may_park(&self) -> bool {
+        self.mode == PollMode::Block || self.slow > 0
+    }
+
     /// A wait in `phase` under `policy`, in the observed mode.
     pub fn poller(&self, policy: &WaitPolicy, phase: Phase) -> Poller {
         let mode = if policy.observe {
@@ -278,17 +311,39 @@ impl Observed {
         Poller::with_mode(policy, phase, mode)
     }
 
+    /// The same wait resumed after it parked (`before` its poller until
+    /// then): a new poller that keeps what the wait saw (a slow yield: it
+    /// parks again after a few polls rather than polling a budget).
+    pub fn resumed(&self, policy: &WaitPolicy, phase: Phase, before: &Poller) -> Poller {
+        let mut p = self.poller(policy, phase);
+        p.slow_yield = before.slow_yield;
+        p
+    }
+
     /// Learn from a finished wait of [`Phase::Step`] that did not park
     /// (others are ignored: a control reply may take long for reasons of
     /// its own).
     pub fn record(&mut self, policy: &WaitPolicy, phase: Phase, wait: &Poller) {
-        self.learn(policy, phase, wait.outlasted_spin(), wait.elapsed());
+        self.learn(
+            policy,
+            phase,
+            wait.outlasted_spin(),
+            wait.elapsed(),
+            wait.slow_yield(),
+        );
     }
 
     /// Learn from a finished wait of [`Phase::Step`] that parked on the
-    /// Event: it outlasted any spin, and took `elapsed` in all.
-    pub fn record_parked(&mut self, policy: &WaitPolicy, phase: Phase, elapsed: Duration) {
-        self.learn(policy, phase, true, elapsed);
+    /// Event: it outlasted any spin, and took `elapsed` in all; `wait` is
+    /// its poller (what it saw before it parked).
+    pub fn record_parked(
+        &mut self,
+        policy: &WaitPolicy,
+        phase: Phase,
+        elapsed: Duration,
+        wait: &Poller,
+    ) {
+        self.learn(policy, phase, true, elapsed, wait.slow_yield());
     }
 
     /// Learn from a finished wait whose last poller is `wait`: `parked` is
@@ -303,7 +358,7 @@ impl Observed {
     ) {
         match parked {
             None => self.record(policy, phase, wait),
-            Some(p) => self.record_parked(policy, phase, p + wait.elapsed()),
+            Some(p) => self.record_parked(policy, phase, p + wait.elapsed(), wait),
         }
     }
 
@@ -313,6 +368,7 @@ impl Observed {
         phase: Phase,
         outlasted_spin: bool,
         elapsed: Duration,
+        slow_yield: bool,
     ) {
         if !policy.observe || phase != Phase::Step {
             return;
@@ -320,6 +376,9 @@ impl Observed {
         self.waits += 1;
         if elapsed >= LONG_WAIT {
             self.long += 1;
+        }
+        if slow_yield {
+            self.slow += 1;
         }
         match self.mode {
             PollMode::Spin if outlasted_spin => {
@@ -334,6 +393,11 @@ impl Observed {
             PollMode::Yield if self.probing_yield && self.long >= PROBE_MISSES => {
                 // Yielding still loses whole slices: block again, probe later.
                 self.yield_after = (self.yield_after * 2).min(LAST_PROBE_AFTER);
+                self.switch(PollMode::Block);
+                return;
+            }
+            PollMode::Yield if self.slow >= SLOW_TO_BLOCK && !self.probing_yield => {
+                // Yields hand the core away for whole slices: block now.
                 self.switch(PollMode::Block);
                 return;
             }
@@ -384,6 +448,7 @@ impl Observed {
         self.waits = 0;
         self.misses = 0;
         self.long = 0;
+        self.slow = 0;
     }
 
     fn switch(&mut self, mode: PollMode) {
@@ -400,6 +465,7 @@ impl Observed {
         self.waits = 0;
         self.misses = 0;
         self.long = 0;
+        self.slow = 0;
     }
 }
 
@@ -418,8 +484,15 @@ pub struct Poller {
     spin_for: Duration,
     budget: Duration,
     start: Option<Instant>,
+    /// The last clock read.
+    clock: Option<Instant>,
     polls: u32,
     per_clock: u32,
+    /// Yields between two clock reads took [`SLOW_YIELD`] or longer.
+    slow_yield: bool,
+    /// Park at a slow yield rather than poll on (observing policies in a
+    /// busy phase: the peer notifies a parked waiter).
+    park_at_slow_yield: bool,
 }
 
 impl Poller {
@@ -437,8 +510,11 @@ impl Poller {
             spin_for: policy.spin_before_yield,
             budget: policy.budget(phase),
             start: None,
+            clock: None,
             polls: 0,
             per_clock: YIELD_POLLS_PER_CLOCK,
+            slow_yield: false,
+            park_at_slow_yield: policy.observe && phase != Phase::Idle,
         };
         p.set_mode(mode);
         p
@@ -446,10 +522,17 @@ impl Poller {
 
     /// Pause once between two polls: spin (for at most the policy's
     /// `spin_before_yield`) or yield. Returns false once the budget is
-    /// spent: time to park.
+    /// spent, or — for an observing policy in a busy phase — at a slow
+    /// yield ([`SLOW_YIELD`]): time to park. The escalation of one wait:
+    /// spin while the peer may be on a core of its own, yield while yields
+    /// come straight back (the peer or another waiter of the run got the
+    /// core), park once a yield hands the core away for a slice. A reply
+    /// arriving meanwhile ends the wait before any of it: a waiter that
+    /// makes progress never blocks.
     #[inline]
     pub fn pause(&mut self) -> bool {
         self.polls = self.polls.wrapping_add(1);
+        let yielded = !self.spinning;
         if self.spinning {
             std::hint::spin_loop();
         } else {
@@ -458,13 +541,36 @@ impl Poller {
         if !self.polls.is_multiple_of(self.per_clock) {
             return true;
         }
-        let start = *self.start.get_or_insert_with(Instant::now);
-        let elapsed = start.elapsed();
+        let now = Instant::now();
+        let start = *self.start.get_or_insert(now);
+        if yielded && self.clock.is_some_and(|c| now - c >= SLOW_YIELD) {
+            self.slow_yield = true;
+        }
+        self.clock = Some(now);
+        let elapsed = now - start;
         if self.spinning && elapsed >= self.spin_for {
             self.spinning = false;
             self.per_clock = YIELD_POLLS_PER_CLOCK;
         }
+        if self.slow_yield && self.park_at_slow_yield && yielded {
+            return false;
+        }
         elapsed < self.budget
+    }
+
+    #[cfg(test)]
+    fn mode_for_tests(&self) -> PollMode {
+        if self.spinning {
+            PollMode::Spin
+        } else {
+            PollMode::Yield
+        }
+    }
+
+    /// Did a yield of this wait hand the core away for a slice
+    /// ([`SLOW_YIELD`])?
+    pub fn slow_yield(&self) -> bool {
+        self.slow_yield
     }
 
     fn set_mode(&mut self, mode: PollMode) {

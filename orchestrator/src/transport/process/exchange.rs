@@ -10,7 +10,7 @@ use swarm_ppl_shared::codec;
 use swarm_ppl_shared::wire::hot::{MotorBatch, WAKE_ME};
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::ToOrchestrator;
-use swarm_ppl_shared::wire::wait::{Phase, PollMode};
+use swarm_ppl_shared::wire::wait::Phase;
 use swarm_ppl_shared::wire::{
     decode_frame, frame_version, Envelope, FRAME_HEADER_LEN, PROTOCOL_VERSION,
 };
@@ -103,11 +103,9 @@ impl ProcessAgents {
         b.sensors[..readings.len()].copy_from_slice(readings);
         let wake = self.policy.always_notify || p.parked;
         p.parked = false;
-        b.flags = if self.observed.mode() == PollMode::Block {
-            WAKE_ME
-        } else {
-            0
-        };
+        // Asked only when this wait may park (blocking, or yields seen
+        // handing the core away): a notification costs the agent a call.
+        b.flags = if self.observed.may_park() { WAKE_ME } else { 0 };
         let slot = &mut p.hot[group as usize];
         slot.seq = Some(seq);
         slot.step = step;
@@ -163,7 +161,7 @@ impl ProcessAgents {
                 if parking {
                     // The poller's clock ran on while parked.
                     self.observed
-                        .record_parked(&self.policy, phase, poller.elapsed());
+                        .record_parked(&self.policy, phase, poller.elapsed(), &poller);
                 } else {
                     self.observed.record(&self.policy, phase, &poller);
                 }

@@ -382,9 +382,10 @@ impl Agents for ProcessAgents {
             sensors: kept,
             ordinal: self.next_ordinal,
         });
-        if self.observed.mode() == PollMode::Block {
-            // Blocking agents announce it with a `Parked` note: read the
-            // notes first, so the batch wakes exactly the parked ones.
+        if self.policy.observe || self.observed.mode() == PollMode::Block {
+            // Agents that park (blocking ones, or observing ones at a slow
+            // yield) announce it with a `Parked` note: read the notes
+            // first, so the batch wakes exactly the parked ones.
             self.pump(true).map_err(fatal)?;
         }
         for agent in 0..n {

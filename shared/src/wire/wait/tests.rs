@@ -109,7 +109,7 @@ fn long_yielding_waits_block_and_a_failed_yield_probe_backs_off() {
     // A few long waits in a window are not load.
     for k in 0..WINDOW_WAITS {
         if k < LONG_TO_BLOCK - 1 {
-            o.record_parked(&policy, Phase::Step, long);
+            o.record_parked(&policy, Phase::Step, long, &quick);
         } else {
             o.record(&policy, Phase::Step, &quick);
         }
@@ -117,10 +117,10 @@ fn long_yielding_waits_block_and_a_failed_yield_probe_backs_off() {
     assert_eq!(o.mode(), PollMode::Yield);
     // A quarter of a window: block at once, at the quarter's last wait.
     for _ in 0..LONG_TO_BLOCK - 1 {
-        o.record_parked(&policy, Phase::Step, long);
+        o.record_parked(&policy, Phase::Step, long, &quick);
     }
     assert_eq!(o.mode(), PollMode::Yield);
-    o.record_parked(&policy, Phase::Step, long);
+    o.record_parked(&policy, Phase::Step, long, &quick);
     assert_eq!(o.mode(), PollMode::Block);
     let blocking = o.poller(&policy, Phase::Busy);
     assert!(blocking.budget <= BLOCK_SPIN);
@@ -131,14 +131,14 @@ fn long_yielding_waits_block_and_a_failed_yield_probe_backs_off() {
     for _ in 0..10 {
         let mut n = 0;
         while o.mode() == PollMode::Block {
-            o.record_parked(&policy, Phase::Step, long);
+            o.record_parked(&policy, Phase::Step, long, &quick);
             n += 1;
             assert!(n <= WINDOW_WAITS * LAST_PROBE_AFTER + 1);
         }
         gaps.push(n);
         for _ in 0..PROBE_MISSES {
             assert_eq!(o.mode(), PollMode::Yield);
-            o.record_parked(&policy, Phase::Step, long);
+            o.record_parked(&policy, Phase::Step, long, &quick);
         }
         assert_eq!(o.mode(), PollMode::Block);
     }
@@ -147,7 +147,7 @@ fn long_yielding_waits_block_and_a_failed_yield_probe_backs_off() {
     assert_eq!(*gaps.last().unwrap(), WINDOW_WAITS * LAST_PROBE_AFTER);
     // When the load goes, the next probe holds and yielding stays.
     while o.mode() == PollMode::Block {
-        o.record_parked(&policy, Phase::Step, Duration::from_micros(30));
+        o.record_parked(&policy, Phase::Step, Duration::from_micros(30), &quick);
     }
     for _ in 0..WINDOW_WAITS {
         o.record(&policy, Phase::Step, &quick);
@@ -155,7 +155,7 @@ fn long_yielding_waits_block_and_a_failed_yield_probe_backs_off() {
     assert_eq!(o.mode(), PollMode::Yield);
     // Control waits teach nothing, whatever their length.
     let before = o;
-    o.record_parked(&policy, Phase::Busy, long);
+    o.record_parked(&policy, Phase::Busy, long, &quick);
     assert_eq!(o, before);
 }
 
@@ -170,4 +170,83 @@ fn a_poller_runs_out_of_budget() {
         assert!(n < 1 << 40);
     }
     assert!(p.elapsed() >= Duration::from_micros(200));
+}
+
+#[test]
+fn a_slow_yield_parks_an_observing_wait_at_once() {
+    // Issue 27: a yield that hands the core to a CPU-bound neighbour costs
+    // a scheduler slice; polling on for the 20 ms budget lost one per poll.
+    let policy = WaitPolicy::observing(3, 2);
+    let mut p = Observed::new(&policy).poller(&policy, Phase::Step);
+    assert_eq!(p.mode_for_tests(), PollMode::Yield);
+    // Fast yields: polls on (the budget is far).
+    for _ in 0..YIELD_POLLS_PER_CLOCK * 8 {
+        assert!(p.pause());
+    }
+    assert!(!p.slow_yield());
+    // Yields that return a slice later: parks at the next clock read.
+    p.clock = Some(Instant::now() - SLOW_YIELD);
+    let mut polls = 0;
+    while p.pause() {
+        polls += 1;
+        assert!(polls < YIELD_POLLS_PER_CLOCK, "still polling");
+    }
+    assert!(p.slow_yield());
+    assert!(p.elapsed() < policy.busy_budget);
+    // Resumed after parking, the wait parks again within a few polls.
+    let o = Observed::new(&policy);
+    let mut again = o.resumed(&policy, Phase::Step, &p);
+    let mut polls = 0;
+    while again.pause() {
+        polls += 1;
+        assert!(polls < YIELD_POLLS_PER_CLOCK);
+    }
+    // A fixed policy (a bench strategy) and an idle wait keep their budget.
+    for (policy, phase) in [
+        (WaitPolicy::adaptive(3, 2), Phase::Step),
+        (WaitPolicy::observing(3, 2), Phase::Idle),
+    ] {
+        let mut p = Poller::new(&policy, phase);
+        p.clock = Some(Instant::now() - SLOW_YIELD);
+        for _ in 0..YIELD_POLLS_PER_CLOCK * 2 {
+            assert!(p.pause());
+        }
+        assert!(p.slow_yield());
+    }
+}
+
+#[test]
+fn slow_yields_move_a_yielding_waiter_to_blocking_and_ask_for_wake_ups() {
+    let policy = WaitPolicy::observing(3, 2);
+    let mut o = Observed::new(&policy);
+    assert_eq!(o.mode(), PollMode::Yield);
+    assert!(!o.may_park());
+    let quick = o.poller(&policy, Phase::Step);
+    let mut slow = o.poller(&policy, Phase::Step);
+    slow.slow_yield = true;
+    // Quick replies: stays yielding, never asks to be woken.
+    for _ in 0..WINDOW_WAITS * 2 {
+        o.record(&policy, Phase::Step, &quick);
+    }
+    assert_eq!(o.mode(), PollMode::Yield);
+    assert!(!o.may_park());
+    // One slow yield: the next waits may park, so wake-ups are asked for.
+    o.record_parked(&policy, Phase::Step, Duration::from_micros(900), &slow);
+    assert_eq!(o.mode(), PollMode::Yield);
+    assert!(o.may_park());
+    // SLOW_TO_BLOCK of them in a window: block (was: 16 waits of ≥ 1 ms).
+    for _ in 1..SLOW_TO_BLOCK {
+        o.record_parked(&policy, Phase::Step, Duration::from_micros(900), &slow);
+    }
+    assert_eq!(o.mode(), PollMode::Block);
+    assert!(o.may_park());
+    // Waits that make progress bring it back: the yield probe holds.
+    while o.mode() == PollMode::Block {
+        o.record(&policy, Phase::Step, &quick);
+    }
+    for _ in 0..WINDOW_WAITS {
+        o.record(&policy, Phase::Step, &quick);
+    }
+    assert_eq!(o.mode(), PollMode::Yield);
+    assert!(!o.may_park());
 }
