@@ -5,6 +5,7 @@
 //! shared memory gone. "At once" is asserted only as "it ended within a
 //! generous 10 s" — never a speed.
 
+use orchestrator::transport::process::domain::process_prefix;
 use std::path::Path;
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
@@ -213,7 +214,7 @@ fn a_second_ctrl_c_ends_a_run_at_once_leaving_no_agent_or_shared_memory() {
         .map(|d| {
             d.flatten()
                 .map(|e| e.file_name().to_string_lossy().into_owned())
-                .filter(|n| n.starts_with(&format!("sp{pid}t")))
+                .filter(|n| n.starts_with(&process_prefix(pid)))
                 .collect()
         })
         .unwrap_or_default();

@@ -2,9 +2,13 @@
 //! root directory under the runs' directory, removed with the run; and the
 //! cleanup of domains left behind by runs that crashed.
 //!
-//! A domain's name says whose it is: `sp<pid>t<start time>n<counter>`. The
-//! start time (from `/proc/<pid>/stat`) tells a live owner from an unrelated
-//! process that got the same pid later.
+//! A domain's name says whose it is: `s<pid>-<start time>-<counter>`, each
+//! in base 36 (short: iceoryx2's sockets are `DIR/NAME/NAME_<id>.event`,
+//! and a Unix socket path holds at most [`SOCKET_PATH_MAX`] bytes). The
+//! start time (from `/proc/<pid>/stat`) tells a live owner from an
+//! unrelated process that got the same pid later. Domains of older builds
+//! (`sp<pid>t<start time>n<counter>`, decimal) are still recognised and
+//! cleaned up.
 
 use iceoryx2::prelude::*;
 use std::path::{Path, PathBuf};
@@ -138,6 +142,51 @@ pub fn force_teardown() -> usize {
     killed
 }
 
+/// Bytes of a Unix socket path at most (`sun_path` is 108 bytes with its
+/// terminating NUL).
+pub const SOCKET_PATH_MAX: usize = 107;
+
+/// Digits of the longest id iceoryx2 puts in an event socket's name (a
+/// `u128`, in decimal).
+const SOCKET_ID_DIGITS: usize = 39;
+
+/// The longest socket path of the domain `name` under `dir`:
+/// `DIR/NAME/NAME_<id>.event`.
+fn longest_socket_path(dir: &Path, name: &str) -> usize {
+    dir.as_os_str().len() + 1 + name.len() + 1 + name.len() + 1 + SOCKET_ID_DIGITS + ".event".len()
+}
+
+/// `n` in base 36 (digits, then lower-case letters).
+fn base36(mut n: u64) -> String {
+    const DIGITS: &[u8; 36] = b"0123456789abcdefghijklmnopqrstuvwxyz";
+    let mut out = Vec::new();
+    loop {
+        out.push(DIGITS[(n % 36) as usize]);
+        n /= 36;
+        if n == 0 {
+            break;
+        }
+    }
+    out.reverse();
+    String::from_utf8(out).expect("ASCII digits")
+}
+
+/// The name of domain `counter` of process `pid` started at `start`.
+fn domain_name(pid: u32, start: u64, counter: u64) -> String {
+    format!(
+        "{}{}-{}",
+        process_prefix(pid),
+        base36(start),
+        base36(counter)
+    )
+}
+
+/// How the names of every domain of process `pid` begin (for tests that
+/// look for what a process left in `/dev/shm`).
+pub fn process_prefix(pid: u32) -> String {
+    format!("s{}-", base36(u64::from(pid)))
+}
+
 /// One run's domain. Dropping it removes every file the domain left.
 #[derive(Debug)]
 pub struct RunDomain {
@@ -151,19 +200,48 @@ impl RunDomain {
     /// A new domain under `dir`, after cleaning up domains of dead runs.
     pub fn create(dir: &Path) -> Result<Self> {
         let _in_use = enter()?;
+        let pid = std::process::id();
+        let name = domain_name(
+            pid,
+            start_time(pid).unwrap_or(0),
+            DOMAINS.fetch_add(1, Ordering::Relaxed),
+        );
+        // Before anything is created: iceoryx2 would fail later with
+        // "ResourceCreationFailed" on its first event socket.
+        let longest = longest_socket_path(dir, &name);
+        if longest > SOCKET_PATH_MAX {
+            let len = dir.as_os_str().len();
+            return Err(Error::input(format!(
+                "{} ({} or its default): the iceoryx2 directory's path is too long ({len} \
+                 bytes): the run's event sockets under it would take up to {longest} bytes, \
+                 and a Unix socket path holds at most {SOCKET_PATH_MAX}: accepted up to {} \
+                 bytes",
+                dir.display(),
+                super::IPC_DIR_ENV,
+                len - (longest - SOCKET_PATH_MAX)
+            ))
+            .with_hint(format!(
+                "set {} to a shorter directory of your own, e.g. /tmp/swarm-ppl-$(id -u)",
+                super::IPC_DIR_ENV
+            )));
+        }
+        // iceoryx2 reports what it finds of a dead run (a "corrupted
+        // service" per half-written one) as warnings of its own: the
+        // cleanup says it in one line instead.
+        names::quiet_iceoryx_logs();
         private_dir(dir)?;
         let cleaned = clean_stale_domains(dir);
         if cleaned > 0 {
             tracing::info!(cleaned, dir = %dir.display(), "removed iceoryx2 domains of dead runs");
         }
-        let pid = std::process::id();
-        let name = format!(
-            "sp{pid}t{}n{}",
-            start_time(pid).unwrap_or(0),
-            DOMAINS.fetch_add(1, Ordering::Relaxed)
-        );
         let root = dir.join(&name);
-        std::fs::create_dir(&root).map_err(|e| Error::io(&root, e))?;
+        std::fs::create_dir(&root).map_err(|e| {
+            Error::io(&root, e).with_hint(format!(
+                "the iceoryx2 directory must take files and directories: set {} to a \
+                 directory of your own on a file system for files (tmpfs, ext4, …)",
+                super::IPC_DIR_ENV
+            ))
+        })?;
         let prefix = format!("{name}_");
         let config = names::config(&prefix, &root)?;
         live().push(LiveDomain {
@@ -227,14 +305,6 @@ impl Drop for RunDomain {
 /// shared-memory configuration, which another user must not replace.
 pub fn private_dir(dir: &Path) -> Result<()> {
     use std::os::unix::fs::{DirBuilderExt, MetadataExt, PermissionsExt};
-    std::fs::DirBuilder::new()
-        .recursive(true)
-        .mode(0o700)
-        .create(dir)
-        .map_err(|e| Error::io(dir, e))?;
-    let meta = std::fs::symlink_metadata(dir).map_err(|e| Error::io(dir, e))?;
-    // SAFETY: geteuid has no preconditions and cannot fail.
-    let me = unsafe { libc::geteuid() };
     let refuse = |what: String| {
         Error::new(
             swarm_ppl_shared::ErrorKind::Io,
@@ -248,6 +318,37 @@ pub fn private_dir(dir: &Path) -> Result<()> {
             super::IPC_DIR_ENV
         ))
     };
+    if let Some(fs) = pseudo_file_system(dir) {
+        return Err(Error::new(
+            swarm_ppl_shared::ErrorKind::Io,
+            format!(
+                "{}: the iceoryx2 directory is on {fs}, which holds no files: accepted a \
+                 directory on a file system for files (tmpfs, ext4, …)",
+                dir.display()
+            ),
+        )
+        .with_hint(format!(
+            "name a directory of your own with {}",
+            super::IPC_DIR_ENV
+        )));
+    }
+    if std::fs::symlink_metadata(dir).is_ok_and(|m| m.is_file()) {
+        return Err(refuse("a file, not a directory".into()));
+    }
+    std::fs::DirBuilder::new()
+        .recursive(true)
+        .mode(0o700)
+        .create(dir)
+        .map_err(|e| {
+            let e = std::io::Error::new(e.kind(), format!("cannot create it: {e}"));
+            Error::io(dir, e).with_hint(format!(
+                "name a directory of your own with {}",
+                super::IPC_DIR_ENV
+            ))
+        })?;
+    let meta = std::fs::symlink_metadata(dir).map_err(|e| Error::io(dir, e))?;
+    // SAFETY: geteuid has no preconditions and cannot fail.
+    let me = unsafe { libc::geteuid() };
     if !meta.is_dir() {
         return Err(refuse("not a directory (a symbolic link?)".into()));
     }
@@ -264,6 +365,26 @@ pub fn private_dir(dir: &Path) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+/// The pseudo file system (procfs, sysfs) `dir` or its nearest existing
+/// ancestor is on, if any: they hold no files of ours, and fail with
+/// unhelpful errors ("No such file or directory") when asked to.
+fn pseudo_file_system(dir: &Path) -> Option<&'static str> {
+    use std::os::unix::ffi::OsStrExt;
+    let existing = dir.ancestors().find(|a| a.exists())?;
+    let path = std::ffi::CString::new(existing.as_os_str().as_bytes()).ok()?;
+    // SAFETY: statfs writes into the zeroed struct we own; the path is a
+    // NUL-terminated string that outlives the call.
+    let mut fs: libc::statfs = unsafe { std::mem::zeroed() };
+    if unsafe { libc::statfs(path.as_ptr(), &mut fs) } != 0 {
+        return None;
+    }
+    match fs.f_type {
+        libc::PROC_SUPER_MAGIC => Some("procfs (/proc)"),
+        libc::SYSFS_MAGIC => Some("sysfs (/sys)"),
+        _ => None,
+    }
 }
 
 /// Remove the stale resources of every dead node of `config`'s domain;
@@ -351,6 +472,16 @@ pub fn shm_segments(prefix: &str) -> Vec<PathBuf> {
 }
 
 fn parse_name(name: &str) -> Option<(u32, u64)> {
+    if name.contains('-') {
+        let mut parts = name.strip_prefix('s')?.split('-');
+        let mut next = || u64::from_str_radix(parts.next()?, 36).ok();
+        let (pid, start, _counter) = (next()?, next()?, next()?);
+        if parts.next().is_some() {
+            return None;
+        }
+        return Some((u32::try_from(pid).ok()?, start));
+    }
+    // The decimal names of older builds.
     let rest = name.strip_prefix("sp")?;
     let (pid, rest) = rest.split_once('t')?;
     let (start, counter) = rest.split_once('n')?;
@@ -387,9 +518,20 @@ mod tests {
         let t = start_time(me).unwrap();
         assert!(owner_alive(me, t));
         assert!(!owner_alive(me, t + 1));
+        assert_eq!(parse_name(&domain_name(me, t, 3)), Some((me, t)));
+        assert_eq!(
+            parse_name(&domain_name(4_194_304, u64::MAX, 9)),
+            Some((4_194_304, u64::MAX))
+        );
+        assert!(domain_name(me, t, 3).starts_with(&process_prefix(me)));
+        assert_eq!(base36(0), "0");
+        assert_eq!(base36(36 * 36 + 35), "10z");
+        // Older builds' names.
         assert_eq!(parse_name(&format!("sp{me}t{t}n3")), Some((me, t)));
         assert_eq!(parse_name("sp12t3"), None);
         assert_eq!(parse_name("other"), None);
+        assert_eq!(parse_name("s1-2"), None);
+        assert_eq!(parse_name("s1-2-3-4"), None);
     }
 
     #[test]
@@ -425,10 +567,13 @@ mod tests {
         let live = RunDomain::create(dir.path()).unwrap();
         // A domain of an owner with our pid but another start time: dead.
         let me = std::process::id();
-        let dead = dir.path().join(format!("sp{me}t1n0"));
+        let dead = dir.path().join(domain_name(me, 1, 0));
         std::fs::create_dir_all(dead.join("nodes")).unwrap();
-        assert_eq!(clean_stale_domains(dir.path()), 1);
-        assert!(!dead.exists());
+        // And one of an older build, named in decimal.
+        let old = dir.path().join(format!("sp{me}t1n0"));
+        std::fs::create_dir_all(old.join("nodes")).unwrap();
+        assert_eq!(clean_stale_domains(dir.path()), 2);
+        assert!(!dead.exists() && !old.exists());
         assert!(live.root().exists());
         let root = live.root().to_path_buf();
         drop(live);

@@ -114,6 +114,8 @@ pub struct ProcessAgents {
     options: ProcessOptions,
     bin: PathBuf,
     journal: Journal,
+    /// Its bound in bytes ([`ProcessOptions::journal_limit`]).
+    journal_limit: usize,
     snapshots: Vec<Option<AgentSnapshot>>,
     /// Checkpoints taken within a call because the journal grew large.
     auto_checkpoints: usize,
@@ -146,6 +148,7 @@ impl ProcessAgents {
             )));
         }
         let bin = find_agent_binary(options.agent_bin.as_deref())?;
+        let journal_limit = options.journal_limit()?;
         let _in_use = domain::enter()?;
         let domain = RunDomain::create(&options.ipc_dir())?;
         let link = Link::create(domain.config(), count)?;
@@ -165,7 +168,8 @@ impl ProcessAgents {
             config: agent_config,
             policy,
             observed: Observed::new(&policy),
-            journal: Journal::new(options.journal_limit()),
+            journal: Journal::new(journal_limit),
+            journal_limit,
             options,
             bin,
             snapshots: vec![None; count],
@@ -247,7 +251,7 @@ impl ProcessAgents {
     /// state is whole (pending candidates included), so the snapshot is a
     /// base as good as the one after a call.
     fn checkpoint_if_needed(&mut self, lanes: usize) -> Result<()> {
-        let limit = self.options.journal_limit();
+        let limit = self.journal_limit;
         let episode = self.episode_bytes(lanes);
         let overflowed = self.journal.overflowed();
         if self.journal.is_empty() && !overflowed {

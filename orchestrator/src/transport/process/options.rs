@@ -108,19 +108,18 @@ impl ProcessOptions {
         self.request_timeout.unwrap_or(DEFAULT_REQUEST_TIMEOUT)
     }
 
-    pub(super) fn journal_limit(&self) -> usize {
-        self.journal_limit_bytes
-            .or_else(|| {
-                let mib = std::env::var(JOURNAL_LIMIT_ENV).ok()?;
-                match mib.trim().parse::<usize>() {
-                    Ok(n) => Some(n.saturating_mul(1 << 20)),
-                    Err(_) => {
-                        tracing::warn!(value = %mib, "{JOURNAL_LIMIT_ENV} is not a number of MiB: ignored");
-                        None
-                    }
-                }
-            })
-            .unwrap_or(DEFAULT_JOURNAL_LIMIT_BYTES)
+    /// The journal's bound in bytes: `journal_limit_bytes`, else
+    /// [`JOURNAL_LIMIT_ENV`] in MiB, else the default. A value of the
+    /// variable that is not a whole number of MiB, 1 or more, is refused
+    /// (was: ignored with a warning, so a typo ran with the default).
+    pub fn journal_limit(&self) -> Result<usize> {
+        if let Some(bytes) = self.journal_limit_bytes {
+            return Ok(bytes);
+        }
+        match std::env::var_os(JOURNAL_LIMIT_ENV) {
+            None => Ok(DEFAULT_JOURNAL_LIMIT_BYTES),
+            Some(value) => journal_limit_from(&value.to_string_lossy()),
+        }
     }
 
     /// Where run domains live: `ipc_dir`, else [`IPC_DIR_ENV`], else
@@ -130,6 +129,19 @@ impl ProcessOptions {
             .clone()
             .or_else(|| std::env::var_os(IPC_DIR_ENV).map(PathBuf::from))
             .unwrap_or_else(default_ipc_dir)
+    }
+}
+
+/// The journal's bound of [`JOURNAL_LIMIT_ENV`]` = value`, in bytes.
+fn journal_limit_from(value: &str) -> Result<usize> {
+    match value.trim().parse::<usize>() {
+        Ok(mib) if mib >= 1 => Ok(mib.saturating_mul(1 << 20)),
+        _ => Err(Error::input(format!(
+            "{JOURNAL_LIMIT_ENV}={value:?}: accepted a whole number of MiB, 1 or more \
+             (default {})",
+            DEFAULT_JOURNAL_LIMIT_BYTES >> 20
+        ))
+        .with_hint(format!("unset {JOURNAL_LIMIT_ENV} for the default"))),
     }
 }
 
@@ -146,6 +158,15 @@ fn locate(explicit: Option<&Path>, from_env: Option<&Path>, exe: Option<&Path>) 
     let named = |p: &Path, by: &str| {
         if p.is_file() {
             Ok(p.to_path_buf())
+        } else if p.is_dir() {
+            Err(Error::input(format!(
+                "the agent binary {} (from {by}) is a directory, not a program",
+                p.display()
+            ))
+            .with_hint(format!(
+                "name the `{AGENT_BIN_NAME}` binary in it, e.g. {}",
+                p.join(AGENT_BIN_NAME).display()
+            )))
         } else {
             Err(Error::input(format!(
                 "the agent binary {} (from {by}) does not exist",
@@ -217,5 +238,27 @@ mod tests {
         let missing = dir.path().join("missing");
         assert!(locate(Some(&missing), Some(&agent), Some(&exe)).is_err());
         assert!(locate(None, Some(&missing), Some(&exe)).is_err());
+        // A directory is said to be one (was: "does not exist").
+        let e = locate(None, Some(dir.path()), Some(&exe)).unwrap_err();
+        assert!(
+            e.message().ends_with("is a directory, not a program"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_journal_limit_that_is_no_number_of_mib_is_refused() {
+        assert_eq!(journal_limit_from("64").unwrap(), 64 << 20);
+        assert_eq!(journal_limit_from(" 2 ").unwrap(), 2 << 20);
+        for bad in ["abc", "-1", "0", "1.5", ""] {
+            let e = journal_limit_from(bad).unwrap_err();
+            assert_eq!(
+                e.message(),
+                format!(
+                    "SWARM_PPL_JOURNAL_LIMIT_MIB={bad:?}: accepted a whole number of MiB, 1 or \
+                     more (default 1024)"
+                )
+            );
+        }
     }
 }

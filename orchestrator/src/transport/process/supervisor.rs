@@ -154,7 +154,7 @@ impl ProcessAgents {
             return Err(Error::agent(format!(
                 "agent {agent} (pid {old_pid}) {reason}, and the episode it was in exceeded \
                  the replay journal ({} bytes): it cannot be restored",
-                self.options.journal_limit()
+                self.journal_limit
             ))
             .with_hint(format!(
                 "raise the limit with {JOURNAL_LIMIT_ENV}=MIB, or use fewer lanes or a shorter horizon"
