@@ -96,6 +96,8 @@ impl Teach {
             .args(["--transport", "local", "--listen", "127.0.0.1:0", "--out"])
             .arg(out)
             .env("RUST_LOG", "warn")
+            // Its own iceoryx2 directory (the telemetry feed's domain).
+            .env("SWARM_PPL_IPC_DIR", out.with_extension("ipc"))
             .stdout(Stdio::piped())
             .stderr(stderr)
             .spawn()
@@ -144,7 +146,20 @@ impl Teach {
 }
 
 impl Drop for Teach {
+    /// SIGTERM first, so that teach removes its telemetry domain (its
+    /// shared memory would stay in `/dev/shm` after a SIGKILL); SIGKILL
+    /// only if it has not ended within 10 s.
     fn drop(&mut self) {
+        if self.exited() {
+            return;
+        }
+        // SAFETY: kill has no memory-safety preconditions; the pid is our
+        // child's, not yet reaped.
+        unsafe { libc::kill(self.child.id() as libc::pid_t, libc::SIGTERM) };
+        let t0 = Instant::now();
+        while !self.exited() && t0.elapsed() < Duration::from_secs(10) {
+            std::thread::sleep(Duration::from_millis(20));
+        }
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
