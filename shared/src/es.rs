@@ -1,6 +1,7 @@
 //! The (1+λ)-ES of the self-training phase (DESIGN §5, paper §3.4): isotropic
 //! Gaussian mutations θ + σ·N(0, I) of the parent, σ ×1.5 on success and
-//! ×1.5^(−1/4) otherwise.
+//! ×1.5^(−1/4) otherwise; optionally inside a box θ ∈ [−B, B]^d with
+//! σ ≤ 2B (`theta_box`, DESIGN §5: off by default).
 
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
@@ -18,6 +19,12 @@ pub struct EsParams {
     pub sigma_factor: f64,
     /// p of the one-fifth-like rule: p failures cancel one success.
     pub failure_root: f64,
+    /// B of the box θ ∈ [−B, B]^d that offspring are clipped into, with σ
+    /// capped at the box's width 2B; `None` (the default, DESIGN §5) is
+    /// the unbounded ES. PPL_param needs it: its return estimate is linear
+    /// in θ, so the unbounded ES improves it for ever and σ overflows.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theta_box: Option<f64>,
 }
 
 /// λ = 7 (DESIGN §5).
@@ -32,6 +39,7 @@ impl Default for EsParams {
             sigma0: DEFAULT_SIGMA0,
             sigma_factor: 1.5,
             failure_root: 4.0,
+            theta_box: None,
         }
     }
 }
@@ -54,25 +62,38 @@ impl Es {
         }
     }
 
-    /// Draw λ offspring θ + σ·N(0, I) of `parent`.
+    /// Draw λ offspring θ + σ·N(0, I) of `parent`, each coordinate clipped
+    /// into the box if there is one (the same draws either way, so the
+    /// unbounded ES is unchanged).
     pub fn offspring(&self, parent: &[f64], rng: &mut impl rand::Rng) -> Vec<Vec<f64>> {
+        let bound = self.params.theta_box.unwrap_or(f64::INFINITY);
         (0..self.params.lambda)
             .map(|_| {
                 parent
                     .iter()
                     .map(|&p| {
                         let z: f64 = StandardNormal.sample(rng);
-                        p + self.sigma * z
+                        let x = p + self.sigma * z;
+                        if x.abs() > bound {
+                            x.clamp(-bound, bound)
+                        } else {
+                            x
+                        }
                     })
                     .collect()
             })
             .collect()
     }
 
-    /// Update σ after an iteration: ×factor on success, ×factor^(−1/p) otherwise.
+    /// Update σ after an iteration: ×factor on success, ×factor^(−1/p)
+    /// otherwise; in a box, σ stays at most its width 2B (a larger step
+    /// only lands on the box's faces).
     pub fn update(&mut self, success: bool) {
         if success {
             self.sigma *= self.params.sigma_factor;
+            if let Some(b) = self.params.theta_box {
+                self.sigma = self.sigma.min(2.0 * b);
+            }
         } else {
             self.sigma *= self
                 .params
@@ -94,6 +115,45 @@ mod tests {
             es.update(false);
         }
         assert!((es.sigma - 0.3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_box_clips_offspring_and_caps_sigma_and_leaves_draws_inside_it_alone() {
+        let boxed = EsParams {
+            theta_box: Some(1.0),
+            ..EsParams::default()
+        };
+        let mut es = Es::new(boxed);
+        es.sigma = 5.0;
+        let free = Es {
+            params: EsParams::default(),
+            sigma: 5.0,
+        };
+        let draw = |es: &Es| {
+            es.offspring(
+                &[0.5; 20],
+                &mut crate::rng::stream(9, crate::rng::Role::Es, 0),
+            )
+        };
+        let (clipped, unclipped) = (draw(&es), draw(&free));
+        let mut inside = 0;
+        for (c, u) in clipped.iter().flatten().zip(unclipped.iter().flatten()) {
+            assert!(c.abs() <= 1.0);
+            if u.abs() <= 1.0 {
+                assert_eq!(c, u);
+                inside += 1;
+            } else {
+                assert_eq!(*c, u.signum());
+            }
+        }
+        assert!(
+            inside > 0 && inside < 140,
+            "some draws inside, some clipped: {inside}"
+        );
+        for _ in 0..10 {
+            es.update(true);
+        }
+        assert_eq!(es.sigma, 2.0);
     }
 
     #[test]

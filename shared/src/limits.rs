@@ -319,6 +319,8 @@ pub mod learning {
         pub const SIGMA_FACTOR: Real = Real::closed(1.0, 1e3, "");
         /// σ's p.
         pub const FAILURE_ROOT: Real = Real::open_low(0.0, 1e3, "");
+        /// B of the ES's box θ ∈ [−B, B]^d (when set).
+        pub const THETA_BOX: Real = Real::open_low(0.0, 1e6, "");
     }
 }
 

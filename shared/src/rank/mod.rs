@@ -28,6 +28,7 @@
 
 mod boxqp;
 mod dense;
+mod interior;
 mod problem;
 mod solver;
 pub mod svmlight;

@@ -19,6 +19,7 @@
 //! and after a polish) w is recomputed from α and the duality gap P(w) − D(α), an upper bound on
 //! P(w) − P*, is compared with `tolerance · P(w)`.
 
+mod interior;
 mod polish;
 
 use super::{effective_c, RankModel, RankParams, RankProblem};
@@ -224,6 +225,8 @@ impl<'a> Dcd<'a> {
         let mut next_polish = polish::BELOW;
         // The gap when it last dropped tenfold, and certificates since.
         let (mut stall_reference, mut stalled_for) = (f64::INFINITY, 0);
+        // When to hand the fit to the interior-point method (once).
+        let mut hard = interior::Switch::default();
         while !self.certificate.within(tolerance) {
             if epochs >= max_passes {
                 return Some((epochs, false));
@@ -239,6 +242,7 @@ impl<'a> Dcd<'a> {
                 epochs += 1;
                 active.shuffle(&mut rng);
                 self.pass(&active);
+                hard.count_pass(self, &active);
             }
             if cancel() {
                 return None;
@@ -259,6 +263,14 @@ impl<'a> Dcd<'a> {
             } else if stalled_for >= polish::STALL {
                 self.polish(polish::MAX_FREE_STALLED);
                 (stall_reference, stalled_for) = (relative_gap, 0);
+            }
+            if hard.due(self, epochs) {
+                if self.interior(&mut hard, tolerance, cancel)? {
+                    break;
+                }
+                // More passes would not certify what the interior-point
+                // method could not (see `Dcd::interior`).
+                return Some((epochs, false));
             }
         }
         Some((epochs, true))
@@ -363,18 +375,25 @@ impl<'a> Dcd<'a> {
 
     fn not_converged(&self, tolerance: f64, epochs: usize) -> Error {
         let cert = self.certificate;
+        let norms = self
+            .features
+            .iter()
+            .map(|f| f.entries.iter().map(|&(_, v)| v * v).sum::<f64>().sqrt())
+            .filter(|&n| n > 0.0);
+        let (low, high) = norms.fold((f64::INFINITY, 0.0f64), |(l, h), n| (l.min(n), h.max(n)));
         Error::new(
             ErrorKind::Numeric,
             format!(
                 "RankSVM did not reach relative gap {tolerance:e} in {epochs} passes \
-                 ({} pairs, objective {}, gap {:e})",
+                 ({} pairs, objective {}, gap {:e}; the items' norms span {low:.3e} to {high:.3e})",
                 self.pairs.len(),
                 cert.primal,
                 cert.gap()
             ),
         )
         .with_hint(
-            "loosen the tolerance, or rescale features that differ by many orders of magnitude",
+            "loosen the tolerance, or rescale features that differ by many orders of magnitude \
+             (for PPL_param: bound θ with learning.es.theta_box)",
         )
     }
 }

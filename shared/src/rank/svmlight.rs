@@ -72,6 +72,29 @@ impl Ranking {
         problem
     }
 
+    /// One ranking per pair of `problem` (qids 1, 2, …), each of two lines:
+    /// the preferred item with target 2, the other with target 1, and
+    /// `# item K` naming the item. This writes any set of pairs, also the
+    /// cyclic ones a noisy teacher gives, which no single ranking can hold
+    /// ([`Ranking::from_problem`] refuses them). Read back, it is the same
+    /// problem (P) under the `sum` convention (`rank fit --c-convention sum`):
+    /// `svmrank` would divide C by the number of pairs, one per ranking.
+    pub fn one_ranking_per_pair(problem: &RankProblem) -> Result<Ranking> {
+        problem.validate()?;
+        let mut items = Vec::with_capacity(2 * problem.pairs.len());
+        for (k, &(p, o)) in problem.pairs.iter().enumerate() {
+            for (item, target) in [(p, 2.0), (o, 1.0)] {
+                items.push(Item {
+                    target,
+                    qid: k as u64 + 1,
+                    features: problem.features[item].clone(),
+                    info: format!("item {item}"),
+                });
+            }
+        }
+        Ok(Ranking { items })
+    }
+
     /// A single ranking (qid 1) whose pairs are exactly `problem`'s: each
     /// item's target is the number of items it is preferred to, which
     /// reproduces the pairs whenever they are those of a total preorder.

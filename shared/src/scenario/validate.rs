@@ -115,6 +115,9 @@ impl RobotScenario {
         })?;
         self.check_arena_size()?;
         self.scalars().iter().try_for_each(Scalar::check)?;
+        if let Some(b) = self.learning.es.theta_box {
+            real("learning.es.theta_box", limits::learning::es::THETA_BOX, b)?;
+        }
         self.check_arena()?;
         self.check_robot()?;
         self.check_goal()?;

@@ -1,0 +1,131 @@
+//! The RankSVM on the problems that stalled it: the first refit of each
+//! kind that ran to the old solver's 100 000-pass limit (main 1d14f91),
+//! captured from real runs as SVM^rank files (`tests/fixtures/rank/`, each
+//! file's header says which run and call). A noisy teacher's archives must
+//! certify, quickly in work (passes), at an objective no worse than dlib's
+//! `svm_rank_trainer`; PPL_param's archives under the unbounded ES (θ
+//! norms spanning 18–65 orders of magnitude) cannot be certified in f64,
+//! and the fit must say so at once with a w no worse than w = 0. Times are
+//! measured by `cargo bench -p swarm-ppl-shared --bench rank` and reported
+//! in docs/PERFORMANCE.md, not asserted here.
+
+use std::path::PathBuf;
+use swarm_ppl_shared::rank::{
+    fit_within_limit, objective, svmlight, CConvention, Fitted, RankParams, RankProblem,
+};
+use swarm_ppl_shared::ErrorKind;
+
+fn fixture(name: &str) -> RankProblem {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/rank")
+        .join(name);
+    svmlight::read_problem(&path).unwrap()
+}
+
+/// C = 1 as in the runs: the files hold one ranking per pair.
+fn params() -> RankParams {
+    RankParams {
+        convention: CConvention::Sum,
+        ..RankParams::default()
+    }
+}
+
+/// Passes a certified fit of a fixture may take: the switch to the
+/// interior-point method comes after 20 to a few dozen; the old solver
+/// took all 100 000.
+const MOST_PASSES: usize = 200;
+
+/// (P)'s objective at dlib 19.24's `svm_rank_trainer` solution (c = pairs,
+/// its per-pair convention, i.e. C = 1 here; default epsilon 0.001),
+/// computed from its w with (P)'s formula: `/work/cap/peers.py`-style
+/// script in docs/PERFORMANCE.md, "RankSVM on the stalled fixtures".
+const DLIB: [(&str, f64); 2] = [
+    ("maze-mistake0.1-call74.dat", 384.159_731_952_238_9),
+    ("maze-mistake0.3-call62.dat", 462.473_867_725_560_5),
+];
+
+#[test]
+fn a_noisy_teachers_archives_certify_below_dlibs_objective() {
+    for (name, dlib) in DLIB {
+        let problem = fixture(name);
+        let model = match fit_within_limit(&problem, &params(), None).unwrap() {
+            Fitted::Converged(model) => model,
+            Fitted::PassLimit { error, .. } => panic!("{name}: {error}"),
+        };
+        assert!(
+            model.iterations <= MOST_PASSES,
+            "{name}: {} passes",
+            model.iterations
+        );
+        assert!(
+            model.gap <= 1e-9 * model.objective,
+            "{name}: gap {} of {}",
+            model.gap,
+            model.objective
+        );
+        let recomputed = objective(&problem, &model.w, model.c_effective);
+        assert!((recomputed - model.objective).abs() <= 1e-9 * recomputed);
+        assert!(
+            model.objective <= dlib * (1.0 + 1e-6),
+            "{name}: {} against dlib's {dlib}",
+            model.objective
+        );
+    }
+}
+
+#[test]
+fn a_warm_start_from_the_fit_before_certifies_the_grown_archive() {
+    // The PPL loop's path: the fixture's problem less its last item's
+    // pairs, then the whole, warm.
+    let whole = fixture("maze-mistake0.3-call62.dat");
+    let mut before = whole.clone();
+    let cut = whole.pairs.len() - 40;
+    before.pairs.truncate(cut);
+    let first = match fit_within_limit(&before, &params(), None).unwrap() {
+        Fitted::Converged(model) => model,
+        Fitted::PassLimit { error, .. } => panic!("{error}"),
+    };
+    let warm = match fit_within_limit(&whole, &params(), Some(&first)).unwrap() {
+        Fitted::Converged(model) => model,
+        Fitted::PassLimit { error, .. } => panic!("{error}"),
+    };
+    let cold = match fit_within_limit(&whole, &params(), None).unwrap() {
+        Fitted::Converged(model) => model,
+        Fitted::PassLimit { error, .. } => panic!("{error}"),
+    };
+    // The optimum is unique: both are within the tolerance of it.
+    let tolerance = 2e-9 * cold.objective;
+    assert!((warm.objective - cold.objective).abs() <= tolerance);
+}
+
+#[test]
+fn ppl_params_runaway_archives_end_at_once_with_no_worse_than_w_zero() {
+    for name in [
+        "maze-ppl-param-call53.dat",
+        "two-robot-ppl-param-call26.dat",
+    ] {
+        let problem = fixture(name);
+        let pairs = problem.pairs.len() as f64;
+        match fit_within_limit(&problem, &params(), None).unwrap() {
+            Fitted::Converged(model) => panic!("{name} certified: {model:?}"),
+            Fitted::PassLimit { model, error } => {
+                assert_eq!(error.kind(), ErrorKind::Numeric);
+                assert!(error.message().contains("norms span"), "{error}");
+                assert!(
+                    error.hint().unwrap_or_default().contains("theta_box"),
+                    "{error}"
+                );
+                assert!(
+                    model.iterations <= MOST_PASSES,
+                    "{name}: {}",
+                    model.iterations
+                );
+                assert!(
+                    model.objective <= pairs,
+                    "{name}: {} is worse than w = 0's {pairs}",
+                    model.objective
+                );
+            }
+        }
+    }
+}
