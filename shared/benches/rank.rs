@@ -2,13 +2,16 @@
 //! ~1000 sparse BvR dimensions, ~5000 pairs; a cold fit against a fit warm-
 //! started from the 99-policy model, and a whole run of refits (one after
 //! every expert call) cold against warm. Then DESIGN §4's upper end: 316
-//! policies, ~50k pairs.
+//! policies, ~50k pairs. Last, the real archives that stalled the old
+//! solver (`tests/fixtures/rank/`, a noisy teacher's; C = 1 as in the runs).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::Rng as _;
 use std::hint::black_box;
 use swarm_ppl_shared::bvr::Mu;
-use swarm_ppl_shared::rank::{fit, RankModel, RankParams, RankProblem};
+use swarm_ppl_shared::rank::{
+    fit, fit_within_limit, svmlight, CConvention, RankModel, RankParams, RankProblem,
+};
 use swarm_ppl_shared::rng::{stream, Role};
 
 /// Archived policies.
@@ -140,6 +143,29 @@ fn bench(c: &mut Criterion) {
     group.bench_function("warm_from_315", |b| {
         b.iter(|| fit(black_box(&full), &params, Some(&previous)).expect("fit"))
     });
+    group.finish();
+
+    let sum = RankParams {
+        convention: CConvention::Sum,
+        ..RankParams::default()
+    };
+    let mut group = c.benchmark_group("rank_fit_stalled_fixtures");
+    group.sample_size(10);
+    for name in [
+        "maze-mistake0.1-call74",
+        "maze-mistake0.3-call62",
+        "maze-ppl-param-call53",
+        "two-robot-ppl-param-call26",
+    ] {
+        let path = format!(
+            "{}/tests/fixtures/rank/{name}.dat",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let problem = svmlight::read_problem(&path).expect("fixture");
+        group.bench_function(name, |b| {
+            b.iter(|| fit_within_limit(black_box(&problem), &sum, None).expect("fit"))
+        });
+    }
     group.finish();
 }
 
