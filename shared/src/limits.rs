@@ -296,6 +296,9 @@ pub mod learning {
     pub const INIT_GENERATIONS: Count = Count::new(0, 100_000);
     /// k of Novelty-Search.
     pub const KNN: Count = Count::new(1, 10_000);
+    /// RankSVM passes before the interior-point method
+    /// (`learning.rank_interior_after`): up to the pass limit.
+    pub const RANK_INTERIOR_AFTER: Count = Count::new(1, crate::rank::MAX_EPOCHS);
     /// ε of the BvR clustering.
     pub const EPSILON: Real = Real::open_low(0.0, 1e3, "");
     /// C of problem (P).

@@ -121,6 +121,16 @@ pub struct PplParams {
     pub knn: u32,
     /// The ES.
     pub es: EsParams,
+    /// Passes of the RankSVM's coordinate descent before a fit may go to
+    /// the interior-point method (DESIGN §4: 20; 100000 keeps coordinate
+    /// descent alone, as the runs published before it were made). Absent
+    /// from written files at its default, so they read as before.
+    #[serde(skip_serializing_if = "is_default_interior_after")]
+    pub rank_interior_after: usize,
+}
+
+fn is_default_interior_after(v: &usize) -> bool {
+    *v == crate::rank::DEFAULT_INTERIOR_AFTER
 }
 
 /// ε = 0.45 (DESIGN §3).
@@ -140,6 +150,7 @@ impl Default for PplParams {
             init_generations: 20,
             knn: 5,
             es: EsParams::default(),
+            rank_interior_after: crate::rank::DEFAULT_INTERIOR_AFTER,
         }
     }
 }

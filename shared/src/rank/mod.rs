@@ -76,11 +76,27 @@ pub struct RankParams {
     /// ([`MAX_EPOCHS`] by default).
     #[serde(default = "default_max_passes")]
     pub max_passes: usize,
+    /// Passes of coordinate descent before a fit that has not certified
+    /// may go to the interior-point method ([`DEFAULT_INTERIOR_AFTER`];
+    /// [`MAX_EPOCHS`] keeps coordinate descent alone, as before the
+    /// interior-point method existed).
+    #[serde(default = "default_interior_after")]
+    pub interior_after: usize,
 }
 
 fn default_max_passes() -> usize {
     MAX_EPOCHS
 }
+
+fn default_interior_after() -> usize {
+    DEFAULT_INTERIOR_AFTER
+}
+
+/// Passes of coordinate descent before the interior-point method may take
+/// a fit over (DESIGN §4): every fit of the golden runs certifies within
+/// them; an honest teacher's two-robot fits take up to ~3000, a noisy
+/// teacher's ran to the 100 000-pass limit.
+pub const DEFAULT_INTERIOR_AFTER: usize = 20;
 
 impl Default for RankParams {
     /// C = 1 under SVM^rank's convention, tolerance 1e-9 (DESIGN §4).
@@ -90,6 +106,7 @@ impl Default for RankParams {
             convention: CConvention::Svmrank,
             tolerance: DEFAULT_TOLERANCE,
             max_passes: MAX_EPOCHS,
+            interior_after: DEFAULT_INTERIOR_AFTER,
         }
     }
 }
@@ -112,6 +129,12 @@ impl RankParams {
             .with_hint(format!(
                 "the default, {DEFAULT_TOLERANCE:e}, certifies the objective to 9 digits"
             )));
+        }
+        if self.interior_after == 0 {
+            return Err(
+                Error::input("interior_after = 0: coordinate descent needs a pass")
+                    .with_hint(format!("the default is {DEFAULT_INTERIOR_AFTER}")),
+            );
         }
         if self.max_passes == 0 {
             return Err(Error::input("max_passes = 0: no pass could run")

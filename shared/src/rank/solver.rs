@@ -116,14 +116,12 @@ pub fn fit_cancellable(
     problem.validate()?;
     let c = effective_c(params, problem);
     let mut dcd = Dcd::new(problem, c, warm);
-    let (epochs, converged) = dcd
-        .run(params.tolerance, params.max_passes, cancel)
-        .ok_or_else(|| {
-            Error::interrupted(format!(
-                "the RankSVM fit ({} pairs) stopped on request before its gap certificate",
-                problem.pairs.len()
-            ))
-        })?;
+    let (epochs, converged) = dcd.run(params, cancel).ok_or_else(|| {
+        Error::interrupted(format!(
+            "the RankSVM fit ({} pairs) stopped on request before its gap certificate",
+            problem.pairs.len()
+        ))
+    })?;
     let error = (!converged).then(|| dcd.not_converged(params.tolerance, epochs));
     let cert = dcd.certificate;
     let model = RankModel {
@@ -214,19 +212,15 @@ impl<'a> Dcd<'a> {
     /// run; returns their number and whether the gap was reached, or
     /// `None` once `cancel` says stop (asked before each pass and each
     /// certificate).
-    fn run(
-        &mut self,
-        tolerance: f64,
-        max_passes: usize,
-        cancel: &dyn Fn() -> bool,
-    ) -> Option<(usize, bool)> {
+    fn run(&mut self, params: &RankParams, cancel: &dyn Fn() -> bool) -> Option<(usize, bool)> {
+        let (tolerance, max_passes) = (params.tolerance, params.max_passes);
         let mut rng = Rng::seed_from_u64(PERMUTATION_SEED);
         let mut epochs = 0;
         let mut next_polish = polish::BELOW;
         // The gap when it last dropped tenfold, and certificates since.
         let (mut stall_reference, mut stalled_for) = (f64::INFINITY, 0);
         // When to hand the fit to the interior-point method (once).
-        let mut hard = interior::Switch::default();
+        let mut hard = interior::Switch::after(params.interior_after);
         while !self.certificate.within(tolerance) {
             if epochs >= max_passes {
                 return Some((epochs, false));

@@ -130,7 +130,7 @@ impl RobotScenario {
     /// one reported). The section checks after it take the fields whose
     /// path or bound depend on others: a wall's points, the IR headings,
     /// the goal, the start poses, the expert's ties and noise parameter.
-    fn scalars(&self) -> [Scalar; 23] {
+    fn scalars(&self) -> [Scalar; 24] {
         use limits::{arena, learning, robot, starts, tiles};
         use Scalar::{Count as C, Real as R};
         let (a, r, l) = (&self.arena, &self.robot, &self.learning);
@@ -167,6 +167,11 @@ impl RobotScenario {
                 l.init_generations,
             ),
             C("learning.knn", learning::KNN, l.knn as usize),
+            C(
+                "learning.rank_interior_after",
+                learning::RANK_INTERIOR_AFTER,
+                l.rank_interior_after,
+            ),
             C("learning.es.lambda", learning::es::LAMBDA, l.es.lambda),
             R("learning.es.sigma0", learning::es::SIGMA0, l.es.sigma0),
             R(

@@ -101,6 +101,7 @@ pub fn run<D: Demonstrator>(l: &mut Learner<'_, D>) -> Result<()> {
         rank: RankParams {
             c: params.c,
             convention: params.c_convention,
+            interior_after: params.rank_interior_after,
             ..RankParams::default()
         },
         on_theta: l.spec().algorithm.learns_on_theta(),

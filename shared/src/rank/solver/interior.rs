@@ -8,11 +8,6 @@
 use super::Dcd;
 use crate::rank::interior::{self, Judged};
 
-/// Passes every fit gets before the switch is considered: fits of an
-/// honest teacher's archives certify within them (the golden runs' every
-/// fit does within 20), so they keep coordinate descent's exact path.
-const MIN_PASSES: usize = 20;
-
 /// Interior-point iterations the switch budgets for (Mehrotra's method
 /// takes 20–30 on the study's fixtures).
 const EXPECTED_ITERATIONS: f64 = 30.0;
@@ -32,20 +27,31 @@ const MAX_ITERATIONS: usize = 200;
 const SNAP: f64 = 1e-9;
 
 /// When a fit is handed over: once coordinate descent has spent, past
-/// [`MIN_PASSES`], about what the interior-point method would cost
+/// [`crate::rank::RankParams::interior_after`] passes, about what the interior-point method would cost
 /// (see [`interior::Compressed`] for its cost). Counted in work, not time, so the
 /// switch — and so the fit — is the same on every machine.
-#[derive(Default)]
 pub(super) struct Switch {
+    /// Passes before the switch is considered.
+    after: usize,
     /// Sparse multiply-adds of the coordinate steps so far.
     work: f64,
-    /// The pairs in the items' span, once computed (at [`MIN_PASSES`]).
+    /// The pairs in the items' span, once computed (at `after` passes).
     compressed: Option<interior::Compressed>,
     /// The interior-point method has run.
     tried: bool,
 }
 
 impl Switch {
+    /// A switch considered after `after` passes.
+    pub(super) fn after(after: usize) -> Switch {
+        Switch {
+            after,
+            work: 0.0,
+            compressed: None,
+            tried: false,
+        }
+    }
+
     /// Count one pass over `active`.
     pub(super) fn count_pass(&mut self, dcd: &Dcd<'_>, active: &[usize]) {
         let features = dcd.features;
@@ -60,7 +66,7 @@ impl Switch {
 
     /// Whether the interior-point method should take over now.
     pub(super) fn due(&mut self, dcd: &Dcd<'_>, epochs: usize) -> bool {
-        if self.tried || epochs < MIN_PASSES {
+        if self.tried || epochs < self.after {
             return false;
         }
         let d = self
