@@ -5,6 +5,10 @@
 //! `main` is thin: it parses the [`cli::Cli`] and calls [`run`] with a
 //! [`Shutdown`] it sets on Ctrl-C.
 
+// A command's output goes through `stdout::line`, whose closed pipe is an
+// error `main` can branch on; `println!` would panic instead.
+#![deny(clippy::print_stdout)]
+
 pub mod bench;
 pub mod cli;
 pub mod commands;
@@ -17,6 +21,7 @@ pub mod progress;
 pub mod results;
 pub mod runner;
 pub mod shutdown;
+mod stdout;
 pub mod teach;
 pub mod telemetry;
 pub mod test_support;
@@ -93,9 +98,9 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
     let _owner = results::OutputLock::exclusive(&dir)?;
     // Before the bar starts: a line printed beside it would tear it.
     eprintln!(
-        "swarm-ppl: PPL_BvR on the two-robot task ({} expert calls, one robot-agent process per robot)",
+"swarm-ppl: PPL_BvR on the two-robot task ({} expert calls, one robot-agent process per robot)",
         DEFAULT_QUERIES
-    );
+);
     let req = RunRequest {
         loaded: &loaded,
         algorithm: swarm_ppl_shared::ppl::Algorithm::PplBvr,
@@ -108,11 +113,9 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
     };
     let summary = run_one(&req, shutdown)?;
     drop(req);
-    println!(
-        "results in {}/ (calls.csv, archive.jsonl, summary.json): best return {} after {} expert calls",
+    crate::stdout::line(format_args!("results in {}/ (calls.csv, archive.jsonl, summary.json): best return {} after {} expert calls",
         dir.display(),
         summary.final_best_return.unwrap_or(f64::NAN),
-        summary.expert_calls
-    );
+        summary.expert_calls))?;
     Ok(())
 }

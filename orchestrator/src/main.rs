@@ -11,7 +11,6 @@ fn main() -> ExitCode {
         let args = <robot_agent::Args as clap::Parser>::parse();
         return robot_agent::main_with(args, robot_agent::signals::install_shutdown_flag());
     }
-    quiet_broken_pipe();
     let cli = orchestrator::cli::Cli::parse();
     let shutdown = orchestrator::Shutdown::new();
     if let Err(e) = shutdown.install_signal_handlers() {
@@ -32,6 +31,9 @@ fn main() -> ExitCode {
 }
 
 /// Did `e` come from writing to a closed pipe (`swarm-ppl … | head -1`)?
+/// A reader that stops reading is not an error: the output it wanted was
+/// written. Commands print through `stdout::line` (or a locked stdout), so
+/// the closed pipe comes back here as an error of kind `BrokenPipe`.
 fn is_broken_pipe(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
         c.downcast_ref::<std::io::Error>()
@@ -39,27 +41,4 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
             || c.downcast_ref::<swarm_ppl_shared::Error>()
                 .is_some_and(|e| e.io_kind() == Some(std::io::ErrorKind::BrokenPipe))
     })
-}
-
-/// A reader that stops reading (`| head -1`) is not an error: the output
-/// it wanted was written. Rust ignores SIGPIPE, so `println!` then panics
-/// ("failed printing to stdout: Broken pipe"); that panic ends the
-/// process quietly with status 0 instead, for every command. The standard
-/// library gives the panic no error kind to test, only its message: the
-/// check is on `print!`'s fixed prefix and EPIPE's OS error number.
-fn quiet_broken_pipe() {
-    let default = std::panic::take_hook();
-    std::panic::set_hook(Box::new(move |info| {
-        let message = info
-            .payload()
-            .downcast_ref::<String>()
-            .map(String::as_str)
-            .or_else(|| info.payload().downcast_ref::<&str>().copied())
-            .unwrap_or("");
-        let epipe = format!("(os error {})", libc::EPIPE);
-        if message.starts_with("failed printing to stdout") && message.contains(&epipe) {
-            std::process::exit(0);
-        }
-        default(info);
-    }));
 }

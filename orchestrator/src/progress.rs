@@ -92,6 +92,6 @@ impl Progress {
 }
 
 /// Print `line` on stdout without tearing the bar (hidden while it prints).
-pub fn println(line: &str) {
-    tracing_indicatif::suspend_tracing_indicatif(|| println!("{line}"));
+pub fn println(line: &str) -> std::io::Result<()> {
+    tracing_indicatif::suspend_tracing_indicatif(|| crate::stdout::line(line))
 }

@@ -215,3 +215,20 @@ fn a_closed_pipe_ends_quietly() {
     assert!(o.status.success(), "{:?}: {stderr}", o.status);
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+#[test]
+fn a_closed_pipe_ends_a_printing_command_quietly() {
+    // `swarm-ppl scenario check maze | head -0`: its one JSON line goes
+    // through the same fallible print as every command's result.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
+        .args(["scenario", "check", "maze"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{:?}: {stderr}", o.status);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

@@ -83,7 +83,7 @@ impl Error {
             std::io::ErrorKind::PermissionDenied => {
                 Some("choose a directory you can write to".to_string())
             }
-            _ if err.raw_os_error() == Some(28) => {
+            std::io::ErrorKind::StorageFull => {
                 Some("the disk is full: free space and run the same command again".to_string())
             }
             _ => None,
@@ -183,6 +183,13 @@ mod tests {
         assert_eq!(chain.matches(&cause).count(), 1, "{chain}");
         assert!(chain.starts_with("/tmp/x: "), "{chain}");
         assert_eq!(e.io_kind(), Some(std::io::ErrorKind::IsADirectory));
+    }
+
+    #[test]
+    fn a_full_disk_is_told_by_its_kind() {
+        let e = Error::io("/tmp/x", std::io::ErrorKind::StorageFull.into());
+        assert_eq!(e.io_kind(), Some(std::io::ErrorKind::StorageFull));
+        assert!(e.hint().unwrap().starts_with("the disk is full"), "{e}");
     }
 
     #[test]

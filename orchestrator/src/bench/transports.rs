@@ -25,7 +25,6 @@ use swarm_ppl_shared::demonstrator::Demonstrator;
 use swarm_ppl_shared::policy::random_theta;
 use swarm_ppl_shared::rng::{stream, Role};
 use swarm_ppl_shared::scenario::{parse, RobotScenario, MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};
-use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::wait::{WaitPolicy, SPIN_THEN_BLOCK_BUDGET};
 use swarm_ppl_shared::{Error, Result};
 
@@ -161,11 +160,7 @@ pub fn bench_robots(spec: &BenchSpec, robots: usize, stop: &dyn Fn() -> bool) ->
         Ok(s) => s,
         Err(e) => return json!({ "robots": robots, "error": e.to_string() }),
     };
-    let config = AgentConfig {
-        epsilon: scenario.learning.epsilon,
-        horizon: scenario.horizon,
-        knn: scenario.learning.knn,
-    };
+    let config = scenario.agent_config();
     let lanes = spec.lanes;
     let others = other_running_tasks();
     let policy = default_policy(robots + 1);

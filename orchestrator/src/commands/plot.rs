@@ -159,10 +159,7 @@ pub fn execute(args: &PlotArgs) -> Result<()> {
             picture.draw(BitMapBackend::new(&args.output, (1000, 800)).into_drawing_area())?
         }
     }
-    println!(
-        "{}",
-        serde_json::json!({ "plot": args.output, "summary_csv": summary_path })
-    );
+    crate::stdout::line(serde_json::json!({ "plot": args.output, "summary_csv": summary_path }))?;
     Ok(())
 }
 

@@ -70,10 +70,9 @@ pub(super) fn write(
     }
     // Dropping the backend writes the GIF's trailer.
     drop(root);
-    println!(
-        "{}",
-        serde_json::json!({ "gif": output, "frames": shown.len() + HOLD_FRAMES, "steps": steps })
-    );
+    crate::stdout::line(
+        serde_json::json!({ "gif": output, "frames": shown.len() + HOLD_FRAMES, "steps": steps }),
+    )?;
     Ok(())
 }
 

@@ -98,7 +98,7 @@ pub fn enumerate(args: EnumerateArgs) -> anyhow::Result<()> {
     let seconds = start.elapsed().as_secs_f64();
     let mut v = serde_json::to_value(&stats)?;
     v["seconds"] = json!(seconds);
-    println!("{v}");
+    crate::stdout::line(v)?;
     Ok(())
 }
 
@@ -117,7 +117,7 @@ pub fn run(req: &RiverSwimRequest) -> anyhow::Result<()> {
         "distinct_optima_b": summary.optimal_b.distinct_optima,
         "seconds": start.elapsed().as_secs_f64(),
     });
-    println!("{digest}");
+    crate::stdout::line(digest)?;
     Ok(())
 }
 

@@ -170,7 +170,7 @@ fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> 
         progress.run_done(args.algorithm.name(), index);
         crate::progress::println(&serde_json::to_string(
             &serde_json::json!({ "dir": req.dir, "summary": summary }),
-        )?);
+        )?)?;
     }
     Ok(())
 }

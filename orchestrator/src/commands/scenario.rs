@@ -103,6 +103,6 @@ pub fn check(args: ScenarioCheckArgs) -> anyhow::Result<()> {
     let scenario = load_scenario(Some(&args.file), args.robots, &args.sets.set)?.scenario;
     let out = summary(&scenario)
         .with_context(|| format!("{}: the scenario does not build", args.file.display()))?;
-    println!("{}", serde_json::to_string(&out)?);
+    crate::stdout::line(serde_json::to_string(&out)?)?;
     Ok(())
 }

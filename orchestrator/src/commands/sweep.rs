@@ -311,15 +311,12 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         )
         .into());
     }
-    println!(
-        "{}",
-        serde_json::json!({
-            "out": args.out,
-            "shard": shard.to_string(),
-            "runs_done": total,
-            "runs_skipped": skipped
-        })
-    );
+    crate::stdout::line(serde_json::json!({
+        "out": args.out,
+        "shard": shard.to_string(),
+        "runs_done": total,
+        "runs_skipped": skipped
+    }))?;
     Ok(())
 }
 

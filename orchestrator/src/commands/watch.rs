@@ -56,14 +56,14 @@ fn list() -> Result<()> {
     let ipc_dir = crate::transport::ProcessOptions::default().ipc_dir();
     let runs = running_runs(&ipc_dir);
     if runs.is_empty() {
-        println!(
+        crate::stdout::line(format_args!(
             "no running run publishes telemetry under {}",
             ipc_dir.display()
-        );
+        ))?;
         return Ok(());
     }
     for run in runs {
-        println!("{}\t{}", run.domain, run.run_dir.display());
+        crate::stdout::line(format_args!("{}\t{}", run.domain, run.run_dir.display()))?;
     }
     Ok(())
 }

@@ -134,11 +134,6 @@ impl<A: Agents, W: StepWorld> WorldDemonstrator<A, W> {
         self.split.as_mut().map(std::mem::take)
     }
 
-    /// The agents.
-    pub fn agents_mut(&mut self) -> &mut A {
-        &mut self.agents
-    }
-
     /// Take the agents back (to shut them down).
     pub fn into_agents(self) -> A {
         self.agents

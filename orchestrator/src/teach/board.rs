@@ -79,6 +79,16 @@ impl Refusal {
     }
 }
 
+/// Why [`Board::submit`] did not take an answer.
+#[derive(Debug)]
+pub enum NotTaken {
+    /// The answer was refused: the person's page is behind the board.
+    Refused(Refusal),
+    /// The answer was acceptable but could not be logged, so it is not
+    /// taken (a resumed session must replay every answer it acted on).
+    Unsaved(anyhow::Error),
+}
+
 struct State {
     status: Status,
     pending: Option<Pending>,
@@ -193,31 +203,26 @@ impl Board {
     }
 
     /// Take an answer to comparison `id`: logged and fsynced before it is
-    /// acknowledged. `Err(Ok(refusal))` for a refused answer,
-    /// `Err(Err(e))` when the log could not be written.
-    pub fn submit(
-        &self,
-        id: u64,
-        answer: Answer,
-    ) -> Result<(), std::result::Result<Refusal, anyhow::Error>> {
+    /// acknowledged.
+    pub fn submit(&self, id: u64, answer: Answer) -> Result<(), NotTaken> {
         let mut s = self.lock();
         let Some(pending) = s.pending.as_ref() else {
-            return Err(Ok(Refusal::NothingPending));
+            return Err(NotTaken::Refused(Refusal::NothingPending));
         };
         if pending.id != id {
-            return Err(Ok(Refusal::Stale {
+            return Err(NotTaken::Refused(Refusal::Stale {
                 pending: pending.id,
             }));
         }
         if pending.answered {
-            return Err(Ok(Refusal::AlreadyAnswered));
+            return Err(NotTaken::Refused(Refusal::AlreadyAnswered));
         }
         let key = LoggedAnswer {
             answer,
             ..pending.key
         };
         if let Some(log) = s.log.as_mut() {
-            log.append(&key).map_err(Err)?;
+            log.append(&key).map_err(NotTaken::Unsaved)?;
         }
         if let Some(p) = s.pending.as_mut() {
             p.answered = true;

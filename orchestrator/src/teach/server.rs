@@ -7,7 +7,7 @@
 //! small validated JSON body, and it serves only its own page and API —
 //! no files from disk.
 
-use super::board::{Board, Refusal};
+use super::board::{Board, NotTaken, Refusal};
 use super::review::Review;
 use anyhow::{Context, Result};
 use axum::extract::{DefaultBodyLimit, Query, Request, State};
@@ -211,10 +211,10 @@ async fn page() -> Html<String> {
     Html(super::page::html())
 }
 
+/// The state request's own parameter; the token is checked (and the rest
+/// of the query ignored) by the middleware before this handler runs.
 #[derive(Deserialize)]
 struct StateQuery {
-    #[allow(dead_code)]
-    token: Option<String>,
     item: Option<usize>,
 }
 
@@ -266,7 +266,7 @@ async fn answer(
     };
     match board.submit(body.id, body.answer) {
         Ok(()) => Json(serde_json::json!({ "ok": true, "id": body.id })).into_response(),
-        Err(Ok(refusal)) => refuse(
+        Err(NotTaken::Refused(refusal)) => refuse(
             match refusal {
                 Refusal::NothingPending | Refusal::Stale { .. } | Refusal::AlreadyAnswered => {
                     StatusCode::CONFLICT
@@ -274,7 +274,7 @@ async fn answer(
             },
             refusal.message(),
         ),
-        Err(Err(e)) => {
+        Err(NotTaken::Unsaved(e)) => {
             tracing::error!("could not save an answer: {e:#}");
             refuse(
                 StatusCode::INTERNAL_SERVER_ERROR,

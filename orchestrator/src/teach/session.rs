@@ -136,10 +136,7 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     server.stop();
     match result {
         Ok(summary) => {
-            println!(
-                "{}",
-                serde_json::to_string(&serde_json::json!({ "dir": plan.out, "summary": summary }))?
-            );
+            crate::stdout::line(serde_json::to_string(&serde_json::json!({ "dir": plan.out, "summary": summary }))?)?;
             Ok(())
         }
         Err(e) if shutdown.is_requested() => bail!(

@@ -13,6 +13,7 @@ use swarm_ppl_shared::bvr::{Mu, DEFAULT_EPSILON};
 use swarm_ppl_shared::demonstrator::{AgentScores, Demonstrator};
 use swarm_ppl_shared::policy::random_theta;
 use swarm_ppl_shared::rng::{stream, Role};
+use swarm_ppl_shared::scenario::{parse, SWARM_TOML};
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::{Error, Result};
 
@@ -32,13 +33,18 @@ pub struct Workload {
 }
 
 impl Workload {
-    /// The agents' settings for this workload.
+    /// The agents' settings for this workload: those of the shipped swarm
+    /// scenario at this workload's horizon, with the default ε and k = 1
+    /// (the fake world has no scenario; the settings are made the one way
+    /// every run makes them,
+    /// [`swarm_ppl_shared::scenario::RobotScenario::agent_config`]).
     pub fn agent_config(&self) -> AgentConfig {
-        AgentConfig {
-            epsilon: DEFAULT_EPSILON,
-            horizon: self.steps,
-            knn: 1,
-        }
+        let mut scenario =
+            parse(SWARM_TOML, "swarm.toml").expect("the shipped swarm scenario parses");
+        scenario.horizon = self.steps;
+        scenario.learning.epsilon = DEFAULT_EPSILON;
+        scenario.learning.knn = 1;
+        scenario.agent_config()
     }
 
     /// The fake world this workload runs in.

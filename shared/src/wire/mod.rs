@@ -33,20 +33,7 @@ use serde::{Deserialize, Serialize};
 /// orchestrator refuses agents of another version at registration.
 /// `shared/tests/wire_layout.rs` pins every message's encoding and every hot
 /// batch's layout per version, so a change without a bump fails there.
-///
-/// 2: `Configure`'s `WaitPolicy` had gained its spin-before-yield field
-/// under version 1; `AgentConfig` and the snapshot became wire-owned plain
-/// data (the snapshot: opaque
-/// agent-encoded bytes); the hot batches' type names carry `/v2`.
-///
-/// 3: `Configure`'s `WaitPolicy` gained `observe` (waiters re-decide spin
-/// or yield during the run); sensor batches of lane groups 1.. are served
-/// (DESIGN §10 pipelining: groups in lane order, steps in order).
-///
-/// 4: `WaitPolicy`'s `PollMode` gained `Block` (an observing waiter blocks
-/// when yielding waits last whole scheduler slices); the hot batches'
-/// `reserved` word became `flags`, with `SensorBatch`'s `WAKE_ME` (type
-/// names `/v4`).
+/// What each version changed: docs/TRANSPORT.md, "Protocol versions".
 pub const PROTOCOL_VERSION: u32 = 4;
 
 /// Most lanes one hot-path message carries (the payload is fixed-size);

@@ -132,12 +132,4 @@ impl ToOrchestrator {
             ToOrchestrator::Failed { .. } => "failed",
         }
     }
-
-    /// True for the notes an agent sends on its own (not replies).
-    pub fn is_note(&self) -> bool {
-        matches!(
-            self,
-            ToOrchestrator::Register { .. } | ToOrchestrator::Parked | ToOrchestrator::Heartbeat
-        )
-    }
 }

@@ -327,10 +327,9 @@ impl Plan {
 pub fn execute(args: &MergeArgs) -> Result<()> {
     let plan = plan(&args.dirs)?;
     plan.write(&args.out)?;
-    println!(
-        "{}",
-        serde_json::json!({ "out": args.out, "runs": plan.runs(), "from": args.dirs })
-    );
+    crate::stdout::line(
+        serde_json::json!({ "out": args.out, "runs": plan.runs(), "from": args.dirs }),
+    )?;
     Ok(())
 }
 

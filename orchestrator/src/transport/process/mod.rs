@@ -216,11 +216,6 @@ impl ProcessAgents {
         self.options.env.push((key.into(), value.into()));
     }
 
-    /// Entries in the replay journal (work since the last checkpoint).
-    pub fn journal_len(&self) -> usize {
-        self.journal.len()
-    }
-
     /// Checkpoints taken between two episodes because the journal would
     /// otherwise have passed its limit within the next one.
     pub fn auto_checkpoints(&self) -> usize {
