@@ -24,6 +24,7 @@ pub mod shutdown;
 mod stdout;
 pub mod teach;
 pub mod telemetry;
+#[cfg(feature = "test-support")]
 pub mod test_support;
 pub mod transport;
 pub mod world;
