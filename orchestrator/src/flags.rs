@@ -78,15 +78,17 @@ pub struct SetFlags {
     pub set: Vec<crate::runner::Override>,
 }
 
-/// How C of problem (P) is scaled, as the command line spells it (DESIGN §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum CConventionArg {
-    /// SVM^rank's `-c`: C divided by the number of rankings (qids).
-    Svmrank,
-    /// C exactly as written in (P).
-    Sum,
-    /// dlib's svm_rank_trainer: C divided by the number of pairs.
-    Dlib,
+swarm_ppl_shared::named_enum! {
+    /// How C of problem (P) is scaled, as the command line spells it (DESIGN §4).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+    pub enum CConventionArg {
+        /// SVM^rank's `-c`: C divided by the number of rankings (qids).
+        Svmrank = "svmrank",
+        /// C exactly as written in (P).
+        Sum = "sum",
+        /// dlib's svm_rank_trainer: C divided by the number of pairs.
+        Dlib = "dlib",
+    }
 }
 
 impl From<CConventionArg> for CConvention {
@@ -95,17 +97,6 @@ impl From<CConventionArg> for CConvention {
             CConventionArg::Svmrank => CConvention::Svmrank,
             CConventionArg::Sum => CConvention::Sum,
             CConventionArg::Dlib => CConvention::Dlib,
-        }
-    }
-}
-
-impl CConventionArg {
-    /// The name on the command line and in JSON output.
-    pub fn name(self) -> &'static str {
-        match self {
-            CConventionArg::Svmrank => "svmrank",
-            CConventionArg::Sum => "sum",
-            CConventionArg::Dlib => "dlib",
         }
     }
 }
@@ -141,4 +132,38 @@ pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
                 .join(", ")
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::CConventionArg;
+    use crate::transport::TransportKind;
+    use clap::ValueEnum;
+    use swarm_ppl_shared::log_format::LogFormat;
+
+    /// clap spells a `ValueEnum`'s variants from their identifiers: they
+    /// must be the names `named_enum!` gives them.
+    fn clap_names<T: ValueEnum>() -> Vec<String> {
+        T::value_variants()
+            .iter()
+            .map(|v| v.to_possible_value().unwrap().get_name().to_string())
+            .collect()
+    }
+
+    #[test]
+    fn the_command_line_spells_each_value_by_its_name() {
+        let names = |all: &[&str]| all.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(
+            clap_names::<CConventionArg>(),
+            names(&CConventionArg::ALL.map(CConventionArg::name))
+        );
+        assert_eq!(
+            clap_names::<TransportKind>(),
+            names(&TransportKind::ALL.map(TransportKind::name))
+        );
+        assert_eq!(
+            clap_names::<LogFormat>(),
+            names(&LogFormat::ALL.map(LogFormat::name))
+        );
+    }
 }

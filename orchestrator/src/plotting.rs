@@ -4,6 +4,7 @@
 use anyhow::{bail, Result};
 use std::path::Path;
 use std::sync::OnceLock;
+use swarm_ppl_shared::ppl::Algorithm;
 
 /// Output format of a picture, from its extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -102,18 +103,48 @@ const BLACK: plotters::style::RGBColor = plotters::style::RGBColor(0, 0, 0);
 /// Grey, for a name that is no algorithm (e.g. an old directory's).
 const UNKNOWN: plotters::style::RGBColor = plotters::style::RGBColor(128, 128, 128);
 
-/// The colour of an algorithm, the same in every picture: its place in
-/// [`Algorithm::ALL`](swarm_ppl_shared::ppl::Algorithm::ALL) — the palette's
-/// six, then black; a name that is no algorithm is grey.
-pub fn algorithm_color(name: &str) -> plotters::style::RGBColor {
-    let index = swarm_ppl_shared::ppl::Algorithm::ALL
-        .iter()
-        .position(|a| a.name() == name);
-    match index {
-        Some(i) if i < PALETTE.len() => PALETTE[i],
-        Some(_) => BLACK,
-        None => UNKNOWN,
+/// Each algorithm's colour, in [`Algorithm::ALL`]'s order: the palette's
+/// six, then black. Its length is `ALL`'s, so an algorithm added there does
+/// not compile until it is given a colour here, and the assertion below
+/// refuses, at compile time, a colour given twice (or grey).
+const ALGORITHM_COLORS: [plotters::style::RGBColor; Algorithm::ALL.len()] = [
+    PALETTE[0], PALETTE[1], PALETTE[2], PALETTE[3], PALETTE[4], PALETTE[5], BLACK,
+];
+
+const _: () = assert!(
+    all_distinct(&ALGORITHM_COLORS, UNKNOWN),
+    "two algorithms share a colour, or one is grey"
+);
+
+/// No two of `colors` are alike, and none is `other`.
+const fn all_distinct(
+    colors: &[plotters::style::RGBColor],
+    other: plotters::style::RGBColor,
+) -> bool {
+    const fn same(a: plotters::style::RGBColor, b: plotters::style::RGBColor) -> bool {
+        a.0 == b.0 && a.1 == b.1 && a.2 == b.2
     }
+    let mut i = 0;
+    while i < colors.len() {
+        if same(colors[i], other) {
+            return false;
+        }
+        let mut j = 0;
+        while j < i {
+            if same(colors[i], colors[j]) {
+                return false;
+            }
+            j += 1;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// The colour of an algorithm, the same in every picture
+/// ([`ALGORITHM_COLORS`]); a name that is no algorithm is grey.
+pub fn algorithm_color(name: &str) -> plotters::style::RGBColor {
+    Algorithm::parse(name).map_or(UNKNOWN, |a| ALGORITHM_COLORS[a.index()])
 }
 
 /// The colour of robot `i` of a run (a colour per robot in `render`).
@@ -147,13 +178,7 @@ mod tests {
         assert_eq!(algorithm_color("novelty"), PALETTE[3]);
         assert_eq!(algorithm_color("ppl-bvr"), PALETTE[0]);
         assert_eq!(algorithm_color("??"), UNKNOWN);
-        // Every algorithm has its own colour.
-        let all = swarm_ppl_shared::ppl::Algorithm::ALL;
-        let mut colours: Vec<_> = all.iter().map(|a| algorithm_color(a.name())).collect();
-        colours.push(UNKNOWN);
-        for (i, c) in colours.iter().enumerate() {
-            assert!(!colours[..i].contains(c), "{:?} twice", c);
-        }
+        assert_eq!(algorithm_color("ppl-param-no-exploration"), BLACK);
         assert_eq!(legend_number(-97.45978895220892, 2), "-97.46");
         assert_eq!(legend_number(12.0, 2), "12");
         assert_eq!(legend_number(0.5, 2), "0.5");

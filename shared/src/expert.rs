@@ -39,31 +39,17 @@ pub enum Outcome {
     },
 }
 
-/// What a task's expert compares (DESIGN §6): the scenario's
-/// `expert.comparison`, fixed by the task and stated so a file says what it
-/// means.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Comparison {
-    /// Arrival first (earlier is better), then the closest approach.
-    Reach,
-    /// More tiles is better.
-    Tiles,
-}
-
-impl Comparison {
-    /// The kebab-case name used in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Comparison::Reach => "reach",
-            Comparison::Tiles => "tiles",
-        }
-    }
-}
-
-impl std::fmt::Display for Comparison {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+crate::named_enum! {
+    serde:
+    /// What a task's expert compares (DESIGN §6): the scenario's
+    /// `expert.comparison`, fixed by the task and stated so a file says what it
+    /// means.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+    pub enum Comparison {
+        /// Arrival first (earlier is better), then the closest approach.
+        Reach = "reach",
+        /// More tiles is better.
+        Tiles = "tiles",
     }
 }
 

@@ -37,6 +37,7 @@ pub mod es;
 pub mod expert;
 pub mod limits;
 pub mod log_format;
+pub mod names;
 pub mod policy;
 pub mod ppl;
 pub mod rank;

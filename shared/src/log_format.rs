@@ -5,25 +5,17 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Output format of a log.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
-#[serde(rename_all = "kebab-case")]
-pub enum LogFormat {
-    /// Human-readable lines.
-    #[default]
-    Pretty,
-    /// One JSON object per line (for machines).
-    Json,
-}
-
-impl LogFormat {
-    /// The value of a `--log-format` flag.
-    pub fn as_arg(self) -> &'static str {
-        match self {
-            LogFormat::Pretty => "pretty",
-            LogFormat::Json => "json",
-        }
+crate::named_enum! {
+    serde:
+    /// Output format of a log.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+    #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+    pub enum LogFormat {
+        /// Human-readable lines.
+        #[default]
+        Pretty = "pretty",
+        /// One JSON object per line (for machines).
+        Json = "json",
     }
 }
 

@@ -1,54 +1,61 @@
-//! Every enum that spells its variants twice — `name()` for messages and
-//! file names, serde's `kebab-case` for scenario and results files — spells
-//! them alike: a variant renamed in one place and not the other fails here.
+//! Every variant is spelt once. The fieldless enums are declared with
+//! `named_enum!`, whose one literal per variant is both `name()` and serde's
+//! rename; the check below goes through each enum's own `ALL`, so it holds
+//! for a variant added later without this file changing. The noise models
+//! carry parameters, so their tag is serde's `rename_all`: it must agree
+//! with `NoiseModel`'s names, checked for every model through an exhaustive
+//! `match` (a new model does not compile here until it has an example).
 
 use serde::Serialize;
 use serde_json::{json, Value};
 use swarm_ppl_shared::expert::Comparison;
+use swarm_ppl_shared::log_format::LogFormat;
 use swarm_ppl_shared::ppl::Algorithm;
 use swarm_ppl_shared::scenario::{StartMode, Task};
-use swarm_ppl_shared::teacher::{Answer, Counting, Noise, Protocol};
+use swarm_ppl_shared::teacher::{Answer, Counting, Noise, NoiseModel, Protocol};
 
-/// `(serde's form, name())` of each value.
-fn forms<T: Serialize>(values: &[T], name: impl Fn(&T) -> &'static str) -> Vec<(Value, Value)> {
-    values
-        .iter()
-        .map(|v| (serde_json::to_value(v).unwrap(), json!(name(v))))
-        .collect()
-}
-
-fn assert_alike(pairs: Vec<(Value, Value)>) {
-    for (serde, name) in pairs {
-        assert_eq!(serde, name, "serde writes {serde}, name() says {name}");
+/// Each of `all` is written by serde as its `name` and read back from it.
+fn serde_spells_as_named<T>(all: &[T], name: impl Fn(T) -> &'static str)
+where
+    T: Serialize + serde::de::DeserializeOwned + Copy + PartialEq + std::fmt::Debug,
+{
+    for &v in all {
+        assert_eq!(serde_json::to_value(v).unwrap(), json!(name(v)), "{v:?}");
+        let back: T = serde_json::from_value(json!(name(v))).unwrap();
+        assert_eq!(back, v);
     }
 }
 
 #[test]
-fn unit_enums_name_their_variants_as_serde_does() {
-    assert_alike(forms(&Algorithm::ALL, |a| a.name()));
-    assert_alike(forms(&[Task::Maze, Task::TwoRobot, Task::Swarm], |t| {
-        t.name()
-    }));
-    let modes = [StartMode::Fixed, StartMode::Random, StartMode::RandomPerRun];
-    assert_alike(forms(&modes, |m| m.name()));
-    assert_alike(forms(&Answer::ALL, |a| a.name()));
-    assert_alike(forms(&Protocol::ALL, |p| p.name()));
-    assert_alike(forms(&Counting::ALL, |c| c.name()));
-    assert_alike(forms(&[Comparison::Reach, Comparison::Tiles], |c| c.name()));
+fn unit_enums_are_written_by_their_names() {
+    serde_spells_as_named(&Algorithm::ALL, Algorithm::name);
+    serde_spells_as_named(&Task::ALL, Task::name);
+    serde_spells_as_named(&StartMode::ALL, StartMode::name);
+    serde_spells_as_named(&Answer::ALL, Answer::name);
+    serde_spells_as_named(&Protocol::ALL, Protocol::name);
+    serde_spells_as_named(&Counting::ALL, Counting::name);
+    serde_spells_as_named(&Comparison::ALL, Comparison::name);
+    serde_spells_as_named(&LogFormat::ALL, LogFormat::name);
+}
+
+/// A value of `model` (its parameters do not matter to its tag).
+fn example(model: NoiseModel) -> Noise {
+    match model {
+        NoiseModel::None => Noise::None,
+        NoiseModel::Stochastic => Noise::Stochastic { beta: 1.0 },
+        NoiseModel::Mistake => Noise::Mistake { epsilon: 0.1 },
+        NoiseModel::Skip => Noise::Skip { epsilon: 0.1 },
+        NoiseModel::Equal => Noise::Equal { threshold: 1.0 },
+        NoiseModel::Myopic => Noise::Myopic { gamma: 0.9 },
+    }
 }
 
 #[test]
 fn noise_models_are_named_as_their_tag() {
-    let models = [
-        Noise::None,
-        Noise::Stochastic { beta: 1.0 },
-        Noise::Mistake { epsilon: 0.1 },
-        Noise::Skip { epsilon: 0.1 },
-        Noise::Equal { threshold: 1.0 },
-        Noise::Myopic { gamma: 0.9 },
-    ];
-    for noise in models {
-        let tagged = serde_json::to_value(noise).unwrap();
-        assert_eq!(tagged["model"], json!(noise.name()), "{tagged}");
+    for model in NoiseModel::ALL {
+        let noise = example(model);
+        assert_eq!(noise.model(), model);
+        let tagged: Value = serde_json::to_value(noise).unwrap();
+        assert_eq!(tagged["model"], json!(model.name()), "{tagged}");
     }
 }

@@ -5,81 +5,70 @@ use crate::es::EsParams;
 pub use crate::rank::CConvention;
 use serde::{Deserialize, Serialize};
 
-/// Which algorithm a run uses (paper §4.1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Algorithm {
-    /// PPL with the behavioural representation, entropy init, exploration term.
-    PplBvr,
-    /// PPL learning J on θ instead of μ.
-    PplParam,
-    /// The same ES, every candidate ranked by the expert.
-    ExpertOnly,
-    /// The ES on novelty (mean Δ to k nearest archived) only.
-    Novelty,
-    /// PPL_BvR with two uniformly random initial policies.
-    PplNoinit,
-    /// PPL_BvR without exploration: α ≡ 0, F = J_t (paper Fig. 4 right).
-    PplBvrNoExploration,
-    /// PPL_param without exploration: α ≡ 0, F = J_t(θ) (paper Fig. 4 right).
-    PplParamNoExploration,
+crate::named_enum! {
+    serde:
+    /// Which algorithm a run uses (paper §4.1). `ALL` is in the paper's
+    /// order (the variants without exploration last, so shards of older
+    /// sweeps keep their shares); each name is the one used on the command
+    /// line and in files.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+    pub enum Algorithm {
+        /// PPL with the behavioural representation, entropy init, exploration term.
+        PplBvr = "ppl-bvr",
+        /// PPL learning J on θ instead of μ.
+        PplParam = "ppl-param",
+        /// The same ES, every candidate ranked by the expert.
+        ExpertOnly = "expert-only",
+        /// The ES on novelty (mean Δ to k nearest archived) only.
+        Novelty = "novelty",
+        /// PPL_BvR with two uniformly random initial policies.
+        PplNoinit = "ppl-noinit",
+        /// PPL_BvR without exploration: α ≡ 0, F = J_t (paper Fig. 4 right).
+        PplBvrNoExploration = "ppl-bvr-no-exploration",
+        /// PPL_param without exploration: α ≡ 0, F = J_t(θ) (paper Fig. 4 right).
+        PplParamNoExploration = "ppl-param-no-exploration",
+    }
 }
 
+// The predicates below are exhaustive matches, not `matches!` with a
+// default: a new algorithm must say, in each, what it is.
 impl Algorithm {
-    /// Every algorithm, in the paper's order (the variants without
-    /// exploration last, so shards of older sweeps keep their shares).
-    pub const ALL: [Algorithm; 7] = [
-        Algorithm::PplBvr,
-        Algorithm::PplParam,
-        Algorithm::ExpertOnly,
-        Algorithm::Novelty,
-        Algorithm::PplNoinit,
-        Algorithm::PplBvrNoExploration,
-        Algorithm::PplParamNoExploration,
-    ];
-
-    /// The kebab-case name used on the command line and in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Algorithm::PplBvr => "ppl-bvr",
-            Algorithm::PplParam => "ppl-param",
-            Algorithm::ExpertOnly => "expert-only",
-            Algorithm::Novelty => "novelty",
-            Algorithm::PplNoinit => "ppl-noinit",
-            Algorithm::PplBvrNoExploration => "ppl-bvr-no-exploration",
-            Algorithm::PplParamNoExploration => "ppl-param-no-exploration",
-        }
-    }
-
     /// True for PPL and its variants (they learn J_t, start with two
     /// initial calls and have an α).
     pub fn is_ppl(self) -> bool {
-        !matches!(self, Algorithm::ExpertOnly | Algorithm::Novelty)
+        match self {
+            Algorithm::PplBvr
+            | Algorithm::PplParam
+            | Algorithm::PplNoinit
+            | Algorithm::PplBvrNoExploration
+            | Algorithm::PplParamNoExploration => true,
+            Algorithm::ExpertOnly | Algorithm::Novelty => false,
+        }
     }
 
     /// True when J_t is learned on θ instead of μ (PPL_param).
     pub fn learns_on_theta(self) -> bool {
-        matches!(self, Algorithm::PplParam | Algorithm::PplParamNoExploration)
+        match self {
+            Algorithm::PplParam | Algorithm::PplParamNoExploration => true,
+            Algorithm::PplBvr
+            | Algorithm::ExpertOnly
+            | Algorithm::Novelty
+            | Algorithm::PplNoinit
+            | Algorithm::PplBvrNoExploration => false,
+        }
     }
 
     /// False for the variants without exploration (α ≡ 0: see
     /// [`crate::ppl::AlphaSchedule::new`]).
     pub fn explores(self) -> bool {
-        !matches!(
-            self,
-            Algorithm::PplBvrNoExploration | Algorithm::PplParamNoExploration
-        )
-    }
-
-    /// Parse a kebab-case name.
-    pub fn parse(s: &str) -> Option<Algorithm> {
-        Self::ALL.into_iter().find(|a| a.name() == s)
-    }
-}
-
-impl std::fmt::Display for Algorithm {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+        match self {
+            Algorithm::PplBvrNoExploration | Algorithm::PplParamNoExploration => false,
+            Algorithm::PplBvr
+            | Algorithm::PplParam
+            | Algorithm::ExpertOnly
+            | Algorithm::Novelty
+            | Algorithm::PplNoinit => true,
+        }
     }
 }
 

@@ -220,41 +220,29 @@ fn every_bound_is_enforced_naming_its_field_and_range() {
             key.to_string(),
         )
     };
-    let arena = 253.0;
-    let cases = [
+    // The table the validator checks, read from it (a bound added there
+    // is tested here at once), less the list lengths (`arena.walls`: not
+    // a `key = value` line; their own tests), plus the two counts checked
+    // before it (they depend on the task and the wire).
+    use super::validate::Scalar;
+    let swarm = parse(SWARM_TOML, "swarm.toml").unwrap();
+    let text = toml::Value::Table(toml::from_str(SWARM_TOML).unwrap());
+    let is_list = |key: &str| {
+        key.split('.')
+            .try_fold(&text, |v, k| v.get(k))
+            .is_some_and(toml::Value::is_array)
+    };
+    let mut cases = vec![
         count("lanes", limits::LANES),
         count("robots", limits::SWARM_ROBOTS),
-        count("horizon", limits::HORIZON),
-        real("robot.v_max", limits::robot::V_MAX),
-        real("robot.omega_max", limits::robot::OMEGA_MAX),
-        real("robot.radius", limits::robot::RADIUS),
-        real("robot.ir.range", limits::robot::ir::RANGE),
-        real("starts.clearance", limits::starts::CLEARANCE),
-        real("tiles.size", limits::tiles::size(arena)),
-        real("tiles.proximity", limits::tiles::PROXIMITY),
-        real("arena.wall_thickness", limits::arena::WALL_THICKNESS),
-        real("learning.epsilon", limits::learning::EPSILON),
-        real("learning.c", limits::learning::C),
-        real("learning.alpha0", limits::learning::ALPHA0),
-        real("learning.alpha_factor", limits::learning::ALPHA_FACTOR),
-        real("learning.alpha_p", limits::learning::ALPHA_P),
-        count("learning.generations", limits::learning::GENERATIONS),
-        count(
-            "learning.init_generations",
-            limits::learning::INIT_GENERATIONS,
-        ),
-        count("learning.knn", limits::learning::KNN),
-        count("learning.es.lambda", limits::learning::es::LAMBDA),
-        real("learning.es.sigma0", limits::learning::es::SIGMA0),
-        real(
-            "learning.es.sigma_factor",
-            limits::learning::es::SIGMA_FACTOR,
-        ),
-        real(
-            "learning.es.failure_root",
-            limits::learning::es::FAILURE_ROOT,
-        ),
     ];
+    for scalar in swarm.scalars() {
+        match scalar {
+            Scalar::Real(key, bound, _) => cases.push(real(key, bound)),
+            Scalar::Count(key, _, _) if is_list(key) => {}
+            Scalar::Count(key, bound, _) => cases.push(count(key, bound)),
+        }
+    }
     for (top, bad, accepted, key) in cases {
         // The largest accepted value passes (the arena's size is
         // checked below: the tiles are relative to it)...

@@ -38,7 +38,7 @@ fn count(path: &str, bound: Count, n: usize) -> Checked {
 }
 
 /// A field with a path and a bound of its own, and its value.
-enum Scalar {
+pub(super) enum Scalar {
     /// A real field.
     Real(&'static str, Real, f64),
     /// A count (an integer field, or the length of a list).
@@ -127,7 +127,7 @@ impl RobotScenario {
     /// one reported). The section checks after it take the fields whose
     /// path or bound depend on others: a wall's points, the IR headings,
     /// the goal, the start poses, the expert's ties and noise parameter.
-    fn scalars(&self) -> [Scalar; 23] {
+    pub(super) fn scalars(&self) -> [Scalar; 23] {
         use limits::{arena, learning, robot, starts, tiles};
         use Scalar::{Count as C, Real as R};
         let (a, r, l) = (&self.arena, &self.robot, &self.learning);

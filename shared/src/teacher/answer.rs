@@ -5,40 +5,24 @@ use crate::Result;
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 
-/// An answer to "is the new demonstration better than this one?".
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Answer {
-    /// The new demonstration is better.
-    Better,
-    /// The new demonstration is worse.
-    Worse,
-    /// About the same: a tie, no preference pair.
-    Same,
-    /// The expert cannot tell or does not want to: the new demonstration
-    /// stays out of the ranking this call (see [`crate::teacher::Protocol`]).
-    Skip,
+crate::named_enum! {
+    serde:
+    /// An answer to "is the new demonstration better than this one?".
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+    pub enum Answer {
+        /// The new demonstration is better.
+        Better = "better",
+        /// The new demonstration is worse.
+        Worse = "worse",
+        /// About the same: a tie, no preference pair.
+        Same = "same",
+        /// The expert cannot tell or does not want to: the new demonstration
+        /// stays out of the ranking this call (see [`crate::teacher::Protocol`]).
+        Skip = "skip",
+    }
 }
 
 impl Answer {
-    /// Every answer, in the order the page offers them.
-    pub const ALL: [Answer; 4] = [Answer::Better, Answer::Worse, Answer::Same, Answer::Skip];
-
-    /// The kebab-case name used in files and on the page.
-    pub fn name(self) -> &'static str {
-        match self {
-            Answer::Better => "better",
-            Answer::Worse => "worse",
-            Answer::Same => "same",
-            Answer::Skip => "skip",
-        }
-    }
-
-    /// Parse a kebab-case name.
-    pub fn parse(s: &str) -> Option<Answer> {
-        Self::ALL.into_iter().find(|a| a.name() == s)
-    }
-
     /// The scripted expert's ordering of (new, other) as an answer.
     pub fn from_ordering(o: Ordering) -> Answer {
         match o {

@@ -28,7 +28,7 @@ pub mod noise;
 mod protocol;
 
 pub use answer::{Answer, Answerer, Question, Showable, Shown};
-pub use noise::{Noise, NoiseCounts, NoisyExpert};
+pub use noise::{Noise, NoiseCounts, NoiseModel, NoisyExpert};
 pub use protocol::{Counting, ExpertSettings, Protocol};
 
 use crate::expert::Expert;

@@ -56,17 +56,43 @@ pub enum Noise {
     },
 }
 
+crate::named_enum! {
+    /// Which model a [`Noise`] is, without its parameters: its name is the
+    /// `model` tag of `expert.noise` (serde's `rename_all` on [`Noise`];
+    /// `shared/tests/names_match_serde.rs` checks the two agree).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+    pub enum NoiseModel {
+        /// [`Noise::None`].
+        None = "none",
+        /// [`Noise::Stochastic`].
+        Stochastic = "stochastic",
+        /// [`Noise::Mistake`].
+        Mistake = "mistake",
+        /// [`Noise::Skip`].
+        Skip = "skip",
+        /// [`Noise::Equal`].
+        Equal = "equal",
+        /// [`Noise::Myopic`].
+        Myopic = "myopic",
+    }
+}
+
 impl Noise {
+    /// Which model this is.
+    pub fn model(&self) -> NoiseModel {
+        match self {
+            Noise::None => NoiseModel::None,
+            Noise::Stochastic { .. } => NoiseModel::Stochastic,
+            Noise::Mistake { .. } => NoiseModel::Mistake,
+            Noise::Skip { .. } => NoiseModel::Skip,
+            Noise::Equal { .. } => NoiseModel::Equal,
+            Noise::Myopic { .. } => NoiseModel::Myopic,
+        }
+    }
+
     /// The kebab-case model name used in files.
     pub fn name(&self) -> &'static str {
-        match self {
-            Noise::None => "none",
-            Noise::Stochastic { .. } => "stochastic",
-            Noise::Mistake { .. } => "mistake",
-            Noise::Skip { .. } => "skip",
-            Noise::Equal { .. } => "equal",
-            Noise::Myopic { .. } => "myopic",
-        }
+        self.model().name()
     }
 
     /// The index of the model's own stream.

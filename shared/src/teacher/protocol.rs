@@ -4,83 +4,46 @@ use super::noise::Noise;
 use crate::expert::Comparison;
 use serde::{Deserialize, Serialize};
 
-/// Which comparisons a call asks for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Protocol {
-    /// The new demonstration against every archived one, in call order
-    /// (t − 1 comparisons at call t). The default: the paper's setting and
-    /// the numbers the project has always produced.
-    #[default]
-    AllPairs,
-    /// Binary insertion of the new demonstration into the archive's current
-    /// order (⌈log₂(tiers + 1)⌉ comparisons at most); every pair the order
-    /// then implies goes to the RankSVM. Meant for a person.
-    Insertion,
-}
-
-impl Protocol {
-    /// Every protocol.
-    pub const ALL: [Protocol; 2] = [Protocol::AllPairs, Protocol::Insertion];
-
-    /// The kebab-case name used in scenarios, on the command line and in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Protocol::AllPairs => "all-pairs",
-            Protocol::Insertion => "insertion",
-        }
-    }
-
-    /// Parse a kebab-case name.
-    pub fn parse(s: &str) -> Option<Protocol> {
-        Self::ALL.into_iter().find(|p| p.name() == s)
+crate::named_enum! {
+    serde:
+    /// Which comparisons a call asks for.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+    pub enum Protocol {
+        /// The new demonstration against every archived one, in call order
+        /// (t − 1 comparisons at call t). The default: the paper's setting and
+        /// the numbers the project has always produced.
+        #[default]
+        AllPairs = "all-pairs",
+        /// Binary insertion of the new demonstration into the archive's current
+        /// order (⌈log₂(tiers + 1)⌉ comparisons at most); every pair the order
+        /// then implies goes to the RankSVM. Meant for a person.
+        Insertion = "insertion",
     }
 }
 
-impl std::fmt::Display for Protocol {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+crate::named_enum! {
+    serde:
+    /// How Expert-Only spends its expert calls (DESIGN §6 "Expert-Only's
+    /// counting"); the other algorithms show one policy per call whatever it
+    /// says.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+    pub enum Counting {
+        /// Every ES candidate is one call, compared with the parent (λ calls
+        /// per ES iteration). The default: the numbers the project has always
+        /// produced.
+        #[default]
+        PerCandidate = "per-candidate",
+        /// One call per ES iteration: the expert ranks the λ candidates, the
+        /// one it puts first is shown and compared with the parent.
+        PerIteration = "per-iteration",
     }
-}
-
-/// How Expert-Only spends its expert calls (DESIGN §6 "Expert-Only's
-/// counting"); the other algorithms show one policy per call whatever it
-/// says.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Counting {
-    /// Every ES candidate is one call, compared with the parent (λ calls
-    /// per ES iteration). The default: the numbers the project has always
-    /// produced.
-    #[default]
-    PerCandidate,
-    /// One call per ES iteration: the expert ranks the λ candidates, the
-    /// one it puts first is shown and compared with the parent.
-    PerIteration,
 }
 
 impl Counting {
-    /// Every counting.
-    pub const ALL: [Counting; 2] = [Counting::PerCandidate, Counting::PerIteration];
-
-    /// The kebab-case name used in scenarios, on the command line and in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Counting::PerCandidate => "per-candidate",
-            Counting::PerIteration => "per-iteration",
-        }
-    }
-
     /// True for the default (left out of written files, so that files and
     /// sweep manifests made before the option existed stay the same).
     pub fn is_default(&self) -> bool {
         *self == Counting::default()
-    }
-}
-
-impl std::fmt::Display for Counting {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
     }
 }
 

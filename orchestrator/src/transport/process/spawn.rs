@@ -60,7 +60,7 @@ impl AgentChild {
             .arg("--parent-pid")
             .arg(std::process::id().to_string())
             .arg("--log-format")
-            .arg(launch.log_format.as_arg());
+            .arg(launch.log_format.name());
         if let Some(f) = &launch.log_file {
             cmd.arg("--log-file").arg(f);
         }
