@@ -78,18 +78,18 @@ pub struct SetFlags {
     pub set: Vec<crate::runner::Override>,
 }
 
-swarm_ppl_shared::named_enum! {
-    /// How C of problem (P) is scaled, as the command line spells it (DESIGN §4).
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-    pub enum CConventionArg {
-        /// SVM^rank's `-c`: C divided by the number of rankings (qids).
-        Svmrank = "svmrank",
-        /// C exactly as written in (P).
-        Sum = "sum",
-        /// dlib's svm_rank_trainer: C divided by the number of pairs.
-        Dlib = "dlib",
-    }
+/// How C of problem (P) is scaled, as the command line spells it (DESIGN §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CConventionArg {
+    /// SVM^rank's `-c`: C divided by the number of rankings (qids).
+    Svmrank,
+    /// C exactly as written in (P).
+    Sum,
+    /// dlib's svm_rank_trainer: C divided by the number of pairs.
+    Dlib,
 }
+
+swarm_ppl_shared::named_enum! { CConventionArg: Svmrank = "svmrank", Sum = "sum", Dlib = "dlib" }
 
 impl From<CConventionArg> for CConvention {
     fn from(arg: CConventionArg) -> Self {

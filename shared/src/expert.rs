@@ -39,19 +39,19 @@ pub enum Outcome {
     },
 }
 
-crate::named_enum! {
-    serde:
-    /// What a task's expert compares (DESIGN §6): the scenario's
-    /// `expert.comparison`, fixed by the task and stated so a file says what it
-    /// means.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-    pub enum Comparison {
-        /// Arrival first (earlier is better), then the closest approach.
-        Reach = "reach",
-        /// More tiles is better.
-        Tiles = "tiles",
-    }
+/// What a task's expert compares (DESIGN §6): the scenario's
+/// `expert.comparison`, fixed by the task and stated so a file says what it
+/// means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Comparison {
+    /// Arrival first (earlier is better), then the closest approach.
+    Reach,
+    /// More tiles is better.
+    Tiles,
 }
+
+crate::named_enum! { Comparison: Reach = "reach", Tiles = "tiles" }
 
 impl Outcome {
     /// The true return (DESIGN §6): H − arrival if it arrives, else −min

@@ -5,19 +5,19 @@
 
 use serde::{Deserialize, Serialize};
 
-crate::named_enum! {
-    serde:
-    /// Output format of a log.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-    #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
-    pub enum LogFormat {
-        /// Human-readable lines.
-        #[default]
-        Pretty = "pretty",
-        /// One JSON object per line (for machines).
-        Json = "json",
-    }
+/// Output format of a log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+pub enum LogFormat {
+    /// Human-readable lines.
+    #[default]
+    Pretty,
+    /// One JSON object per line (for machines).
+    Json,
 }
+
+crate::named_enum! { LogFormat: Pretty = "pretty", Json = "json" }
 
 /// Open the `--log-file` `path` for appending (created if missing): both
 /// binaries' `--log-file` open it the same way, so a run's orchestrator

@@ -1,53 +1,27 @@
 //! Fieldless enums whose variants each have one name — in messages, on the
-//! command line, in file names and (through serde) in files — declared
-//! once with [`named_enum!`](crate::named_enum).
+//! command line, in file names and in files — listed once with
+//! [`named_enum!`](crate::named_enum).
 //!
-//! The macro takes the enum as it would be written, each variant followed
-//! by `= "its-name"`, and derives from that one list `ALL`, `name()`,
-//! `parse()`, `index()` and `Display`. Written with `serde:` first, every
-//! variant also gets `#[serde(rename = "its-name")]`, so a file spells a
-//! variant as `name()` does by construction: there is no second spelling
-//! to drift (serde's `rename_all` and a hand-written `name()` were two).
-//! A variant added to the list is in `ALL` at once, and every exhaustive
-//! `match` on the enum elsewhere fails to compile until it is handled.
+//! The enum is declared as usual; `named_enum! { Type: Variant = "name",
+//! … }` then derives from that one list `ALL`, `name()`, `parse()`,
+//! `index()` and `Display`. `name()` is an exhaustive `match` built from
+//! the list, so a variant added to the enum and not to its list does not
+//! compile, and one added to both is in `ALL` at once; every other
+//! exhaustive `match` on the enum then asks what the new variant does.
+//! Serde spells a variant through the enum's `rename_all = "kebab-case"`;
+//! `shared/tests/names_match_serde.rs` checks every variant of every
+//! named enum (through its own `ALL`) against `name()`.
 //!
-//! A `macro_rules!` rather than a crate such as `strum`: the name is one
-//! literal that serde and `name()` both read, where a derive crate would
-//! convert the variant's identifier with its own case rules beside serde's
-//! (two converters to agree), and it adds no dependency.
+//! A `macro_rules!` rather than a crate such as `strum`: the names are
+//! literals written once, next to the enum, instead of a second case
+//! conversion of the identifiers beside serde's, and it adds no dependency.
 
-/// Declare a fieldless enum with one name per variant (see the
-/// [module](crate::names)). Variants are `Variant = "name"`, each with its
-/// doc comment and attributes; the enum's own attributes (derives, doc)
-/// come first, then, for serde's renames, `serde:` before them.
+/// Derive `ALL`, `name()`, `parse()`, `index()` and `Display` of a
+/// fieldless enum from one list of its variants and their names, in
+/// declaration order (see the [module](crate::names)).
 #[macro_export]
 macro_rules! named_enum {
-    (
-        serde:
-        $(#[$meta:meta])*
-        $vis:vis enum $name:ident {
-            $( $(#[$vmeta:meta])* $variant:ident = $text:literal ),+ $(,)?
-        }
-    ) => {
-        $(#[$meta])*
-        $vis enum $name {
-            $( $(#[$vmeta])* #[serde(rename = $text)] $variant ),+
-        }
-        $crate::named_enum!(@impl $name { $($variant = $text),+ });
-    };
-    (
-        $(#[$meta:meta])*
-        $vis:vis enum $name:ident {
-            $( $(#[$vmeta:meta])* $variant:ident = $text:literal ),+ $(,)?
-        }
-    ) => {
-        $(#[$meta])*
-        $vis enum $name {
-            $( $(#[$vmeta])* $variant ),+
-        }
-        $crate::named_enum!(@impl $name { $($variant = $text),+ });
-    };
-    (@impl $name:ident { $($variant:ident = $text:literal),+ }) => {
+    ($name:ident: $($variant:ident = $text:literal),+ $(,)?) => {
         impl $name {
             /// Every variant, in declaration order.
             pub const ALL: [$name; [$(stringify!($variant)),+].len()] = [$($name::$variant),+];
@@ -83,17 +57,17 @@ macro_rules! named_enum {
 
 #[cfg(test)]
 mod tests {
-    crate::named_enum! {
-        serde:
-        /// A test enum.
-        #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-        enum Shade {
-            /// Light.
-            Light = "light",
-            /// Two words.
-            DarkGrey = "dark-grey",
-        }
+    /// A test enum.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+    #[serde(rename_all = "kebab-case")]
+    enum Shade {
+        /// Light.
+        Light,
+        /// Two words.
+        DarkGrey,
     }
+
+    crate::named_enum! { Shade: Light = "light", DarkGrey = "dark-grey" }
 
     #[test]
     fn one_name_per_variant_everywhere() {

@@ -5,70 +5,82 @@ use crate::es::EsParams;
 pub use crate::rank::CConvention;
 use serde::{Deserialize, Serialize};
 
-crate::named_enum! {
-    serde:
-    /// Which algorithm a run uses (paper §4.1). `ALL` is in the paper's
-    /// order (the variants without exploration last, so shards of older
-    /// sweeps keep their shares); each name is the one used on the command
-    /// line and in files.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-    pub enum Algorithm {
-        /// PPL with the behavioural representation, entropy init, exploration term.
-        PplBvr = "ppl-bvr",
-        /// PPL learning J on θ instead of μ.
-        PplParam = "ppl-param",
-        /// The same ES, every candidate ranked by the expert.
-        ExpertOnly = "expert-only",
-        /// The ES on novelty (mean Δ to k nearest archived) only.
-        Novelty = "novelty",
-        /// PPL_BvR with two uniformly random initial policies.
-        PplNoinit = "ppl-noinit",
-        /// PPL_BvR without exploration: α ≡ 0, F = J_t (paper Fig. 4 right).
-        PplBvrNoExploration = "ppl-bvr-no-exploration",
-        /// PPL_param without exploration: α ≡ 0, F = J_t(θ) (paper Fig. 4 right).
-        PplParamNoExploration = "ppl-param-no-exploration",
-    }
+crate::named_enum! { Algorithm:
+    PplBvr = "ppl-bvr", PplParam = "ppl-param", ExpertOnly = "expert-only", Novelty = "novelty",
+    PplNoinit = "ppl-noinit", PplBvrNoExploration = "ppl-bvr-no-exploration",
+    PplParamNoExploration = "ppl-param-no-exploration",
 }
 
-// The predicates below are exhaustive matches, not `matches!` with a
-// default: a new algorithm must say, in each, what it is.
+/// Which algorithm a run uses (paper §4.1). `ALL` is in the paper's
+/// order (the variants without exploration last, so shards of older
+/// sweeps keep their shares); each name is the one used on the command
+/// line and in files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// PPL with the behavioural representation, entropy init, exploration term.
+    PplBvr,
+    /// PPL learning J on θ instead of μ.
+    PplParam,
+    /// The same ES, every candidate ranked by the expert.
+    ExpertOnly,
+    /// The ES on novelty (mean Δ to k nearest archived) only.
+    Novelty,
+    /// PPL_BvR with two uniformly random initial policies.
+    PplNoinit,
+    /// PPL_BvR without exploration: α ≡ 0, F = J_t (paper Fig. 4 right).
+    PplBvrNoExploration,
+    /// PPL_param without exploration: α ≡ 0, F = J_t(θ) (paper Fig. 4 right).
+    PplParamNoExploration,
+}
+
+/// What an algorithm is, as the learner's toolkit asks.
+#[derive(Debug, Clone, Copy)]
+struct Traits {
+    /// PPL or a variant: learns J_t, starts with two initial calls, has an α.
+    ppl: bool,
+    /// J_t is learned on θ instead of μ.
+    on_theta: bool,
+    /// F has the exploration term (α not ≡ 0).
+    explores: bool,
+}
+
 impl Algorithm {
+    /// Each algorithm's traits, one row per algorithm: an exhaustive
+    /// `match`, so a new algorithm does not compile until it has its row.
+    const fn traits(self) -> Traits {
+        let (ppl, on_theta, explores) = match self {
+            // (PPL, on θ, explores)
+            Algorithm::PplBvr => (true, false, true),
+            Algorithm::PplParam => (true, true, true),
+            Algorithm::ExpertOnly => (false, false, true),
+            Algorithm::Novelty => (false, false, true),
+            Algorithm::PplNoinit => (true, false, true),
+            Algorithm::PplBvrNoExploration => (true, false, false),
+            Algorithm::PplParamNoExploration => (true, true, false),
+        };
+        Traits {
+            ppl,
+            on_theta,
+            explores,
+        }
+    }
+
     /// True for PPL and its variants (they learn J_t, start with two
     /// initial calls and have an α).
-    pub fn is_ppl(self) -> bool {
-        match self {
-            Algorithm::PplBvr
-            | Algorithm::PplParam
-            | Algorithm::PplNoinit
-            | Algorithm::PplBvrNoExploration
-            | Algorithm::PplParamNoExploration => true,
-            Algorithm::ExpertOnly | Algorithm::Novelty => false,
-        }
+    pub const fn is_ppl(self) -> bool {
+        self.traits().ppl
     }
 
     /// True when J_t is learned on θ instead of μ (PPL_param).
-    pub fn learns_on_theta(self) -> bool {
-        match self {
-            Algorithm::PplParam | Algorithm::PplParamNoExploration => true,
-            Algorithm::PplBvr
-            | Algorithm::ExpertOnly
-            | Algorithm::Novelty
-            | Algorithm::PplNoinit
-            | Algorithm::PplBvrNoExploration => false,
-        }
+    pub const fn learns_on_theta(self) -> bool {
+        self.traits().on_theta
     }
 
     /// False for the variants without exploration (α ≡ 0: see
     /// [`crate::ppl::AlphaSchedule::new`]).
-    pub fn explores(self) -> bool {
-        match self {
-            Algorithm::PplBvrNoExploration | Algorithm::PplParamNoExploration => false,
-            Algorithm::PplBvr
-            | Algorithm::PplParam
-            | Algorithm::ExpertOnly
-            | Algorithm::Novelty
-            | Algorithm::PplNoinit => true,
-        }
+    pub const fn explores(self) -> bool {
+        self.traits().explores
     }
 }
 

@@ -49,19 +49,19 @@ pub const EXPLORE_GENERATIONS: usize = 5;
 /// Default gap kept between random start positions and any obstacle, cm.
 pub const START_CLEARANCE_CM: f64 = 1.0;
 
-crate::named_enum! {
-    serde:
-    /// Which task a scenario is.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-    pub enum Task {
-        /// One robot, reach the goal (DESIGN §6, §9).
-        Maze = "maze",
-        /// Two robots, explore tiles while staying together (DESIGN §6).
-        TwoRobot = "two-robot",
-        /// N robots, explore tiles while staying near another robot (DESIGN §6).
-        Swarm = "swarm",
-    }
+/// Which task a scenario is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Task {
+    /// One robot, reach the goal (DESIGN §6, §9).
+    Maze,
+    /// Two robots, explore tiles while staying together (DESIGN §6).
+    TwoRobot,
+    /// N robots, explore tiles while staying near another robot (DESIGN §6).
+    Swarm,
 }
+
+crate::named_enum! { Task: Maze = "maze", TwoRobot = "two-robot", Swarm = "swarm" }
 
 impl Task {
     /// Robots the task accepts: a maze has one, two-robot two, a swarm
@@ -244,21 +244,23 @@ fn default_goal_radius() -> f64 {
     GOAL_RADIUS_CM
 }
 
-crate::named_enum! {
-    serde:
-    /// How the robots are placed at the start of an episode.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-    pub enum StartMode {
-        /// Always the same poses (`starts.poses`); the episode seed is unused.
-        Fixed = "fixed",
-        /// Distinct uniform random collision-free positions and uniform
-        /// headings, drawn from the episode's seed (DESIGN §6).
-        Random = "random",
-        /// Drawn as [`StartMode::Random`] draws them, once per run: every
-        /// episode of a run starts where its first episode does (DESIGN §6; a
-        /// third reading of the paper's "start in (distinct) random positions").
-        RandomPerRun = "random-per-run",
-    }
+crate::named_enum! { StartMode:
+    Fixed = "fixed", Random = "random", RandomPerRun = "random-per-run",
+}
+
+/// How the robots are placed at the start of an episode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StartMode {
+    /// Always the same poses (`starts.poses`); the episode seed is unused.
+    Fixed,
+    /// Distinct uniform random collision-free positions and uniform
+    /// headings, drawn from the episode's seed (DESIGN §6).
+    Random,
+    /// Drawn as [`StartMode::Random`] draws them, once per run: every
+    /// episode of a run starts where its first episode does (DESIGN §6; a
+    /// third reading of the paper's "start in (distinct) random positions").
+    RandomPerRun,
 }
 
 impl StartMode {

@@ -5,22 +5,22 @@ use crate::Result;
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 
-crate::named_enum! {
-    serde:
-    /// An answer to "is the new demonstration better than this one?".
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-    pub enum Answer {
-        /// The new demonstration is better.
-        Better = "better",
-        /// The new demonstration is worse.
-        Worse = "worse",
-        /// About the same: a tie, no preference pair.
-        Same = "same",
-        /// The expert cannot tell or does not want to: the new demonstration
-        /// stays out of the ranking this call (see [`crate::teacher::Protocol`]).
-        Skip = "skip",
-    }
+/// An answer to "is the new demonstration better than this one?".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Answer {
+    /// The new demonstration is better.
+    Better,
+    /// The new demonstration is worse.
+    Worse,
+    /// About the same: a tie, no preference pair.
+    Same,
+    /// The expert cannot tell or does not want to: the new demonstration
+    /// stays out of the ranking this call (see [`crate::teacher::Protocol`]).
+    Skip,
 }
+
+crate::named_enum! { Answer: Better = "better", Worse = "worse", Same = "same", Skip = "skip" }
 
 impl Answer {
     /// The scripted expert's ordering of (new, other) as an answer.

@@ -56,25 +56,28 @@ pub enum Noise {
     },
 }
 
-crate::named_enum! {
-    /// Which model a [`Noise`] is, without its parameters: its name is the
-    /// `model` tag of `expert.noise` (serde's `rename_all` on [`Noise`];
-    /// `shared/tests/names_match_serde.rs` checks the two agree).
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-    pub enum NoiseModel {
-        /// [`Noise::None`].
-        None = "none",
-        /// [`Noise::Stochastic`].
-        Stochastic = "stochastic",
-        /// [`Noise::Mistake`].
-        Mistake = "mistake",
-        /// [`Noise::Skip`].
-        Skip = "skip",
-        /// [`Noise::Equal`].
-        Equal = "equal",
-        /// [`Noise::Myopic`].
-        Myopic = "myopic",
-    }
+crate::named_enum! { NoiseModel:
+    None = "none", Stochastic = "stochastic", Mistake = "mistake", Skip = "skip",
+    Equal = "equal", Myopic = "myopic",
+}
+
+/// Which model a [`Noise`] is, without its parameters: its name is the
+/// `model` tag of `expert.noise` (serde's `rename_all` on [`Noise`];
+/// `shared/tests/names_match_serde.rs` checks the two agree).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum NoiseModel {
+    /// [`Noise::None`].
+    None,
+    /// [`Noise::Stochastic`].
+    Stochastic,
+    /// [`Noise::Mistake`].
+    Mistake,
+    /// [`Noise::Skip`].
+    Skip,
+    /// [`Noise::Equal`].
+    Equal,
+    /// [`Noise::Myopic`].
+    Myopic,
 }
 
 impl Noise {

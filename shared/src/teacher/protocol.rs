@@ -4,40 +4,40 @@ use super::noise::Noise;
 use crate::expert::Comparison;
 use serde::{Deserialize, Serialize};
 
-crate::named_enum! {
-    serde:
-    /// Which comparisons a call asks for.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-    pub enum Protocol {
-        /// The new demonstration against every archived one, in call order
-        /// (t − 1 comparisons at call t). The default: the paper's setting and
-        /// the numbers the project has always produced.
-        #[default]
-        AllPairs = "all-pairs",
-        /// Binary insertion of the new demonstration into the archive's current
-        /// order (⌈log₂(tiers + 1)⌉ comparisons at most); every pair the order
-        /// then implies goes to the RankSVM. Meant for a person.
-        Insertion = "insertion",
-    }
+/// Which comparisons a call asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Protocol {
+    /// The new demonstration against every archived one, in call order
+    /// (t − 1 comparisons at call t). The default: the paper's setting and
+    /// the numbers the project has always produced.
+    #[default]
+    AllPairs,
+    /// Binary insertion of the new demonstration into the archive's current
+    /// order (⌈log₂(tiers + 1)⌉ comparisons at most); every pair the order
+    /// then implies goes to the RankSVM. Meant for a person.
+    Insertion,
 }
 
-crate::named_enum! {
-    serde:
-    /// How Expert-Only spends its expert calls (DESIGN §6 "Expert-Only's
-    /// counting"); the other algorithms show one policy per call whatever it
-    /// says.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-    pub enum Counting {
-        /// Every ES candidate is one call, compared with the parent (λ calls
-        /// per ES iteration). The default: the numbers the project has always
-        /// produced.
-        #[default]
-        PerCandidate = "per-candidate",
-        /// One call per ES iteration: the expert ranks the λ candidates, the
-        /// one it puts first is shown and compared with the parent.
-        PerIteration = "per-iteration",
-    }
+crate::named_enum! { Protocol: AllPairs = "all-pairs", Insertion = "insertion" }
+
+/// How Expert-Only spends its expert calls (DESIGN §6 "Expert-Only's
+/// counting"); the other algorithms show one policy per call whatever it
+/// says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Counting {
+    /// Every ES candidate is one call, compared with the parent (λ calls
+    /// per ES iteration). The default: the numbers the project has always
+    /// produced.
+    #[default]
+    PerCandidate,
+    /// One call per ES iteration: the expert ranks the λ candidates, the
+    /// one it puts first is shown and compared with the parent.
+    PerIteration,
 }
+
+crate::named_enum! { Counting: PerCandidate = "per-candidate", PerIteration = "per-iteration" }
 
 impl Counting {
     /// True for the default (left out of written files, so that files and
