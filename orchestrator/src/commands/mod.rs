@@ -17,7 +17,6 @@ pub mod run_args;
 pub mod scenario;
 pub mod shard;
 pub mod sweep;
-pub mod sweep_manifest;
 pub mod teach;
 pub mod watch;
 

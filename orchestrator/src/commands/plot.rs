@@ -44,10 +44,10 @@ fn read_labelled(
     let mut out: BTreeMap<String, Vec<Trace>> = BTreeMap::new();
     for run in find_runs(dir)? {
         let trace = read_run(&run, seen)?;
-        seen.algorithms.insert(run.algorithm.clone());
+        seen.algorithms.insert(run.algorithm.to_string());
         let label = match prefix {
             Some(p) => format!("{p}: {}", run.algorithm),
-            None => run.algorithm.clone(),
+            None => run.algorithm.to_string(),
         };
         out.entry(label).or_default().push(trace);
     }

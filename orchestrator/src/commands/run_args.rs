@@ -125,7 +125,7 @@ fn refuse_finished(args: &RunArgs) -> Result<()> {
     let name = args.algorithm.name();
     let finished: Vec<PathBuf> = match &args.target {
         RunTarget::Scenario(_) => (0..args.runs)
-            .map(|index| run_dir(&args.out, name, index))
+            .map(|index| run_dir(&args.out, args.algorithm, index))
             .filter(|dir| RunSummary::exists(dir))
             .collect(),
         // The experiment's summary is written last, after every run.
@@ -161,7 +161,7 @@ fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> 
             algorithm: args.algorithm,
             seed: run_seed(args.seed, index, args.runs),
             queries,
-            dir: run_dir(&args.out, args.algorithm.name(), index),
+            dir: run_dir(&args.out, args.algorithm, index),
             transport: args.robot.agents.transport_kind(),
             progress: Some(progress.clone()),
             telemetry: args.robot.telemetry.clone(),

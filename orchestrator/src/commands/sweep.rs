@@ -8,7 +8,7 @@
 //! an uninterrupted sweep because each run depends on its seed alone.
 //! `ALG/sweep.json` records each algorithm's parameters, so one directory
 //! can hold algorithms swept with different `--queries`, and a resume with
-//! other parameters is refused (`sweep_manifest.rs`). `--shard I/N` makes
+//! other parameters is refused (`results/sweep_manifest.rs`). `--shard I/N` makes
 //! only one share of the pairs (`shard.rs`), for clusters; `merge` joins
 //! shards made in separate directories.
 //!
@@ -21,11 +21,11 @@
 //! and `--repair` moves it aside to `run-XXX.broken-N/` and makes it again.
 
 use super::shard::Shard;
-use super::sweep_manifest::{check_or_write, Manifest};
 use crate::flags::{parse_algorithm, RobotRunFlags};
 use crate::progress::Progress;
 use crate::results::integrity::{set_aside, verify, BrokenRun, Need};
-use crate::results::{create_dir, OutputLock};
+use crate::results::sweep_manifest::{check_or_write, Manifest};
+use crate::results::{create_dir, run_dir, OutputLock};
 use crate::runner::{load_scenario, run_one, run_seed, RunRequest};
 use crate::shutdown::Shutdown;
 use crate::transport::process::online_cores;
@@ -143,11 +143,6 @@ struct Job {
     dir: PathBuf,
 }
 
-/// Directory of run `index` of `algorithm` under `out`.
-pub fn run_dir(out: &Path, algorithm: Algorithm, index: usize) -> PathBuf {
-    crate::results::run_dir(out, algorithm.name(), index)
-}
-
 fn partial(dir: &Path) -> PathBuf {
     let mut s = dir.as_os_str().to_owned();
     s.push(".partial");
@@ -186,7 +181,7 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
     let scenario = serde_json::to_value(&loaded.scenario)?;
     for &algorithm in &algorithms {
         let manifest = Manifest {
-            algorithm: algorithm.name().to_string(),
+            algorithm: algorithm.into(),
             queries: args.queries,
             seed: args.seed,
             runs: args.runs,

@@ -62,7 +62,7 @@ pub fn export_csv(runs: &[Labelled]) -> Result<Vec<u8>> {
         let key = [
             r.experiment.clone(),
             scenario,
-            r.run.algorithm.clone(),
+            r.run.algorithm.to_string(),
             r.run.index.to_string(),
             seed.to_string(),
         ];

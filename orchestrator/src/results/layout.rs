@@ -9,12 +9,14 @@
 //! straight into OUT/ (read as a run), and the 2-D RiverSwim wrote
 //! `ALG/run-XXX.csv` files (read as runs of ALG).
 
+use super::AlgorithmName;
 use anyhow::{bail, Result};
 use std::path::{Path, PathBuf};
+use swarm_ppl_shared::ppl::Algorithm;
 
 /// Directory of run `index` of algorithm `algorithm` under `out`.
-pub fn run_dir(out: &Path, algorithm: &str, index: usize) -> PathBuf {
-    out.join(algorithm).join(format!("run-{index:03}"))
+pub fn run_dir(out: &Path, algorithm: Algorithm, index: usize) -> PathBuf {
+    out.join(algorithm.name()).join(format!("run-{index:03}"))
 }
 
 /// The calls file of a run directory.
@@ -35,8 +37,9 @@ pub enum RunKind {
 /// One finished run found under a directory.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FoundRun {
-    /// The algorithm (its directory name, or run.json's for a lone run).
-    pub algorithm: String,
+    /// The algorithm (its directory name, or summary.json's for a lone
+    /// run; any other name is kept as [`AlgorithmName::Unknown`]).
+    pub algorithm: AlgorithmName,
     /// The run's index (from `run-XXX`; 0 for a lone run).
     pub index: usize,
     /// Its calls file (`…/calls.csv`, or an old `ALG/run-XXX.csv`).
@@ -74,7 +77,7 @@ fn as_run(dir: &Path, algorithm: Option<&str>) -> Result<Option<FoundRun>> {
         let summary = super::integrity::verify(dir, super::integrity::Need::Calls)
             .map_err(|broken| broken.into_error(super::integrity::READER_HINT))?;
         let algorithm = match algorithm {
-            Some(a) => a.to_string(),
+            Some(a) => a.into(),
             None => summary.algorithm,
         };
         return Ok(Some(FoundRun {
@@ -90,8 +93,8 @@ fn as_run(dir: &Path, algorithm: Option<&str>) -> Result<Option<FoundRun>> {
         return Ok(None);
     }
     let algorithm = match algorithm {
-        Some(a) => a.to_string(),
-        None => parent_name(dir),
+        Some(a) => a.into(),
+        None => parent_name(dir).as_str().into(),
     };
     Ok(Some(FoundRun {
         algorithm,
@@ -134,7 +137,7 @@ fn runs_of_algorithm(dir: &Path, algorithm: &str) -> Result<Vec<FoundRun>> {
             // The 2-D RiverSwim's old layout: ALG/run-XXX.csv.
             if let Some(index) = name.strip_suffix(".csv").and_then(run_index) {
                 runs.push(FoundRun {
-                    algorithm: algorithm.to_string(),
+                    algorithm: algorithm.into(),
                     index,
                     calls: path.clone(),
                     dir: dir.to_path_buf(),
@@ -200,7 +203,11 @@ mod tests {
     fn riverswim_runs_at_every_level() {
         let out = tempfile::tempdir().unwrap();
         let header = "call,true_return,best_so_far,alpha,optimal_a,optimal_b\n1,1,1,,0,0\n";
-        for (alg, k) in [("ppl-bvr", 0), ("ppl-bvr", 1), ("novelty", 0)] {
+        for (alg, k) in [
+            (Algorithm::PplBvr, 0),
+            (Algorithm::PplBvr, 1),
+            (Algorithm::Novelty, 0),
+        ] {
             let d = run_dir(out.path(), alg, k);
             std::fs::create_dir_all(&d).unwrap();
             std::fs::write(calls_path(&d), header).unwrap();
@@ -222,7 +229,7 @@ mod tests {
             ]
         );
         assert_eq!(find_runs(&out.path().join("ppl-bvr")).unwrap().len(), 2);
-        let one = find_runs(&run_dir(out.path(), "ppl-bvr", 1)).unwrap();
+        let one = find_runs(&run_dir(out.path(), Algorithm::PplBvr, 1)).unwrap();
         assert_eq!(one.len(), 1);
         assert_eq!((one[0].algorithm.as_str(), one[0].index), ("ppl-bvr", 1));
         assert_eq!(one[0].kind, RunKind::RiverSwim);

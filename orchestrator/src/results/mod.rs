@@ -10,6 +10,12 @@
 //! | `telemetry.json` | — | where the live feed is (docs/TELEMETRY.md); not with `--no-telemetry` | no (a per-process domain) |
 //! | `summary.json` | [`RunSummary`] | written last, atomically: marks the run finished; records the checksums of `calls.csv` and `archive.jsonl` ([`integrity`]) | no (timing fields) |
 //!
+//! A sweep's `OUT/ALG/sweep.json` ([`sweep_manifest`]) records what each
+//! algorithm's runs there were made with. Every file is put in place whole
+//! ([`write_atomic`], [`create_atomic`]); algorithms are named on disk as
+//! [`AlgorithmName`]s, typed with an explicit fallback for names a newer
+//! build wrote.
+//!
 //! Every run lives in `OUT/ALG/run-XXX/` ([`layout`]), whoever wrote it;
 //! a 2-D RiverSwim run's directory holds its `calls.csv` of
 //! [`RiverSwimCallRecord`] rows (and `ALG/summary.json` the experiment's
@@ -20,6 +26,7 @@
 //! `schema_version` ([`SCHEMA_VERSION`]); a reader refuses a newer one.
 //! One command writes a results directory at a time ([`lock`]).
 
+mod algorithm_name;
 mod archive;
 mod atomic;
 mod calls;
@@ -35,9 +42,11 @@ mod run_info;
 mod run_summary;
 mod run_writer;
 mod schema;
+pub mod sweep_manifest;
 
+pub use algorithm_name::AlgorithmName;
 pub use archive::read_archive;
-pub use atomic::{create_dir, write_atomic};
+pub use atomic::{create_atomic, create_dir, write_atomic};
 pub use calls::{read_calls, read_timing, CallRecord, TimingRecord};
 pub use file_check::FileCheck;
 pub use integrity::{verify, BrokenRun, Need};

@@ -2,6 +2,7 @@
 
 use super::provenance::Provenance;
 use super::schema::{read_json, to_json_bytes, unversioned, SCHEMA_VERSION};
+use super::AlgorithmName;
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -17,8 +18,8 @@ pub struct RunInfo {
     pub swarm_ppl_version: String,
     /// The run's seed.
     pub seed: u64,
-    /// The algorithm's name (`ppl-bvr`, …).
-    pub algorithm: String,
+    /// The algorithm (`ppl-bvr`, …; a newer build's name kept as written).
+    pub algorithm: AlgorithmName,
     /// Expert calls asked for.
     pub queries: usize,
     /// How the expert was asked (all-pairs when the file predates
@@ -70,7 +71,7 @@ impl RunInfo {
     /// another).
     pub fn new(
         seed: u64,
-        algorithm: &str,
+        algorithm: impl Into<AlgorithmName>,
         queries: usize,
         scenario_name: &str,
         scenario: &str,
@@ -80,7 +81,7 @@ impl RunInfo {
             schema_version: SCHEMA_VERSION,
             swarm_ppl_version: env!("CARGO_PKG_VERSION").to_string(),
             seed,
-            algorithm: algorithm.to_string(),
+            algorithm: algorithm.into(),
             queries,
             protocol: Protocol::default(),
             scenario_name: scenario_name.to_string(),

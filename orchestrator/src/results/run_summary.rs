@@ -3,6 +3,7 @@
 
 use super::file_check::FileCheck;
 use super::schema::{read_json, to_json_bytes, unversioned};
+use super::AlgorithmName;
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -15,8 +16,8 @@ pub struct RunSummary {
     /// Version of this file's fields ([`super::SCHEMA_VERSION`]).
     #[serde(default = "unversioned")]
     pub schema_version: u32,
-    /// Algorithm name.
-    pub algorithm: String,
+    /// The algorithm (a newer build's name kept as written).
+    pub algorithm: AlgorithmName,
     /// The scenario's name (absent before schema 2).
     #[serde(default)]
     pub scenario_name: Option<String>,

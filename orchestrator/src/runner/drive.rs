@@ -53,7 +53,7 @@ pub(super) fn drive<A: Agents>(
     }
     let mut info = RunInfo::new(
         req.seed,
-        req.algorithm.name(),
+        req.algorithm,
         req.queries,
         &scenario.name,
         &req.loaded.text,
@@ -139,7 +139,7 @@ fn summarize(req: &RunRequest<'_>, result: &RunResult, wall: f64) -> RunSummary 
     let last = result.records.last();
     RunSummary {
         schema_version: crate::results::SCHEMA_VERSION,
-        algorithm: req.algorithm.name().to_string(),
+        algorithm: req.algorithm.into(),
         scenario_name: Some(req.loaded.scenario.name.clone()),
         seed: req.seed,
         expert_calls: result.records.len(),

@@ -48,7 +48,7 @@ pub fn run(req: &RiverSwimRequest) -> Result<RiverSwimOutcome> {
     let dir = req.out.join(req.config.algorithm.name());
     crate::results::create_dir(&dir)?;
     for (k, r) in records.iter().enumerate() {
-        let run = run_dir(&req.out, req.config.algorithm.name(), k);
+        let run = run_dir(&req.out, req.config.algorithm, k);
         crate::results::create_dir(&run)?;
         write_atomic(&calls_path(&run), &riverswim_csv(r)?)?;
     }

@@ -19,8 +19,8 @@ use swarm_ppl_shared::teacher::Answer;
 pub struct RunIdentity {
     /// Run seed.
     pub seed: u64,
-    /// Algorithm name.
-    pub algorithm: String,
+    /// The algorithm.
+    pub algorithm: crate::results::AlgorithmName,
     /// Protocol name.
     pub protocol: String,
     /// Robots per episode.

@@ -87,7 +87,7 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     let _owner = crate::results::OutputLock::exclusive(&plan.out)?;
     let identity = RunIdentity {
         seed: plan.seed,
-        algorithm: plan.algorithm.name().to_string(),
+        algorithm: plan.algorithm.into(),
         protocol: protocol.name().to_string(),
         robots: scenario.robots,
         scenario: loaded.text.clone(),

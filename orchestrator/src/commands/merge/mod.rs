@@ -19,8 +19,8 @@ mod problem;
 
 pub use problem::{MergeError, Problem};
 
-use super::sweep_manifest::{self, Difference, Manifest, MANIFEST};
 use crate::results::integrity::{verify, Need};
+use crate::results::sweep_manifest::{self, Difference, Manifest, MANIFEST};
 use crate::results::OutputLock;
 use anyhow::{Context, Result};
 use std::collections::BTreeMap;

@@ -1,7 +1,7 @@
 //! What keeps directories from merging into one sweep, as values a caller
 //! can branch on, and how each is told to the user.
 
-use crate::commands::sweep_manifest::{Difference, MANIFEST};
+use crate::results::sweep_manifest::{Difference, MANIFEST};
 use std::fmt;
 use std::path::PathBuf;
 

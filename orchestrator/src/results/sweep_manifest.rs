@@ -12,6 +12,7 @@
 //! sweep (`--shard`) starting at once on one directory race to create the
 //! file; one wins, the others compare (`check_or_write`).
 
+use super::AlgorithmName;
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -20,8 +21,8 @@ use swarm_ppl_shared::scenario::RobotScenario;
 /// The parameters every run of one algorithm in a sweep directory shares.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
-    /// The algorithm's name.
-    pub algorithm: String,
+    /// The algorithm.
+    pub algorithm: AlgorithmName,
     /// Expert calls per run.
     pub queries: usize,
     /// The sweep seed run seeds derive from.
@@ -79,7 +80,7 @@ impl Difference {
     /// The field's value in `manifest`, for messages.
     pub fn value(self, manifest: &Manifest) -> String {
         match self {
-            Difference::Algorithm => manifest.algorithm.clone(),
+            Difference::Algorithm => manifest.algorithm.to_string(),
             Difference::Queries => manifest.queries.to_string(),
             Difference::Seed => manifest.seed.to_string(),
             Difference::Scenario => "another scenario (or --robots)".into(),
@@ -129,11 +130,11 @@ pub fn read(path: &Path) -> Result<Option<Manifest>> {
 /// file whose compared fields are the same.
 pub fn check_or_write(dir: &Path, wanted: &Manifest) -> Result<()> {
     let path = dir.join(MANIFEST);
-    crate::results::create_dir(dir)?;
+    super::create_dir(dir)?;
     let bytes = serde_json::to_string_pretty(wanted)?;
     loop {
         let Some(found) = read(&path)? else {
-            if publish(&path, bytes.as_bytes(), Publish::CreateNew)? {
+            if super::create_atomic(&path, bytes.as_bytes())? {
                 return Ok(());
             }
             continue; // another shard created it first: compare with theirs
@@ -163,7 +164,7 @@ pub fn check_or_write(dir: &Path, wanted: &Manifest) -> Result<()> {
             );
         }
         if found.runs < wanted.runs {
-            publish(&path, bytes.as_bytes(), Publish::Replace)?;
+            super::write_atomic(&path, bytes.as_bytes())?;
         }
         return Ok(());
     }
@@ -204,49 +205,14 @@ fn scenario_difference(
     })
 }
 
-/// How [`publish`] puts a whole file at its path.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Publish {
-    /// Only if there is none (hard link: atomic and exclusive, also on NFS).
-    CreateNew,
-    /// Over whatever is there (rename).
-    Replace,
-}
-
-/// Write `bytes` beside `path` under a name no other process or host uses,
-/// then put it at `path`. `Ok(false)`: `CreateNew` found the file existing.
-fn publish(path: &Path, bytes: &[u8], how: Publish) -> Result<bool> {
-    use std::io::Write;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(
-        ".{MANIFEST}.{}-{:016x}",
-        std::process::id(),
-        rand::random::<u64>()
-    ));
-    let written = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create_new(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()
-    })();
-    let placed = written.and_then(|()| match how {
-        Publish::CreateNew => match std::fs::hard_link(&tmp, path) {
-            Ok(()) => Ok(true),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(false),
-            Err(e) => Err(e),
-        },
-        Publish::Replace => std::fs::rename(&tmp, path).map(|()| true),
-    });
-    let _ = std::fs::remove_file(&tmp);
-    placed.map_err(|e| swarm_ppl_shared::Error::io(path, e).into())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use swarm_ppl_shared::ppl::Algorithm;
 
     fn manifest(queries: usize) -> Manifest {
         Manifest {
-            algorithm: "ppl-bvr".into(),
+            algorithm: Algorithm::PplBvr.into(),
             queries,
             seed: 1,
             runs: 2,
@@ -307,7 +273,7 @@ mod tests {
         let text = toml.replace("horizon = 2000", "horizon = 20") + sets;
         let s = swarm_ppl_shared::scenario::parse(&text, "t.toml").unwrap();
         Manifest {
-            algorithm: "expert-only".into(),
+            algorithm: Algorithm::ExpertOnly.into(),
             queries: 2,
             seed: 1,
             runs: 1,
