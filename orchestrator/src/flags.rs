@@ -9,6 +9,10 @@
 use crate::transport::TransportKind;
 use swarm_ppl_shared::ppl::{Algorithm, AlphaRule, CConvention};
 
+/// Expert calls of a robot run when `--queries` is not given (`run`,
+/// `sweep`, `teach`).
+pub const DEFAULT_ROBOT_QUERIES: usize = 40;
+
 /// The agent flags `run` and `sweep` share.
 #[derive(Debug, Clone, clap::Args)]
 pub struct AgentFlags {

@@ -27,6 +27,7 @@ pub mod telemetry;
 #[cfg(feature = "test-support")]
 pub mod test_support;
 pub mod transport;
+pub mod watch;
 pub mod world;
 
 pub use shutdown::Shutdown;
@@ -60,9 +61,9 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
     }
     match cli.command {
         None => default_experiment(&shutdown),
-        Some(Command::Run(args)) => commands::run_args::execute(&args, &shutdown),
+        Some(Command::Run(args)) => commands::run::execute(&args, &shutdown),
         Some(Command::Rank(RankCommand::Fit(args))) => commands::rank::fit(&args, &shutdown),
-        Some(Command::Enumerate(cmd)) => commands::riverswim::enumerate(cmd.args),
+        Some(Command::Enumerate(cmd)) => commands::enumerate::enumerate(cmd.args),
         Some(Command::Scenario(ScenarioCommand::Check(args))) => commands::scenario::check(args),
         Some(Command::Render(args)) => commands::render::render(args),
         Some(Command::Sweep(args)) => commands::sweep::execute(&args, &shutdown),

@@ -257,7 +257,7 @@ fn the_check_reads_every_crate() {
     let [top, within] = graphs_of(&sources[2]);
     assert!(top["runner"].contains("transport"), "{top:?}");
     assert!(
-        within["commands::plot"].contains("commands::plot_stats"),
+        within["commands::plot::draw"].contains("commands::plot::stats"),
         "{within:?}"
     );
     let [agent_top, _] = graphs_of(&sources[1]);

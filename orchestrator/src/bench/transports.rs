@@ -160,12 +160,54 @@ pub fn bench_robots(spec: &BenchSpec, robots: usize, stop: &dyn Fn() -> bool) ->
         Ok(s) => s,
         Err(e) => return json!({ "robots": robots, "error": e.to_string() }),
     };
-    let config = scenario.agent_config();
-    let lanes = spec.lanes;
+    // Counted before this bench's agents start.
     let others = other_running_tasks();
     let policy = default_policy(robots + 1);
+    let mut columns = columns(spec, &scenario, robots, policy);
+    let interrupted = measure(&mut columns, spec.lanes, robots, stop);
+    let mut cols = serde_json::Map::new();
+    for c in &columns {
+        cols.insert(c.name.clone(), column_json(c));
+    }
+    let r = |name: &str| cols.get(name).and_then(rate);
+    let (g1, g2) = (r("processes_g1"), r("processes_g2"));
+    let (best_groups, best) = match (g1, g2) {
+        (Some(a), Some(b)) if b > a => (Some(2), Some(b)),
+        (Some(a), _) => (Some(1), Some(a)),
+        (None, Some(b)) => (Some(2), Some(b)),
+        (None, None) => (None, None),
+    };
+    let ratios = ratios(&cols, best, g1, g2);
+    let mut out = serde_json::Map::new();
+    out.insert("robots".into(), json!(robots));
+    out.insert("workload".into(), json!(scenario.name));
+    out.insert("lanes".into(), json!(spec.lanes));
+    out.insert("steps".into(), json!(spec.steps));
+    out.insert("cores".into(), json!(online_cores()));
+    out.insert("other_running_tasks".into(), json!(others));
+    out.insert("poll".into(), json!(format!("{:?}", policy.poll)));
+    out.insert("groups".into(), json!(best_groups));
+    out.insert("columns".into(), Value::Object(cols));
+    out.insert("ratios".into(), Value::Object(ratios));
+    if interrupted {
+        out.insert("interrupted".into(), json!(true));
+    }
+    Value::Object(out)
+}
+
+/// Every column of `robots` robots on `scenario`, its agents started (or
+/// why they could not be): local, threads, processes with one lane group
+/// and with two, then, when asked, each wait strategy.
+fn columns(
+    spec: &BenchSpec,
+    scenario: &RobotScenario,
+    robots: usize,
+    policy: WaitPolicy,
+) -> Vec<Column> {
+    let config = scenario.agent_config();
+    let lanes = spec.lanes;
     let demo = |agents: Result<Box<dyn Agents>>, groups: usize| {
-        let world = World::new(&scenario, lanes)?;
+        let world = World::new(scenario, lanes)?;
         WorldDemonstrator::with_groups(world, agents?, SEED, groups)
     };
     let process = |wait: Option<WaitPolicy>| -> Result<Box<dyn Agents>> {
@@ -198,7 +240,7 @@ pub fn bench_robots(spec: &BenchSpec, robots: usize, stop: &dyn Fn() -> bool) ->
             named.push((name.into(), demo(process(Some(p)), g)));
         }
     }
-    let mut columns: Vec<Column> = named
+    named
         .into_iter()
         .map(|(name, demo)| Column {
             name,
@@ -206,12 +248,18 @@ pub fn bench_robots(spec: &BenchSpec, robots: usize, stop: &dyn Fn() -> bool) ->
             rates: Vec::new(),
             split: StepSplit::default(),
         })
-        .collect();
+        .collect()
+}
+
+/// The untimed warm-up batch, then [`REPETITIONS`] rounds of one timed
+/// batch per column; a column whose batch fails keeps its error. Whether
+/// `stop()` cut the rounds short.
+fn measure(columns: &mut [Column], lanes: usize, robots: usize, stop: &dyn Fn() -> bool) -> bool {
     let mut rng = stream(SEED, Role::Es, robots as u64);
     let mut thetas =
         |n: usize| -> Vec<Vec<f64>> { (0..n).map(|_| random_theta(&mut rng)).collect() };
     let warm = thetas(lanes);
-    for c in &mut columns {
+    for c in columns.iter_mut() {
         if let Ok(d) = &mut c.demo {
             // The warm-up batch is not split: measuring starts after it.
             match batch(d, &warm) {
@@ -220,13 +268,11 @@ pub fn bench_robots(spec: &BenchSpec, robots: usize, stop: &dyn Fn() -> bool) ->
             }
         }
     }
-    let mut interrupted = false;
-    'rounds: for _ in 0..REPETITIONS {
+    for _ in 0..REPETITIONS {
         let candidates = thetas(lanes);
-        for c in &mut columns {
+        for c in columns.iter_mut() {
             if stop() {
-                interrupted = true;
-                break 'rounds;
+                return true;
             }
             let Ok(d) = &mut c.demo else { continue };
             match batch(d, &candidates) {
@@ -238,43 +284,30 @@ pub fn bench_robots(spec: &BenchSpec, robots: usize, stop: &dyn Fn() -> bool) ->
             }
         }
     }
-    let mut out = serde_json::Map::new();
-    let mut cols = serde_json::Map::new();
-    for c in &columns {
-        cols.insert(c.name.clone(), column_json(c));
-    }
+    false
+}
+
+/// The columns' rates against each other: the best process column against
+/// local and threads, threads against local, two lane groups against one,
+/// and each process column against local.
+fn ratios(
+    cols: &serde_json::Map<String, Value>,
+    best: Option<f64>,
+    g1: Option<f64>,
+    g2: Option<f64>,
+) -> serde_json::Map<String, Value> {
     let r = |name: &str| cols.get(name).and_then(rate);
-    let (g1, g2) = (r("processes_g1"), r("processes_g2"));
-    let (best_groups, best) = match (g1, g2) {
-        (Some(a), Some(b)) if b > a => (Some(2), Some(b)),
-        (Some(a), _) => (Some(1), Some(a)),
-        (None, Some(b)) => (Some(2), Some(b)),
-        (None, None) => (None, None),
-    };
     let mut ratios = serde_json::Map::new();
     ratios.insert("process_vs_local".into(), ratio(best, r("local")));
     ratios.insert("process_vs_threads".into(), ratio(best, r("threads")));
     ratios.insert("threads_vs_local".into(), ratio(r("threads"), r("local")));
     ratios.insert("g2_vs_g1".into(), ratio(g2, g1));
-    for (name, v) in &cols {
+    for (name, v) in cols {
         if name.starts_with("processes_") {
             ratios.insert(format!("{name}_vs_local"), ratio(rate(v), r("local")));
         }
     }
-    out.insert("robots".into(), json!(robots));
-    out.insert("workload".into(), json!(scenario.name));
-    out.insert("lanes".into(), json!(lanes));
-    out.insert("steps".into(), json!(spec.steps));
-    out.insert("cores".into(), json!(online_cores()));
-    out.insert("other_running_tasks".into(), json!(others));
-    out.insert("poll".into(), json!(format!("{:?}", policy.poll)));
-    out.insert("groups".into(), json!(best_groups));
-    out.insert("columns".into(), Value::Object(cols));
-    out.insert("ratios".into(), Value::Object(ratios));
-    if interrupted {
-        out.insert("interrupted".into(), json!(true));
-    }
-    Value::Object(out)
+    ratios
 }
 
 /// One batch of `thetas` through `demo`, then the PPL loop's bookkeeping

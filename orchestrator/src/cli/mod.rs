@@ -89,5 +89,5 @@ pub struct EnumerateCommand {
     pub problem: EnumerableProblem,
     /// Its options.
     #[command(flatten)]
-    pub args: commands::riverswim::EnumerateArgs,
+    pub args: commands::enumerate::EnumerateArgs,
 }

@@ -24,7 +24,7 @@ pub struct ExportArgs {
 pub fn execute(args: &ExportArgs) -> Result<()> {
     let mut runs = Vec::new();
     for dir in &args.dirs {
-        let experiment = super::plot::dir_label(dir);
+        let experiment = crate::results::layout::dir_label(dir);
         runs.extend(find_runs(dir)?.into_iter().map(|run| Labelled {
             experiment: experiment.clone(),
             run,

@@ -1,7 +1,7 @@
 //! `swarm-ppl teach SCENARIO`: a person ranks the robot's demonstrations in
 //! a browser; `swarm-ppl teach --review DIR` shows a finished run.
 
-use super::run_args::DEFAULT_ROBOT_QUERIES;
+use crate::flags::DEFAULT_ROBOT_QUERIES;
 use crate::flags::{parse_algorithm, AgentFlags};
 use crate::shutdown::Shutdown;
 use crate::teach::session::{review, teach, SessionPlan};

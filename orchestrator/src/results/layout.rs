@@ -19,6 +19,13 @@ pub fn run_dir(out: &Path, algorithm: Algorithm, index: usize) -> PathBuf {
     out.join(algorithm.name()).join(format!("run-{index:03}"))
 }
 
+/// A results directory's label in a picture or a table (`plot`'s
+/// series, `export`'s experiment column): its path as given, without a
+/// trailing slash.
+pub fn dir_label(dir: &Path) -> String {
+    dir.display().to_string().trim_end_matches('/').to_string()
+}
+
 /// The calls file of a run directory.
 pub fn calls_path(run: &Path) -> PathBuf {
     run.join("calls.csv")

@@ -7,8 +7,11 @@
 mod agent_mode;
 mod drive;
 pub mod overrides;
+mod pool;
 pub mod riverswim;
 pub(crate) mod scenario;
+pub mod shard;
+pub mod sweep;
 mod target;
 
 pub use agent_mode::{process_options, AS_AGENT_ENV};

@@ -8,6 +8,7 @@
 use super::run_seed;
 use crate::results::layout::calls_path;
 use crate::results::{riverswim_csv, run_dir, write_atomic};
+use crate::shutdown::Shutdown;
 use anyhow::{Context as _, Result};
 use std::path::PathBuf;
 use swarm_ppl_shared::riverswim::enumerate::{self as bvr_enum, BvrSpace};
@@ -59,36 +60,14 @@ pub fn run(req: &RiverSwimRequest) -> Result<RiverSwimOutcome> {
     Ok(RiverSwimOutcome { dir, summary })
 }
 
-/// All runs, spread over the request's workers by run index; the records
-/// come back in run order whatever the thread count.
+/// All runs, on the request's workers ([`super::pool`]); the records come
+/// back in run order whatever the thread count. The runs do not check for
+/// a shutdown (a signal ends them with the process), so the pool's flag is
+/// its own.
 fn run_parallel(space: &BvrSpace, req: &RiverSwimRequest) -> Result<Vec<RunRecord>> {
     let (runs, config) = (req.runs, &req.config);
-    let threads = req.threads.min(runs);
-    let results: Vec<Vec<(usize, swarm_ppl_shared::Result<RunRecord>)>> = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..threads)
-            .map(|t| {
-                s.spawn(move || {
-                    (t..runs)
-                        .step_by(threads)
-                        .map(|k| {
-                            (
-                                k,
-                                experiment::run(space, config, run_seed(req.seed, k, runs)),
-                            )
-                        })
-                        .collect()
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .map(|w| w.join().expect("a RiverSwim worker panicked"))
-            .collect()
-    });
-    let mut flat: Vec<(usize, swarm_ppl_shared::Result<RunRecord>)> =
-        results.into_iter().flatten().collect();
-    flat.sort_by_key(|(k, _)| *k);
-    flat.into_iter()
-        .map(|(k, r)| r.with_context(|| format!("run {k}")))
-        .collect()
+    super::pool::run_jobs((0..runs).collect(), req.threads, &Shutdown::new(), |k| {
+        experiment::run(space, config, run_seed(req.seed, k, runs))
+            .with_context(|| format!("run {k}"))
+    })
 }

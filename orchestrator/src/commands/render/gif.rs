@@ -6,8 +6,8 @@
 //! fixed number of frames, so a file stays small (about 50 kB a frame at
 //! the default width), and the last frame is held before the loop restarts.
 
-use super::render_draw::{draw, layout};
-use super::render_scene::Scene;
+use super::draw::{draw, layout};
+use super::scene::Scene;
 use crate::plotting::{ensure_font, plot_err};
 use crate::world::tiles::counted_tiles;
 use anyhow::{bail, Context, Result};

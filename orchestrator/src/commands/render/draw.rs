@@ -2,7 +2,7 @@
 //! legend band, the arena (walls, tiles, goal, starts, scale bar) and the
 //! tracks with their robots.
 
-use super::render_scene::{Scene, Track};
+use super::scene::{Scene, Track};
 use crate::plotting::{robot_color, series_color};
 use crate::world::arena::{ArenaGeometry, P2};
 use crate::world::tiles::Tiling;
@@ -50,7 +50,8 @@ fn circle_points(c: P2, r: f64) -> Vec<P2> {
 }
 
 /// Draw `scene` onto `root`: the legend band (`band` pixels high) above
-/// the arena.
+/// the arena. Layers in order: tiles, goal, walls, fixed starts, tracks,
+/// then the legend (the scale bar is measured on the arena's chart).
 pub(super) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     scene: &Scene,
@@ -67,9 +68,31 @@ pub(super) fn draw<DB: DrawingBackend>(
         .margin(MARGIN_PX)
         .build_cartesian_2d(-pad..w + pad, -pad..h + pad)
         .map_err(err)?;
-    let arena = ArenaGeometry::new(s);
+    draw_tiles(&mut chart, scene)?;
+    draw_goal(&mut chart, scene)?;
+    draw_walls(&mut chart, scene)?;
+    // Fixed starts, with their heading.
+    if s.starts.mode == StartMode::Fixed {
+        for p in &s.starts.poses {
+            draw_robot(&mut chart, (p[0], p[1]), Some(p[2]), s.robot.radius, BLUE)?;
+        }
+    }
+    draw_tracks(&mut chart, scene)?;
+    // Scale: 50 cm at the arena's scale, top right of the legend band.
+    let (x0, _) = chart.backend_coord(&(0.0, 0.0));
+    let (x1, _) = chart.backend_coord(&(50.0, 0.0));
+    let bar = (x1 - x0).max(1);
+    if text {
+        draw_legend(&legend, scene, bar)?;
+    }
+    Ok(())
+}
 
-    // Tiles: counted ones shaded, then the grid.
+/// Tiles: counted ones shaded, then the grid.
+fn draw_tiles<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, scene: &Scene) -> anyhow::Result<()> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
+    let s = &scene.scenario;
+    let (w, h) = (s.arena.size.width, s.arena.size.height);
     let tile = s.tiles.size;
     let tiling = Tiling::new(s.arena.size, tile);
     for (i, counted) in scene.counted.iter().enumerate() {
@@ -96,29 +119,41 @@ pub(super) fn draw<DB: DrawingBackend>(
             .draw_series(lines.into_iter().flatten())
             .map_err(err)?;
     }
+    Ok(())
+}
 
-    // Goal.
-    if let Some(goal) = s.goal {
-        let c = (goal.center[0], goal.center[1]);
-        chart
-            .draw_series(std::iter::once(Polygon::new(
-                circle_points(c, goal.radius),
-                RGBColor(44, 160, 44).mix(0.35).filled(),
-            )))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                {
-                    let mut p = circle_points(c, goal.radius);
-                    p.push(p[0]);
-                    p
-                },
-                RGBColor(44, 160, 44).stroke_width(2),
-            )))
-            .map_err(err)?;
-    }
+/// The maze's goal disc, if the scenario has one.
+fn draw_goal<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, scene: &Scene) -> anyhow::Result<()> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
+    let Some(goal) = scene.scenario.goal else {
+        return Ok(());
+    };
+    let c = (goal.center[0], goal.center[1]);
+    chart
+        .draw_series(std::iter::once(Polygon::new(
+            circle_points(c, goal.radius),
+            RGBColor(44, 160, 44).mix(0.35).filled(),
+        )))
+        .map_err(err)?;
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            {
+                let mut p = circle_points(c, goal.radius);
+                p.push(p[0]);
+                p
+            },
+            RGBColor(44, 160, 44).stroke_width(2),
+        )))
+        .map_err(err)?;
+    Ok(())
+}
 
-    // Walls (the outer ones clipped to a frame).
+/// Walls (the outer ones clipped to a frame).
+fn draw_walls<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, scene: &Scene) -> anyhow::Result<()> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
+    let s = &scene.scenario;
+    let (w, h) = (s.arena.size.width, s.arena.size.height);
+    let arena = ArenaGeometry::new(s);
     for o in arena.obstacles.iter().filter(|o| !o.outer) {
         chart
             .draw_series(std::iter::once(Polygon::new(
@@ -133,16 +168,14 @@ pub(super) fn draw<DB: DrawingBackend>(
             BLACK.stroke_width(3),
         )))
         .map_err(err)?;
+    Ok(())
+}
 
-    // Fixed starts, with their heading.
-    if s.starts.mode == StartMode::Fixed {
-        for p in &s.starts.poses {
-            draw_robot(&mut chart, (p[0], p[1]), Some(p[2]), s.robot.radius, BLUE)?;
-        }
-    }
-
-    // Trajectories: one colour per track, or, with several robots, one
-    // colour per robot and the tracks told apart by opacity.
+/// Trajectories: one colour per track, or, with several robots, one
+/// colour per robot and the tracks told apart by opacity.
+fn draw_tracks<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, scene: &Scene) -> anyhow::Result<()> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
+    let s = &scene.scenario;
     let per_robot = s.robots > 1;
     for (i, track) in scene.tracks.iter().enumerate() {
         for (robot, path) in track.paths.iter().enumerate() {
@@ -155,82 +188,89 @@ pub(super) fn draw<DB: DrawingBackend>(
             chart
                 .draw_series(std::iter::once(PathElement::new(path.clone(), style)))
                 .map_err(err)?;
-            if !track.reference {
-                if let (Some(&a), Some(&b)) = (path.first(), path.last()) {
-                    let solid = series_or_robot(i, robot, per_robot);
-                    if s.starts.mode != StartMode::Fixed {
-                        draw_robot(&mut chart, a, None, s.robot.radius, solid)?;
-                    }
-                    if scene.moving {
-                        // The robot where it is now, heading along its last move.
-                        let heading = path
-                            .iter()
-                            .rev()
-                            .find(|p| (p.0 - b.0).hypot(p.1 - b.1) > 1e-6)
-                            .map(|p| (b.1 - p.1).atan2(b.0 - p.0));
-                        draw_robot(&mut chart, b, heading, s.robot.radius, solid)?;
-                    } else {
-                        chart
-                            .draw_series(std::iter::once(Cross::new(b, 5, solid.stroke_width(2))))
-                            .map_err(err)?;
-                    }
+            if track.reference {
+                continue;
+            }
+            if let (Some(&a), Some(&b)) = (path.first(), path.last()) {
+                let solid = series_or_robot(i, robot, per_robot);
+                if s.starts.mode != StartMode::Fixed {
+                    draw_robot(chart, a, None, s.robot.radius, solid)?;
+                }
+                if scene.moving {
+                    // The robot where it is now, heading along its last move.
+                    let heading = path
+                        .iter()
+                        .rev()
+                        .find(|p| (p.0 - b.0).hypot(p.1 - b.1) > 1e-6)
+                        .map(|p| (b.1 - p.1).atan2(b.0 - p.0));
+                    draw_robot(chart, b, heading, s.robot.radius, solid)?;
+                } else {
+                    chart
+                        .draw_series(std::iter::once(Cross::new(b, 5, solid.stroke_width(2))))
+                        .map_err(err)?;
                 }
             }
         }
     }
-    // Scale: 50 cm at the arena's scale, top right of the legend band.
-    let (x0, _) = chart.backend_coord(&(0.0, 0.0));
-    let (x1, _) = chart.backend_coord(&(50.0, 0.0));
-    let bar = (x1 - x0).max(1);
+    Ok(())
+}
 
-    if text {
-        let font = ("sans-serif", 16).into_font();
-        legend
-            .draw(&Text::new(scene.title.clone(), (10, 6), font.clone()))
-            .map_err(err)?;
-        for (i, track) in scene.tracks.iter().enumerate() {
-            let y = 26 + 20 * i as i32;
-            let swatches = if track.reference || !per_robot {
-                1
+/// The legend band: the title, a line per track with its swatches, then
+/// the scale bar (`bar` pixels for 50 cm) and, where robots' paths are
+/// drawn, the colour key.
+fn draw_legend<DB: DrawingBackend>(
+    legend: &DrawingArea<DB, Shift>,
+    scene: &Scene,
+    bar: i32,
+) -> anyhow::Result<()> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
+    let per_robot = scene.scenario.robots > 1;
+    let font = ("sans-serif", 16).into_font();
+    legend
+        .draw(&Text::new(scene.title.clone(), (10, 6), font.clone()))
+        .map_err(err)?;
+    for (i, track) in scene.tracks.iter().enumerate() {
+        let y = 26 + 20 * i as i32;
+        let swatches = if track.reference || !per_robot {
+            1
+        } else {
+            track.paths.len().clamp(1, 4)
+        };
+        let w = 20 / swatches as i32;
+        for robot in 0..swatches {
+            let color = if track.reference {
+                RGBColor(44, 160, 44).to_rgba()
             } else {
-                track.paths.len().clamp(1, 4)
+                path_color(track, i, robot, per_robot)
             };
-            let w = 20 / swatches as i32;
-            for robot in 0..swatches {
-                let color = if track.reference {
-                    RGBColor(44, 160, 44).to_rgba()
-                } else {
-                    path_color(track, i, robot, per_robot)
-                };
-                let x = 10 + w * robot as i32;
-                legend
-                    .draw(&Rectangle::new(
-                        [(x, y + 3), (x + w, y + 13)],
-                        color.filled(),
-                    ))
-                    .map_err(err)?;
-            }
+            let x = 10 + w * robot as i32;
             legend
-                .draw(&Text::new(track.label.clone(), (38, y), font.clone()))
+                .draw(&Rectangle::new(
+                    [(x, y + 3), (x + w, y + 13)],
+                    color.filled(),
+                ))
                 .map_err(err)?;
         }
-        let y = 26 + 20 * scene.tracks.len() as i32;
         legend
-            .draw(&PathElement::new(
-                vec![(10, y + 8), (10 + bar, y + 8)],
-                BLACK.stroke_width(3),
-            ))
-            .map_err(err)?;
-        // The colour key only where robots' paths are drawn.
-        let note = if per_robot && scene.tracks.iter().any(|t| !t.reference) {
-            "50 cm   colours: robot 1, 2, …; fainter: lower rank"
-        } else {
-            "50 cm"
-        };
-        legend
-            .draw(&Text::new(note.to_string(), (18 + bar, y), font.clone()))
+            .draw(&Text::new(track.label.clone(), (38, y), font.clone()))
             .map_err(err)?;
     }
+    let y = 26 + 20 * scene.tracks.len() as i32;
+    legend
+        .draw(&PathElement::new(
+            vec![(10, y + 8), (10 + bar, y + 8)],
+            BLACK.stroke_width(3),
+        ))
+        .map_err(err)?;
+    // The colour key only where robots' paths are drawn.
+    let note = if per_robot && scene.tracks.iter().any(|t| !t.reference) {
+        "50 cm   colours: robot 1, 2, …; fainter: lower rank"
+    } else {
+        "50 cm"
+    };
+    legend
+        .draw(&Text::new(note.to_string(), (18 + bar, y), font.clone()))
+        .map_err(err)?;
     Ok(())
 }
 

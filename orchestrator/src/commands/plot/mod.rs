@@ -3,16 +3,20 @@
 //! directories overlaid, labelled by directory), and α_t; plus
 //! `summary.csv` (in DIR, or beside the picture for several directories).
 //! DIR is any level of the results layout: a run, an algorithm, an
-//! experiment. The drawing is `plot_draw.rs`.
+//! experiment. The drawing is `draw.rs`.
 
-use super::plot_draw::{Picture, Seen};
-use super::plot_stats::{calls_to_level, mean_and_sd, mean_sd, Trace};
+pub mod draw;
+pub mod stats;
+
 use crate::plotting::{ensure_font, format_of, ImageFormat};
+use crate::results::layout::dir_label;
 use crate::results::{
     find_runs, read_calls, read_riverswim_calls, FoundRun, RunInfo, RunKind, RunSummary,
 };
 use anyhow::Result;
+use draw::{Picture, Seen};
 use plotters::prelude::*;
+use stats::{calls_to_level, mean_and_sd, mean_sd, Trace};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -64,11 +68,6 @@ pub fn read_dirs(dirs: &[PathBuf]) -> Result<(BTreeMap<String, Vec<Trace>>, Seen
         all.extend(read_labelled(dir, prefix.as_deref(), &mut seen)?);
     }
     Ok((all, seen))
-}
-
-/// A directory's label: its path as given, without a trailing slash.
-pub fn dir_label(dir: &Path) -> String {
-    dir.display().to_string().trim_end_matches('/').to_string()
 }
 
 fn read_run(run: &FoundRun, seen: &mut Seen) -> Result<Trace> {

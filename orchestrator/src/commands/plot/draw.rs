@@ -4,7 +4,7 @@
 //! title names scenario, algorithms and runs, the y axis its unit, and the
 //! call axis has integer ticks.
 
-use super::plot_stats::{mean_sd, Trace};
+use super::stats::{mean_sd, Trace};
 use crate::plotting::{algorithm_color, legend_number, plot_err};
 use anyhow::Result;
 use plotters::prelude::*;

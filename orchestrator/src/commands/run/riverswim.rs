@@ -1,26 +1,15 @@
-//! `swarm-ppl enumerate riverswim2d` and `swarm-ppl run riverswim2d`: the
-//! 2-D RiverSwim solved in-process (DESIGN §7). The experiment itself is
-//! [`crate::runner::riverswim`]; this module holds its flags and prints.
+//! `swarm-ppl run riverswim2d`: the 2-D RiverSwim solved in-process
+//! (DESIGN §7). The experiment itself is [`crate::runner::riverswim`]; this
+//! module holds its flags and prints its digest.
 
 use crate::flags::{AlphaRuleArg, CConventionArg};
 use crate::runner::riverswim::{RiverSwimOutcome, RiverSwimRequest};
-use clap::Args;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use swarm_ppl_shared::ppl::Algorithm;
 use swarm_ppl_shared::rank::{DEFAULT_C, DEFAULT_TOLERANCE};
-use swarm_ppl_shared::riverswim::enumerate as bvr_enum;
 use swarm_ppl_shared::riverswim::experiment::RunConfig;
-use swarm_ppl_shared::riverswim::grid::HORIZON;
-
-/// `swarm-ppl enumerate riverswim2d`: count the distinct BvRs.
-#[derive(Debug, Clone, Args)]
-pub struct EnumerateArgs {
-    /// Horizon H (DESIGN §7: 16).
-    #[arg(long, default_value_t = HORIZON)]
-    pub horizon: usize,
-}
 
 /// The 2-D RiverSwim learner's flags of `run riverswim2d`. They are
 /// options (defaults applied in [`RiverSwimOptions::request`]) so that a
@@ -89,17 +78,6 @@ impl RiverSwimOptions {
             out,
         }
     }
-}
-
-/// Print the enumeration's counts as one JSON object.
-pub fn enumerate(args: EnumerateArgs) -> anyhow::Result<()> {
-    let start = Instant::now();
-    let (_, stats) = bvr_enum::enumerate(args.horizon)?;
-    let seconds = start.elapsed().as_secs_f64();
-    let mut v = serde_json::to_value(&stats)?;
-    v["seconds"] = json!(seconds);
-    crate::stdout::line(v)?;
-    Ok(())
 }
 
 /// Run the experiment, print a one-line JSON digest.

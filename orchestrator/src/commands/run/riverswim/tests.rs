@@ -1,5 +1,5 @@
 use super::*;
-use crate::commands::run_args::{parse_run_args, riverswim_request};
+use crate::commands::run::{parse_run_args, riverswim_request};
 use std::path::Path;
 use swarm_ppl_shared::ppl::{AlphaRule, CConvention};
 
@@ -111,5 +111,4 @@ fn bad_arguments_are_errors() {
         matches!(e.downcast_ref::<swarm_ppl_shared::Error>(), Some(e) if e.kind() == swarm_ppl_shared::ErrorKind::Input),
         "{e:#}"
     );
-    assert!(enumerate(EnumerateArgs { horizon: 0 }).is_err());
 }

@@ -1,6 +1,5 @@
 //! What a `render` picture shows — the scenario, the tracks, the counted
-//! tiles — built by `render.rs` and drawn by `render_draw.rs` and
-//! `render_gif.rs`.
+//! tiles — built by `mod.rs` and drawn by `draw.rs` and `gif.rs`.
 
 use crate::world::arena::P2;
 use swarm_ppl_shared::scenario::RobotScenario;

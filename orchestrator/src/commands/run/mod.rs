@@ -3,14 +3,16 @@
 //! `OUT/ALG/run-XXX/`, whatever `--runs` is. The command owns OUT while it
 //! runs (`results/lock.rs`) and replaces a finished run only with `--force`.
 
-use super::riverswim::RiverSwimOptions;
-use crate::flags::{parse_algorithm, RobotRunFlags};
+pub mod riverswim;
+
+use crate::flags::{parse_algorithm, RobotRunFlags, DEFAULT_ROBOT_QUERIES};
 use crate::progress::Progress;
 use crate::results::{create_dir, run_dir, OutputLock, RunSummary};
 use crate::runner::riverswim::RiverSwimRequest;
 use crate::runner::{load_scenario, run_one, run_seed, RunRequest, RunTarget};
 use crate::shutdown::Shutdown;
 use anyhow::Result;
+use riverswim::RiverSwimOptions;
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::ppl::Algorithm;
 use swarm_ppl_shared::Error;
@@ -48,9 +50,6 @@ pub struct RunArgs {
     #[command(flatten, next_help_heading = "riverswim2d only")]
     pub riverswim: RiverSwimOptions,
 }
-
-/// Expert calls of a robot run when `--queries` is not given.
-pub const DEFAULT_ROBOT_QUERIES: usize = 40;
 
 /// Refuse what cannot run: no runs, no calls, or flags of the other kind
 /// of target (they would be silently ignored).
@@ -103,7 +102,7 @@ pub fn execute(args: &RunArgs, shutdown: &Shutdown) -> Result<()> {
     match &args.target {
         RunTarget::RiverSwim2d => {
             let _owner = own(args)?;
-            super::riverswim::run(&riverswim_request(args))
+            riverswim::run(&riverswim_request(args))
         }
         RunTarget::Scenario(path) => run_scenario(args, path, shutdown),
     }

@@ -1,5 +1,5 @@
 //! What `plot` computes from the runs it reads, for its table
-//! (`plot.rs`) and its picture (`plot_draw.rs`): a run's trace and the
+//! (`mod.rs`) and its picture (`draw.rs`): a run's trace and the
 //! mean ± sd across runs.
 
 /// One run's trace, as read from its calls.csv.

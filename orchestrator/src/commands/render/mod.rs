@@ -2,14 +2,16 @@
 //! arena (walls, tiles grid, goal, starts), and optionally trajectories: the
 //! best 3 archived policies of a run, replayed, the maze's oracle path, or
 //! the hand-written wall follower. `--gif -o replay.gif` animates the same
-//! picture (`render_gif.rs`).
+//! picture (`gif.rs`).
 //!
 //! Text needs a TrueType font for its metrics: DejaVu Sans is loaded at run
 //! time from the usual places (`fonts-dejavu-core`); without it the picture
 //! is drawn without text.
 
-use super::render_draw::{draw, layout};
-use super::render_scene::{Scene, Track};
+mod draw;
+pub mod gif;
+mod scene;
+
 use crate::plotting::legend_number;
 use crate::results::{read_archive, RunInfo};
 use crate::runner::load_scenario;
@@ -19,7 +21,9 @@ use crate::world::replay::{replay_policy, run_episode, Replay};
 use crate::world::tiles::counted_tiles;
 use crate::world::wall_follower::WallFollower;
 use anyhow::{anyhow, bail, Context};
+use draw::{draw, layout};
 use plotters::prelude::*;
+use scene::{Scene, Track};
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::scenario::Task;
 
@@ -148,12 +152,12 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
         });
     }
     if args.gif {
-        super::render_gif::write(
+        gif::write(
             &args.output,
-            args.width.unwrap_or(super::render_gif::DEFAULT_WIDTH),
+            args.width.unwrap_or(gif::DEFAULT_WIDTH),
             &scene,
             args.lane,
-            args.frames.unwrap_or(super::render_gif::DEFAULT_FRAMES),
+            args.frames.unwrap_or(gif::DEFAULT_FRAMES),
         )
     } else {
         draw_to(&args.output, args.width.unwrap_or(800), &scene)
