@@ -4,8 +4,8 @@
 //!   (orchestrator → robot-agent → shared, never back);
 //! - the wire (`src/wire/`) and the codec it frames with are plain data:
 //!   they import only the codec, the error type and the plain bounds from
-//!   the crate, never an algorithm module (`agent`, `ppl`, `bvr`, `policy`,
-//!   `rank`, `demonstrator`, …).
+//!   the crate, never an algorithm module (`ppl`, `bvr`, `policy`, `rank`,
+//!   `teacher`, `demonstrator`, …).
 
 use std::path::{Path, PathBuf};
 
