@@ -142,7 +142,7 @@ const fn all_distinct(
 }
 
 /// The colour of an algorithm, the same in every picture
-/// ([`ALGORITHM_COLORS`]); a name that is no algorithm is grey.
+/// (`ALGORITHM_COLORS`); a name that is no algorithm is grey.
 pub fn algorithm_color(name: &str) -> plotters::style::RGBColor {
     Algorithm::parse(name).map_or(UNKNOWN, |a| ALGORITHM_COLORS[a.index()])
 }

@@ -7,7 +7,7 @@
 mod agent_mode;
 mod drive;
 pub mod overrides;
-mod pool;
+pub mod pool;
 pub mod riverswim;
 pub(crate) mod scenario;
 pub mod shard;
