@@ -51,21 +51,7 @@ pub enum Comparison {
     Tiles,
 }
 
-impl Comparison {
-    /// The kebab-case name used in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Comparison::Reach => "reach",
-            Comparison::Tiles => "tiles",
-        }
-    }
-}
-
-impl std::fmt::Display for Comparison {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
+crate::named_enum! { Comparison: Reach = "reach", Tiles = "tiles" }
 
 impl Outcome {
     /// The true return (DESIGN §6): H − arrival if it arrives, else −min

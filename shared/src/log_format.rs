@@ -7,8 +7,8 @@ use serde::{Deserialize, Serialize};
 
 /// Output format of a log.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum LogFormat {
     /// Human-readable lines.
     #[default]
@@ -17,15 +17,7 @@ pub enum LogFormat {
     Json,
 }
 
-impl LogFormat {
-    /// The value of a `--log-format` flag.
-    pub fn as_arg(self) -> &'static str {
-        match self {
-            LogFormat::Pretty => "pretty",
-            LogFormat::Json => "json",
-        }
-    }
-}
+crate::named_enum! { LogFormat: Pretty = "pretty", Json = "json" }
 
 /// Open the `--log-file` `path` for appending (created if missing): both
 /// binaries' `--log-file` open it the same way, so a run's orchestrator

@@ -2,6 +2,10 @@
 //! name, here beside the transports so that the runner, which picks one,
 //! depends on the transports and not on the command line.
 
+swarm_ppl_shared::named_enum! { TransportKind:
+    Local = "local", Threads = "threads", Processes = "processes",
+}
+
 /// How the orchestrator reaches the agents.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -12,15 +16,4 @@ pub enum TransportKind {
     Threads,
     /// One `robot-agent` process per robot over iceoryx2 (the default).
     Processes,
-}
-
-impl TransportKind {
-    /// The name on the command line and in run.json.
-    pub fn name(self) -> &'static str {
-        match self {
-            TransportKind::Local => "local",
-            TransportKind::Threads => "threads",
-            TransportKind::Processes => "processes",
-        }
-    }
 }

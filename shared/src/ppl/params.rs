@@ -5,7 +5,16 @@ use crate::es::EsParams;
 pub use crate::rank::CConvention;
 use serde::{Deserialize, Serialize};
 
-/// Which algorithm a run uses (paper §4.1).
+crate::named_enum! { Algorithm:
+    PplBvr = "ppl-bvr", PplParam = "ppl-param", ExpertOnly = "expert-only", Novelty = "novelty",
+    PplNoinit = "ppl-noinit", PplBvrNoExploration = "ppl-bvr-no-exploration",
+    PplParamNoExploration = "ppl-param-no-exploration",
+}
+
+/// Which algorithm a run uses (paper §4.1). `ALL` is in the paper's
+/// order (the variants without exploration last, so shards of older
+/// sweeps keep their shares); each name is the one used on the command
+/// line and in files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Algorithm {
@@ -25,61 +34,53 @@ pub enum Algorithm {
     PplParamNoExploration,
 }
 
-impl Algorithm {
-    /// Every algorithm, in the paper's order (the variants without
-    /// exploration last, so shards of older sweeps keep their shares).
-    pub const ALL: [Algorithm; 7] = [
-        Algorithm::PplBvr,
-        Algorithm::PplParam,
-        Algorithm::ExpertOnly,
-        Algorithm::Novelty,
-        Algorithm::PplNoinit,
-        Algorithm::PplBvrNoExploration,
-        Algorithm::PplParamNoExploration,
-    ];
+/// What an algorithm is, as the learner's toolkit asks.
+#[derive(Debug, Clone, Copy)]
+struct Traits {
+    /// PPL or a variant: learns J_t, starts with two initial calls, has an α.
+    ppl: bool,
+    /// J_t is learned on θ instead of μ.
+    on_theta: bool,
+    /// F has the exploration term (α not ≡ 0).
+    explores: bool,
+}
 
-    /// The kebab-case name used on the command line and in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Algorithm::PplBvr => "ppl-bvr",
-            Algorithm::PplParam => "ppl-param",
-            Algorithm::ExpertOnly => "expert-only",
-            Algorithm::Novelty => "novelty",
-            Algorithm::PplNoinit => "ppl-noinit",
-            Algorithm::PplBvrNoExploration => "ppl-bvr-no-exploration",
-            Algorithm::PplParamNoExploration => "ppl-param-no-exploration",
+impl Algorithm {
+    /// Each algorithm's traits, one row per algorithm: an exhaustive
+    /// `match`, so a new algorithm does not compile until it has its row.
+    const fn traits(self) -> Traits {
+        let (ppl, on_theta, explores) = match self {
+            // (PPL, on θ, explores)
+            Algorithm::PplBvr => (true, false, true),
+            Algorithm::PplParam => (true, true, true),
+            Algorithm::ExpertOnly => (false, false, true),
+            Algorithm::Novelty => (false, false, true),
+            Algorithm::PplNoinit => (true, false, true),
+            Algorithm::PplBvrNoExploration => (true, false, false),
+            Algorithm::PplParamNoExploration => (true, true, false),
+        };
+        Traits {
+            ppl,
+            on_theta,
+            explores,
         }
     }
 
     /// True for PPL and its variants (they learn J_t, start with two
     /// initial calls and have an α).
-    pub fn is_ppl(self) -> bool {
-        !matches!(self, Algorithm::ExpertOnly | Algorithm::Novelty)
+    pub const fn is_ppl(self) -> bool {
+        self.traits().ppl
     }
 
     /// True when J_t is learned on θ instead of μ (PPL_param).
-    pub fn learns_on_theta(self) -> bool {
-        matches!(self, Algorithm::PplParam | Algorithm::PplParamNoExploration)
+    pub const fn learns_on_theta(self) -> bool {
+        self.traits().on_theta
     }
 
     /// False for the variants without exploration (α ≡ 0: see
     /// [`crate::ppl::AlphaSchedule::new`]).
-    pub fn explores(self) -> bool {
-        !matches!(
-            self,
-            Algorithm::PplBvrNoExploration | Algorithm::PplParamNoExploration
-        )
-    }
-
-    /// Parse a kebab-case name.
-    pub fn parse(s: &str) -> Option<Algorithm> {
-        Self::ALL.into_iter().find(|a| a.name() == s)
-    }
-}
-
-impl std::fmt::Display for Algorithm {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+    pub const fn explores(self) -> bool {
+        self.traits().explores
     }
 }
 

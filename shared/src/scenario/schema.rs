@@ -61,16 +61,9 @@ pub enum Task {
     Swarm,
 }
 
-impl Task {
-    /// The kebab-case name used in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Task::Maze => "maze",
-            Task::TwoRobot => "two-robot",
-            Task::Swarm => "swarm",
-        }
-    }
+crate::named_enum! { Task: Maze = "maze", TwoRobot = "two-robot", Swarm = "swarm" }
 
+impl Task {
     /// Robots the task accepts: a maze has one, two-robot two, a swarm
     /// [`limits::SWARM_ROBOTS`].
     pub fn robots(self) -> Count {
@@ -87,12 +80,6 @@ impl Task {
             Task::Maze => MAZE_GENERATIONS,
             Task::TwoRobot | Task::Swarm => EXPLORE_GENERATIONS,
         }
-    }
-}
-
-impl std::fmt::Display for Task {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
     }
 }
 
@@ -257,6 +244,10 @@ fn default_goal_radius() -> f64 {
     GOAL_RADIUS_CM
 }
 
+crate::named_enum! { StartMode:
+    Fixed = "fixed", Random = "random", RandomPerRun = "random-per-run",
+}
+
 /// How the robots are placed at the start of an episode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -282,15 +273,6 @@ impl StartMode {
             StartMode::Fixed | StartMode::Random => episode,
         };
         derive_seed(run_seed, Role::Starts, episode)
-    }
-
-    /// The name in scenario files (`starts.mode`).
-    pub fn name(self) -> &'static str {
-        match self {
-            StartMode::Fixed => "fixed",
-            StartMode::Random => "random",
-            StartMode::RandomPerRun => "random-per-run",
-        }
     }
 }
 

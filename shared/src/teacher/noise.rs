@@ -56,17 +56,46 @@ pub enum Noise {
     },
 }
 
+crate::named_enum! { NoiseModel:
+    None = "none", Stochastic = "stochastic", Mistake = "mistake", Skip = "skip",
+    Equal = "equal", Myopic = "myopic",
+}
+
+/// Which model a [`Noise`] is, without its parameters: its name is the
+/// `model` tag of `expert.noise` (serde's `rename_all` on [`Noise`];
+/// `shared/tests/names_match_serde.rs` checks the two agree).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum NoiseModel {
+    /// [`Noise::None`].
+    None,
+    /// [`Noise::Stochastic`].
+    Stochastic,
+    /// [`Noise::Mistake`].
+    Mistake,
+    /// [`Noise::Skip`].
+    Skip,
+    /// [`Noise::Equal`].
+    Equal,
+    /// [`Noise::Myopic`].
+    Myopic,
+}
+
 impl Noise {
+    /// Which model this is.
+    pub fn model(&self) -> NoiseModel {
+        match self {
+            Noise::None => NoiseModel::None,
+            Noise::Stochastic { .. } => NoiseModel::Stochastic,
+            Noise::Mistake { .. } => NoiseModel::Mistake,
+            Noise::Skip { .. } => NoiseModel::Skip,
+            Noise::Equal { .. } => NoiseModel::Equal,
+            Noise::Myopic { .. } => NoiseModel::Myopic,
+        }
+    }
+
     /// The kebab-case model name used in files.
     pub fn name(&self) -> &'static str {
-        match self {
-            Noise::None => "none",
-            Noise::Stochastic { .. } => "stochastic",
-            Noise::Mistake { .. } => "mistake",
-            Noise::Skip { .. } => "skip",
-            Noise::Equal { .. } => "equal",
-            Noise::Myopic { .. } => "myopic",
-        }
+        self.model().name()
     }
 
     /// The index of the model's own stream.

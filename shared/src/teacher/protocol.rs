@@ -19,29 +19,7 @@ pub enum Protocol {
     Insertion,
 }
 
-impl Protocol {
-    /// Every protocol.
-    pub const ALL: [Protocol; 2] = [Protocol::AllPairs, Protocol::Insertion];
-
-    /// The kebab-case name used in scenarios, on the command line and in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Protocol::AllPairs => "all-pairs",
-            Protocol::Insertion => "insertion",
-        }
-    }
-
-    /// Parse a kebab-case name.
-    pub fn parse(s: &str) -> Option<Protocol> {
-        Self::ALL.into_iter().find(|p| p.name() == s)
-    }
-}
-
-impl std::fmt::Display for Protocol {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
+crate::named_enum! { Protocol: AllPairs = "all-pairs", Insertion = "insertion" }
 
 /// How Expert-Only spends its expert calls (DESIGN §6 "Expert-Only's
 /// counting"); the other algorithms show one policy per call whatever it
@@ -59,28 +37,13 @@ pub enum Counting {
     PerIteration,
 }
 
+crate::named_enum! { Counting: PerCandidate = "per-candidate", PerIteration = "per-iteration" }
+
 impl Counting {
-    /// Every counting.
-    pub const ALL: [Counting; 2] = [Counting::PerCandidate, Counting::PerIteration];
-
-    /// The kebab-case name used in scenarios, on the command line and in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Counting::PerCandidate => "per-candidate",
-            Counting::PerIteration => "per-iteration",
-        }
-    }
-
     /// True for the default (left out of written files, so that files and
     /// sweep manifests made before the option existed stay the same).
     pub fn is_default(&self) -> bool {
         *self == Counting::default()
-    }
-}
-
-impl std::fmt::Display for Counting {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
     }
 }
 

@@ -19,8 +19,8 @@ mod problem;
 
 pub use problem::{MergeError, Problem};
 
-use super::sweep_manifest::{self, Difference, Manifest, MANIFEST};
 use crate::results::integrity::{verify, Need};
+use crate::results::sweep_manifest::{self, Difference, Manifest, MANIFEST};
 use crate::results::OutputLock;
 use anyhow::{Context, Result};
 use std::collections::BTreeMap;
@@ -327,10 +327,9 @@ impl Plan {
 pub fn execute(args: &MergeArgs) -> Result<()> {
     let plan = plan(&args.dirs)?;
     plan.write(&args.out)?;
-    println!(
-        "{}",
-        serde_json::json!({ "out": args.out, "runs": plan.runs(), "from": args.dirs })
-    );
+    crate::stdout::line(
+        serde_json::json!({ "out": args.out, "runs": plan.runs(), "from": args.dirs }),
+    )?;
     Ok(())
 }
 
