@@ -24,6 +24,19 @@ enum Status {
     Upper,
 }
 
+impl Status {
+    /// Where `v` is in [0, upper].
+    fn of(v: f64, upper: f64) -> Status {
+        if v <= 0.0 {
+            Status::Lower
+        } else if v >= upper {
+            Status::Upper
+        } else {
+            Status::Open
+        }
+    }
+}
+
 /// Settings of [`solve`].
 #[derive(Debug, Clone, Copy)]
 pub(super) struct BoxQp {
@@ -50,18 +63,7 @@ pub(super) fn solve(
     // Rounding of a step that lands on a bound.
     let slack = 1e-12 * upper;
     let mut x = x0.to_vec();
-    let mut status: Vec<Status> = x
-        .iter()
-        .map(|&v| {
-            if v <= 0.0 {
-                Status::Lower
-            } else if v >= upper {
-                Status::Upper
-            } else {
-                Status::Open
-            }
-        })
-        .collect();
+    let mut status: Vec<Status> = x.iter().map(|&v| Status::of(v, upper)).collect();
     let gradient = |x: &[f64]| -> Vec<f64> {
         (0..n)
             .map(|i| {

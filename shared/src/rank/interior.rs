@@ -247,63 +247,7 @@ pub(super) fn solve(
         alpha: DVector::from_element(m, alpha0),
     };
     for iteration in 1..=max_iterations {
-        let y = DVector::from_iterator(m, x.alpha.iter().map(|a| c - a));
-        // Residuals of the KKT conditions (all = 0 at the optimum).
-        let r1 = &x.v - d.dt_mul(&x.alpha);
-        let r3 = d.d_mul(&x.v) + &x.xi - &x.s - DVector::from_element(m, 1.0);
-        let mu = (x.alpha.dot(&x.s) + y.dot(&x.xi)) / (2 * m) as f64;
-        let theta = DVector::from_iterator(
-            m,
-            (0..m).map(|i| x.alpha[i] * y[i] / (x.alpha[i] * x.xi[i] + x.s[i] * y[i])),
-        );
-        let normal = d.normal(&theta);
-        let Some(cholesky) = normal.cholesky() else {
-            break;
-        };
-        // The direction for complementarity residuals r4 (of α∘s) and r5
-        // (of y∘ξ): everything but Δv eliminated, see the module docs.
-        let direction = |r4: &DVector<f64>, r5: &DVector<f64>| -> Direction {
-            let h = DVector::from_iterator(
-                m,
-                (0..m).map(|i| -r3[i] + r5[i] / y[i] - r4[i] / x.alpha[i]),
-            );
-            let dv = cholesky.solve(&(d.dt_mul(&theta.component_mul(&h)) - &r1));
-            let ddv = d.d_mul(&dv);
-            let alpha = theta.component_mul(&(h - ddv));
-            let s = DVector::from_iterator(
-                m,
-                (0..m).map(|i| (-r4[i] - x.s[i] * alpha[i]) / x.alpha[i]),
-            );
-            let xi =
-                DVector::from_iterator(m, (0..m).map(|i| (-r5[i] + x.xi[i] * alpha[i]) / y[i]));
-            Direction {
-                v: dv,
-                xi,
-                s,
-                alpha,
-            }
-        };
-        // Predictor: the affine-scaling direction (target μ = 0).
-        let affine = direction(&x.alpha.component_mul(&x.s), &y.component_mul(&x.xi));
-        let t_aff = longest_step(&x, &y, &affine).min(1.0);
-        let moved = |v: &DVector<f64>, dv: &DVector<f64>| v + dv * t_aff;
-        let mu_aff = (moved(&x.alpha, &affine.alpha).dot(&moved(&x.s, &affine.s))
-            + moved(&y, &(-&affine.alpha)).dot(&moved(&x.xi, &affine.xi)))
-            / (2 * m) as f64;
-        let sigma = (mu_aff / mu).powi(3).clamp(0.0, 1.0);
-        // Corrector: centred, with the predictor's second-order term.
-        let target = DVector::from_element(m, sigma * mu);
-        let r4 = x.alpha.component_mul(&x.s) + affine.alpha.component_mul(&affine.s) - &target;
-        let r5 = y.component_mul(&x.xi) - affine.alpha.component_mul(&affine.xi) - &target;
-        let step = direction(&r4, &r5);
-        let t = (STEP_FRACTION * longest_step(&x, &y, &step)).min(1.0);
-        x.v += &step.v * t;
-        x.xi += &step.xi * t;
-        x.s += &step.s * t;
-        x.alpha += &step.alpha * t;
-        if !(t.is_finite() && x.alpha.iter().chain(x.v.iter()).all(|a| a.is_finite())) {
-            // Out of f64's range (a badly scaled problem): keep the last
-            // finite iterate.
+        if !step(d, c, &mut x) {
             break;
         }
         outcome.alpha = unscaled(&x.alpha);
@@ -314,6 +258,64 @@ pub(super) fn solve(
         }
     }
     outcome
+}
+
+/// One predictor–corrector step from `x` (box bound `c`). False, with `x`
+/// unusable, when the normal matrix is not positive definite or the step
+/// leaves f64's range (a badly scaled problem).
+fn step(d: &Compressed, c: f64, x: &mut Point) -> bool {
+    let m = x.alpha.len();
+    let y = DVector::from_iterator(m, x.alpha.iter().map(|a| c - a));
+    // Residuals of the KKT conditions (all = 0 at the optimum).
+    let r1 = &x.v - d.dt_mul(&x.alpha);
+    let r3 = d.d_mul(&x.v) + &x.xi - &x.s - DVector::from_element(m, 1.0);
+    let mu = (x.alpha.dot(&x.s) + y.dot(&x.xi)) / (2 * m) as f64;
+    let theta = DVector::from_iterator(
+        m,
+        (0..m).map(|i| x.alpha[i] * y[i] / (x.alpha[i] * x.xi[i] + x.s[i] * y[i])),
+    );
+    let Some(cholesky) = d.normal(&theta).cholesky() else {
+        return false;
+    };
+    // The direction for complementarity residuals r4 (of α∘s) and r5 (of
+    // y∘ξ): everything but Δv eliminated, see the module docs.
+    let direction = |r4: &DVector<f64>, r5: &DVector<f64>| -> Direction {
+        let h = DVector::from_iterator(
+            m,
+            (0..m).map(|i| -r3[i] + r5[i] / y[i] - r4[i] / x.alpha[i]),
+        );
+        let dv = cholesky.solve(&(d.dt_mul(&theta.component_mul(&h)) - &r1));
+        let ddv = d.d_mul(&dv);
+        let alpha = theta.component_mul(&(h - ddv));
+        let s =
+            DVector::from_iterator(m, (0..m).map(|i| (-r4[i] - x.s[i] * alpha[i]) / x.alpha[i]));
+        let xi = DVector::from_iterator(m, (0..m).map(|i| (-r5[i] + x.xi[i] * alpha[i]) / y[i]));
+        Direction {
+            v: dv,
+            xi,
+            s,
+            alpha,
+        }
+    };
+    // Predictor: the affine-scaling direction (target μ = 0).
+    let affine = direction(&x.alpha.component_mul(&x.s), &y.component_mul(&x.xi));
+    let t_aff = longest_step(x, &y, &affine).min(1.0);
+    let moved = |v: &DVector<f64>, dv: &DVector<f64>| v + dv * t_aff;
+    let mu_aff = (moved(&x.alpha, &affine.alpha).dot(&moved(&x.s, &affine.s))
+        + moved(&y, &(-&affine.alpha)).dot(&moved(&x.xi, &affine.xi)))
+        / (2 * m) as f64;
+    let sigma = (mu_aff / mu).powi(3).clamp(0.0, 1.0);
+    // Corrector: centred, with the predictor's second-order term.
+    let target = DVector::from_element(m, sigma * mu);
+    let r4 = x.alpha.component_mul(&x.s) + affine.alpha.component_mul(&affine.s) - &target;
+    let r5 = y.component_mul(&x.xi) - affine.alpha.component_mul(&affine.xi) - &target;
+    let step = direction(&r4, &r5);
+    let t = (STEP_FRACTION * longest_step(x, &y, &step)).min(1.0);
+    x.v += &step.v * t;
+    x.xi += &step.xi * t;
+    x.s += &step.s * t;
+    x.alpha += &step.alpha * t;
+    t.is_finite() && x.alpha.iter().chain(x.v.iter()).all(|a| a.is_finite())
 }
 
 /// The largest t ≤ ∞ keeping α, y = C − α, s and ξ + t·Δ non-negative.
