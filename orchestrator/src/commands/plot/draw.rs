@@ -4,7 +4,7 @@
 //! title names scenario, algorithms and runs, the y axis its unit, and the
 //! call axis has integer ticks.
 
-use super::stats::{mean_sd, Trace};
+use super::stats::{mean_sd, mean_sd_kept, stopped_early, Trace};
 use crate::plotting::{algorithm_color, legend_number, plot_err};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -56,8 +56,9 @@ fn experiment<'l>(dir: &'l str, alg: &str) -> &'l str {
 const DASHES: [(i32, i32); 3] = [(8, 5), (2, 4), (16, 6)];
 
 /// One series: label, colour, dash pattern (None: solid), best curve, α curve.
-struct Series<'a> {
-    label: &'a str,
+struct Series {
+    /// The series' label, with how many of its runs stopped early.
+    label: String,
     color: RGBColor,
     dash: Option<(i32, i32)>,
     best: Vec<(f64, f64)>,
@@ -65,16 +66,16 @@ struct Series<'a> {
 }
 
 /// A plot to draw.
-pub struct Picture<'a> {
-    series: Vec<Series<'a>>,
+pub struct Picture {
+    series: Vec<Series>,
     title: String,
     unit: &'static str,
     text: bool,
 }
 
-impl<'a> Picture<'a> {
+impl Picture {
     /// The picture of `sweep` (series by label); `text` when a font exists.
-    pub fn new(sweep: &'a BTreeMap<String, Vec<Trace>>, seen: &Seen, text: bool) -> Self {
+    pub fn new(sweep: &BTreeMap<String, Vec<Trace>>, seen: &Seen, text: bool) -> Self {
         let dirs: Vec<&str> = {
             let mut d: Vec<&str> = Vec::new();
             for label in sweep.keys() {
@@ -91,6 +92,14 @@ impl<'a> Picture<'a> {
             .iter()
             .map(|(label, runs)| {
                 let (dir, alg) = split_label(label);
+                let bests: Vec<&[f64]> = runs.iter().map(|t| t.best.as_slice()).collect();
+                let label = match stopped_early(&bests) {
+                    0 => label.clone(),
+                    k => format!(
+                        "{label} ({k} of {} stopped early: last value kept)",
+                        runs.len()
+                    ),
+                };
                 Series {
                     label,
                     color: algorithm_color(alg),
@@ -98,7 +107,7 @@ impl<'a> Picture<'a> {
                         .and_then(|d| dirs.iter().position(|&x| x == experiment(d, alg)))
                         .and_then(|i| i.checked_sub(1))
                         .map(|i| DASHES[i % DASHES.len()]),
-                    best: mean_sd(&runs.iter().map(|t| t.best.as_slice()).collect::<Vec<_>>()),
+                    best: mean_sd_kept(&bests),
                     alpha: mean_sd(&runs.iter().map(|t| t.alpha.as_slice()).collect::<Vec<_>>()),
                 }
             })
@@ -261,7 +270,7 @@ impl<'a> Picture<'a> {
     fn line<DB: DrawingBackend>(
         &self,
         chart: &mut Chart<'_, DB>,
-        s: &Series<'_>,
+        s: &Series,
         points: Vec<(i32, f64)>,
         legend: bool,
     ) -> Result<()> {
@@ -277,7 +286,7 @@ impl<'a> Picture<'a> {
                 .map_err(plot_err)?
         };
         if legend && self.text {
-            anno.label(s.label).legend(move |(x, y)| {
+            anno.label(s.label.as_str()).legend(move |(x, y)| {
                 let style = color.stroke_width(2);
                 let (size, gap) = dash.unwrap_or((20, 0));
                 plotters::element::DashedPathElement::new(

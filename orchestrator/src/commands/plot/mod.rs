@@ -16,7 +16,7 @@ use crate::results::{
 use anyhow::Result;
 use draw::{Picture, Seen};
 use plotters::prelude::*;
-use stats::{calls_to_level, mean_and_sd, mean_sd, Trace};
+use stats::{calls_to_level, mean_and_sd, mean_sd_kept, Trace};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -177,7 +177,7 @@ pub fn summary_csv(sweep: &BTreeMap<String, Vec<Trace>>) -> String {
         .map(|(name, runs)| {
             (
                 name.as_str(),
-                mean_sd(&runs.iter().map(|t| t.best.as_slice()).collect::<Vec<_>>()),
+                mean_sd_kept(&runs.iter().map(|t| t.best.as_slice()).collect::<Vec<_>>()),
             )
         })
         .collect();
@@ -249,11 +249,25 @@ mod tests {
     fn mean_sd_and_levels() {
         let a = [1.0, 2.0, 4.0];
         let b = [3.0, 4.0, 6.0];
-        let c = mean_sd(&[&a, &b]);
+        let c = stats::mean_sd(&[&a, &b]);
         assert_eq!(c[0].0, 2.0);
         assert!((c[0].1 - 2f64.sqrt()).abs() < 1e-12);
         assert_eq!(calls_to_level(&c, 3.0), Some(2));
         assert_eq!(calls_to_level(&c, 9.0), None);
+    }
+
+    #[test]
+    fn a_run_that_stopped_early_keeps_its_last_best_in_the_mean() {
+        // The worse run stops after two calls: the mean must not climb to
+        // the better run's value once it is alone.
+        let worse = [-100.0, -90.0];
+        let better = [-20.0, -10.0, 0.0, 5.0];
+        let kept = stats::mean_sd_kept(&[&worse, &better]);
+        assert_eq!(kept.len(), 4);
+        assert_eq!(kept[3].0, (-90.0 + 5.0) / 2.0);
+        assert_eq!(stats::stopped_early(&[&worse, &better]), 1);
+        let dropped = stats::mean_sd(&[&worse, &better]);
+        assert_eq!(dropped[3].0, 5.0, "the old reading: a mean of the run left");
     }
 
     #[test]

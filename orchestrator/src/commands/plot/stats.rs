@@ -43,6 +43,30 @@ pub fn mean_sd(series: &[&[f64]]) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Mean and standard deviation across runs of best-so-far curves, per
+/// call: a run that stopped early (PPL_param's divergence) keeps its last
+/// value in every later call, so the curve stays a mean over every run of
+/// the series and never climbs because the worse runs dropped out.
+pub fn mean_sd_kept(series: &[&[f64]]) -> Vec<(f64, f64)> {
+    let len = series.iter().map(|s| s.len()).max().unwrap_or(0);
+    (0..len)
+        .map(|k| {
+            let v: Vec<f64> = series
+                .iter()
+                .filter_map(|s| s.get(k).or(s.last()).copied())
+                .filter(|x| x.is_finite())
+                .collect();
+            mean_and_sd(&v)
+        })
+        .collect()
+}
+
+/// Runs of `series` shorter than its longest (stopped early).
+pub fn stopped_early(series: &[&[f64]]) -> usize {
+    let len = series.iter().map(|s| s.len()).max().unwrap_or(0);
+    series.iter().filter(|s| s.len() < len).count()
+}
+
 /// First call (1-based) at which a mean curve reaches `level`.
 pub fn calls_to_level(curve: &[(f64, f64)], level: f64) -> Option<usize> {
     curve.iter().position(|&(m, _)| m >= level).map(|k| k + 1)
