@@ -136,7 +136,9 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     server.stop();
     match result {
         Ok(summary) => {
-            crate::stdout::line(serde_json::to_string(&serde_json::json!({ "dir": plan.out, "summary": summary }))?)?;
+            crate::stdout::line(serde_json::to_string(
+                &serde_json::json!({ "dir": plan.out, "summary": summary }),
+            )?)?;
             Ok(())
         }
         // An interrupt (exit 130), said once with where to resume from.

@@ -30,17 +30,7 @@ pub fn mean_and_sd(v: &[f64]) -> (f64, f64) {
 /// Mean and standard deviation across runs, per call (runs shorter than
 /// the longest are left out of the later calls).
 pub fn mean_sd(series: &[&[f64]]) -> Vec<(f64, f64)> {
-    let len = series.iter().map(|s| s.len()).max().unwrap_or(0);
-    (0..len)
-        .map(|k| {
-            let v: Vec<f64> = series
-                .iter()
-                .filter_map(|s| s.get(k).copied())
-                .filter(|x| x.is_finite())
-                .collect();
-            mean_and_sd(&v)
-        })
-        .collect()
+    mean_sd_of(series, |s, k| s.get(k))
 }
 
 /// Mean and standard deviation across runs of best-so-far curves, per
@@ -48,12 +38,21 @@ pub fn mean_sd(series: &[&[f64]]) -> Vec<(f64, f64)> {
 /// value in every later call, so the curve stays a mean over every run of
 /// the series and never climbs because the worse runs dropped out.
 pub fn mean_sd_kept(series: &[&[f64]]) -> Vec<(f64, f64)> {
+    mean_sd_of(series, |s, k| s.get(k).or(s.last()))
+}
+
+/// Mean and standard deviation per call k of what `value(run, k)` gives
+/// (the finite values only), up to the longest run.
+fn mean_sd_of<'s>(
+    series: &[&'s [f64]],
+    value: impl Fn(&'s [f64], usize) -> Option<&'s f64>,
+) -> Vec<(f64, f64)> {
     let len = series.iter().map(|s| s.len()).max().unwrap_or(0);
     (0..len)
         .map(|k| {
             let v: Vec<f64> = series
                 .iter()
-                .filter_map(|s| s.get(k).or(s.last()).copied())
+                .filter_map(|s| value(s, k).copied())
                 .filter(|x| x.is_finite())
                 .collect();
             mean_and_sd(&v)
