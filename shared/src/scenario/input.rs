@@ -84,8 +84,8 @@ const ARRAY_TOKENS: usize = 2;
 
 /// What scenario `text` counts towards [`SCENARIO_TOKENS`]: its TOML
 /// tokens (keys, values, punctuation, runs of blanks, comments), each
-/// `{` and `.` of a dotted key counted [`TABLE_TOKENS`] times, a header's
-/// `[` [`HEADER_TOKENS`] times and an array's [`ARRAY_TOKENS`] times. The
+/// `{` and `.` of a dotted key counted `TABLE_TOKENS` times, a header's
+/// `[` `HEADER_TOKENS` times and an array's `ARRAY_TOKENS` times. The
 /// lexer allocates nothing.
 pub fn tokens(text: &str) -> usize {
     tokens_up_to(text, usize::MAX)

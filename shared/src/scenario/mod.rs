@@ -63,8 +63,8 @@ pub fn load(path: impl AsRef<Path>) -> Result<RobotScenario> {
 
 /// Parse and check scenario `text`; `origin` names it in errors (a file
 /// name). Fills `learning.generations` with the task's n_g when unset.
-/// A text larger than [`limits::SCENARIO_BYTES`] or of more than
-/// [`limits::SCENARIO_TOKENS`] is refused before it is parsed.
+/// A text larger than [`crate::limits::SCENARIO_BYTES`] or of more than
+/// [`crate::limits::SCENARIO_TOKENS`] is refused before it is parsed.
 pub fn parse(text: &str, origin: &str) -> Result<RobotScenario> {
     input::check(text, origin)?;
     // One document tree at a time: the deserialiser parses its own and
