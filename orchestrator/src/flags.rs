@@ -9,6 +9,10 @@
 use crate::transport::TransportKind;
 use swarm_ppl_shared::ppl::{Algorithm, AlphaRule, CConvention};
 
+/// Expert calls of a robot run when `--queries` is not given (`run`,
+/// `sweep`, `teach`).
+pub const DEFAULT_ROBOT_QUERIES: usize = 40;
+
 /// The agent flags `run` and `sweep` share.
 #[derive(Debug, Clone, clap::Args)]
 pub struct AgentFlags {
@@ -89,23 +93,14 @@ pub enum CConventionArg {
     Dlib,
 }
 
+swarm_ppl_shared::named_enum! { CConventionArg: Svmrank = "svmrank", Sum = "sum", Dlib = "dlib" }
+
 impl From<CConventionArg> for CConvention {
     fn from(arg: CConventionArg) -> Self {
         match arg {
             CConventionArg::Svmrank => CConvention::Svmrank,
             CConventionArg::Sum => CConvention::Sum,
             CConventionArg::Dlib => CConvention::Dlib,
-        }
-    }
-}
-
-impl CConventionArg {
-    /// The name on the command line and in JSON output.
-    pub fn name(self) -> &'static str {
-        match self {
-            CConventionArg::Svmrank => "svmrank",
-            CConventionArg::Sum => "sum",
-            CConventionArg::Dlib => "dlib",
         }
     }
 }
@@ -141,4 +136,38 @@ pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
                 .join(", ")
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::CConventionArg;
+    use crate::transport::TransportKind;
+    use clap::ValueEnum;
+    use swarm_ppl_shared::log_format::LogFormat;
+
+    /// clap spells a `ValueEnum`'s variants from their identifiers: they
+    /// must be the names `named_enum!` gives them.
+    fn clap_names<T: ValueEnum>() -> Vec<String> {
+        T::value_variants()
+            .iter()
+            .map(|v| v.to_possible_value().unwrap().get_name().to_string())
+            .collect()
+    }
+
+    #[test]
+    fn the_command_line_spells_each_value_by_its_name() {
+        let names = |all: &[&str]| all.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(
+            clap_names::<CConventionArg>(),
+            names(&CConventionArg::ALL.map(CConventionArg::name))
+        );
+        assert_eq!(
+            clap_names::<TransportKind>(),
+            names(&TransportKind::ALL.map(TransportKind::name))
+        );
+        assert_eq!(
+            clap_names::<LogFormat>(),
+            names(&LogFormat::ALL.map(LogFormat::name))
+        );
+    }
 }

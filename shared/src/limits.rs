@@ -317,6 +317,9 @@ pub mod learning {
     pub const INIT_GENERATIONS: Count = Count::new(0, 100_000);
     /// k of Novelty-Search.
     pub const KNN: Count = Count::new(1, 10_000);
+    /// RankSVM passes before the interior-point method
+    /// (`learning.rank_interior_after`): up to the pass limit.
+    pub const RANK_INTERIOR_AFTER: Count = Count::new(1, crate::rank::MAX_EPOCHS);
     /// ε of the BvR clustering.
     pub const EPSILON: Real = Real::open_low(0.0, 1e3, "");
     /// C of problem (P).
@@ -340,6 +343,8 @@ pub mod learning {
         pub const SIGMA_FACTOR: Real = Real::closed(1.0, 1e3, "");
         /// σ's p.
         pub const FAILURE_ROOT: Real = Real::open_low(0.0, 1e3, "");
+        /// B of the ES's box θ ∈ [−B, B]^d (when set).
+        pub const THETA_BOX: Real = Real::open_low(0.0, 1e6, "");
     }
 }
 

@@ -87,7 +87,7 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     let _owner = crate::results::OutputLock::exclusive(&plan.out)?;
     let identity = RunIdentity {
         seed: plan.seed,
-        algorithm: plan.algorithm.name().to_string(),
+        algorithm: plan.algorithm.into(),
         protocol: protocol.name().to_string(),
         robots: scenario.robots,
         scenario: loaded.text.clone(),
@@ -136,10 +136,9 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     server.stop();
     match result {
         Ok(summary) => {
-            println!(
-                "{}",
-                serde_json::to_string(&serde_json::json!({ "dir": plan.out, "summary": summary }))?
-            );
+            crate::stdout::line(serde_json::to_string(
+                &serde_json::json!({ "dir": plan.out, "summary": summary }),
+            )?)?;
             Ok(())
         }
         // An interrupt (exit 130), said once with where to resume from.

@@ -38,7 +38,7 @@ fn count(path: &str, bound: Count, n: usize) -> Checked {
 }
 
 /// A field with a path and a bound of its own, and its value.
-enum Scalar {
+pub(super) enum Scalar {
     /// A real field.
     Real(&'static str, Real, f64),
     /// A count (an integer field, or the length of a list).
@@ -115,6 +115,9 @@ impl RobotScenario {
         })?;
         self.check_arena_size()?;
         self.scalars().iter().try_for_each(Scalar::check)?;
+        if let Some(b) = self.learning.es.theta_box {
+            real("learning.es.theta_box", limits::learning::es::THETA_BOX, b)?;
+        }
         self.check_arena()?;
         self.check_robot()?;
         self.check_goal()?;
@@ -127,7 +130,7 @@ impl RobotScenario {
     /// one reported). The section checks after it take the fields whose
     /// path or bound depend on others: a wall's points, the IR headings,
     /// the goal, the start poses, the expert's ties and noise parameter.
-    fn scalars(&self) -> [Scalar; 23] {
+    pub(super) fn scalars(&self) -> [Scalar; 24] {
         use limits::{arena, learning, robot, starts, tiles};
         use Scalar::{Count as C, Real as R};
         let (a, r, l) = (&self.arena, &self.robot, &self.learning);
@@ -164,6 +167,11 @@ impl RobotScenario {
                 l.init_generations,
             ),
             C("learning.knn", learning::KNN, l.knn as usize),
+            C(
+                "learning.rank_interior_after",
+                learning::RANK_INTERIOR_AFTER,
+                l.rank_interior_after,
+            ),
             C("learning.es.lambda", learning::es::LAMBDA, l.es.lambda),
             R("learning.es.sigma0", learning::es::SIGMA0, l.es.sigma0),
             R(

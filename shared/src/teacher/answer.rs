@@ -20,25 +20,9 @@ pub enum Answer {
     Skip,
 }
 
+crate::named_enum! { Answer: Better = "better", Worse = "worse", Same = "same", Skip = "skip" }
+
 impl Answer {
-    /// Every answer, in the order the page offers them.
-    pub const ALL: [Answer; 4] = [Answer::Better, Answer::Worse, Answer::Same, Answer::Skip];
-
-    /// The kebab-case name used in files and on the page.
-    pub fn name(self) -> &'static str {
-        match self {
-            Answer::Better => "better",
-            Answer::Worse => "worse",
-            Answer::Same => "same",
-            Answer::Skip => "skip",
-        }
-    }
-
-    /// Parse a kebab-case name.
-    pub fn parse(s: &str) -> Option<Answer> {
-        Self::ALL.into_iter().find(|a| a.name() == s)
-    }
-
     /// The scripted expert's ordering of (new, other) as an answer.
     pub fn from_ordering(o: Ordering) -> Answer {
         match o {

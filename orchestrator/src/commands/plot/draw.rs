@@ -1,0 +1,325 @@
+//! The picture `plot` draws: best true return so far (mean ± sd) over
+//! expert calls and α_t, one colour per algorithm fixed across pictures
+//! ([`algorithm_color`]), several directories told apart by dashes; the
+//! title names scenario, algorithms and runs, the y axis its unit, and the
+//! call axis has integer ticks.
+
+use super::stats::{mean_sd, mean_sd_kept, stopped_early, Trace};
+use crate::plotting::{algorithm_color, legend_number, plot_err};
+use anyhow::Result;
+use plotters::prelude::*;
+use std::collections::{BTreeMap, BTreeSet};
+use swarm_ppl_shared::scenario::Task;
+
+/// What the runs read said about themselves (for the title and unit).
+#[derive(Debug, Clone, Default)]
+pub struct Seen {
+    /// Scenario names (`riverswim2d` for the 2-D RiverSwim).
+    pub scenarios: BTreeSet<String>,
+    /// Algorithms.
+    pub algorithms: BTreeSet<String>,
+    /// The task of the first robot run read.
+    pub task: Option<Task>,
+}
+
+/// The unit of the true return (DESIGN §6): maze H − arrival steps (or −
+/// the distance missed, cm), tiles for exploration, reward for RiverSwim.
+pub fn return_unit(seen: &Seen) -> &'static str {
+    match seen.task {
+        Some(Task::Maze) => "steps to spare; < 0: cm missed",
+        Some(Task::TwoRobot | Task::Swarm) => "tiles",
+        None => "reward",
+    }
+}
+
+/// A series label `DIR: ALG` or `ALG`, split.
+fn split_label(label: &str) -> (Option<&str>, &str) {
+    match label.rsplit_once(": ") {
+        Some((dir, alg)) => (Some(dir), alg),
+        None => (None, label),
+    }
+}
+
+/// The experiment an overlaid series belongs to: its directory, or the
+/// directory above when it was given as the algorithm's own (`OUT/ALG`), so
+/// that `plot A/expert-only A/ppl-bvr B/expert-only B/ppl-bvr` draws A's
+/// two algorithms in one dash and B's in another.
+fn experiment<'l>(dir: &'l str, alg: &str) -> &'l str {
+    dir.strip_suffix(alg)
+        .and_then(|d| d.strip_suffix('/'))
+        .filter(|d| !d.is_empty())
+        .unwrap_or(dir)
+}
+
+/// Dash (length, gap) in pixels of the 2nd, 3rd, … overlaid experiment (the
+/// first is solid); past the last pattern they repeat.
+const DASHES: [(i32, i32); 3] = [(8, 5), (2, 4), (16, 6)];
+
+/// One series: label, colour, dash pattern (None: solid), best curve, α curve.
+struct Series {
+    /// The series' label, with how many of its runs stopped early.
+    label: String,
+    color: RGBColor,
+    dash: Option<(i32, i32)>,
+    best: Vec<(f64, f64)>,
+    alpha: Vec<(f64, f64)>,
+}
+
+/// A plot to draw.
+pub struct Picture {
+    series: Vec<Series>,
+    title: String,
+    unit: &'static str,
+    text: bool,
+}
+
+impl Picture {
+    /// The picture of `sweep` (series by label); `text` when a font exists.
+    pub fn new(sweep: &BTreeMap<String, Vec<Trace>>, seen: &Seen, text: bool) -> Self {
+        let dirs: Vec<&str> = {
+            let mut d: Vec<&str> = Vec::new();
+            for label in sweep.keys() {
+                if let (Some(dir), alg) = split_label(label) {
+                    let e = experiment(dir, alg);
+                    if !d.contains(&e) {
+                        d.push(e);
+                    }
+                }
+            }
+            d
+        };
+        let series = sweep
+            .iter()
+            .map(|(label, runs)| {
+                let (dir, alg) = split_label(label);
+                let bests: Vec<&[f64]> = runs.iter().map(|t| t.best.as_slice()).collect();
+                let label = match stopped_early(&bests) {
+                    0 => label.clone(),
+                    k => format!(
+                        "{label} ({k} of {} stopped early: last value kept)",
+                        runs.len()
+                    ),
+                };
+                Series {
+                    label,
+                    color: algorithm_color(alg),
+                    dash: dir
+                        .and_then(|d| dirs.iter().position(|&x| x == experiment(d, alg)))
+                        .and_then(|i| i.checked_sub(1))
+                        .map(|i| DASHES[i % DASHES.len()]),
+                    best: mean_sd_kept(&bests),
+                    alpha: mean_sd(&runs.iter().map(|t| t.alpha.as_slice()).collect::<Vec<_>>()),
+                }
+            })
+            .collect();
+        let counts: BTreeSet<usize> = sweep.values().map(Vec::len).collect();
+        let runs = match (counts.first(), counts.last()) {
+            (Some(a), Some(b)) if a == b => format!("{a} run{}", if *a == 1 { "" } else { "s" }),
+            (Some(a), Some(b)) => format!("{a}–{b} runs"),
+            _ => "no runs".to_string(),
+        };
+        let scenarios: Vec<&str> = seen.scenarios.iter().map(String::as_str).collect();
+        let algorithms: Vec<&str> = seen.algorithms.iter().map(String::as_str).collect();
+        Picture {
+            series,
+            title: format!(
+                "{} — {} — {runs} each",
+                scenarios.join(", "),
+                algorithms.join(", ")
+            ),
+            unit: return_unit(seen),
+            text,
+        }
+    }
+
+    /// Draw onto `root`.
+    pub fn draw<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<()> {
+        root.fill(&WHITE).map_err(plot_err)?;
+        let root = if self.text {
+            root.titled(&self.title, ("sans-serif", 20))
+                .map_err(plot_err)?
+        } else {
+            root
+        };
+        let (top, bottom) = root.split_vertically(480);
+        let calls = self
+            .series
+            .iter()
+            .map(|c| c.best.len())
+            .max()
+            .unwrap_or(1)
+            .max(2) as i32;
+        let (lo, hi) = self
+            .series
+            .iter()
+            .flat_map(|c| c.best.iter())
+            .filter(|p| p.0.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(m, s)| {
+                (lo.min(m - s), hi.max(m + s))
+            });
+        let (lo, hi) = if lo.is_finite() && hi > lo {
+            (lo, hi)
+        } else {
+            (lo.min(0.0), lo.max(0.0) + 1.0)
+        };
+        let pad = 0.05 * (hi - lo);
+        let best_desc = format!("best true return so far ({})", self.unit);
+        let mut chart = self.chart(&top, "mean ± sd over runs", calls, (lo - pad)..(hi + pad))?;
+        self.mesh(&mut chart, &best_desc)?;
+        for s in &self.series {
+            let band: Vec<(i32, f64)> = s
+                .best
+                .iter()
+                .enumerate()
+                .map(|(k, &(m, sd))| (k as i32 + 1, m + sd))
+                .chain(
+                    s.best
+                        .iter()
+                        .enumerate()
+                        .rev()
+                        .map(|(k, &(m, sd))| (k as i32 + 1, m - sd)),
+                )
+                .filter(|p| p.1.is_finite())
+                .collect();
+            chart
+                .draw_series(std::iter::once(Polygon::new(band, s.color.mix(0.12))))
+                .map_err(plot_err)?;
+            let points: Vec<(i32, f64)> = s
+                .best
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.0.is_finite())
+                .map(|(k, &(m, _))| (k as i32 + 1, m))
+                .collect();
+            self.line(&mut chart, s, points, true)?;
+        }
+        if self.text {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 15))
+                .draw()
+                .map_err(plot_err)?;
+        }
+        let amax = self
+            .series
+            .iter()
+            .flat_map(|c| c.alpha.iter())
+            .filter(|p| p.0.is_finite())
+            .map(|p| p.0)
+            .fold(0.0f64, f64::max)
+            .max(1.0);
+        let mut chart = self.chart(&bottom, "α_t (mean over runs)", calls, 0f64..amax * 1.05)?;
+        self.mesh(&mut chart, "α (dimensionless)")?;
+        for s in &self.series {
+            let pts: Vec<(i32, f64)> = s
+                .alpha
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.0.is_finite())
+                .map(|(k, p)| (k as i32 + 1, p.0))
+                .collect();
+            if !pts.is_empty() {
+                self.line(&mut chart, s, pts, false)?;
+            }
+        }
+        root.present().map_err(plot_err)?;
+        Ok(())
+    }
+
+    fn chart<'b, DB: DrawingBackend>(
+        &self,
+        area: &'b DrawingArea<DB, plotters::coord::Shift>,
+        caption: &str,
+        calls: i32,
+        y: std::ops::Range<f64>,
+    ) -> Result<Chart<'b, DB>> {
+        let mut builder = ChartBuilder::on(area);
+        builder.margin(15);
+        if self.text {
+            builder
+                .caption(caption, ("sans-serif", 16))
+                .x_label_area_size(40)
+                .y_label_area_size(70);
+        }
+        builder.build_cartesian_2d(1..calls, y).map_err(plot_err)
+    }
+
+    fn mesh<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>, y_desc: &str) -> Result<()> {
+        // plotters spells an f64 tick `-40.0`; a reader wants `-40`.
+        let y_label = |y: &f64| legend_number(*y, 3);
+        let mut mesh = chart.configure_mesh();
+        if self.text {
+            // An i32 call axis: plotters puts its ticks on whole calls.
+            mesh.x_desc("expert calls")
+                .y_desc(y_desc)
+                .y_label_formatter(&y_label);
+        } else {
+            mesh.disable_x_axis().disable_y_axis();
+        }
+        mesh.draw().map_err(plot_err)
+    }
+
+    /// A series' line, solid or in its dash pattern, labelled once (in the
+    /// upper chart, where the legend draws the same pattern).
+    fn line<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart<'_, DB>,
+        s: &Series,
+        points: Vec<(i32, f64)>,
+        legend: bool,
+    ) -> Result<()> {
+        let (color, dash) = (s.color, s.dash);
+        let style = color.stroke_width(2);
+        let anno = if let Some((size, gap)) = dash {
+            chart
+                .draw_series(DashedLineSeries::new(points, size, gap, style))
+                .map_err(plot_err)?
+        } else {
+            chart
+                .draw_series(LineSeries::new(points, style))
+                .map_err(plot_err)?
+        };
+        if legend && self.text {
+            anno.label(s.label.as_str()).legend(move |(x, y)| {
+                let style = color.stroke_width(2);
+                let (size, gap) = dash.unwrap_or((20, 0));
+                plotters::element::DashedPathElement::new(
+                    vec![(x, y), (x + 20, y)],
+                    size,
+                    gap,
+                    style,
+                )
+            });
+        }
+        Ok(())
+    }
+}
+
+type Chart<'b, DB> = ChartContext<
+    'b,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordi32, plotters::coord::types::RangedCoordf64>,
+>;
+
+#[cfg(test)]
+mod tests {
+    use super::experiment;
+
+    #[test]
+    fn an_algorithm_directory_belongs_to_the_experiment_above_it() {
+        assert_eq!(experiment("study/cell/ppl-bvr", "ppl-bvr"), "study/cell");
+        assert_eq!(experiment("study/cell", "ppl-bvr"), "study/cell");
+        // Only a whole last component is the algorithm's directory.
+        assert_eq!(
+            experiment("study/my-ppl-bvr", "ppl-bvr"),
+            "study/my-ppl-bvr"
+        );
+        assert_eq!(experiment("ppl-bvr", "ppl-bvr"), "ppl-bvr");
+    }
+}

@@ -1,0 +1,294 @@
+//! `swarm-ppl plot DIR… -o curves.svg|png`: mean ± sd of the best true
+//! return so far vs expert calls, one line per algorithm (several
+//! directories overlaid, labelled by directory), and α_t; plus
+//! `summary.csv` (in DIR, or beside the picture for several directories).
+//! DIR is any level of the results layout: a run, an algorithm, an
+//! experiment. The drawing is `draw.rs`.
+
+pub mod draw;
+pub mod stats;
+
+use crate::plotting::{ensure_font, format_of, ImageFormat};
+use crate::results::layout::dir_label;
+use crate::results::{
+    find_runs, read_calls, read_riverswim_calls, FoundRun, RunInfo, RunKind, RunSummary,
+};
+use anyhow::Result;
+use draw::{Picture, Seen};
+use plotters::prelude::*;
+use stats::{calls_to_level, mean_and_sd, mean_sd_kept, Trace};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `plot`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PlotArgs {
+    /// Results directories (OUT, OUT/ALG or OUT/ALG/run-XXX); several are
+    /// overlaid, each line labelled by its directory.
+    #[arg(required = true, num_args = 1..)]
+    pub dirs: Vec<PathBuf>,
+    /// The picture to write (.svg or .png).
+    #[arg(short = 'o', long = "output")]
+    pub output: PathBuf,
+}
+
+/// Every finished run of every algorithm under `dir` (any level), by
+/// algorithm.
+pub fn read_sweep(dir: &Path) -> Result<BTreeMap<String, Vec<Trace>>> {
+    read_labelled(dir, None, &mut Seen::default())
+}
+
+/// The runs under `dir` by series label: the algorithm, prefixed with
+/// `prefix: ` when given; notes scenarios and task in `seen`.
+fn read_labelled(
+    dir: &Path,
+    prefix: Option<&str>,
+    seen: &mut Seen,
+) -> Result<BTreeMap<String, Vec<Trace>>> {
+    let mut out: BTreeMap<String, Vec<Trace>> = BTreeMap::new();
+    for run in find_runs(dir)? {
+        let trace = read_run(&run, seen)?;
+        seen.algorithms.insert(run.algorithm.to_string());
+        let label = match prefix {
+            Some(p) => format!("{p}: {}", run.algorithm),
+            None => run.algorithm.to_string(),
+        };
+        out.entry(label).or_default().push(trace);
+    }
+    Ok(out)
+}
+
+/// Several directories, overlaid: series labelled by directory when there
+/// are more than one.
+pub fn read_dirs(dirs: &[PathBuf]) -> Result<(BTreeMap<String, Vec<Trace>>, Seen)> {
+    let mut seen = Seen::default();
+    let mut all = BTreeMap::new();
+    for dir in dirs {
+        let prefix = (dirs.len() > 1).then(|| dir_label(dir));
+        all.extend(read_labelled(dir, prefix.as_deref(), &mut seen)?);
+    }
+    Ok((all, seen))
+}
+
+fn read_run(run: &FoundRun, seen: &mut Seen) -> Result<Trace> {
+    match run.kind {
+        RunKind::Robot => {
+            let summary = RunSummary::read(&run.dir)?;
+            // run.json names the scenario; published copies without it
+            // fall back to summary.json's name, then the experiment's
+            // directory name.
+            let info = RunInfo::read(&run.dir).ok();
+            let name = info
+                .as_ref()
+                .map(|i| i.scenario_name.clone())
+                .or(summary.scenario_name.clone())
+                .unwrap_or_else(|| experiment_name(&run.dir));
+            if seen.task.is_none() {
+                let origin = RunInfo::path(&run.dir).display().to_string();
+                let text = match &info {
+                    Some(i) => Some(i.scenario.clone()),
+                    None => crate::runner::embedded_text(&name).map(str::to_string),
+                };
+                seen.task = text
+                    .and_then(|t| {
+                        crate::runner::scenario::parse_with_robots(&t, &origin, None).ok()
+                    })
+                    .map(|s| s.task);
+            }
+            seen.scenarios.insert(name);
+            read_robot_run(&run.dir)
+        }
+        RunKind::RiverSwim => {
+            seen.scenarios.insert("riverswim2d".to_string());
+            read_riverswim_run(&run.calls)
+        }
+    }
+}
+
+/// The name of the experiment directory a run directory is in
+/// (OUT/ALG/run-XXX → OUT's name).
+fn experiment_name(run: &Path) -> String {
+    run.canonicalize()
+        .ok()
+        .and_then(|d| {
+            d.ancestors()
+                .nth(2)
+                .and_then(|p| p.file_name())
+                .map(|n| n.to_owned())
+        })
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// A robot run: its calls.csv, and its calls to goal from summary.json.
+fn read_robot_run(dir: &Path) -> Result<Trace> {
+    let calls = read_calls(&dir.join("calls.csv"))?;
+    Ok(Trace {
+        best: calls.iter().map(|c| c.best_so_far).collect(),
+        alpha: calls.iter().map(|c| c.alpha.unwrap_or(f64::NAN)).collect(),
+        calls_to_goal: RunSummary::read(dir)?.expert_calls_to_goal,
+    })
+}
+
+/// A 2-D RiverSwim run file; the goal is the first A-optimal call
+/// (docs/RESULTS.md's definition A).
+fn read_riverswim_run(path: &Path) -> Result<Trace> {
+    let calls = read_riverswim_calls(path)?;
+    Ok(Trace {
+        best: calls.iter().map(|c| c.best_so_far).collect(),
+        alpha: calls.iter().map(|c| c.alpha.unwrap_or(f64::NAN)).collect(),
+        calls_to_goal: calls.iter().find(|c| c.optimal_a).map(|c| c.call),
+    })
+}
+
+/// Execute `plot`.
+pub fn execute(args: &PlotArgs) -> Result<()> {
+    let (sweep, seen) = read_dirs(&args.dirs)?;
+    let summary_path = match args.dirs.as_slice() {
+        [one] => one.join("summary.csv"),
+        _ => args.output.with_extension("summary.csv"),
+    };
+    crate::results::write_atomic(&summary_path, summary_csv(&sweep).as_bytes())?;
+    let picture = Picture::new(&sweep, &seen, ensure_font());
+    match format_of(&args.output)? {
+        ImageFormat::Svg => {
+            picture.draw(SVGBackend::new(&args.output, (1000, 800)).into_drawing_area())?
+        }
+        ImageFormat::Png => {
+            picture.draw(BitMapBackend::new(&args.output, (1000, 800)).into_drawing_area())?
+        }
+    }
+    crate::stdout::line(serde_json::json!({ "plot": args.output, "summary_csv": summary_path }))?;
+    Ok(())
+}
+
+/// Check-points k of "return after k calls".
+const REPORT_CALLS: [usize; 6] = [10, 20, 30, 40, 50, 100];
+
+/// `summary.csv`: per algorithm, calls to goal, return after k calls (k
+/// up to the longest run) and at the algorithm's budget,
+/// and the speed-up vs Expert-Only as the paper computes it — the calls
+/// Expert-Only's mean curve needs to reach a level over the calls this
+/// algorithm's mean curve needs for the same level; the level is the lower
+/// of the two curves' final means.
+pub fn summary_csv(sweep: &BTreeMap<String, Vec<Trace>>) -> String {
+    let curves: BTreeMap<&str, Vec<(f64, f64)>> = sweep
+        .iter()
+        .map(|(name, runs)| {
+            (
+                name.as_str(),
+                mean_sd_kept(&runs.iter().map(|t| t.best.as_slice()).collect::<Vec<_>>()),
+            )
+        })
+        .collect();
+    // Check-points past every run's budget would be empty columns.
+    let budget = curves.values().map(Vec::len).max().unwrap_or(0);
+    let checkpoints: Vec<usize> = REPORT_CALLS.into_iter().filter(|&k| k <= budget).collect();
+    let mut out = String::from("algorithm,runs,reached_goal,calls_to_goal_mean,calls_to_goal_sd");
+    for &k in &checkpoints {
+        out.push_str(&format!(",return_after_{k}_mean,return_after_{k}_sd"));
+    }
+    out.push_str(",budget_calls,return_at_budget_mean,return_at_budget_sd");
+    out.push_str(",speedup_level,speedup_vs_expert_only\n");
+    let eo = curves.get("expert-only");
+    for (name, runs) in sweep {
+        let goals: Vec<f64> = runs
+            .iter()
+            .filter_map(|t| t.calls_to_goal.map(|c| c as f64))
+            .collect();
+        let (gm, gs) = mean_and_sd(&goals);
+        out.push_str(&format!(
+            "{name},{},{},{},{}",
+            runs.len(),
+            goals.len(),
+            fmt(gm),
+            fmt(gs)
+        ));
+        let curve = &curves[name.as_str()];
+        for &k in &checkpoints {
+            let (m, s) = curve.get(k - 1).copied().unwrap_or((f64::NAN, f64::NAN));
+            out.push_str(&format!(",{},{}", fmt(m), fmt(s)));
+        }
+        // At budget: each run's last best-so-far, whatever its length.
+        let finals: Vec<f64> = runs.iter().filter_map(|t| t.best.last().copied()).collect();
+        let (fm, fs) = mean_and_sd(&finals);
+        let own_budget = runs.iter().map(|t| t.best.len()).max().unwrap_or(0);
+        out.push_str(&format!(",{own_budget},{},{}", fmt(fm), fmt(fs)));
+        let (level, speedup) = match eo {
+            Some(eo) if name != "expert-only" => {
+                let level = eo
+                    .last()
+                    .map(|p| p.0)
+                    .unwrap_or(f64::NAN)
+                    .min(curve.last().map(|p| p.0).unwrap_or(f64::NAN));
+                match (calls_to_level(eo, level), calls_to_level(curve, level)) {
+                    (Some(a), Some(b)) => (level, a as f64 / b as f64),
+                    _ => (level, f64::NAN),
+                }
+            }
+            _ => (f64::NAN, f64::NAN),
+        };
+        out.push_str(&format!(",{},{}\n", fmt(level), fmt(speedup)));
+    }
+    out
+}
+
+fn fmt(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.3}")
+    } else {
+        String::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mean_sd_and_levels() {
+        let a = [1.0, 2.0, 4.0];
+        let b = [3.0, 4.0, 6.0];
+        let c = stats::mean_sd(&[&a, &b]);
+        assert_eq!(c[0].0, 2.0);
+        assert!((c[0].1 - 2f64.sqrt()).abs() < 1e-12);
+        assert_eq!(calls_to_level(&c, 3.0), Some(2));
+        assert_eq!(calls_to_level(&c, 9.0), None);
+    }
+
+    #[test]
+    fn a_run_that_stopped_early_keeps_its_last_best_in_the_mean() {
+        // The worse run stops after two calls: the mean must not climb to
+        // the better run's value once it is alone.
+        let worse = [-100.0, -90.0];
+        let better = [-20.0, -10.0, 0.0, 5.0];
+        let kept = stats::mean_sd_kept(&[&worse, &better]);
+        assert_eq!(kept.len(), 4);
+        assert_eq!(kept[3].0, (-90.0 + 5.0) / 2.0);
+        assert_eq!(stats::stopped_early(&[&worse, &better]), 1);
+        let dropped = stats::mean_sd(&[&worse, &better]);
+        assert_eq!(dropped[3].0, 5.0, "the old reading: a mean of the run left");
+    }
+
+    #[test]
+    fn speedup_is_ratio_of_calls_to_the_same_level() {
+        let mut sweep = BTreeMap::new();
+        let t = |best: Vec<f64>| Trace {
+            alpha: vec![f64::NAN; best.len()],
+            best,
+            calls_to_goal: None,
+        };
+        sweep.insert(
+            "expert-only".to_string(),
+            vec![t(vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0])],
+        );
+        sweep.insert(
+            "ppl-bvr".to_string(),
+            vec![t(vec![0.0, 5.0, 6.0, 6.0, 6.0, 6.0])],
+        );
+        let csv = summary_csv(&sweep);
+        let row = csv.lines().find(|l| l.starts_with("ppl-bvr")).unwrap();
+        // level = min(5, 6) = 5: Expert-Only needs 6 calls, PPL 2 → speed-up 3.
+        assert!(row.ends_with(",5.000,3.000"), "{row}");
+    }
+}
