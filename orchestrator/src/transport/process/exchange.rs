@@ -10,7 +10,7 @@ use swarm_ppl_shared::codec;
 use swarm_ppl_shared::wire::hot::{MotorBatch, WAKE_ME};
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::ToOrchestrator;
-use swarm_ppl_shared::wire::wait::{Phase, PollMode};
+use swarm_ppl_shared::wire::wait::Phase;
 use swarm_ppl_shared::wire::{
     decode_frame, frame_version, Envelope, FRAME_HEADER_LEN, PROTOCOL_VERSION,
 };
@@ -103,11 +103,9 @@ impl ProcessAgents {
         b.sensors[..readings.len()].copy_from_slice(readings);
         let wake = self.policy.always_notify || p.parked;
         p.parked = false;
-        b.flags = if self.observed.mode() == PollMode::Block {
-            WAKE_ME
-        } else {
-            0
-        };
+        // Asked only when this wait may park (blocking, or yields seen
+        // handing the core away): a notification costs the agent a call.
+        b.flags = if self.observed.may_park() { WAKE_ME } else { 0 };
         let slot = &mut p.hot[group as usize];
         slot.seq = Some(seq);
         slot.step = step;
@@ -163,7 +161,7 @@ impl ProcessAgents {
                 if parking {
                     // The poller's clock ran on while parked.
                     self.observed
-                        .record_parked(&self.policy, phase, poller.elapsed());
+                        .record_parked(&self.policy, phase, poller.elapsed(), &poller);
                 } else {
                     self.observed.record(&self.policy, phase, &poller);
                 }
@@ -201,6 +199,12 @@ impl ProcessAgents {
 
     /// Fail on a shutdown request; detect dead or hung agents of `scope`.
     pub(super) fn check_liveness(&mut self, scope: Scope) -> Exchange<()> {
+        if super::domain::tearing_down() {
+            // A second Ctrl-C: leave iceoryx2 so its files can be removed.
+            return Err(Fault::Fatal(Error::interrupted(
+                "stopping at once: the agents were killed",
+            )));
+        }
         if let Some(flag) = &self.options.shutdown {
             if flag.load(std::sync::atomic::Ordering::SeqCst) {
                 return Err(Fault::Fatal(Error::interrupted(
