@@ -73,12 +73,8 @@ impl Es {
                     .iter()
                     .map(|&p| {
                         let z: f64 = StandardNormal.sample(rng);
-                        let x = p + self.sigma * z;
-                        if x.abs() > bound {
-                            x.clamp(-bound, bound)
-                        } else {
-                            x
-                        }
+                        // Without a box the bound is ∞ and clamp returns x.
+                        (p + self.sigma * z).clamp(-bound, bound)
                     })
                     .collect()
             })
