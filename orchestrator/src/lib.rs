@@ -71,6 +71,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Plot(args)) => commands::plot::execute(&args),
         Some(Command::Bench(args)) => commands::bench::execute(&args, &shutdown),
         Some(Command::Watch(args)) => commands::watch::execute(&args),
+        Some(Command::Logs(args)) => commands::logs::execute(&args),
         Some(Command::Export(args)) => commands::export::execute(&args),
         Some(Command::Teach(args)) => commands::teach::execute(&args, &shutdown),
     }
@@ -86,6 +87,7 @@ fn stops_at_once(command: &Command) -> bool {
             | Command::Render(_)
             | Command::Plot(_)
             | Command::Enumerate(_)
+            | Command::Logs(_)
     )
 }
 

@@ -7,10 +7,20 @@
 //! adds the per-call lines, `-vv` debug. When stderr is not a terminal (a
 //! pipe, a test, CI) there is no bar and the default is `info`: plain log
 //! lines, one per call. A `--log-file` gets `info` by default too.
+//!
+//! Each run also keeps its own log, `orchestrator.log` in its directory
+//! ([`RunLog`]): JSON lines at `info` (or what `-v`/`RUST_LOG` say),
+//! whatever the terminal shows, beside its agents' `agent-logs/agent-N.log`
+//! in the same format, so `swarm-ppl logs RUN_DIR` can merge them in time
+//! order. The agents get this process's `-v` count ([`verbosity`]).
 
 use anyhow::{Context, Result};
+use std::cell::RefCell;
+use std::io::Write;
 use std::path::Path;
-use swarm_ppl_shared::log_format::LogFormat;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU8, Ordering};
+use swarm_ppl_shared::log_format::{default_filter, LazyLogFile, LogFormat};
 use tracing_indicatif::filter::IndicatifFilter;
 use tracing_indicatif::IndicatifLayer;
 use tracing_subscriber::fmt::writer::BoxMakeWriter;
@@ -32,12 +42,7 @@ pub struct Plan {
 /// The plan for a stderr that is (or not) a terminal, with logs going to a
 /// file (or not), after `verbose` `-v` flags.
 pub fn plan(stderr_is_terminal: bool, to_file: bool, verbose: u8) -> Plan {
-    let default_filter = match verbose {
-        0 if stderr_is_terminal && !to_file => "warn",
-        0 | 1 => "info",
-        2 => "debug",
-        _ => "trace",
-    };
+    let default_filter = default_filter(verbose, stderr_is_terminal && !to_file);
     Plan {
         default_filter,
         progress_bar: stderr_is_terminal,
@@ -47,8 +52,90 @@ pub fn plan(stderr_is_terminal: bool, to_file: bool, verbose: u8) -> Plan {
 
 type Boxed = Box<dyn Layer<Registry> + Send + Sync>;
 
+/// The `-v` count [`init`] was given (0 before it is called).
+static VERBOSITY: AtomicU8 = AtomicU8::new(0);
+
+/// The process's `-v` count, which the agents it starts log at.
+pub fn verbosity() -> u8 {
+    VERBOSITY.load(Ordering::Relaxed)
+}
+
+/// File name of a run's own log in its directory.
+pub const RUN_LOG_FILE: &str = "orchestrator.log";
+
+thread_local! {
+    /// The log of the run this thread is driving (a run is driven on one
+    /// thread from start to end: `run`, or one sweep worker).
+    static RUN_LOG: RefCell<Option<LazyLogFile>> = const { RefCell::new(None) };
+}
+
+/// While alive, this thread's log lines also go to a run's
+/// `orchestrator.log` (opened on its first line).
+#[derive(Debug)]
+pub struct RunLog {
+    _not_send: std::marker::PhantomData<*const ()>,
+}
+
+impl RunLog {
+    /// Start logging this thread's lines to `dir`/[`RUN_LOG_FILE`].
+    pub fn start(dir: &Path) -> swarm_ppl_shared::Result<Self> {
+        let file = LazyLogFile::new(&dir.join(RUN_LOG_FILE))?;
+        RUN_LOG.with(|r| *r.borrow_mut() = Some(file));
+        Ok(RunLog {
+            _not_send: std::marker::PhantomData,
+        })
+    }
+
+    /// Where a run directory's own log is.
+    pub fn path(dir: &Path) -> PathBuf {
+        dir.join(RUN_LOG_FILE)
+    }
+}
+
+impl Drop for RunLog {
+    fn drop(&mut self) {
+        RUN_LOG.with(|r| {
+            if let Some(mut f) = r.borrow_mut().take() {
+                let _ = f.flush();
+            }
+        });
+    }
+}
+
+/// Writes to the current thread's run log, or nowhere.
+struct RunLogWriter;
+
+impl Write for RunLogWriter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        RUN_LOG.with(|r| match r.borrow_mut().as_mut() {
+            Some(f) => f.write(buf),
+            None => Ok(buf.len()),
+        })
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        RUN_LOG.with(|r| match r.borrow_mut().as_mut() {
+            Some(f) => f.flush(),
+            None => Ok(()),
+        })
+    }
+}
+
+/// The layer writing each thread's lines to its run's log, if it has one.
+fn run_log_layer(verbose: u8) -> Boxed {
+    let filter = EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| EnvFilter::new(default_filter(verbose, false)));
+    tracing_subscriber::fmt::layer()
+        .json()
+        .with_current_span(true)
+        .with_writer(|| RunLogWriter)
+        .with_filter(filter)
+        .boxed()
+}
+
 /// Install the global subscriber. Logs go to stderr, or to `file`.
 pub fn init(format: LogFormat, file: Option<&Path>, verbose: u8) -> Result<()> {
+    VERBOSITY.store(verbose, Ordering::Relaxed);
     let plan = plan(
         std::io::IsTerminal::is_terminal(&std::io::stderr()),
         file.is_some(),
@@ -76,7 +163,7 @@ pub fn init(format: LogFormat, file: Option<&Path>, verbose: u8) -> Result<()> {
         LogFormat::Pretty => lines.with_filter(filter).boxed(),
         LogFormat::Json => lines.json().with_filter(filter).boxed(),
     };
-    let mut layers = vec![lines];
+    let mut layers = vec![lines, run_log_layer(verbose)];
     if let Some(bars) = bars {
         // Only the span marked `indicatif.pb_show` (crate::progress) gets a bar.
         layers.push(

@@ -401,8 +401,8 @@ fn assert_same_sweep(walk: &Walk, merged: &Path, whole: &Path) {
                 let rows = |b: &[u8]| String::from_utf8_lossy(b).lines().count();
                 assert_eq!(rows(bytes), rows(expected), "{rel}: one row per call");
             }
-            // What the agents logged, with their domain's name.
-            _ if rel.contains("/agent-logs/agent-") => {}
+            // What the run and its agents logged, with their domain's name.
+            _ if rel.contains("/agent-logs/agent-") || rel.ends_with("/orchestrator.log") => {}
             _ => panic!("{rel}: a file docs/CLUSTER.md does not list"),
         }
     }

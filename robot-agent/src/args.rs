@@ -32,6 +32,11 @@ pub struct Args {
     /// Log format.
     #[arg(long, value_enum, default_value_t = LogFormat::Pretty)]
     pub log_format: LogFormat,
+    /// The orchestrator's `-v` count: the log level when `RUST_LOG` is
+    /// not set (0: `info` to a file, `warn` to stderr; 1 `info`; 2
+    /// `debug`; 3 `trace`).
+    #[arg(long, default_value_t = 0)]
+    pub verbose: u8,
 }
 
 /// What [`crate::run`] needs.

@@ -73,6 +73,26 @@ pub struct AgentCore {
     /// [`AgentCore::settle`] (one lane group's step, or all lanes'); empty
     /// when none waits.
     unsettled_lanes: std::ops::Range<usize>,
+    /// The expert call whose ranking fit gave `weights` (the archive's
+    /// length when they came): the version of the weights, for the log.
+    weights_of_call: Option<usize>,
+}
+
+/// What one agent makes of the policy an expert call shows, for its log
+/// line of that call (read before the call's μ joins the archive).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShownNote {
+    /// The expert call (1-based): archived μ's so far, plus this one.
+    pub call: usize,
+    /// States in the agent's BvR table.
+    pub states: usize,
+    /// J_t of the shown policy's μ under the weights the agent holds.
+    pub j: f64,
+    /// E_t: its novelty, the least Δ to the μ's archived before it.
+    pub e: f64,
+    /// The version of the weights held: the expert call whose fit gave
+    /// them (none before the first fit, or for algorithms that never send any).
+    pub weights_of_call: Option<usize>,
 }
 
 /// Values of one lane's (sensor, motor) pair.
@@ -91,6 +111,7 @@ impl AgentCore {
             pending: Vec::new(),
             unsettled: Vec::new(),
             unsettled_lanes: 0..0,
+            weights_of_call: None,
         }
     }
 
@@ -224,6 +245,21 @@ impl AgentCore {
         }
     }
 
+    /// What this agent makes of the pending candidate `id`, about to be
+    /// shown and archived (None if it is not pending). Reads only: the
+    /// numbers of the run do not depend on whether it is asked.
+    pub fn shown_note(&self, id: CandidateId) -> Option<ShownNote> {
+        let (_, mu) = self.pending.iter().find(|(p, _)| *p == id)?;
+        let scores = self.score(mu);
+        Some(ShownNote {
+            call: self.archive.len() + 1,
+            states: self.table.len(),
+            j: scores.j,
+            e: scores.e_min,
+            weights_of_call: self.weights_of_call,
+        })
+    }
+
     /// Archive the pending candidate `id`; returns its μ.
     pub fn archive(&mut self, id: CandidateId) -> Result<Mu> {
         let mu = self
@@ -246,6 +282,7 @@ impl AgentCore {
     /// Install this agent's weight slice.
     pub fn set_weights(&mut self, w: Vec<f64>) {
         self.weights = w;
+        self.weights_of_call = Some(self.archive.len());
     }
 
     /// Archived μ's.
@@ -282,6 +319,10 @@ impl AgentCore {
         self.archive = state.archive;
         self.weights = state.weights;
         self.pending = state.pending;
+        // Weights arrive once per call, after its μ is archived, and the
+        // agents are checkpointed after that: weights in a snapshot are
+        // those of the fit of its last archived call.
+        self.weights_of_call = (!self.weights.is_empty()).then_some(self.archive.len());
         self.active = 0;
         self.unsettled_lanes = 0..0;
         Ok(())

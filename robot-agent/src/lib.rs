@@ -31,7 +31,7 @@ pub const EXIT_FAILURE: u8 = 2;
 
 /// What `main` does once the arguments are parsed: log, run, exit status.
 pub fn main_with(args: Args, shutdown: &AtomicBool) -> ExitCode {
-    if let Err(e) = logging::init(args.log_file.as_deref(), args.log_format) {
+    if let Err(e) = logging::init(args.log_file.as_deref(), args.log_format, args.verbose) {
         eprintln!("robot-agent {}: {e:#}", args.agent);
         return ExitCode::from(EXIT_FAILURE);
     }

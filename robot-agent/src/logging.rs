@@ -1,19 +1,19 @@
 //! The agent's log: tracing to stderr or a file, pretty or JSON, filtered
-//! by `RUST_LOG` (default `warn`). Every event is inside the `agent{id=…}`
-//! span that [`crate::run`] enters.
+//! by `RUST_LOG`, else by the orchestrator's `-v` count (`--verbose`):
+//! `info` to a file (one line per expert call), `warn` to stderr, as
+//! [`swarm_ppl_shared::log_format::default_filter`] says. A file is opened
+//! on its first line, so an agent that logs nothing leaves none. Every
+//! event is inside the `agent{id=…}` span that [`crate::run`] enters.
 
 use crate::args::LogFormat;
 use anyhow::Context;
 use std::path::Path;
 use tracing_subscriber::EnvFilter;
 
-/// Level when `RUST_LOG` is not set.
-const DEFAULT_FILTER: &str = "warn";
-
-/// Install the global subscriber.
-pub fn init(file: Option<&Path>, format: LogFormat) -> anyhow::Result<()> {
-    let filter =
-        EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new(DEFAULT_FILTER));
+/// Install the global subscriber, after `verbose` `-v` flags.
+pub fn init(file: Option<&Path>, format: LogFormat, verbose: u8) -> anyhow::Result<()> {
+    let default = swarm_ppl_shared::log_format::default_filter(verbose, file.is_none());
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new(default));
     let builder = tracing_subscriber::fmt().with_env_filter(filter);
     let result = match (file, format) {
         (None, LogFormat::Pretty) => builder.with_writer(std::io::stderr).try_init(),
@@ -23,7 +23,7 @@ pub fn init(file: Option<&Path>, format: LogFormat) -> anyhow::Result<()> {
             .with_writer(std::io::stderr)
             .try_init(),
         (Some(path), format) => {
-            let f = swarm_ppl_shared::log_format::open_log_file(path)
+            let f = swarm_ppl_shared::log_format::LazyLogFile::new(path)
                 .context("cannot open the log file")?;
             let writer = std::sync::Mutex::new(f);
             match format {

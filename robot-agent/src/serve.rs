@@ -311,12 +311,22 @@ impl Agent<'_> {
                         message: format!("{} before configure", body.name()),
                     },
                     Some(server) => {
-                        server
-                            .handle(body)
-                            .unwrap_or_else(|e| ToOrchestrator::Failed {
-                                kind: e.kind().into(),
-                                message: e.message().to_string(),
-                            })
+                        // One line per expert call (never per step): what
+                        // this robot makes of the policy it is shown.
+                        let note = match &body {
+                            ToAgent::Archive { id } if tracing::enabled!(tracing::Level::INFO) => {
+                                server.core().shown_note(*id)
+                            }
+                            _ => None,
+                        };
+                        let reply = server.handle(body);
+                        if let (Some(n), Ok(_)) = (note, &reply) {
+                            log_call(&n);
+                        }
+                        reply.unwrap_or_else(|e| ToOrchestrator::Failed {
+                            kind: e.kind().into(),
+                            message: e.message().to_string(),
+                        })
                     }
                 }
             }
@@ -370,6 +380,23 @@ impl Agent<'_> {
                 .has_samples()
                 .map_err(|e| anyhow!("cannot poll requests: {e:?}"))?)
     }
+}
+
+/// The agent's line of one expert call: its BvR's size, J_t and E_t of
+/// the shown policy, and which call's fit its weights come from.
+fn log_call(n: &crate::core::ShownNote) {
+    let weights = match n.weights_of_call {
+        Some(call) => format!("fit of call {call}"),
+        None => "none yet".to_string(),
+    };
+    tracing::info!(
+        call = n.call,
+        states = n.states,
+        j_t = n.j,
+        e_t = n.e,
+        weights = %weights,
+        "shown policy"
+    );
 }
 
 /// Whether the orchestrator (our parent) still runs.

@@ -56,6 +56,8 @@ pub enum Command {
     Bench(commands::bench::BenchArgs),
     /// Follow a running run live (or list running runs).
     Watch(commands::watch::WatchArgs),
+    /// A run's orchestrator and agent logs merged in time order.
+    Logs(commands::logs::LogsArgs),
     /// A person as the expert: rank the robot's demonstrations in a browser.
     Teach(commands::teach::TeachArgs),
 }

@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod enumerate;
 pub mod export;
+pub mod logs;
 pub mod merge;
 pub mod plot;
 pub mod rank;

@@ -16,6 +16,9 @@ pub const AS_AGENT_ENV: &str = "SWARM_PPL_AS_AGENT";
 pub fn process_options(log_dir: PathBuf) -> Result<crate::transport::ProcessOptions> {
     let mut options = crate::transport::ProcessOptions {
         log_dir: Some(log_dir),
+        // JSON lines, like the run's own log: `swarm-ppl logs` merges them.
+        log_format: crate::transport::process::LogFormat::Json,
+        log_verbosity: crate::logging::verbosity(),
         ..Default::default()
     };
     // A binary named by the environment must be there: falling back to

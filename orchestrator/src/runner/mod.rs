@@ -67,6 +67,8 @@ pub fn run_one_with(
     let scenario = &req.loaded.scenario;
     let span = tracing::info_span!("run", scenario = %scenario.name, algorithm = %req.algorithm, seed = req.seed);
     let _enter = span.enter();
+    crate::results::create_dir(&req.dir)?;
+    let _log = crate::logging::RunLog::start(&req.dir)?;
     let world = World::new(scenario, scenario.lanes)?;
     let config = scenario.agent_config();
     let robots = world.robots();

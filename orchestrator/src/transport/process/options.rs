@@ -78,6 +78,9 @@ pub struct ProcessOptions {
     pub log_dir: Option<PathBuf>,
     /// Format of the agents' logs.
     pub log_format: LogFormat,
+    /// The `-v` count the agents log at when `RUST_LOG` is not set (0:
+    /// `info` to a log file, one line per expert call; `warn` to stderr).
+    pub log_verbosity: u8,
     /// Wait policy; default: DESIGN §10's adaptive policy for N + 1 busy
     /// processes on this machine's cores.
     pub wait: Option<WaitPolicy>,

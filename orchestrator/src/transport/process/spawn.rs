@@ -34,6 +34,9 @@ pub struct Launch<'a> {
     pub log_file: Option<PathBuf>,
     /// In which format.
     pub log_format: LogFormat,
+    /// The orchestrator's `-v` count: the agent's level when `RUST_LOG`
+    /// is not set (the agent inherits the environment, `RUST_LOG` too).
+    pub log_verbosity: u8,
     /// Extra environment.
     pub env: &'a [(OsString, OsString)],
 }
@@ -60,7 +63,9 @@ impl AgentChild {
             .arg("--parent-pid")
             .arg(std::process::id().to_string())
             .arg("--log-format")
-            .arg(launch.log_format.name());
+            .arg(launch.log_format.name())
+            .arg("--verbose")
+            .arg(launch.log_verbosity.to_string());
         if let Some(f) = &launch.log_file {
             cmd.arg("--log-file").arg(f);
         }

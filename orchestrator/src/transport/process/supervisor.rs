@@ -62,6 +62,7 @@ impl ProcessAgents {
             root: self.domain.root(),
             log_file,
             log_format: self.options.log_format,
+            log_verbosity: self.options.log_verbosity,
             env: &self.options.env,
         };
         let child = AgentChild::spawn(&launch)?;
