@@ -1,7 +1,8 @@
 //! The terminal viewer of a live run (`swarm-ppl watch RUN_DIR`), beside
 //! the telemetry it reads (docs/TELEMETRY.md): best-so-far and α curves,
-//! the current call's numbers and the robots moving; q, Esc or Ctrl-C
-//! detaches. `commands/watch.rs` attaches to the run and hands over.
+//! the current call's numbers and the robots moving among the arena's walls
+//! and goal (read from the run's own scenario in its run.json); q, Esc or
+//! Ctrl-C detaches. `commands/watch.rs` attaches to the run and hands over.
 
 use crate::telemetry::reader::{Drained, Reader};
 use anyhow::Result;
@@ -10,15 +11,52 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Style};
 use ratatui::symbols::Marker;
 use ratatui::text::Line;
-use ratatui::widgets::canvas::{Canvas, Points, Rectangle};
+use ratatui::widgets::canvas::{Canvas, Circle, Line as CanvasLine, Points, Rectangle};
 use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph};
 use ratatui::Frame;
+use std::path::Path;
 use std::time::Duration;
 use swarm_ppl_shared::telemetry::{CallSample, EventKind, PoseSample, RunEvent, TelemetryInfo};
+
+/// The arena's walls and goal, as the run's scenario has them (cm).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ArenaShape {
+    /// Each inner wall's corners (the outer walls are the frame).
+    pub walls: Vec<[(f64, f64); 4]>,
+    /// The goal disc: centre and radius.
+    pub goal: Option<((f64, f64), f64)>,
+}
+
+impl ArenaShape {
+    /// The arena of the run in `run_dir`, from its run.json's scenario;
+    /// None when it cannot be read (the screen then shows the frame only).
+    pub fn of_run(run_dir: &Path) -> Option<Self> {
+        let info = crate::results::RunInfo::read(run_dir).ok()?;
+        let scenario = swarm_ppl_shared::scenario::parse(&info.scenario, "run.json").ok()?;
+        Some(Self::of(&scenario))
+    }
+
+    /// The arena of `scenario`.
+    pub fn of(scenario: &swarm_ppl_shared::scenario::RobotScenario) -> Self {
+        let geometry = crate::world::arena::ArenaGeometry::new(scenario);
+        ArenaShape {
+            walls: geometry
+                .obstacles
+                .iter()
+                .filter(|o| !o.outer)
+                .map(|o| o.corners())
+                .collect(),
+            goal: scenario
+                .goal
+                .map(|g| ((g.center[0], g.center[1]), g.radius)),
+        }
+    }
+}
 
 /// What the screen shows, accumulated from the feed.
 #[derive(Default)]
 struct View {
+    arena: Option<ArenaShape>,
     calls: Vec<CallSample>,
     frame: Option<RunEvent>,
     last_event: Option<EventKind>,
@@ -55,9 +93,13 @@ pub fn follow(
     terminal: &mut ratatui::DefaultTerminal,
     reader: &Reader,
     info: &TelemetryInfo,
+    arena: Option<&ArenaShape>,
     fps: u32,
 ) -> Result<()> {
-    let mut view = View::default();
+    let mut view = View {
+        arena: arena.cloned(),
+        ..View::default()
+    };
     let tick = Duration::from_millis(1000 / u64::from(fps));
     loop {
         if !view.gone {
@@ -229,6 +271,7 @@ fn draw_arena(f: &mut Frame, area: Rect, view: &View) {
         Some(p) => format!(" arena: {} lanes, step {} ", p.lanes, p.step),
         None => " arena ".to_string(),
     };
+    let shape = view.arena.clone().unwrap_or_default();
     let canvas = Canvas::default()
         .block(Block::bordered().title(title))
         .marker(Marker::Braille)
@@ -242,6 +285,19 @@ fn draw_arena(f: &mut Frame, area: Rect, view: &View) {
                 height,
                 color: Color::DarkGray,
             });
+            for corners in &shape.walls {
+                for (a, b) in corners.iter().zip(corners.iter().cycle().skip(1)) {
+                    ctx.draw(&CanvasLine::new(a.0, a.1, b.0, b.1, Color::White));
+                }
+            }
+            if let Some(((x, y), radius)) = shape.goal {
+                ctx.draw(&Circle {
+                    x,
+                    y,
+                    radius,
+                    color: Color::Green,
+                });
+            }
             for (coords, colour) in by_robot.iter().zip(ROBOT_COLOURS) {
                 ctx.draw(&Points::new(coords, colour));
             }
@@ -397,5 +453,42 @@ mod tests {
                 "{want:?} not on the 80x24 screen:\n{text}"
             );
         }
+    }
+
+    /// The cells of the arena panel drawn in `colour`.
+    fn cells_in(view: &View, colour: Color) -> usize {
+        let mut terminal = ratatui::Terminal::new(TestBackend::new(80, 24)).unwrap();
+        terminal.draw(|f| draw(f, view, &info())).unwrap();
+        let buffer = terminal.backend().buffer().clone();
+        buffer
+            .content()
+            .iter()
+            .filter(|c| c.fg == colour && c.symbol() != " ")
+            .count()
+    }
+
+    #[test]
+    fn the_screen_shows_the_mazes_walls_and_goal() {
+        let maze = crate::runner::load_scenario(Some(Path::new("maze")), None, &[])
+            .unwrap()
+            .scenario;
+        let arena = ArenaShape::of(&maze);
+        assert!(arena.walls.len() >= 2, "{arena:?}");
+        assert!(arena.goal.is_some());
+        let bare = View {
+            frame: Some(event(EventKind::CallShown, 1)),
+            ..View::default()
+        };
+        let with = View {
+            arena: Some(arena),
+            frame: Some(event(EventKind::CallShown, 1)),
+            ..View::default()
+        };
+        // Before: the arena panel held only its frame and the robots' dots.
+        assert_eq!(cells_in(&bare, Color::White), 0);
+        assert_eq!(cells_in(&bare, Color::Green), 0);
+        let walls = cells_in(&with, Color::White);
+        assert!(walls > 20, "{walls} wall cells");
+        assert!(cells_in(&with, Color::Green) > 0, "no goal drawn");
     }
 }

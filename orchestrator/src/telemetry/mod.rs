@@ -65,13 +65,15 @@ impl RunTelemetry {
             arena: world.world(0).arena().size,
         };
         let ipc_dir = crate::transport::ProcessOptions::default().ipc_dir();
-        let created = Feed::create(
-            &ipc_dir,
-            run_dir,
-            frame,
-            every,
-            MIN_POSE_INTERVAL.as_millis() as u32,
-        );
+        // The cap applies only without `--telemetry-every` (the hook below):
+        // telemetry.json and run.json state 0 then, so what they say is
+        // what the run does.
+        let min_interval_ms = if every > 0 {
+            0
+        } else {
+            MIN_POSE_INTERVAL.as_millis() as u32
+        };
+        let created = Feed::create(&ipc_dir, run_dir, frame, every, min_interval_ms);
         // The feed is for watching: a run is not lost because it cannot
         // start (e.g. the ipc directory is not writable).
         let feed = match created {
