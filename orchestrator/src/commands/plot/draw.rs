@@ -199,7 +199,15 @@ impl Picture {
         if self.text {
             chart
                 .configure_series_labels()
-                .position(SeriesLabelPosition::LowerRight)
+                .position(legend_corner(
+                    &self
+                        .series
+                        .iter()
+                        .map(|s| s.best.as_slice())
+                        .collect::<Vec<_>>(),
+                    calls,
+                    ((lo - pad), (hi + pad)),
+                ))
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
                 .label_font(("sans-serif", 15))
@@ -307,9 +315,75 @@ type Chart<'b, DB> = ChartContext<
     Cartesian2d<plotters::coord::types::RangedCoordi32, plotters::coord::types::RangedCoordf64>,
 >;
 
+/// The corner of the upper chart where the legend covers the fewest
+/// points of the mean curves (and their bands' edges), so it hides no
+/// curve it can avoid (it hid Expert-Only's after call 430 of the full
+/// maze sweep, always at the lower right). The legend is taken to span
+/// 40 % of the width and 24 px per series of the chart's ≈ 420 px height.
+/// On a tie: lower right, upper right, upper left, lower left.
+fn legend_corner(
+    series: &[&[(f64, f64)]],
+    calls: i32,
+    (y_lo, y_hi): (f64, f64),
+) -> SeriesLabelPosition {
+    let w = 0.4;
+    let h = ((series.len() as f64 * 24.0 + 16.0) / 420.0).min(0.6);
+    let corners = [
+        (SeriesLabelPosition::LowerRight, (1.0 - w, 1.0), (0.0, h)),
+        (
+            SeriesLabelPosition::UpperRight,
+            (1.0 - w, 1.0),
+            (1.0 - h, 1.0),
+        ),
+        (SeriesLabelPosition::UpperLeft, (0.0, w), (1.0 - h, 1.0)),
+        (SeriesLabelPosition::LowerLeft, (0.0, w), (0.0, h)),
+    ];
+    let span = (y_hi - y_lo).max(1e-12);
+    let x_span = f64::from((calls - 1).max(1));
+    let points: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| {
+            s.iter().enumerate().flat_map(move |(k, &(m, sd))| {
+                let x = k as f64 / x_span;
+                [m, m - sd, m + sd]
+                    .into_iter()
+                    .filter(|v| v.is_finite())
+                    .map(move |v| (x, (v - y_lo) / span))
+            })
+        })
+        .collect();
+    let mut best = (usize::MAX, SeriesLabelPosition::LowerRight);
+    for (pos, (x0, x1), (y0, y1)) in corners {
+        let covered = points
+            .iter()
+            .filter(|(x, y)| (x0..=x1).contains(x) && (y0..=y1).contains(y))
+            .count();
+        if covered < best.0 {
+            best = (covered, pos);
+        }
+    }
+    best.1
+}
+
 #[cfg(test)]
 mod tests {
-    use super::experiment;
+    use super::{experiment, legend_corner};
+    use plotters::chart::SeriesLabelPosition;
+
+    #[test]
+    fn the_legend_goes_where_no_curve_is() {
+        // A curve rising to the top right and one staying low on the
+        // right (Expert-Only's, late in the full maze sweep): the lower
+        // right hides it, the upper left is free.
+        let rising: Vec<(f64, f64)> = (0..100).map(|k| (f64::from(k), 0.0)).collect();
+        let low: Vec<(f64, f64)> = (0..100).map(|_| (5.0, 0.0)).collect();
+        let corner = legend_corner(&[&rising, &low], 100, (0.0, 100.0));
+        assert!(matches!(corner, SeriesLabelPosition::UpperLeft));
+        // Curves all in the upper half: the lower right stays.
+        let high: Vec<(f64, f64)> = (0..100).map(|_| (90.0, 0.0)).collect();
+        let corner = legend_corner(&[&high], 100, (0.0, 100.0));
+        assert!(matches!(corner, SeriesLabelPosition::LowerRight));
+    }
 
     #[test]
     fn an_algorithm_directory_belongs_to_the_experiment_above_it() {

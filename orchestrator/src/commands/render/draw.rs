@@ -11,6 +11,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use swarm_ppl_shared::scenario::{ArenaSize, StartMode};
 
+/// The shade of a counted tile.
+const TILE_COUNTED: RGBColor = RGBColor(255, 236, 179);
+
 /// Pixels between the picture's edge and the arena's drawing area.
 const MARGIN_PX: u32 = 8;
 
@@ -25,7 +28,8 @@ fn pad(size: ArenaSize) -> f64 {
 /// square arena is drawn in a square, a rectangle in a rectangle `width`
 /// pixels wide.
 pub(super) fn layout(width: u32, scene: &Scene, text: bool) -> ((u32, u32), u32) {
-    let legend_lines = if text { 2 + scene.tracks.len() } else { 0 };
+    // Title, tracks, the scale bar, the key of the marks.
+    let legend_lines = if text { 3 + scene.tracks.len() } else { 0 };
     let band = (legend_lines as u32) * 20 + if text { 10 } else { 0 };
     let width = width.max(200);
     let size = scene.scenario.arena.size;
@@ -102,7 +106,7 @@ fn draw_tiles<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, scene: &Scene) -> a
             chart
                 .draw_series(std::iter::once(Rectangle::new(
                     [(x0, y0), ((x0 + tile).min(w), (y0 + tile).min(h))],
-                    RGBColor(255, 236, 179).filled(),
+                    TILE_COUNTED.filled(),
                 )))
                 .map_err(err)?;
         }
@@ -225,9 +229,13 @@ fn draw_legend<DB: DrawingBackend>(
 ) -> anyhow::Result<()> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
     let per_robot = scene.scenario.robots > 1;
-    let font = ("sans-serif", 16).into_font();
+    let room = legend.dim_in_pixel().0 as i32;
     legend
-        .draw(&Text::new(scene.title.clone(), (10, 6), font.clone()))
+        .draw(&Text::new(
+            scene.title.clone(),
+            (10, 6),
+            fitted(legend, &scene.title, room - 20),
+        ))
         .map_err(err)?;
     for (i, track) in scene.tracks.iter().enumerate() {
         let y = 26 + 20 * i as i32;
@@ -252,7 +260,11 @@ fn draw_legend<DB: DrawingBackend>(
                 .map_err(err)?;
         }
         legend
-            .draw(&Text::new(track.label.clone(), (38, y), font.clone()))
+            .draw(&Text::new(
+                track.label.clone(),
+                (38, y),
+                fitted(legend, &track.label, room - 48),
+            ))
             .map_err(err)?;
     }
     let y = 26 + 20 * scene.tracks.len() as i32;
@@ -263,15 +275,107 @@ fn draw_legend<DB: DrawingBackend>(
         ))
         .map_err(err)?;
     // The colour key only where robots' paths are drawn.
-    let note = if per_robot && scene.tracks.iter().any(|t| !t.reference) {
-        "50 cm   colours: robot 1, 2, …; fainter: lower rank"
-    } else {
-        "50 cm"
+    let trajectories = scene.tracks.iter().filter(|t| !t.reference).count();
+    let note = match (per_robot, trajectories) {
+        (true, 2..) => "50 cm   colours: robot 1, 2, …; fainter: lower rank",
+        (true, 1) => "50 cm   colours: robot 1, 2, …",
+        _ => "50 cm",
     };
     legend
-        .draw(&Text::new(note.to_string(), (18 + bar, y), font.clone()))
+        .draw(&Text::new(
+            note.to_string(),
+            (18 + bar, y),
+            fitted(legend, note, room - 28 - bar),
+        ))
         .map_err(err)?;
+    draw_key(legend, scene, y + 20, room)?;
     Ok(())
+}
+
+/// The key of the marks on the arena: where a path starts and ends (or
+/// where the robot is, in motion), and the counted tiles' shade.
+fn draw_key<DB: DrawingBackend>(
+    legend: &DrawingArea<DB, Shift>,
+    scene: &Scene,
+    y: i32,
+    room: i32,
+) -> anyhow::Result<()> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e}");
+    let grey = RGBColor(90, 90, 90);
+    let mut x = 10;
+    let mark = |legend: &DrawingArea<DB, Shift>, x: &mut i32, what: &str| {
+        let style = fitted(legend, what, room - *x - 4);
+        let w = legend
+            .estimate_text_size(what, &TextStyle::from(style.clone()))
+            .map_or(8 * what.len() as u32, |(w, _)| w) as i32;
+        let r = legend.draw(&Text::new(what.to_string(), (*x, y), style));
+        *x += w + 14;
+        r
+    };
+    let fixed = scene.scenario.starts.mode == StartMode::Fixed;
+    if fixed {
+        legend
+            .draw(&Circle::new((x + 5, y + 8), 5, BLUE.mix(0.6).filled()))
+            .map_err(err)?;
+        x += 14;
+        mark(legend, &mut x, "start (fixed)").map_err(err)?;
+    }
+    if scene.tracks.iter().any(|t| !t.reference) {
+        if !fixed {
+            legend
+                .draw(&Circle::new((x + 5, y + 8), 5, grey.mix(0.6).filled()))
+                .map_err(err)?;
+            x += 14;
+            mark(legend, &mut x, "start").map_err(err)?;
+        }
+        if scene.moving {
+            legend
+                .draw(&Circle::new((x + 5, y + 8), 5, grey.mix(0.6).filled()))
+                .map_err(err)?;
+            legend
+                .draw(&PathElement::new(
+                    vec![(x + 5, y + 8), (x + 14, y + 8)],
+                    grey.stroke_width(2),
+                ))
+                .map_err(err)?;
+            x += 18;
+            mark(legend, &mut x, "now, heading").map_err(err)?;
+        } else {
+            legend
+                .draw(&Cross::new((x + 5, y + 8), 5, grey.stroke_width(2)))
+                .map_err(err)?;
+            x += 14;
+            mark(legend, &mut x, "end").map_err(err)?;
+        }
+    }
+    if scene.counted.iter().any(|&c| c) {
+        legend
+            .draw(&Rectangle::new(
+                [(x, y + 2), (x + 12, y + 14)],
+                TILE_COUNTED.filled(),
+            ))
+            .map_err(err)?;
+        x += 16;
+        mark(legend, &mut x, "tile counted (best replay)").map_err(err)?;
+    }
+    Ok(())
+}
+
+/// The legend's font (16 px), smaller when `text` would not fit in
+/// `room` pixels (a 480-pixel GIF cut its title), down to 9 px.
+fn fitted<'a, DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    room: i32,
+) -> FontDesc<'a> {
+    for size in (9..=16).rev() {
+        let font = ("sans-serif", size).into_font();
+        match area.estimate_text_size(text, &TextStyle::from(font.clone())) {
+            Ok((w, _)) if w as i32 > room => continue,
+            _ => return font,
+        }
+    }
+    ("sans-serif", 9).into_font()
 }
 
 /// The solid colour of robot `robot` of track `i`.

@@ -24,8 +24,9 @@ pub const DEFAULT_FRAMES: usize = 60;
 pub const MAX_FRAMES: usize = 400;
 /// Time a frame is shown, ms (GIF counts in hundredths of a second).
 const FRAME_MS: u32 = 80;
-/// Times the last frame is repeated, so the end can be seen (≈ 1.6 s).
-const HOLD_FRAMES: usize = 20;
+/// Times the last frame is repeated, so the end can be seen (≈ 1.6 s);
+/// `render --help`'s `--frames` says so.
+pub const HOLD_FRAMES: usize = 20;
 
 /// Write `scene` animated to `output`: lane `lane` only (1-based) or all,
 /// in `frames` frames.

@@ -35,8 +35,10 @@ pub struct RenderArgs {
     #[arg(required_unless_present = "run")]
     pub file: Option<PathBuf>,
     /// A run directory (run.json, archive.jsonl): replay its best 3
-    /// policies by true return and draw their paths. An algorithm or
-    /// experiment directory stands for its first run (run-000).
+    /// policies by true return and draw their paths (its best one with
+    /// several robots: each robot's path, which three policies' would
+    /// clutter). An algorithm or experiment directory stands for its first
+    /// run (run-000).
     #[arg(long)]
     pub run: Option<PathBuf>,
     /// With --run: the policy the learner itself prefers at the end (the
@@ -60,7 +62,9 @@ pub struct RenderArgs {
     /// legend, from 1); reference paths (--oracle) stay.
     #[arg(long, requires = "gif", value_name = "K")]
     pub lane: Option<usize>,
-    /// With --gif: frames of the animation (default 60; a few MB at most).
+    /// With --gif: frames of the replay (default 60; a few MB at most);
+    /// the GIF holds 20 more, the last one repeated (1.6 s) so the end can
+    /// be seen: 80 in all by default.
     #[arg(long, requires = "gif", value_name = "N")]
     pub frames: Option<usize>,
     /// Override the number of robots (swarm).
@@ -183,7 +187,8 @@ fn check_output(args: &RenderArgs) -> anyhow::Result<()> {
 /// Which archived policies of a run to replay.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Pick {
-    /// The best 3 by true return (what the run reached).
+    /// The best 3 by true return (what the run reached); the best one
+    /// with several robots, whose paths would otherwise overlap.
     BestThree,
     /// The learner's own choice at the end: the archive's best by the
     /// expert after the last call (what it would hand over).
@@ -237,11 +242,14 @@ fn add_run(scene: &mut Scene, dir: &Path, pick: Pick) -> anyhow::Result<()> {
                     .total_cmp(&a.true_return)
                     .then(a.call.cmp(&b.call))
             });
-            archive.truncate(3);
-            (
-                archive,
-                format!("best 3 of {total} archived by true return"),
-            )
+            let n = if scene.scenario.robots > 1 { 1 } else { 3 };
+            archive.truncate(n);
+            let what = if n == 1 {
+                format!("best of {total} archived by true return")
+            } else {
+                format!("best {n} of {total} archived by true return")
+            };
+            (archive, what)
         }
         Pick::Final => {
             // The learner's own rule (its next parent): the run's scripted
