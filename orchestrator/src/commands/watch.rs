@@ -104,3 +104,40 @@ fn list() -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn running(run_dir: &str) -> TelemetryInfo {
+        TelemetryInfo {
+            domain: "sp1t2n0".into(),
+            prefix: "sp1t2n0_".into(),
+            root: "/nonexistent/sp1t2n0".into(),
+            calls_service: String::new(),
+            poses_service: String::new(),
+            events_service: String::new(),
+            pose_every: 0,
+            min_interval_ms: 10,
+            run_dir: run_dir.into(),
+            layouts: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn any_level_picks_the_one_running_run_or_lists_several() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path();
+        let one = running("/r/live/ppl-bvr/run-000");
+        assert_eq!(choose(out, std::slice::from_ref(&one)).unwrap(), one);
+        let two = [one.clone(), running("/r/live/ppl-bvr/run-001.partial")];
+        let e = choose(out, &two).unwrap_err().to_string();
+        assert!(e.starts_with("2 runs are running under"), "{e}");
+        assert!(e.contains("swarm-ppl watch /r/live/ppl-bvr/run-001.partial"), "{e}");
+        // Nothing running under an OUT directory: said so, not "the run has
+        // not started" (the hint of a missing telemetry.json, before).
+        let e = choose(out, &[]).unwrap_err().to_string();
+        assert!(e.starts_with("no run is running under"), "{e}");
+        assert!(choose(&out.join("missing"), &[]).is_err());
+    }
+}
