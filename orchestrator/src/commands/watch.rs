@@ -133,7 +133,10 @@ mod tests {
         let two = [one.clone(), running("/r/live/ppl-bvr/run-001.partial")];
         let e = choose(out, &two).unwrap_err().to_string();
         assert!(e.starts_with("2 runs are running under"), "{e}");
-        assert!(e.contains("swarm-ppl watch /r/live/ppl-bvr/run-001.partial"), "{e}");
+        assert!(
+            e.contains("swarm-ppl watch /r/live/ppl-bvr/run-001.partial"),
+            "{e}"
+        );
         // Nothing running under an OUT directory: said so, not "the run has
         // not started" (the hint of a missing telemetry.json, before).
         let e = choose(out, &[]).unwrap_err().to_string();
