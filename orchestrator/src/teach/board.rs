@@ -96,6 +96,8 @@ struct State {
     taken: Option<(u64, Answer)>,
     given: Vec<Given>,
     log: Option<AnswerLog>,
+    /// A page has been served the final status (finished or stopped).
+    end_seen: bool,
 }
 
 /// The board: a mutex-guarded state and a condition variable the loop
@@ -128,6 +130,7 @@ impl Board {
                 taken: None,
                 given: Vec::new(),
                 log,
+                end_seen: false,
             }),
             changed: Condvar::new(),
         }
@@ -232,10 +235,33 @@ impl Board {
         Ok(())
     }
 
+    /// After the final status: wait until a page has been served it, or
+    /// `limit` passes, so that the person sees "finished" (with where the
+    /// results are) rather than the server vanishing under the page.
+    pub fn wait_end_seen(&self, limit: Duration) {
+        let deadline = std::time::Instant::now() + limit;
+        let mut s = self.lock();
+        while !s.end_seen {
+            let now = std::time::Instant::now();
+            if now >= deadline {
+                return;
+            }
+            s = self
+                .changed
+                .wait_timeout(s, deadline - now)
+                .unwrap_or_else(|e| e.into_inner())
+                .0;
+        }
+    }
+
     /// The page's view of the board: status, the pending comparison (with
     /// its id) and the answers so far.
     pub fn snapshot(&self) -> serde_json::Value {
-        let s = self.lock();
+        let mut s = self.lock();
+        if matches!(s.status, Status::Finished | Status::Stopped) {
+            s.end_seen = true;
+            self.changed.notify_all();
+        }
         let pending = s.pending.as_ref().filter(|p| !p.answered).map(|p| {
             let mut view = p.view.clone();
             view["id"] = p.id.into();

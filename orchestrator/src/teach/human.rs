@@ -18,7 +18,6 @@ pub struct HumanAnswerer {
     replayer: Replayer,
     replay: VecDeque<LoggedAnswer>,
     replayed_lines: usize,
-    protocol: &'static str,
     shutdown: Shutdown,
 }
 
@@ -29,7 +28,6 @@ impl HumanAnswerer {
         board: Arc<Board>,
         replayer: Replayer,
         logged: Vec<LoggedAnswer>,
-        protocol: &'static str,
         shutdown: Shutdown,
     ) -> HumanAnswerer {
         HumanAnswerer {
@@ -37,7 +35,6 @@ impl HumanAnswerer {
             replayer,
             replay: logged.into(),
             replayed_lines: 0,
-            protocol,
             shutdown,
         }
     }
@@ -92,8 +89,9 @@ impl Answerer for HumanAnswerer {
         let question = serde_json::json!({
             "call": q.new.call,
             "question": q.index,
+            // α_t the self-training chose the new demonstration with: the
+            // `alpha` of call t − 1 in calls.csv (α after that call).
             "alpha": q.alpha,
-            "protocol": self.protocol,
             "new": new,
             "other": other,
         });

@@ -140,6 +140,8 @@ impl Review {
             }
         }
         let alphas = alphas(dir);
+        // What teaching showed at call t: the α the new demonstration was
+        // chosen with, α after call t − 1 (calls.csv row t − 1).
         let alpha_at = |call: usize| -> Option<f64> {
             call.checked_sub(2)
                 .and_then(|i| alphas.get(i).copied().flatten())
@@ -156,7 +158,6 @@ impl Review {
                 "call": a.new,
                 "question": a.index,
                 "alpha": alpha_at(a.new),
-                "protocol": info.protocol.name(),
                 "new": new,
                 "other": other,
                 "answer": a.answer,

@@ -41,6 +41,7 @@ struct App {
     source: Source,
     token: Arc<str>,
     arena: Arc<serde_json::Value>,
+    settings: Arc<serde_json::Value>,
 }
 
 /// A running server: its address, and a handle to stop it.
@@ -61,12 +62,15 @@ pub fn new_token() -> Result<String> {
 }
 
 impl Server {
-    /// Bind `listen` and serve `source` on a thread of its own.
+    /// Bind `listen` and serve `source` on a thread of its own; every
+    /// state carries `arena` (what is drawn) and `settings` (the run's
+    /// settings, [`super::view::settings`]).
     pub fn start(
         listen: SocketAddr,
         token: String,
         source: Source,
         arena: serde_json::Value,
+        settings: serde_json::Value,
     ) -> Result<Server> {
         let listener = std::net::TcpListener::bind(listen)
             .with_context(|| format!("binding {listen} for the teach page"))?;
@@ -76,6 +80,7 @@ impl Server {
             source,
             token: token.into(),
             arena: Arc::new(arena),
+            settings: Arc::new(settings),
         };
         let router = router(app);
         let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
@@ -232,6 +237,7 @@ async fn state(State(app): State<App>, Query(q): Query<StateQuery>) -> Response 
         },
     };
     body["arena"] = (*app.arena).clone();
+    body["settings"] = (*app.settings).clone();
     Json(body).into_response()
 }
 
@@ -242,21 +248,45 @@ struct AnswerBody {
     answer: Answer,
 }
 
+/// What an answer body must be, as every refusal of one says.
+const EXPECTED_BODY: &str =
+    "expected a JSON object {\"id\": <pending id>, \"answer\": \"better\"|\"worse\"|\"same\"|\"skip\"}";
+
+/// The body as an [`AnswerBody`]: a JSON object only (serde would also
+/// take the array `[id, answer]` for a struct, which the API does not
+/// offer), else 400/415 (not JSON) or 422 (JSON of another shape).
+fn answer_body(
+    body: Result<Json<serde_json::Value>, axum::extract::rejection::JsonRejection>,
+) -> Result<AnswerBody, (StatusCode, String)> {
+    let Json(value) = body.map_err(|e| (e.status(), format!("{EXPECTED_BODY}: {}", e.body_text())))?;
+    if !value.is_object() {
+        return Err((
+            StatusCode::UNPROCESSABLE_ENTITY,
+            format!("{EXPECTED_BODY}, not {}", json_kind(&value)),
+        ));
+    }
+    serde_json::from_value(value)
+        .map_err(|e| (StatusCode::UNPROCESSABLE_ENTITY, format!("{EXPECTED_BODY}: {e}")))
+}
+
+fn json_kind(v: &serde_json::Value) -> &'static str {
+    match v {
+        serde_json::Value::Null => "null",
+        serde_json::Value::Bool(_) => "a boolean",
+        serde_json::Value::Number(_) => "a number",
+        serde_json::Value::String(_) => "a string",
+        serde_json::Value::Array(_) => "an array",
+        serde_json::Value::Object(_) => "an object",
+    }
+}
+
 async fn answer(
     State(app): State<App>,
-    body: Result<Json<AnswerBody>, axum::extract::rejection::JsonRejection>,
+    body: Result<Json<serde_json::Value>, axum::extract::rejection::JsonRejection>,
 ) -> Response {
-    let Json(body) = match body {
+    let body = match answer_body(body) {
         Ok(b) => b,
-        Err(e) => {
-            return refuse(
-                e.status(),
-                format!(
-                    "expected {{\"id\": <pending id>, \"answer\": \"better\"|\"worse\"|\"same\"|\"skip\"}}: {}",
-                    e.body_text()
-                ),
-            )
-        }
+        Err((status, message)) => return refuse(status, message),
     };
     let Source::Teach(board) = &app.source else {
         return refuse(

@@ -6,7 +6,7 @@ use super::board::{Board, Status};
 use super::human::HumanAnswerer;
 use super::review::Review;
 use super::server::{new_token, Server, Source};
-use super::view::{arena, Replayer};
+use super::view::{arena, settings, Replayer};
 use crate::flags::AgentFlags;
 use crate::runner::{load_scenario, run_one_with, RunRequest};
 use crate::shutdown::Shutdown;
@@ -38,6 +38,11 @@ pub struct SessionPlan {
     /// Where the agents run.
     pub agents: AgentFlags,
 }
+
+/// How long a finished session keeps serving for the page to be told it
+/// finished (it usually is within one poll, 0.3 s; with no page open,
+/// teach exits this much later).
+const END_SHOWN_WITHIN: std::time::Duration = std::time::Duration::from_secs(3);
 
 fn announce(server: &Server, token: &str, what: &str) -> Result<()> {
     let addr = server.addr();
@@ -107,13 +112,13 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
         token.clone(),
         Source::Teach(board.clone()),
         arena(&scenario),
+        settings(&scenario, protocol, &plan.out),
     )?;
     announce(&server, &token, "rank the robot's demonstrations")?;
     let answerer = HumanAnswerer::new(
         board.clone(),
         Replayer::new(scenario.clone(), plan.seed),
         logged,
-        protocol.name(),
         shutdown.clone(),
     );
     let mut teacher = Teacher::new(protocol, Box::new(answerer));
@@ -133,6 +138,10 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     } else {
         Status::Stopped
     });
+    if result.is_ok() {
+        // The page polls every 0.3 s: let it see the end before the server goes.
+        board.wait_end_seen(END_SHOWN_WITHIN);
+    }
     server.stop();
     match result {
         Ok(summary) => {
@@ -162,6 +171,7 @@ pub fn review(dir: &Path, listen: SocketAddr, shutdown: &Shutdown) -> Result<()>
         token.clone(),
         Source::Review(Arc::new(review)),
         arena(&info.scenario),
+        settings(&info.scenario, info.protocol, dir),
     )?;
     announce(
         &server,

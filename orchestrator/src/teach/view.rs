@@ -8,8 +8,42 @@ use anyhow::Result;
 use serde_json::{json, Value};
 use std::collections::HashMap;
 use swarm_ppl_shared::expert::Outcome;
-use swarm_ppl_shared::scenario::RobotScenario;
-use swarm_ppl_shared::teacher::Shown;
+use swarm_ppl_shared::scenario::{RobotScenario, Task};
+use swarm_ppl_shared::teacher::{Protocol, Shown};
+
+/// What "better" means for `task`, as the page tells the person: what the
+/// task's scripted expert prefers (`swarm_ppl_shared::expert::Expert::compare`),
+/// so a person who follows it teaches the same thing. The one home of this
+/// text; a new task does not compile until it has one.
+pub fn better_means(task: Task) -> &'static str {
+    match task {
+        Task::Maze => {
+            "better = reaches the goal (green disc) sooner; when neither reaches it, \
+             comes closer to it at its closest"
+        }
+        Task::TwoRobot => {
+            "better = explores more tiles together: a tile counts (shaded) only when a \
+             robot enters it while near the other robot"
+        }
+        Task::Swarm => {
+            "better = explores more tiles together: a tile counts (shaded) only when a \
+             robot enters it while near another robot"
+        }
+    }
+}
+
+/// The run's settings as the page shows them, in one place: scenario, task,
+/// robots, protocol, what "better" means, and where the results go.
+pub fn settings(scenario: &RobotScenario, protocol: Protocol, results: &std::path::Path) -> Value {
+    json!({
+        "scenario": scenario.name,
+        "task": scenario.task.name(),
+        "robots": scenario.robots,
+        "protocol": protocol.name(),
+        "better": better_means(scenario.task),
+        "results": results.display().to_string(),
+    })
+}
 
 /// The arena as the page draws it (cm).
 pub fn arena(scenario: &RobotScenario) -> Value {

@@ -84,8 +84,8 @@ impl Teach {
         out: &Path,
         stderr: impl Into<Stdio>,
     ) -> Teach {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
-            .arg("teach")
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"));
+        cmd.arg("teach")
             .arg(scenario)
             .args([
                 "--seed",
@@ -95,11 +95,26 @@ impl Teach {
             ])
             .args(["--transport", "local", "--listen", "127.0.0.1:0", "--out"])
             .arg(out)
-            .env("RUST_LOG", "warn")
             // Its own iceoryx2 directory (the telemetry feed's domain).
             .env("SWARM_PPL_IPC_DIR", out.with_extension("ipc"))
+            .stderr(stderr);
+        Self::spawn(cmd)
+    }
+
+    /// `swarm-ppl teach --review DIR --listen 127.0.0.1:0`, waiting for its URL.
+    pub fn review(dir: &Path) -> Teach {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"));
+        cmd.args(["teach", "--listen", "127.0.0.1:0", "--review"])
+            .arg(dir)
+            .stderr(Stdio::inherit());
+        Self::spawn(cmd)
+    }
+
+    /// Start `cmd` (a `teach` that prints its URL first) and read its URL.
+    fn spawn(mut cmd: Command) -> Teach {
+        let mut child = cmd
+            .env("RUST_LOG", "warn")
             .stdout(Stdio::piped())
-            .stderr(stderr)
             .spawn()
             .unwrap();
         let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();

@@ -7,7 +7,10 @@ const COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf"
 const $ = (id) => document.getElementById(id);
 const SVGNS = "http://www.w3.org/2000/svg";
 let mode = "teach", reviewIndex = 0, reviewCount = 0;
-let current = null, arena = null, busy = false;
+let current = null, arena = null, settings = null, busy = false;
+// The last status the server gave: once the run is over, a server that is
+// gone is expected, not a disconnection.
+let lastStatus = "connecting";
 let step = 0, playing = true, horizon = 1;
 // Answers this page saw acknowledged (never reset: a reader that polls
 // slower than the next comparison arrives still sees every one).
@@ -27,25 +30,54 @@ function setStatus(s, text) {
 }
 
 function message(text) { $("message").textContent = text || ""; }
+// A refusal (409, 422, …) stays until this page's next answer is taken.
+function notice(text) { $("notice").textContent = text || ""; }
 
 async function poll() {
   try {
     const url = mode === "review" ? `api/state?item=${reviewIndex}` : "api/state";
     const r = await fetch(url, { headers: auth, cache: "no-store" });
     const s = await r.json();
-    if (!r.ok) { message(s.error || r.statusText); setStatus("refused", "refused"); return; }
+    if (!r.ok) { notice(s.error || r.statusText); setStatus("refused", "refused"); return; }
     render(s);
   } catch (e) {
+    if (lastStatus === "finished" || lastStatus === "stopped") return;
     setStatus("disconnected", "disconnected: teach has ended or is restarting");
   }
+}
+
+// The run's settings, shown in one place (#settings): one row per entry.
+const SETTINGS = [["scenario", "scenario"], ["task", "task"], ["robots", "robots"], ["protocol", "protocol"], ["results in", "results"]];
+
+function showSettings(st) {
+  if (settings && JSON.stringify(settings) === JSON.stringify(st)) return;
+  settings = st;
+  const dl = $("settings-list");
+  dl.replaceChildren();
+  for (const [label, key] of SETTINGS) {
+    if (st[key] == null) continue;
+    const dt = document.createElement("dt"); dt.textContent = label; dl.appendChild(dt);
+    const dd = document.createElement("dd"); dd.textContent = st[key]; dd.id = `setting-${key}`; dl.appendChild(dd);
+  }
+  $("better").textContent = st.better;
 }
 
 function render(s) {
   mode = s.mode;
   arena = s.arena;
-  $("scenario").textContent = `${arena.name} (${arena.task})`;
-  const statusText = { computing: "the robot is learning…", waiting: "your answer, please", finished: mode === "review" ? "review of a finished run" : "finished: thank you", stopped: "stopped" };
+  showSettings(s.settings);
+  if (mode === "review") {
+    $("title").textContent = "Review of a finished run: what the expert answered";
+    document.title = "swarm-ppl · review";
+  }
+  const statusText = { computing: "the robot is learning…", waiting: "your answer, please", finished: mode === "review" ? `review of a finished run (${s.settings.results})` : `finished: thank you — the results are in ${s.settings.results}`, stopped: "stopped: run the same command again to resume" };
+  lastStatus = s.status;
   setStatus(s.status, statusText[s.status] || s.status);
+  if (mode === "teach" && (s.status === "finished" || s.status === "stopped")) {
+    $("question").dataset.id = "";
+    current = null;
+    enableAnswers(false);
+  }
   if (mode === "review") {
     reviewCount = s.review.count;
     $("review-nav").hidden = false;
@@ -67,6 +99,7 @@ function show(p) {
   q.dataset.id = p.id;
   q.dataset.call = p.call;
   q.dataset.question = p.question;
+  q.dataset.alpha = p.alpha == null ? "" : String(p.alpha);
   q.dataset.newOutcome = JSON.stringify(p.new.outcome);
   q.dataset.otherOutcome = JSON.stringify(p.other.outcome);
   q.dataset.replayMatches = String(p.new.replay_matches && p.other.replay_matches);
@@ -74,7 +107,6 @@ function show(p) {
   $("call").textContent = p.call;
   $("qnum").textContent = p.question + 1;
   $("alpha").textContent = p.alpha == null ? "–" : Number(p.alpha).toPrecision(4);
-  $("protocol").textContent = p.protocol;
   $("new-call").textContent = p.new.call;
   $("other-call").textContent = p.other.call;
   $("new-desc").textContent = p.new.describe + (p.new.replay_matches ? "" : " (replay differs!)");
@@ -88,7 +120,7 @@ function show(p) {
     b.classList.toggle("given", mode === "review" && b.dataset.answer === p.answer);
   }
   enableAnswers(mode === "teach");
-  message(mode === "review" ? `answer given: ${p.answer}` : "");
+  if (mode === "review") message(`answer given: ${p.answer}`);
 }
 
 function enableAnswers(on) {
@@ -124,8 +156,17 @@ function draw(svg, demo) {
   if (arena.goal) {
     el("circle", { cx: arena.goal.center[0], cy: arena.goal.center[1], r: arena.goal.radius, fill: "#9be39b", stroke: "#2a7" }, g);
   }
-  demo.trails = demo.paths.map((path, r) => el("polyline", { fill: "none", stroke: COLORS[r % COLORS.length], "stroke-width": 1.2, "stroke-opacity": 0.6, points: "" }, g));
-  demo.bodies = demo.paths.map((path, r) => el("circle", { r: arena.robot_radius, fill: COLORS[r % COLORS.length], stroke: "#000", "stroke-width": 0.5 }, g));
+  // The whole path faintly from the start (a robot that turns on the spot
+  // still shows where it goes), the start marked, then the trail so far and
+  // the robot on top.
+  const colour = (r) => COLORS[r % COLORS.length];
+  demo.paths.forEach((path, r) => {
+    el("polyline", { class: "path-full", fill: "none", stroke: colour(r), "stroke-width": 1, "stroke-opacity": 0.22, points: path.map((p) => p.join(",")).join(" ") }, g);
+    const side = arena.robot_radius * 1.6, [sx, sy] = path[0];
+    el("rect", { class: "start", x: sx - side / 2, y: sy - side / 2, width: side, height: side, fill: "none", stroke: colour(r), "stroke-width": 1.2 }, g);
+  });
+  demo.trails = demo.paths.map((path, r) => el("polyline", { class: "trail", fill: "none", stroke: colour(r), "stroke-width": 1.4, "stroke-opacity": 0.75, points: "" }, g));
+  demo.bodies = demo.paths.map((path, r) => el("circle", { class: "robot", r: arena.robot_radius, fill: colour(r), stroke: "#000", "stroke-width": 0.5 }, g));
   demo.drawnTo = -1;
   pose(demo, 0);
 }
@@ -167,8 +208,9 @@ async function answer(a) {
       acks += 1;
       document.body.dataset.acks = String(acks);
       message(`saved: ${a}`);
+      notice("");
     } else {
-      message(j.error || r.statusText);
+      notice(j.error || r.statusText);
       current = null;
     }
   } catch (e) {
@@ -196,24 +238,32 @@ function plot(given) {
   for (const g of given) {
     const c = el("circle", { cx: x(g.call), cy: y(g.question), r: 4, fill: fill[g.answer], stroke: g.answer === "skip" ? "#555" : "none" }, svg);
     const t = el("title", {}, c);
-    t.textContent = `call ${g.call}, question ${g.question + 1}: ${g.answer}` + (g.alpha == null ? "" : `, α = ${Number(g.alpha).toPrecision(4)}`);
+    t.textContent = `call ${g.call}, question ${g.question + 1}: ${g.answer}` + (g.alpha == null ? "" : `, α that chose it = ${Number(g.alpha).toPrecision(4)}`);
   }
 }
 
+// The shortcuts belong to the page, whichever control was used last: the
+// key is taken from the focused control (a select would change its value,
+// a slider move, a button click) and the control let go of.
+const ANSWER_KEYS = { ArrowLeft: "better", ArrowRight: "worse", " ": "same", s: "skip", S: "skip" };
+const REVIEW_KEYS = { ArrowLeft: "prev", ArrowRight: "next" };
 document.addEventListener("keydown", (e) => {
-  if (e.target && e.target.tagName === "SELECT") return;
-  if (mode === "review") {
-    if (e.key === "ArrowLeft") { $("prev").click(); e.preventDefault(); }
-    if (e.key === "ArrowRight") { $("next").click(); e.preventDefault(); }
-    return;
-  }
-  const keys = { ArrowLeft: "better", ArrowRight: "worse", " ": "same", s: "skip", S: "skip" };
-  if (keys[e.key]) { e.preventDefault(); answer(keys[e.key]); }
-});
-// Blur after a click: a focused button would answer again on space.
+  if (e.ctrlKey || e.altKey || e.metaKey) return;
+  const act = mode === "review" ? REVIEW_KEYS[e.key] : ANSWER_KEYS[e.key];
+  if (!act) return;
+  e.preventDefault();
+  letGo();
+  if (mode === "review") $(act).click(); else answer(act);
+}, true);
+function letGo() {
+  const a = document.activeElement;
+  if (a && a !== document.body && typeof a.blur === "function") a.blur();
+}
 for (const b of document.querySelectorAll("#answer-buttons button")) b.addEventListener("click", () => { b.blur(); answer(b.dataset.answer); });
-$("play").addEventListener("click", () => { playing = !playing; $("play").textContent = playing ? "pause" : "play"; });
+$("play").addEventListener("click", () => { playing = !playing; $("play").textContent = playing ? "pause" : "play"; letGo(); });
+$("speed").addEventListener("change", letGo);
 $("scrub").addEventListener("input", () => { step = Number($("scrub").value); playing = false; $("play").textContent = "play"; });
+$("scrub").addEventListener("change", letGo);
 $("prev").addEventListener("click", () => { if (reviewIndex > 0) { reviewIndex--; current = null; poll(); } });
 $("next").addEventListener("click", () => { if (reviewIndex + 1 < reviewCount) { reviewIndex++; current = null; poll(); } });
 requestAnimationFrame(frame);
