@@ -177,11 +177,12 @@ async fn answer_as(
         let call: usize = page.call.parse().unwrap();
         let previous = done.alphas.insert(call, page.alpha.clone());
         assert!(
-            previous.is_none_or(|a| a == page.alpha),
+            previous.as_ref().is_none_or(|a| *a == page.alpha),
             "one α per call: call {call} showed {previous:?} then {}",
             page.alpha
         );
-        if given % 3 == 2 {
+        // Every third answer by click, but ← always by key.
+        if given % 3 == 2 && !matches!(key, Key::Left) {
             c.find(Locator::Id(button))
                 .await
                 .unwrap()
@@ -190,7 +191,7 @@ async fn answer_as(
                 .unwrap();
         } else {
             use_speed_control(c, given).await;
-            if key == Key::Left {
+            if matches!(key, Key::Left) {
                 done.left_after_speed += 1;
             }
             let keys = KeyActions::new("keyboard".into())
@@ -359,7 +360,6 @@ async fn a_browser_teaching_as_the_scripted_expert_gives_the_scripted_run() {
     assert_eq!(wait_status(&c, "finished").await, said);
     let given = done.given;
     assert!(given >= queries - 1, "{given} answers for {queries} calls");
-    assert!(done.left_after_speed > 0, "← was pressed after the speed control: {done:?}");
     assert_same_run(&out, &tmp.path().join("scripted"));
     let answers = std::fs::read_to_string(out.join("answers.jsonl")).unwrap();
     assert_eq!(
@@ -367,13 +367,19 @@ async fn a_browser_teaching_as_the_scripted_expert_gives_the_scripted_run() {
         given + 1,
         "header + one line per answer"
     );
-    // α as labelled: the one that chose call t's demonstration, α after
-    // call t − 1 in calls.csv.
+    // α as labelled: the one that chose call t's demonstration, which is
+    // calls.csv's row of call t (written before α's update after the call).
     let calls = orchestrator::results::read_calls(&out.join("calls.csv")).unwrap();
     for (call, alpha) in &done.alphas {
-        let row = calls[call - 2].alpha.expect("PPL writes α");
-        assert_eq!(alpha.parse::<f64>().unwrap(), row, "call {call}: calls.csv row {}", call - 1);
+        let row = &calls[call - 1];
+        assert_eq!(row.call, *call);
+        let alpha: f64 = alpha.parse().unwrap();
+        assert_eq!(Some(alpha), row.alpha, "call {call}: calls.csv");
     }
+    assert!(
+        done.alphas.values().collect::<std::collections::BTreeSet<_>>().len() > 1,
+        "α changed during the run, so a row off by one would show: {done:?}"
+    );
     let label: String = js(&c, "return document.getElementById('alpha-label').textContent").await;
     assert_eq!(label, "α that chose this demonstration");
     // The review of this run: its own title, the same α for every call.
@@ -408,7 +414,7 @@ async fn review_alphas(c: &Client) -> BTreeMap<usize, String> {
         };
         let call: usize = page.call.parse().unwrap();
         let previous = alphas.insert(call, page.alpha.clone());
-        assert!(previous.is_none_or(|a| a == page.alpha), "call {call}");
+        assert!(previous.as_ref().is_none_or(|a| *a == page.alpha), "call {call}");
         let keys = KeyActions::new("keyboard".into())
             .then(KeyAction::Down { value: Key::Right.into() })
             .then(KeyAction::Up { value: Key::Right.into() });
@@ -444,12 +450,15 @@ async fn a_killed_session_resumes_where_it_stopped() {
     let c = driver.browser().await;
     let out = tmp.path().join("taught");
     let expert = expert_of(Task::TwoRobot);
+    let mut left_after_speed = 0;
     let first = {
         let mut teach = Teach::start(&sc, seed, queries, &out);
         open(&c, &teach).await;
         pending(&c).await;
         check_drawing(&c, 2, 151, better_means(Task::TwoRobot)).await;
-        let n = answer_as(&c, &mut teach, expert, Some(2)).await.given;
+        let done = answer_as(&c, &mut teach, expert, Some(2)).await;
+        left_after_speed += done.left_after_speed;
+        let n = done.given;
         a_second_tab_is_told_and_the_message_stays(&c, &teach, expert).await;
         let n = n + 1;
         if let Some(path) = screenshot_to() {
@@ -462,7 +471,13 @@ async fn a_killed_session_resumes_where_it_stopped() {
     assert_eq!(first, 3);
     let mut teach = Teach::start(&sc, seed, queries, &out);
     open(&c, &teach).await;
-    let rest = answer_as(&c, &mut teach, expert, None).await.given;
+    let done = answer_as(&c, &mut teach, expert, None).await;
+    left_after_speed += done.left_after_speed;
+    let rest = done.given;
+    assert!(
+        left_after_speed > 0,
+        "← pressed right after the speed control was used, and taken"
+    );
     assert!(teach.wait(LIMIT), "resumed teach failed");
     assert!(rest >= 1, "the resumed session asked again");
     assert_same_run(&out, &tmp.path().join("scripted"));

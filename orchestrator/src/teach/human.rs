@@ -90,7 +90,8 @@ impl Answerer for HumanAnswerer {
             "call": q.new.call,
             "question": q.index,
             // α_t the self-training chose the new demonstration with: the
-            // `alpha` of call t − 1 in calls.csv (α after that call).
+            // `alpha` of call t in calls.csv (its row is written before α's
+            // update after the call).
             "alpha": q.alpha,
             "new": new,
             "other": other,

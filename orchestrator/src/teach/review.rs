@@ -99,8 +99,10 @@ impl Answerer for Recorder {
     }
 }
 
-/// α after each call, from calls.csv (empty cells: none); none at all,
-/// with a warning, when calls.csv cannot be read.
+/// α of each call, from calls.csv (empty cells: none); none at all, with a
+/// warning, when calls.csv cannot be read. A row is written as its call is
+/// recorded, before α's update: it holds the α that chose the call's
+/// demonstration, the one teaching showed.
 fn alphas(dir: &Path) -> Vec<Option<f64>> {
     let path = dir.join("calls.csv");
     match read_calls(&path) {
@@ -141,9 +143,9 @@ impl Review {
         }
         let alphas = alphas(dir);
         // What teaching showed at call t: the α the new demonstration was
-        // chosen with, α after call t − 1 (calls.csv row t − 1).
+        // chosen with, calls.csv's row of call t.
         let alpha_at = |call: usize| -> Option<f64> {
-            call.checked_sub(2)
+            call.checked_sub(1)
                 .and_then(|i| alphas.get(i).copied().flatten())
         };
         let mut replayer = Replayer::new(info.scenario.clone(), info.seed);
