@@ -15,14 +15,14 @@ mod teach_support;
 use fantoccini::actions::{InputSource, KeyAction, KeyActions};
 use fantoccini::key::Key;
 use fantoccini::{Client, ClientBuilder, Locator};
+use orchestrator::teach::view::better_means;
+use std::collections::BTreeMap;
 use std::net::TcpListener;
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::expert::{Expert, Outcome};
 use swarm_ppl_shared::scenario::Task;
-use orchestrator::teach::view::better_means;
-use std::collections::BTreeMap;
 use teach_support::{assert_same_run, http, scenario, scripted_run, Teach};
 
 const CHROMEDRIVER: &str = "chromedriver";
@@ -285,7 +285,11 @@ async fn check_drawing(c: &Client, robots: usize, poses: usize, better: &str) {
         "const q = (s) => [...document.querySelectorAll(s)];          return { starts: q('svg.arena rect.start').length,                   full: q('svg.arena polyline.path-full').map((p) => p.getAttribute('points').trim().split(' ').length),                   robots: q('svg.arena circle.robot').length,                   better: document.getElementById('better').textContent,                   plot_bottom: document.getElementById('plot').getBoundingClientRect().bottom,                   answers_bottom: document.getElementById('answer-buttons').getBoundingClientRect().bottom,                   inner_height: window.innerHeight };",
     )
     .await;
-    assert_eq!(d.starts, 2 * robots, "a start marker per robot and picture: {d:?}");
+    assert_eq!(
+        d.starts,
+        2 * robots,
+        "a start marker per robot and picture: {d:?}"
+    );
     assert_eq!(d.robots, 2 * robots, "{d:?}");
     assert_eq!(
         d.full,
@@ -314,7 +318,10 @@ fn an_array_is_refused(teach: &Teach, id: &str) {
         body.as_bytes(),
     );
     assert_eq!(status, 422, "{said}");
-    assert!(said.contains("a JSON object") && said.contains("an array"), "{said}");
+    assert!(
+        said.contains("a JSON object") && said.contains("an array"),
+        "{said}"
+    );
 }
 
 fn expert_of(task: Task) -> Expert {
@@ -377,10 +384,18 @@ async fn a_browser_teaching_as_the_scripted_expert_gives_the_scripted_run() {
         assert_eq!(Some(alpha), row.alpha, "call {call}: calls.csv");
     }
     assert!(
-        done.alphas.values().collect::<std::collections::BTreeSet<_>>().len() > 1,
+        done.alphas
+            .values()
+            .collect::<std::collections::BTreeSet<_>>()
+            .len()
+            > 1,
         "α changed during the run, so a row off by one would show: {done:?}"
     );
-    let label: String = js(&c, "return document.getElementById('alpha-label').textContent").await;
+    let label: String = js(
+        &c,
+        "return document.getElementById('alpha-label').textContent",
+    )
+    .await;
     assert_eq!(label, "α that chose this demonstration");
     // The review of this run: its own title, the same α for every call.
     let review = Teach::review(&out);
@@ -414,10 +429,17 @@ async fn review_alphas(c: &Client) -> BTreeMap<usize, String> {
         };
         let call: usize = page.call.parse().unwrap();
         let previous = alphas.insert(call, page.alpha.clone());
-        assert!(previous.as_ref().is_none_or(|a| *a == page.alpha), "call {call}");
+        assert!(
+            previous.as_ref().is_none_or(|a| *a == page.alpha),
+            "call {call}"
+        );
         let keys = KeyActions::new("keyboard".into())
-            .then(KeyAction::Down { value: Key::Right.into() })
-            .then(KeyAction::Up { value: Key::Right.into() });
+            .then(KeyAction::Down {
+                value: Key::Right.into(),
+            })
+            .then(KeyAction::Up {
+                value: Key::Right.into(),
+            });
         c.perform_actions(keys).await.unwrap();
     }
     alphas
@@ -518,8 +540,12 @@ async fn a_second_tab_is_told_and_the_message_stays(c: &Client, teach: &Teach, e
     );
     assert_eq!(status, 200, "{said}");
     let keys = KeyActions::new("keyboard".into())
-        .then(KeyAction::Down { value: Key::Left.into() })
-        .then(KeyAction::Up { value: Key::Left.into() });
+        .then(KeyAction::Down {
+            value: Key::Left.into(),
+        })
+        .then(KeyAction::Up {
+            value: Key::Left.into(),
+        });
     c.perform_actions(keys).await.unwrap();
     let notice = || js::<String>(c, "return document.getElementById('notice').textContent");
     let t0 = Instant::now();
@@ -531,14 +557,21 @@ async fn a_second_tab_is_told_and_the_message_stays(c: &Client, teach: &Teach, e
         assert!(t0.elapsed() < Duration::from_secs(20), "no refusal shown");
         tokio::time::sleep(Duration::from_millis(20)).await;
     };
-    assert!(refused.contains("pending") || refused.contains("answered already"), "{refused}");
+    assert!(
+        refused.contains("pending") || refused.contains("answered already"),
+        "{refused}"
+    );
     c.execute("window.fetch = window.heldFetch;", vec![])
         .await
         .unwrap();
     let next = pending(c).await;
     assert_ne!(next.id, page.id);
     tokio::time::sleep(Duration::from_millis(1500)).await;
-    assert_eq!(notice().await, refused, "the refusal stays after the next comparison");
+    assert_eq!(
+        notice().await,
+        refused,
+        "the refusal stays after the next comparison"
+    );
 }
 
 async fn save_screenshot(c: &Client, path: &Path) {

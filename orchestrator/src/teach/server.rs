@@ -258,15 +258,20 @@ const EXPECTED_BODY: &str =
 fn answer_body(
     body: Result<Json<serde_json::Value>, axum::extract::rejection::JsonRejection>,
 ) -> Result<AnswerBody, (StatusCode, String)> {
-    let Json(value) = body.map_err(|e| (e.status(), format!("{EXPECTED_BODY}: {}", e.body_text())))?;
+    let Json(value) =
+        body.map_err(|e| (e.status(), format!("{EXPECTED_BODY}: {}", e.body_text())))?;
     if !value.is_object() {
         return Err((
             StatusCode::UNPROCESSABLE_ENTITY,
             format!("{EXPECTED_BODY}, not {}", json_kind(&value)),
         ));
     }
-    serde_json::from_value(value)
-        .map_err(|e| (StatusCode::UNPROCESSABLE_ENTITY, format!("{EXPECTED_BODY}: {e}")))
+    serde_json::from_value(value).map_err(|e| {
+        (
+            StatusCode::UNPROCESSABLE_ENTITY,
+            format!("{EXPECTED_BODY}: {e}"),
+        )
+    })
 }
 
 fn json_kind(v: &serde_json::Value) -> &'static str {
