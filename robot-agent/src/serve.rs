@@ -60,6 +60,11 @@ pub fn run(config: &RunConfig, shutdown: &AtomicBool) -> Result<()> {
     if !parent_alive(config.parent_pid) {
         bail!("the orchestrator (pid {}) is gone", config.parent_pid);
     }
+    // This thread waits for the orchestrator on every step: a short slice
+    // lets it preempt a CPU-bound neighbour when woken (issue 27).
+    if let Err(e) = swarm_ppl_shared::wire::wait::request_short_slice() {
+        tracing::debug!(%e, "cannot ask for a short scheduler slice");
+    }
     swarm_ppl_shared::wire::ipc::quiet_iceoryx_logs();
     let iox = swarm_ppl_shared::wire::ipc::config(&config.prefix, &config.root)
         .map_err(|e| anyhow!("{e}"))?;

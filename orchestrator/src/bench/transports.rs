@@ -25,6 +25,7 @@ use swarm_ppl_shared::demonstrator::Demonstrator;
 use swarm_ppl_shared::policy::random_theta;
 use swarm_ppl_shared::rng::{stream, Role};
 use swarm_ppl_shared::scenario::{parse, RobotScenario, MAZE_TOML, SWARM_TOML, TWO_ROBOT_TOML};
+use swarm_ppl_shared::wire::wait::stats::{self, WaitStats};
 use swarm_ppl_shared::wire::wait::{WaitPolicy, SPIN_THEN_BLOCK_BUDGET};
 use swarm_ppl_shared::{Error, Result};
 
@@ -96,6 +97,29 @@ struct Column {
     rates: Vec<f64>,
     /// Where the timed batches' step time went, summed.
     split: StepSplit,
+    /// What this process's per-step waits did in the timed batches.
+    waits: WaitStats,
+}
+
+/// `stats` as JSON: per mode the waits begun in it and their mean µs,
+/// then the parked ones, the ones with a slow yield, the long ones.
+fn waits_json(s: &WaitStats) -> Value {
+    let mean = |n: u64, t: Duration| {
+        if n == 0 {
+            Value::Null
+        } else {
+            json!(t.as_secs_f64() * 1e6 / n as f64)
+        }
+    };
+    let mode = |i: usize| json!({ "waits": s.waits[i], "mean_us": mean(s.waits[i], s.time[i]) });
+    json!({
+        "spin": mode(0),
+        "yield": mode(1),
+        "block": mode(2),
+        "parked": { "waits": s.parked, "mean_us": mean(s.parked, s.parked_time) },
+        "slow_yield_waits": s.slow_yields,
+        "long_waits": s.long,
+    })
 }
 
 fn column_json(c: &Column) -> Value {
@@ -113,6 +137,9 @@ fn column_json(c: &Column) -> Value {
                 // Mean µs per world step over the timed batches (all G
                 // groups of a step together): see `StepSplit`.
                 "us_per_step": { "wait": wait, "world": world, "send": send },
+                // This process's per-step waits (for `threads`, the agent
+                // threads' too): the orchestrator side of issue 27.
+                "waits": waits_json(&c.waits),
             })
         }
     }
@@ -247,6 +274,7 @@ fn columns(
             demo,
             rates: Vec::new(),
             split: StepSplit::default(),
+            waits: WaitStats::default(),
         })
         .collect()
 }
@@ -259,6 +287,7 @@ fn measure(columns: &mut [Column], lanes: usize, robots: usize, stop: &dyn Fn() 
     let mut thetas =
         |n: usize| -> Vec<Vec<f64>> { (0..n).map(|_| random_theta(&mut rng)).collect() };
     let warm = thetas(lanes);
+    stats::enable();
     for c in columns.iter_mut() {
         if let Ok(d) = &mut c.demo {
             // The warm-up batch is not split: measuring starts after it.
@@ -275,10 +304,12 @@ fn measure(columns: &mut [Column], lanes: usize, robots: usize, stop: &dyn Fn() 
                 return true;
             }
             let Ok(d) = &mut c.demo else { continue };
+            stats::take();
             match batch(d, &candidates) {
                 Ok(r) => {
                     c.rates.push(r);
                     c.split += d.take_split().unwrap_or_default();
+                    c.waits += stats::take();
                 }
                 Err(e) => c.demo = Err(e),
             }

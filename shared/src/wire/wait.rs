@@ -18,6 +18,11 @@
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
+mod slice;
+pub mod stats;
+
+pub use slice::{current_slice, request_short_slice, reset_slice_in_child, WAITER_SLICE};
+
 /// Shortest budget before a busy waiter may park (DESIGN §10: "as a fallback
 /// after a long budget (≥ 100 µs)").
 pub const MIN_PARK_BUDGET: Duration = Duration::from_micros(100);
@@ -203,8 +208,12 @@ const SPIN_POLLS_PER_CLOCK: u32 = 64;
 /// needs is taken — by another process of the machine — and spinning on
 /// would only keep it from running ("pure spinning collapses").
 pub const SPIN_BEFORE_YIELD: Duration = Duration::from_micros(50);
-/// Polls between two clock reads while yielding (a yield is ≥ 0.3 µs).
-const YIELD_POLLS_PER_CLOCK: u32 = 4;
+/// Polls between two clock reads while yielding: every one. A clock read
+/// (vDSO, ≈ 20 ns) is cheap next to a yield (≥ 0.3 µs), and under CPU hogs
+/// a wait often ends after one or two yields that each lost a slice: with
+/// a read every 4 polls such a wait never saw its own clock (issue 27: the
+/// waits of the collapsed runs measured 0 µs and never escalated).
+const YIELD_POLLS_PER_CLOCK: u32 = 1;
 
 /// Waits in one observation window.
 const WINDOW_WAITS: u32 = 64;
@@ -330,6 +339,7 @@ impl Observed {
             wait.outlasted_spin(),
             wait.elapsed(),
             wait.slow_yield(),
+            false,
         );
     }
 
@@ -343,7 +353,7 @@ impl Observed {
         elapsed: Duration,
         wait: &Poller,
     ) {
-        self.learn(policy, phase, true, elapsed, wait.slow_yield());
+        self.learn(policy, phase, true, elapsed, wait.slow_yield(), true);
     }
 
     /// Learn from a finished wait whose last poller is `wait`: `parked` is
@@ -369,8 +379,18 @@ impl Observed {
         outlasted_spin: bool,
         elapsed: Duration,
         slow_yield: bool,
+        parked: bool,
     ) {
-        if !policy.observe || phase != Phase::Step {
+        if phase != Phase::Step {
+            return;
+        }
+        let mode = if policy.observe {
+            self.mode
+        } else {
+            policy.poll
+        };
+        stats::count(mode, elapsed, parked, slow_yield);
+        if !policy.observe {
             return;
         }
         self.waits += 1;
@@ -504,13 +524,16 @@ impl Poller {
     /// A wait in `phase` under `policy`, polling in `mode` (an observing
     /// waiter's current one).
     fn with_mode(policy: &WaitPolicy, phase: Phase, mode: PollMode) -> Self {
+        // The wait's clock starts now, not at its first poll: a first yield
+        // that lost the core for a slice is then seen as slow.
+        let now = Instant::now();
         let mut p = Poller {
             spinning: false,
             started_spinning: false,
             spin_for: policy.spin_before_yield,
             budget: policy.budget(phase),
-            start: None,
-            clock: None,
+            start: Some(now),
+            clock: Some(now),
             polls: 0,
             per_clock: YIELD_POLLS_PER_CLOCK,
             slow_yield: false,
@@ -598,7 +621,7 @@ impl Poller {
         self.polls
     }
 
-    /// Time since the first clock read of this wait (zero before it).
+    /// Time since this wait began (its poller was made).
     pub fn elapsed(&self) -> Duration {
         self.start.map_or(Duration::ZERO, |s| s.elapsed())
     }

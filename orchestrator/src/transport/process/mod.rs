@@ -154,6 +154,13 @@ impl ProcessAgents {
         let link = Link::create(domain.config(), count)?;
         swarm_ppl_shared::wire::ipc::quiet_iceoryx_logs();
         let policy = options.wait.unwrap_or_else(|| default_policy(count + 1));
+        // This thread drives the agents (`ProcessAgents` is `!Send`) and
+        // waits for them every step: a short slice lets it preempt a
+        // CPU-bound neighbour when woken (issue 27). Children started from
+        // it later (agents, restarts) inherit it; agents ask for it anyway.
+        if let Err(e) = swarm_ppl_shared::wire::wait::request_short_slice() {
+            tracing::debug!(%e, "cannot ask for a short scheduler slice");
+        }
         tracing::info!(
             agents = count,
             domain = domain.name(),

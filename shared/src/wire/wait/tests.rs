@@ -250,3 +250,17 @@ fn slow_yields_move_a_yielding_waiter_to_blocking_and_ask_for_wake_ups() {
     assert_eq!(o.mode(), PollMode::Yield);
     assert!(!o.may_park());
 }
+
+#[test]
+fn a_wait_whose_first_yield_lost_a_slice_is_seen_as_slow() {
+    // Issue 27: under CPU hogs a wait often ends after its first yield,
+    // which handed the core away for a slice; the wait must see it (its
+    // clock starts with the wait), or the observer never escalates.
+    let policy = WaitPolicy::observing(3, 2);
+    let mut p = Observed::new(&policy).poller(&policy, Phase::Step);
+    std::thread::sleep(SLOW_YIELD + Duration::from_millis(1));
+    // One poll: an observing wait parks at once.
+    assert!(!p.pause());
+    assert!(p.slow_yield());
+    assert!(p.elapsed() >= SLOW_YIELD);
+}
