@@ -60,14 +60,7 @@ fn set_slice(slice: Duration) -> std::io::Result<()> {
     };
     // SAFETY: `attr` is a valid, initialised `sched_attr` of the size it
     // names; pid 0 is the calling thread; flags 0 as the call requires.
-    let r = unsafe {
-        libc::syscall(
-            libc::SYS_sched_setattr,
-            0,
-            &attr as *const SchedAttr,
-            0u32,
-        )
-    };
+    let r = unsafe { libc::syscall(libc::SYS_sched_setattr, 0, &attr as *const SchedAttr, 0u32) };
     if r == 0 {
         Ok(())
     } else {
