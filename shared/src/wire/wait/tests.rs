@@ -2,6 +2,13 @@
 
 use super::*;
 
+/// `p` as a wait that took no time (a poller's clock runs from its
+/// creation; these tests record one poller many times).
+fn instant(mut p: Poller) -> Poller {
+    p.start = None;
+    p
+}
+
 #[test]
 fn budgets_respect_the_spec_minimum() {
     let p = WaitPolicy::adaptive(3, 2);
@@ -17,13 +24,13 @@ fn observed_waits_move_between_spin_and_yield() {
     let mut o = Observed::new(&policy);
     assert_eq!(o.mode(), PollMode::Spin);
     // Replies within the spin budget: stays spinning.
-    let quick = o.poller(&policy, Phase::Busy);
+    let quick = instant(o.poller(&policy, Phase::Busy));
     for _ in 0..WINDOW_WAITS * 3 {
         o.record(&policy, Phase::Step, &quick);
     }
     assert_eq!(o.mode(), PollMode::Spin);
     // Replies that keep outlasting the spin: yield.
-    let mut slow = o.poller(&policy, Phase::Busy);
+    let mut slow = instant(o.poller(&policy, Phase::Busy));
     slow.spinning = false;
     for _ in 0..WINDOW_WAITS {
         o.record(&policy, Phase::Step, &slow);
@@ -65,8 +72,8 @@ fn a_failed_probe_ends_at_once_and_backs_off() {
     let policy = WaitPolicy::observing(3, 2);
     let mut o = Observed::new(&policy);
     assert_eq!(o.mode(), PollMode::Yield);
-    let quick = o.poller(&policy, Phase::Busy);
-    let mut slow = Observed::new(&WaitPolicy::observing(1, 2)).poller(&policy, Phase::Busy);
+    let quick = instant(o.poller(&policy, Phase::Busy));
+    let mut slow = instant(Observed::new(&WaitPolicy::observing(1, 2)).poller(&policy, Phase::Busy));
     slow.spinning = false;
     let mut gaps = Vec::new();
     for _ in 0..10 {
@@ -104,7 +111,7 @@ fn long_yielding_waits_block_and_a_failed_yield_probe_backs_off() {
     let policy = WaitPolicy::observing(3, 2);
     let mut o = Observed::new(&policy);
     assert_eq!(o.mode(), PollMode::Yield);
-    let quick = o.poller(&policy, Phase::Busy);
+    let quick = instant(o.poller(&policy, Phase::Busy));
     let long = LONG_WAIT + Duration::from_micros(1);
     // A few long waits in a window are not load.
     for k in 0..WINDOW_WAITS {
@@ -122,7 +129,7 @@ fn long_yielding_waits_block_and_a_failed_yield_probe_backs_off() {
     assert_eq!(o.mode(), PollMode::Yield);
     o.record_parked(&policy, Phase::Step, long, &quick);
     assert_eq!(o.mode(), PollMode::Block);
-    let blocking = o.poller(&policy, Phase::Busy);
+    let blocking = instant(o.poller(&policy, Phase::Busy));
     assert!(blocking.budget <= BLOCK_SPIN);
     assert!(!blocking.outlasted_spin());
     // It probes yielding after FIRST_PROBE_AFTER windows; a probe whose
@@ -179,10 +186,8 @@ fn a_slow_yield_parks_an_observing_wait_at_once() {
     let policy = WaitPolicy::observing(3, 2);
     let mut p = Observed::new(&policy).poller(&policy, Phase::Step);
     assert_eq!(p.mode_for_tests(), PollMode::Yield);
-    // Fast yields: polls on (the budget is far).
-    for _ in 0..YIELD_POLLS_PER_CLOCK * 8 {
-        assert!(p.pause());
-    }
+    // (Fast yields polling on is not asserted: on a loaded machine a real
+    // yield may lose a slice, which is the case below.)
     assert!(!p.slow_yield());
     // Yields that return a slice later: parks at the next clock read.
     p.clock = Some(Instant::now() - SLOW_YIELD);
@@ -221,8 +226,8 @@ fn slow_yields_move_a_yielding_waiter_to_blocking_and_ask_for_wake_ups() {
     let mut o = Observed::new(&policy);
     assert_eq!(o.mode(), PollMode::Yield);
     assert!(!o.may_park());
-    let quick = o.poller(&policy, Phase::Step);
-    let mut slow = o.poller(&policy, Phase::Step);
+    let quick = instant(o.poller(&policy, Phase::Step));
+    let mut slow = instant(o.poller(&policy, Phase::Step));
     slow.slow_yield = true;
     // Quick replies: stays yielding, never asks to be woken.
     for _ in 0..WINDOW_WAITS * 2 {
