@@ -73,7 +73,8 @@ fn a_failed_probe_ends_at_once_and_backs_off() {
     let mut o = Observed::new(&policy);
     assert_eq!(o.mode(), PollMode::Yield);
     let quick = instant(o.poller(&policy, Phase::Busy));
-    let mut slow = instant(Observed::new(&WaitPolicy::observing(1, 2)).poller(&policy, Phase::Busy));
+    let mut slow =
+        instant(Observed::new(&WaitPolicy::observing(1, 2)).poller(&policy, Phase::Busy));
     slow.spinning = false;
     let mut gaps = Vec::new();
     for _ in 0..10 {
