@@ -6,7 +6,7 @@
 //! imports another back. (`LogFormat` is the one in
 //! `swarm_ppl_shared::log_format`, which the agents parse too.)
 
-use crate::transport::TransportKind;
+use crate::transport::{TransportChoice, TransportKind};
 use swarm_ppl_shared::ppl::{Algorithm, AlphaRule, CConvention};
 
 /// Expert calls of a robot run when `--queries` is not given (`run`,
@@ -20,9 +20,11 @@ pub struct AgentFlags {
     /// one robot-agent process per robot.
     #[arg(long)]
     pub in_process: bool,
-    /// The transport explicitly (overrides --in-process).
+    /// The transport explicitly (overrides --in-process). `run`'s default
+    /// is processes; `sweep`'s is auto: processes when the machine has a
+    /// core for each of jobs × (robots + 1) processes, otherwise local.
     #[arg(long, value_enum)]
-    pub transport: Option<TransportKind>,
+    pub transport: Option<TransportChoice>,
     /// Robots (swarm scenarios).
     #[arg(long)]
     pub robots: Option<usize>,
@@ -46,14 +48,24 @@ impl AgentFlags {
     }
 
     /// What `--transport` and `--in-process` ask for together: an explicit
-    /// transport wins; `--in-process` means agent threads; the default is
-    /// one process per robot.
-    pub fn transport_kind(&self) -> TransportKind {
+    /// transport wins; `--in-process` means agent threads; otherwise the
+    /// command's `default` (`run`: processes, `sweep`: auto).
+    pub fn transport_choice(&self, default: TransportChoice) -> TransportChoice {
         match (self.transport, self.in_process) {
             (Some(t), _) => t,
-            (None, true) => TransportKind::Threads,
-            (None, false) => TransportKind::Processes,
+            (None, true) => TransportChoice::Threads,
+            (None, false) => default,
         }
+    }
+
+    /// The transport of one run of `robots` robots (`run`, `teach`):
+    /// processes unless asked otherwise; `auto` as for a one-job sweep.
+    pub fn transport_for_one_run(&self, robots: usize) -> TransportKind {
+        self.transport_choice(TransportChoice::Processes).resolve(
+            1,
+            robots,
+            crate::transport::process::online_cores(),
+        )
     }
 }
 
@@ -138,10 +150,39 @@ pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
     })
 }
 
+/// A clap value parser for a count of `what` (at least 1) that says what is
+/// accepted, whatever was given: `-3`, `0`, `ten`. The flags that take one
+/// also take negative numbers as values (`allow_negative_numbers`), so
+/// `--queries -3` gets this answer instead of clap's advice to write `-- -3`,
+/// which would fail again.
+pub fn count_of(what: &'static str) -> impl Fn(&str) -> Result<usize, String> + Clone {
+    move |s: &str| match s.trim().parse::<i128>() {
+        Ok(n) if n >= 1 => usize::try_from(n).map_err(|_| format!("{s} is too many {what}")),
+        _ => Err(format!(
+            "{s} is not a count of {what}: accepted a whole number, 1 or more"
+        )),
+    }
+}
+
+/// The count parser of `--queries`.
+pub fn expert_calls(s: &str) -> Result<usize, String> {
+    count_of("expert calls")(s)
+}
+
+/// The count parser of `--runs`.
+pub fn runs(s: &str) -> Result<usize, String> {
+    count_of("runs")(s)
+}
+
+/// The count parser of `--jobs`.
+pub fn jobs(s: &str) -> Result<usize, String> {
+    count_of("runs at once")(s)
+}
+
 #[cfg(test)]
 mod tests {
     use super::CConventionArg;
-    use crate::transport::TransportKind;
+    use crate::transport::{TransportChoice, TransportKind};
     use clap::ValueEnum;
     use swarm_ppl_shared::log_format::LogFormat;
 
@@ -155,6 +196,18 @@ mod tests {
     }
 
     #[test]
+    fn a_count_says_what_it_accepts() {
+        assert_eq!(super::expert_calls("40"), Ok(40));
+        for bad in ["-3", "0", "ten", "2.5"] {
+            let e = super::expert_calls(bad).unwrap_err();
+            assert_eq!(
+                e,
+                format!("{bad} is not a count of expert calls: accepted a whole number, 1 or more")
+            );
+        }
+    }
+
+    #[test]
     fn the_command_line_spells_each_value_by_its_name() {
         let names = |all: &[&str]| all.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         assert_eq!(
@@ -164,6 +217,10 @@ mod tests {
         assert_eq!(
             clap_names::<TransportKind>(),
             names(&TransportKind::ALL.map(TransportKind::name))
+        );
+        assert_eq!(
+            clap_names::<TransportChoice>(),
+            names(&TransportChoice::ALL.map(TransportChoice::name))
         );
         assert_eq!(
             clap_names::<LogFormat>(),

@@ -55,7 +55,8 @@ pub const DEFAULT_QUERIES: usize = 20;
 
 /// Run what the command line asks for.
 pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
-    logging::init(cli.log_format, cli.log_file.as_deref(), cli.verbose)?;
+    logging::init(cli.log.format, cli.log.file.as_deref(), cli.log.verbose)?;
+    stdout::decide(cli.json);
     if cli.command.as_ref().is_some_and(stops_at_once) {
         shutdown.stop_at_once();
     }
@@ -65,6 +66,7 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
         Some(Command::Rank(RankCommand::Fit(args))) => commands::rank::fit(&args, &shutdown),
         Some(Command::Enumerate(cmd)) => commands::enumerate::enumerate(cmd.args),
         Some(Command::Scenario(ScenarioCommand::Check(args))) => commands::scenario::check(args),
+        Some(Command::Scenario(ScenarioCommand::List(args))) => commands::scenario::list(&args),
         Some(Command::Render(args)) => commands::render::render(args),
         Some(Command::Sweep(args)) => commands::sweep::execute(&args, &shutdown),
         Some(Command::Merge(args)) => commands::merge::execute(&args),
@@ -82,42 +84,36 @@ pub fn run(cli: Cli, shutdown: Shutdown) -> Result<()> {
 fn stops_at_once(command: &Command) -> bool {
     matches!(
         command,
-        Command::Scenario(ScenarioCommand::Check(_))
+        Command::Scenario(ScenarioCommand::Check(_) | ScenarioCommand::List(_))
             | Command::Render(_)
             | Command::Plot(_)
             | Command::Enumerate(_)
     )
 }
 
-/// The default experiment: PPL_BvR on the embedded two-robot task, two
-/// robot-agent processes, results under `results/default`.
+/// Where the default experiment writes: its run is
+/// `results/default/ppl-bvr/run-000/`, the layout of every other command.
+pub const DEFAULT_OUT: &str = "results/default";
+
+/// The default experiment: `run two-robot --queries 20 --out
+/// results/default --force` — PPL_BvR on the embedded two-robot task, one
+/// robot-agent process per robot, printed like any `run`. It replaces its
+/// own last run (it is the first thing a newcomer runs, again and again).
 fn default_experiment(shutdown: &Shutdown) -> Result<()> {
-    use runner::{load_scenario, run_one, RunRequest};
-    use transport::TransportKind;
-    let loaded = load_scenario(None, None, &[])?;
-    let dir = std::path::PathBuf::from("results/default");
-    results::create_dir(&dir)?;
-    let _owner = results::OutputLock::exclusive(&dir)?;
+    #[derive(clap::Parser)]
+    struct DefaultRun {
+        #[command(flatten)]
+        args: commands::RunArgs,
+    }
+    let queries = DEFAULT_QUERIES.to_string();
+    let argv = [
+        "run", "two-robot", "--queries", &queries, "--out", DEFAULT_OUT, "--force",
+    ];
+    let args = <DefaultRun as clap::Parser>::try_parse_from(argv)?.args;
     // Before the bar starts: a line printed beside it would tear it.
     eprintln!(
-"swarm-ppl: PPL_BvR on the two-robot task ({} expert calls, one robot-agent process per robot)",
-        DEFAULT_QUERIES
-);
-    let req = RunRequest {
-        loaded: &loaded,
-        algorithm: swarm_ppl_shared::ppl::Algorithm::PplBvr,
-        seed: 1,
-        queries: DEFAULT_QUERIES,
-        dir: dir.clone(),
-        transport: TransportKind::Processes,
-        progress: Some(progress::Progress::start(1, DEFAULT_QUERIES as u64)),
-        telemetry: Default::default(),
-    };
-    let summary = run_one(&req, shutdown)?;
-    drop(req);
-    crate::stdout::line(format_args!("results in {}/ (calls.csv, archive.jsonl, summary.json): best return {} after {} expert calls",
-        dir.display(),
-        summary.final_best_return.unwrap_or(f64::NAN),
-        summary.expert_calls))?;
-    Ok(())
+        "swarm-ppl: the default experiment, PPL_BvR on the two-robot task ({DEFAULT_QUERIES} \
+         expert calls, one robot-agent process per robot): `swarm-ppl --help` lists the commands"
+    );
+    commands::run::execute(&args, shutdown)
 }

@@ -1,6 +1,5 @@
 //! `swarm-ppl`: parse the command line, install signal handlers, run.
 
-use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -11,7 +10,7 @@ fn main() -> ExitCode {
         let args = <robot_agent::Args as clap::Parser>::parse();
         return robot_agent::main_with(args, robot_agent::signals::install_shutdown_flag());
     }
-    let cli = orchestrator::cli::Cli::parse();
+    let cli = orchestrator::cli::parse();
     let shutdown = orchestrator::Shutdown::new();
     if let Err(e) = shutdown.install_signal_handlers() {
         eprintln!("warning: no Ctrl-C handler ({e}); Ctrl-C will stop without cleanup");

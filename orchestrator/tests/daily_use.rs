@@ -194,8 +194,10 @@ fn overrides_and_options_are_refused_with_the_field_named() {
     assert!(e.contains("--c does not apply to maze"), "{e}");
     let e = refused(&["run", "riverswim2d", "--robots", "3"]);
     assert!(e.contains("--robots does not apply to riverswim2d"), "{e}");
-    assert!(refused(&["run", "maze", "--queries", "0"]).contains("--queries 0"));
-    assert!(refused(&["run", "maze", "--runs", "0"]).contains("--runs 0"));
+    let e = refused(&["run", "maze", "--queries", "0"]);
+    assert!(e.contains("'--queries <QUERIES>': 0 is not a count of expert calls"), "{e}");
+    let e = refused(&["run", "maze", "--runs", "0"]);
+    assert!(e.contains("'--runs <RUNS>': 0 is not a count of runs"), "{e}");
     let e = refused(&["run", "mazee", "--transport", "local"]);
     assert!(e.contains("embedded scenarios: maze"), "{e}");
 }

@@ -2,31 +2,50 @@
 //! Each subcommand's arguments live with its command in `commands/`; the
 //! values several commands take are declared once in [`crate::flags`].
 
+mod suggest;
+
 use crate::commands;
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::path::PathBuf;
 use swarm_ppl_shared::log_format::LogFormat;
 
-/// swarm-ppl: Preference-based Policy Learning on simulated robot swarms.
+/// swarm-ppl: teach simulated robots a behaviour by ranking what they show
+/// you (Preference-based Policy Learning).
 ///
-/// Without a command, runs the default experiment: PPL_BvR on the embedded
-/// two-robot synchronized exploration task, one robot-agent process per robot.
+/// With no command, runs the default experiment: two robots learn to
+/// explore together from 20 rankings by a scripted expert (PPL_BvR on the
+/// embedded two-robot task), results in results/default/ppl-bvr/run-000/.
+///
+/// At a terminal, commands print a short summary; with --json, or when
+/// stdout is not a terminal, one JSON object per line.
 #[derive(Debug, Parser)]
-#[command(name = "swarm-ppl", version, about, long_about = None)]
+#[command(name = "swarm-ppl", version, about, long_about)]
 pub struct Cli {
+    /// Print results as JSON lines even at a terminal (off a terminal they
+    /// always are).
+    #[arg(long, global = true, help_heading = "Output")]
+    pub json: bool,
+    /// Logging (every command).
+    #[command(flatten, next_help_heading = "Logging")]
+    pub log: LogFlags,
+    /// What to do (default: the default experiment).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// Where log lines go and how many: every command takes these.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LogFlags {
     /// Log format on stderr (or in --log-file).
-    #[arg(long, value_enum, default_value_t = LogFormat::Pretty, global = true)]
-    pub log_format: LogFormat,
+    #[arg(long = "log-format", value_enum, default_value_t = LogFormat::Pretty, global = true)]
+    pub format: LogFormat,
     /// Write logs to this file instead of stderr.
-    #[arg(long, global = true)]
-    pub log_file: Option<PathBuf>,
+    #[arg(long = "log-file", global = true)]
+    pub file: Option<PathBuf>,
     /// More log lines: -v one per expert call (the default off a
     /// terminal), -vv debug. RUST_LOG, when set, decides instead.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     pub verbose: u8,
-    /// What to do (default: the default experiment).
-    #[command(subcommand)]
-    pub command: Option<Command>,
 }
 
 /// The subcommands.
@@ -72,6 +91,9 @@ pub enum RankCommand {
 pub enum ScenarioCommand {
     /// Validate a scenario file; prints one JSON object.
     Check(commands::scenario::ScenarioCheckArgs),
+    /// The scenarios `run NAME` knows (embedded) and those in scenarios/:
+    /// task, robots, description.
+    List(commands::scenario::ScenarioListArgs),
 }
 
 /// Problems `enumerate` knows.
@@ -90,4 +112,20 @@ pub struct EnumerateCommand {
     /// Its options.
     #[command(flatten)]
     pub args: commands::enumerate::EnumerateArgs,
+}
+
+/// The command line of this process, or the exit clap's error asks for
+/// (help, version, a usage error), with an unknown command answered by
+/// [`suggest::unknown_command`] rather than clap's guess.
+pub fn parse() -> Cli {
+    match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => match suggest::unknown_command(&e, &Cli::command()) {
+            Some(text) => {
+                eprintln!("{text}");
+                std::process::exit(2); // clap's status for a usage error
+            }
+            None => e.exit(),
+        },
+    }
 }

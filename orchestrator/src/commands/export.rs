@@ -35,16 +35,21 @@ pub fn execute(args: &ExportArgs) -> Result<()> {
         std::io::stdout().lock().write_all(&bytes)?;
     } else {
         crate::results::write_atomic(&args.output, &bytes)?;
-        eprintln!(
-            "{}: {} runs, {} rows",
-            args.output.display(),
-            runs.len(),
-            bytes
-                .iter()
-                .filter(|&&b| b == b'\n')
-                .count()
-                .saturating_sub(1)
-        );
+        let rows = bytes
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            .saturating_sub(1);
+        let json = serde_json::json!({ "csv": args.output, "runs": runs.len(), "rows": rows });
+        crate::stdout::line(crate::stdout::result(&json, || {
+            format!(
+                "export: {}: {} runs, {rows} rows (one per run and expert call; columns in \
+                 docs/RESULTS-FORMAT.md)\n\
+                 next: load it with pandas, R or a spreadsheet",
+                args.output.display(),
+                runs.len(),
+            )
+        }))?;
     }
     Ok(())
 }

@@ -1,8 +1,11 @@
 //! `swarm-ppl scenario check FILE`: parse and check a scenario, build its
 //! world, and print one JSON object describing it (with the oracle for a
-//! maze).
+//! maze). `swarm-ppl scenario list`: the embedded scenarios and those in
+//! a directory, each with its task, robots and the one-line `description`
+//! of its own file (the one home of that text).
 
-use crate::runner::load_scenario;
+use crate::runner::scenario::parse_with_robots;
+use crate::runner::{embedded_names, embedded_text, load_scenario};
 use crate::world::arena::ArenaGeometry;
 use crate::world::oracle::maze_oracle;
 use crate::world::wall_follower::WallFollower;
@@ -104,5 +107,114 @@ pub fn check(args: ScenarioCheckArgs) -> anyhow::Result<()> {
     let out = summary(&scenario)
         .with_context(|| format!("{}: the scenario does not build", args.file.display()))?;
     crate::stdout::line(serde_json::to_string(&out)?)?;
+    Ok(())
+}
+
+/// Arguments of `scenario list`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ScenarioListArgs {
+    /// The directory of scenario files listed after the embedded ones
+    /// (absent: only the embedded ones).
+    #[arg(long, default_value = "scenarios")]
+    pub dir: PathBuf,
+}
+
+/// One scenario of the list: where it is and what it says of itself.
+struct Listed {
+    /// `embedded` or the file's path.
+    source: String,
+    /// Its name (the `name` field), or the file's stem when it does not parse.
+    name: String,
+    /// Task, robots and description, or why the file does not parse.
+    parsed: Result<RobotScenario, String>,
+}
+
+impl Listed {
+    fn json(&self) -> Value {
+        match &self.parsed {
+            Ok(s) => json!({
+                "name": self.name,
+                "source": self.source,
+                "task": s.task.name(),
+                "robots": s.robots,
+                "description": s.description,
+            }),
+            Err(e) => json!({ "name": self.name, "source": self.source, "error": e }),
+        }
+    }
+
+    fn person(&self) -> String {
+        match &self.parsed {
+            Ok(s) => format!(
+                "{:<13} {:<9} {:>2}  {:<26} {}",
+                self.name,
+                s.task.name(),
+                s.robots,
+                self.source,
+                s.description
+            ),
+            Err(e) => format!("{:<13} {:<9} {:>2}  {:<26} does not parse: {e}", self.name, "-", "-", self.source),
+        }
+    }
+}
+
+/// The embedded scenarios, then every `*.toml` in `dir` (by file name).
+fn listed(dir: &std::path::Path) -> anyhow::Result<Vec<Listed>> {
+    let mut all = Vec::new();
+    for name in embedded_names() {
+        let text = embedded_text(name).context("an embedded name has its text")?;
+        let origin = format!("<embedded {name}.toml>");
+        all.push(Listed {
+            source: "embedded".into(),
+            name: name.to_string(),
+            parsed: parse_with_robots(text, &origin, None).map_err(|e| e.to_string()),
+        });
+    }
+    let entries = match std::fs::read_dir(dir) {
+        Ok(entries) => entries,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(all),
+        Err(e) => return Err(anyhow::Error::new(e).context(format!("listing {}", dir.display()))),
+    };
+    let mut files: Vec<PathBuf> = entries
+        .map(|e| e.map(|e| e.path()))
+        .collect::<Result<_, _>>()
+        .with_context(|| format!("listing {}", dir.display()))?;
+    files.retain(|p| p.extension().is_some_and(|x| x == "toml"));
+    files.sort();
+    for path in files {
+        let parsed = load_scenario(Some(&path), None, &[])
+            .map(|l| l.scenario)
+            .map_err(|e| e.to_string());
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+        all.push(Listed {
+            name: parsed.as_ref().map(|s| s.name.clone()).ok().or(stem).unwrap_or_default(),
+            source: path.display().to_string(),
+            parsed,
+        });
+    }
+    Ok(all)
+}
+
+/// `scenario list`: one JSON line per scenario for a script, a table for a
+/// person.
+pub fn list(args: &ScenarioListArgs) -> anyhow::Result<()> {
+    let all = listed(&args.dir)?;
+    match crate::stdout::reader() {
+        crate::stdout::Reader::Script => {
+            for one in &all {
+                crate::stdout::line(one.json())?;
+            }
+        }
+        crate::stdout::Reader::Person => {
+            crate::stdout::line(format!(
+                "{:<13} {:<9} {:>2}  {:<26} description",
+                "name", "task", "N", "source"
+            ))?;
+            for one in &all {
+                crate::stdout::line(one.person())?;
+            }
+            crate::stdout::line("next: swarm-ppl run NAME (an embedded name) or swarm-ppl run FILE; swarm-ppl scenario check NAME|FILE for the details")?;
+        }
+    }
     Ok(())
 }

@@ -12,6 +12,7 @@ use crate::runner::load_scenario;
 use crate::runner::shard::Shard;
 use crate::runner::sweep::{sweep, Finished, SweepRequest};
 use crate::shutdown::Shutdown;
+use crate::transport::TransportChoice;
 use anyhow::Result;
 use std::path::PathBuf;
 use swarm_ppl_shared::ppl::Algorithm;
@@ -32,10 +33,10 @@ pub struct SweepArgs {
     )]
     pub algorithms: String,
     /// Runs per algorithm.
-    #[arg(long, default_value_t = 41)]
+    #[arg(long, default_value_t = 41, allow_negative_numbers = true, value_parser = crate::flags::runs)]
     pub runs: usize,
     /// Expert calls per run.
-    #[arg(long, default_value_t = DEFAULT_ROBOT_QUERIES)]
+    #[arg(long, default_value_t = DEFAULT_ROBOT_QUERIES, allow_negative_numbers = true, value_parser = crate::flags::expert_calls)]
     pub queries: usize,
     /// The sweep's seed; run r's seed derives from it.
     #[arg(long, default_value_t = 1)]
@@ -59,7 +60,7 @@ pub struct SweepArgs {
 #[derive(Debug, Clone, clap::Args)]
 pub struct Spread {
     /// Runs at once (default: the number of online cores).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::flags::jobs)]
     pub jobs: Option<usize>,
     /// Make only shard I of N of the (algorithm, run) pairs (docs/CLUSTER.md);
     /// shards may share --out or each have their own (then `merge`).
@@ -133,18 +134,37 @@ pub fn execute(args: &SweepArgs, shutdown: &Shutdown) -> Result<()> {
         queries: args.queries,
         seed: args.seed,
         out: args.out.clone(),
-        transport: args.robot.agents.transport_kind(),
+        transport: args.robot.agents.transport_choice(TransportChoice::Auto),
         telemetry: args.robot.telemetry.clone(),
         jobs: args.spread.jobs,
         shard: args.spread.shard,
         finished: args.existing.finished(),
     };
     let done = sweep(&req, shutdown)?;
-    crate::stdout::line(serde_json::json!({
+    let json = serde_json::json!({
         "out": args.out,
         "shard": done.shard.to_string(),
         "runs_done": done.runs_done,
-        "runs_skipped": done.runs_skipped
+        "runs_skipped": done.runs_skipped,
+        "transport": done.transport.name(),
+    });
+    crate::stdout::line(crate::stdout::result(&json, || {
+        let out = args.out.display();
+        format!(
+            "sweep{}: {} runs made, {} already finished and kept, {} at a time on transport {}\n  \
+             files: {out}/ALG/run-XXX/ (calls.csv, archive.jsonl, summary.json, run.json)\n\
+             next: swarm-ppl plot {out} -o {}   (mean curves and summary.csv per algorithm)",
+            if done.shard == crate::runner::shard::Shard::WHOLE {
+                String::new()
+            } else {
+                format!(" shard {}", done.shard)
+            },
+            done.runs_done,
+            done.runs_skipped,
+            done.jobs,
+            done.transport,
+            args.out.join("curves.svg").display(),
+        )
     }))?;
     Ok(())
 }

@@ -31,7 +31,7 @@ use crate::results::{create_dir, run_dir, OutputLock};
 use crate::shutdown::Shutdown;
 use crate::telemetry::TelemetryFlags;
 use crate::transport::process::online_cores;
-use crate::transport::TransportKind;
+use crate::transport::{busy_cores, TransportChoice, TransportKind};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::ppl::Algorithm;
@@ -61,8 +61,9 @@ pub struct SweepRequest<'a> {
     pub finished: Finished,
     /// Output directory, `OUT/ALG/run-XXX/` ([`crate::results::layout`]).
     pub out: PathBuf,
-    /// Transport to every run's agents.
-    pub transport: TransportKind,
+    /// Transport to every run's agents; `auto` is resolved once the
+    /// sweep knows how many runs it keeps busy at once.
+    pub transport: TransportChoice,
     /// Every run's live telemetry (on unless `--no-telemetry`).
     pub telemetry: TelemetryFlags,
 }
@@ -101,6 +102,10 @@ pub struct SweepOutcome {
     pub runs_done: usize,
     /// Finished runs found whole and skipped.
     pub runs_skipped: usize,
+    /// Runs made at once.
+    pub jobs: usize,
+    /// The transport every run used (recorded in each run.json).
+    pub transport: TransportKind,
 }
 
 /// One (algorithm, run) job.
@@ -137,14 +142,15 @@ pub fn sweep(req: &SweepRequest<'_>, shutdown: &Shutdown) -> Result<SweepOutcome
     }
     let total = jobs.len();
     let workers = req.jobs.unwrap_or_else(online_cores).clamp(1, total.max(1));
-    tracing::info!(total, skipped, workers, shard = %shard, "sweep starting");
+    let transport = choose_transport(req, workers);
+    tracing::info!(total, skipped, workers, shard = %shard, transport = %transport, "sweep starting");
     if skipped > 0 {
         tracing::info!(skipped, "resuming: finished runs are skipped");
     }
     let progress = Progress::start(total, (total * req.queries) as u64);
     let stop = shutdown.clone();
     let made = super::pool::run_jobs(jobs, workers, &stop, |job| {
-        make(req, &job, &progress, &stop)
+        make(req, transport, &job, &progress, &stop)
     });
     drop(progress);
     if let Err(e) = made {
@@ -162,7 +168,29 @@ pub fn sweep(req: &SweepRequest<'_>, shutdown: &Shutdown) -> Result<SweepOutcome
         shard,
         runs_done: total,
         runs_skipped: skipped,
+        jobs: workers,
+        transport,
     })
+}
+
+/// The transport of every run of the sweep, `auto` resolved for `workers`
+/// runs at once on this machine's cores, said on stderr when auto chose
+/// (before the progress bar starts: a line beside it would tear it).
+fn choose_transport(req: &SweepRequest<'_>, workers: usize) -> TransportKind {
+    let robots = req.loaded.scenario.robots;
+    let cores = online_cores();
+    let transport = req.transport.resolve(workers, robots, cores);
+    if req.transport == TransportChoice::Auto {
+        let busy = busy_cores(workers, robots);
+        eprintln!(
+            "sweep: transport {transport} (auto: {workers} job{} × ({robots} robot{} + 1) = {busy}              processes {} {cores} online core{})",
+            if workers == 1 { "" } else { "s" },
+            if robots == 1 { "" } else { "s" },
+            if busy <= cores { "≤" } else { ">" },
+            if cores == 1 { "" } else { "s" },
+        );
+    }
+    transport
 }
 
 /// Check each algorithm's `sweep.json` against this request, or write it.
@@ -229,7 +257,13 @@ fn broken_runs(broken: &[BrokenRun]) -> swarm_ppl_shared::Error {
 }
 
 /// Make one job's run into its `.partial` directory, then rename it whole.
-fn make(req: &SweepRequest<'_>, job: &Job, progress: &Progress, stop: &Shutdown) -> Result<()> {
+fn make(
+    req: &SweepRequest<'_>,
+    transport: TransportKind,
+    job: &Job,
+    progress: &Progress,
+    stop: &Shutdown,
+) -> Result<()> {
     // The run is ours alone while we write it (shards that overlap are
     // refused here).
     let Some(_run_lock) = claim(job, req.finished)? else {
@@ -242,7 +276,7 @@ fn make(req: &SweepRequest<'_>, job: &Job, progress: &Progress, stop: &Shutdown)
         seed: run_seed(req.seed, job.index, req.runs),
         queries: req.queries,
         dir: partial(&job.dir),
-        transport: req.transport,
+        transport,
         progress: Some(progress.clone()),
         telemetry: req.telemetry.clone(),
     };

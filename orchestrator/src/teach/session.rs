@@ -123,7 +123,7 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
         seed: plan.seed,
         queries: plan.queries,
         dir: plan.out.clone(),
-        transport: plan.agents.transport_kind(),
+        transport: plan.agents.transport_for_one_run(loaded.scenario.robots),
         progress: None,
         telemetry: crate::telemetry::TelemetryFlags::default(),
     };

@@ -11,7 +11,7 @@ pub mod process;
 mod replies;
 pub mod threads;
 
-pub use kind::TransportKind;
+pub use kind::{busy_cores, TransportChoice, TransportKind};
 pub use process::{ProcessAgents, ProcessOptions};
 pub use threads::ThreadAgents;
 

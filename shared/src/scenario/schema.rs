@@ -81,6 +81,34 @@ impl Task {
             Task::TwoRobot | Task::Swarm => EXPLORE_GENERATIONS,
         }
     }
+
+    /// What the task's true return counts ([`crate::expert::Outcome::true_return`]),
+    /// for a person reading a result: the one home of this text.
+    pub fn return_meaning(self) -> &'static str {
+        match self {
+            Task::Maze => {
+                "H − the step the goal was reached at; when it was not reached, minus the \
+                 closest distance to it (cm)"
+            }
+            Task::TwoRobot => "tiles explored together (entered while the two robots were close)",
+            Task::Swarm => "tiles explored together (entered by a robot close to another one)",
+        }
+    }
+
+    /// A true return `value` of this task on an episode of `horizon` steps,
+    /// in words: `reached the goal at step 766 of 2000`, `14 tiles explored
+    /// together`.
+    pub fn describe_return(self, value: f64, horizon: u32) -> String {
+        match self {
+            // H − arrival ≥ 0 exactly when the goal was reached (arrival ≤ H).
+            Task::Maze if value >= 0.0 => format!(
+                "reached the goal at step {} of {horizon}",
+                f64::from(horizon) - value
+            ),
+            Task::Maze => format!("did not reach the goal: closest {:.1} cm", -value),
+            Task::TwoRobot | Task::Swarm => format!("{value} tiles explored together"),
+        }
+    }
 }
 
 /// A robot scenario: one TOML file.

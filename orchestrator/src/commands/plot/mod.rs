@@ -158,7 +158,19 @@ pub fn execute(args: &PlotArgs) -> Result<()> {
             picture.draw(BitMapBackend::new(&args.output, (1000, 800)).into_drawing_area())?
         }
     }
-    crate::stdout::line(serde_json::json!({ "plot": args.output, "summary_csv": summary_path }))?;
+    let json = serde_json::json!({ "plot": args.output, "summary_csv": summary_path });
+    crate::stdout::line(crate::stdout::result(&json, || {
+        let runs: usize = sweep.values().map(Vec::len).sum();
+        format!(
+            "plot: {} ({} series, {runs} runs: best true return so far vs expert calls, and α)\n  \
+             table: {} (per series: calls to goal, return after k calls, speed-up vs expert-only)\n\
+             next: open {} in a browser or image viewer",
+            args.output.display(),
+            sweep.len(),
+            summary_path.display(),
+            args.output.display(),
+        )
+    }))?;
     Ok(())
 }
 

@@ -158,10 +158,34 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
             &scene,
             args.lane,
             args.frames.unwrap_or(gif::DEFAULT_FRAMES),
-        )
+        )?;
     } else {
-        draw_to(&args.output, args.width.unwrap_or(800), &scene)
+        draw_to(&args.output, args.width.unwrap_or(800), &scene)?;
     }
+    print_result(&args.output, &scene)
+}
+
+/// What `render` made: the picture and what it draws (one JSON line for a
+/// script, a few lines for a person).
+fn print_result(output: &Path, scene: &Scene) -> anyhow::Result<()> {
+    let labels: Vec<&str> = scene.tracks.iter().map(|t| t.label.as_str()).collect();
+    let json = serde_json::json!({
+        "picture": output,
+        "scenario": scene.scenario.name,
+        "tracks": labels,
+    });
+    crate::stdout::line(crate::stdout::result(&json, || {
+        let mut text = format!("render: {} (arena of {})", output.display(), scene.title);
+        for label in &labels {
+            text.push_str(&format!("\n  {label}"));
+        }
+        text.push_str(&format!(
+            "\nnext: open {} in a browser or image viewer",
+            output.display()
+        ));
+        text
+    }))?;
+    Ok(())
 }
 
 /// Refuse a GIF name without `--gif` and `--gif` without a GIF name, before

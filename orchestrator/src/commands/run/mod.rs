@@ -11,10 +11,12 @@ use crate::results::{create_dir, run_dir, OutputLock, RunSummary};
 use crate::runner::riverswim::RiverSwimRequest;
 use crate::runner::{load_scenario, run_one, run_seed, RunRequest, RunTarget};
 use crate::shutdown::Shutdown;
+use crate::stdout::{reader, result, Reader};
 use anyhow::Result;
 use riverswim::RiverSwimOptions;
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::ppl::Algorithm;
+use swarm_ppl_shared::scenario::{RobotScenario, Task};
 use swarm_ppl_shared::Error;
 
 /// Arguments of `run`.
@@ -32,10 +34,10 @@ pub struct RunArgs {
     pub seed: u64,
     /// Expert calls per run, at least 1 (default: 40 on a scenario, 100 on
     /// riverswim2d).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::flags::expert_calls)]
     pub queries: Option<usize>,
     /// Independent runs, at least 1 (seeds derived from --seed).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = crate::flags::runs)]
     pub runs: usize,
     /// Output directory: runs go to OUT/ALG/run-XXX/.
     #[arg(long, default_value = "results/run")]
@@ -51,18 +53,10 @@ pub struct RunArgs {
     pub riverswim: RiverSwimOptions,
 }
 
-/// Refuse what cannot run: no runs, no calls, or flags of the other kind
-/// of target (they would be silently ignored).
+/// Refuse flags of the other kind of target (they would be silently
+/// ignored); counts of runs and calls are checked by their parsers
+/// ([`crate::flags::count_of`]).
 fn check(args: &RunArgs) -> Result<()> {
-    if args.runs == 0 {
-        return Err(Error::input("--runs 0: a run needs at least 1 run").into());
-    }
-    if args.queries == Some(0) {
-        return Err(Error::input(
-            "--queries 0: a run needs at least 1 expert call (the learner shows a policy per call)",
-        )
-        .into());
-    }
     let (ignored, why) = match &args.target {
         RunTarget::RiverSwim2d => {
             let mut given = args.robot.agents.given();
@@ -148,12 +142,15 @@ fn refuse_finished(args: &RunArgs) -> Result<()> {
     .into())
 }
 
-/// `--runs` runs of a robot scenario, one line of JSON per run.
+/// `--runs` runs of a robot scenario, each run's result printed as it
+/// ends (one JSON line per run for a script, a summary for a person), then,
+/// for a person, the next command.
 fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> {
     let loaded = load_scenario(Some(path), args.robot.agents.robots, &args.robot.sets.set)?;
     let _owner = own(args)?;
     let queries = args.queries.unwrap_or(DEFAULT_ROBOT_QUERIES);
     let progress = Progress::start(args.runs, (args.runs * queries) as u64);
+    let mut last_dir = None;
     for index in 0..args.runs {
         let req = RunRequest {
             loaded: &loaded,
@@ -161,17 +158,66 @@ fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> 
             seed: run_seed(args.seed, index, args.runs),
             queries,
             dir: run_dir(&args.out, args.algorithm, index),
-            transport: args.robot.agents.transport_kind(),
+            transport: args.robot.agents.transport_for_one_run(loaded.scenario.robots),
             progress: Some(progress.clone()),
             telemetry: args.robot.telemetry.clone(),
         };
         let summary = run_one(&req, shutdown)?;
         progress.run_done(args.algorithm.name(), index);
-        crate::progress::println(&serde_json::to_string(
-            &serde_json::json!({ "dir": req.dir, "summary": summary }),
-        )?)?;
+        let json = serde_json::json!({ "dir": req.dir, "summary": summary });
+        crate::progress::println(&result(&json, || {
+            person_summary(&req.dir, &summary, &loaded.scenario)
+        }))?;
+        last_dir = Some(req.dir);
+    }
+    drop(progress);
+    if let (Reader::Person, Some(dir)) = (reader(), last_dir) {
+        crate::stdout::line(next_steps(&args.out, &dir))?;
     }
     Ok(())
+}
+
+/// A finished run in a few lines for a person: whether the goal was
+/// reached, the best return in the task's unit, where the files are.
+pub fn person_summary(dir: &Path, summary: &RunSummary, scenario: &RobotScenario) -> String {
+    let task = scenario.task;
+    let best = match summary.final_best_return {
+        Some(best) => format!(
+            "best return {best} ({})",
+            task.describe_return(best, scenario.horizon)
+        ),
+        None => "no return (no expert call was made)".to_string(),
+    };
+    let goal = match (task, summary.expert_calls_to_goal) {
+        (Task::Maze, Some(call)) => format!("goal reached at expert call {call}; "),
+        (Task::Maze, None) => "goal not reached; ".to_string(),
+        (Task::TwoRobot | Task::Swarm, _) => String::new(),
+    };
+    let stopped = match &summary.stopped_early {
+        Some(why) => format!("\n  stopped early: {why}"),
+        None => String::new(),
+    };
+    format!(
+        "{} seed {}, {} expert calls: {goal}{best}{stopped}\n  return: {}\n  files: {}/ \
+         (calls.csv, archive.jsonl, summary.json, run.json)",
+        summary.algorithm,
+        summary.seed,
+        summary.expert_calls,
+        task.return_meaning(),
+        dir.display(),
+    )
+}
+
+/// What a person can do next with runs under `out` (`dir` one of them).
+pub fn next_steps(out: &Path, dir: &Path) -> String {
+    format!(
+        "next: swarm-ppl plot {out} -o {curves}   (the curves)\n      \
+         swarm-ppl render --run {dir} -o {picture}   (its best paths)",
+        out = out.display(),
+        curves = out.join("curves.svg").display(),
+        dir = dir.display(),
+        picture = dir.join("best.svg").display(),
+    )
 }
 
 /// The 2-D RiverSwim experiment `run riverswim2d …` asks for.
@@ -212,6 +258,26 @@ mod tests {
     }
 
     #[test]
+    fn counts_are_refused_saying_what_is_accepted() {
+        #[derive(clap::Parser)]
+        struct Cli {
+            #[command(flatten)]
+            args: RunArgs,
+        }
+        for argv in [
+            ["run", "maze", "--queries", "-3"],
+            ["run", "maze", "--queries=-3"],
+            ["run", "maze", "--runs", "0"],
+        ] {
+            let e = <Cli as clap::Parser>::try_parse_from(argv).err().unwrap();
+            assert_eq!(e.kind(), clap::error::ErrorKind::ValueValidation, "{e}");
+            let text = e.to_string();
+            assert!(text.contains("accepted a whole number, 1 or more"), "{text}");
+            assert!(!text.contains("-- -3"), "{text}");
+        }
+    }
+
+    #[test]
     fn inapplicable_options_are_refused_with_the_reason() {
         let e = refusal(&["scenarios/maze.toml", "--c", "5"]);
         assert!(
@@ -228,8 +294,6 @@ mod tests {
         assert!(e.contains("no agents"), "{e}");
         let e = refusal(&["riverswim2d", "--set", "learning.epsilon=0.3"]);
         assert!(e.contains("--set"), "{e}");
-        assert!(refusal(&["maze", "--queries", "0"]).contains("--queries 0"));
-        assert!(refusal(&["riverswim2d", "--runs", "0"]).contains("--runs 0"));
         check(&parse_run_args(&[
             "riverswim2d",
             "--c",
