@@ -107,7 +107,13 @@ fn default_experiment(shutdown: &Shutdown) -> Result<()> {
     }
     let queries = DEFAULT_QUERIES.to_string();
     let argv = [
-        "run", "two-robot", "--queries", &queries, "--out", DEFAULT_OUT, "--force",
+        "run",
+        "two-robot",
+        "--queries",
+        &queries,
+        "--out",
+        DEFAULT_OUT,
+        "--force",
     ];
     let args = <DefaultRun as clap::Parser>::try_parse_from(argv)?.args;
     // Before the bar starts: a line printed beside it would tear it.

@@ -195,9 +195,15 @@ fn overrides_and_options_are_refused_with_the_field_named() {
     let e = refused(&["run", "riverswim2d", "--robots", "3"]);
     assert!(e.contains("--robots does not apply to riverswim2d"), "{e}");
     let e = refused(&["run", "maze", "--queries", "0"]);
-    assert!(e.contains("'--queries <QUERIES>': 0 is not a count of expert calls"), "{e}");
+    assert!(
+        e.contains("'--queries <QUERIES>': 0 is not a count of expert calls"),
+        "{e}"
+    );
     let e = refused(&["run", "maze", "--runs", "0"]);
-    assert!(e.contains("'--runs <RUNS>': 0 is not a count of runs"), "{e}");
+    assert!(
+        e.contains("'--runs <RUNS>': 0 is not a count of runs"),
+        "{e}"
+    );
     let e = refused(&["run", "mazee", "--transport", "local"]);
     assert!(e.contains("embedded scenarios: maze"), "{e}");
 }

@@ -33,7 +33,11 @@ fn nearest<'a>(given: &str, names: &[&'a str]) -> Vec<&'a str> {
     let Some(best) = names.iter().map(|n| distance(n)).min().filter(|&d| d <= 2) else {
         return Vec::new();
     };
-    names.iter().copied().filter(|n| distance(n) == best).collect()
+    names
+        .iter()
+        .copied()
+        .filter(|n| distance(n) == best)
+        .collect()
 }
 
 #[cfg(test)]

@@ -153,7 +153,10 @@ impl Listed {
                 self.source,
                 s.description
             ),
-            Err(e) => format!("{:<13} {:<9} {:>2}  {:<26} does not parse: {e}", self.name, "-", "-", self.source),
+            Err(e) => format!(
+                "{:<13} {:<9} {:>2}  {:<26} does not parse: {e}",
+                self.name, "-", "-", self.source
+            ),
         }
     }
 }
@@ -187,7 +190,12 @@ fn listed(dir: &std::path::Path) -> anyhow::Result<Vec<Listed>> {
             .map_err(|e| e.to_string());
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
         all.push(Listed {
-            name: parsed.as_ref().map(|s| s.name.clone()).ok().or(stem).unwrap_or_default(),
+            name: parsed
+                .as_ref()
+                .map(|s| s.name.clone())
+                .ok()
+                .or(stem)
+                .unwrap_or_default(),
             source: path.display().to_string(),
             parsed,
         });

@@ -158,7 +158,10 @@ fn run_scenario(args: &RunArgs, path: &Path, shutdown: &Shutdown) -> Result<()> 
             seed: run_seed(args.seed, index, args.runs),
             queries,
             dir: run_dir(&args.out, args.algorithm, index),
-            transport: args.robot.agents.transport_for_one_run(loaded.scenario.robots),
+            transport: args
+                .robot
+                .agents
+                .transport_for_one_run(loaded.scenario.robots),
             progress: Some(progress.clone()),
             telemetry: args.robot.telemetry.clone(),
         };
@@ -272,7 +275,10 @@ mod tests {
             let e = <Cli as clap::Parser>::try_parse_from(argv).err().unwrap();
             assert_eq!(e.kind(), clap::error::ErrorKind::ValueValidation, "{e}");
             let text = e.to_string();
-            assert!(text.contains("accepted a whole number, 1 or more"), "{text}");
+            assert!(
+                text.contains("accepted a whole number, 1 or more"),
+                "{text}"
+            );
             assert!(!text.contains("-- -3"), "{text}");
         }
     }

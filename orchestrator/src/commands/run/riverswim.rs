@@ -80,7 +80,8 @@ impl RiverSwimOptions {
     }
 }
 
-/// Run the experiment, print a one-line JSON digest.
+/// Run the experiment, print its digest (one JSON line for a script, a
+/// few lines for a person).
 pub fn run(req: &RiverSwimRequest) -> anyhow::Result<()> {
     let start = Instant::now();
     let RiverSwimOutcome { dir, summary } = crate::runner::riverswim::run(req)?;
@@ -95,7 +96,35 @@ pub fn run(req: &RiverSwimRequest) -> anyhow::Result<()> {
         "distinct_optima_b": summary.optimal_b.distinct_optima,
         "seconds": start.elapsed().as_secs_f64(),
     });
-    crate::stdout::line(digest)?;
+    crate::stdout::line(crate::stdout::result(&digest, || {
+        let a = &summary.optimal_a.first_optimum;
+        let goal = match (&a.call, a.all_runs_by_call) {
+            (Some(call), Some(all)) => format!(
+                "every run reached an optimum (definition A, docs/RESULTS.md): first at call {:.1} ± {:.1} on average, \
+                 all by call {all}",
+                call.mean, call.sd
+            ),
+            (Some(call), None) => format!(
+                "{} of {} runs reached an optimum (definition A, docs/RESULTS.md), first at call {:.1} ± {:.1} on \
+                 average",
+                a.found_runs,
+                summary.runs,
+                call.mean,
+                call.sd
+            ),
+            (None, _) => "no run reached an optimum (definition A, docs/RESULTS.md)".to_string(),
+        };
+        format!(
+            "riverswim2d {}: {} runs × {} expert calls: {goal}\n  files: {}/\n\
+             next: swarm-ppl plot {} -o {}   (the curves)",
+            summary.variant,
+            summary.runs,
+            summary.queries,
+            dir.display(),
+            dir.display(),
+            dir.join("curves.svg").display(),
+        )
+    }))?;
     Ok(())
 }
 
