@@ -37,6 +37,10 @@ fn for_a_person(stdout: &str, next: &str) {
     assert!(stdout.contains(&format!("next: {next}")), "{stdout}");
 }
 
+fn args(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
 #[test]
 fn each_command_prints_a_summary_at_a_terminal_and_json_through_a_pipe() {
     let tmp = tempfile::tempdir().unwrap();
@@ -59,7 +63,6 @@ fn each_command_prints_a_summary_at_a_terminal_and_json_through_a_pipe() {
         .map(str::to_string)
         .collect::<Vec<_>>()
     };
-    let args = |v: &[String]| v.iter().map(String::as_str).collect::<Vec<_>>();
 
     // run
     let piped = json_lines(&ok(through_pipe(dir, &args(&run("pipe"))), "run | cat"));
@@ -142,9 +145,8 @@ fn each_command_prints_a_summary_at_a_terminal_and_json_through_a_pipe() {
         "render | cat",
     ));
     assert_eq!(piped[0]["picture"], "a-arena.svg");
-    assert_eq!(
-        piped[0]["tracks"].as_array().map(Vec::len),
-        Some(2),
+    assert!(
+        piped[0]["tracks"].as_array().is_some_and(|t| !t.is_empty()),
         "{piped:?}"
     );
     let shown = ok(

@@ -43,7 +43,7 @@ fn nearest<'a>(given: &str, names: &[&'a str]) -> Vec<&'a str> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::CommandFactory;
+    use clap::{CommandFactory, Parser};
 
     fn error_for(argv: &[&str]) -> Option<String> {
         let e = crate::cli::Cli::try_parse_from(argv).unwrap_err();

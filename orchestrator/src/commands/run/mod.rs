@@ -268,9 +268,9 @@ mod tests {
             args: RunArgs,
         }
         for argv in [
-            ["run", "maze", "--queries", "-3"],
-            ["run", "maze", "--queries=-3"],
-            ["run", "maze", "--runs", "0"],
+            &["run", "maze", "--queries", "-3"][..],
+            &["run", "maze", "--queries=-3"],
+            &["run", "maze", "--runs", "0"],
         ] {
             let e = <Cli as clap::Parser>::try_parse_from(argv).err().unwrap();
             assert_eq!(e.kind(), clap::error::ErrorKind::ValueValidation, "{e}");
