@@ -116,7 +116,7 @@ pub struct EnumerateCommand {
 
 /// The command line of this process, or the exit clap's error asks for
 /// (help, version, a usage error), with an unknown command answered by
-/// [`suggest::unknown_command`] rather than clap's guess.
+/// the nearest command names (`cli/suggest.rs`) rather than clap's guess.
 pub fn parse() -> Cli {
     match Cli::try_parse() {
         Ok(cli) => cli,
