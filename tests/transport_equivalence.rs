@@ -225,21 +225,33 @@ fn short_two_robot() -> RobotScenario {
 /// Run PPL_BvR for 3 expert calls through `agents` with `groups` lane
 /// groups; calls.csv and archive.jsonl as written, and the agents back.
 fn ppl_files<A: Agents>(s: &RobotScenario, agents: A, groups: usize) -> (Vec<u8>, Vec<u8>, A) {
+    ppl_files_asked(s, agents, groups, Default::default(), 3)
+}
+
+/// [`ppl_files`] for `queries` calls asked by `protocol` (the selection
+/// rule is `s.learning.selection`).
+fn ppl_files_asked<A: Agents>(
+    s: &RobotScenario,
+    agents: A,
+    groups: usize,
+    protocol: swarm_ppl_shared::teacher::Protocol,
+    queries: usize,
+) -> (Vec<u8>, Vec<u8>, A) {
     let world = World::new(s, s.lanes).unwrap();
     let mut demo = WorldDemonstrator::with_groups(world, agents, 8, groups).unwrap();
     assert_eq!(demo.groups(), groups);
     let spec = RunSpec {
         algorithm: Algorithm::PplBvr,
         params: s.learning,
-        queries: 3,
+        queries,
         seed: 8,
         expert: s.scripted_expert(),
-        protocol: Default::default(),
+        protocol,
         counting: Default::default(),
         noise: s.expert.noise,
     };
     let dir = tempfile::tempdir().unwrap();
-    let info = orchestrator::results::RunInfo::new(8, "ppl-bvr", 3, &s.name, "", s.robots);
+    let info = orchestrator::results::RunInfo::new(8, "ppl-bvr", queries, &s.name, "", s.robots);
     let mut files = RunFiles::create(dir.path(), &info).unwrap();
     let mut observer = |r: &ppl::CallRecord, shown: &ppl::Archived| {
         files
@@ -279,6 +291,34 @@ fn every_transport_and_group_count_writes_the_same_files() {
         assert!(c == calls && a == archive, "{}", what("processes"));
         assert!(procs.restarts().is_empty());
     }
+}
+
+/// The selection rules other than PPL's (DESIGN §13) under versus-best:
+/// their extra vectors and scores cross the wire, and local, threaded and
+/// process agents write the same files.
+#[test]
+fn aeus_and_ensemble_write_the_same_files_on_every_transport() {
+    use swarm_ppl_shared::ppl::Selection;
+    use swarm_ppl_shared::teacher::Protocol;
+    let mut files = Vec::new();
+    for selection in [Selection::Aeus, Selection::Ensemble] {
+        let mut s = short_two_robot();
+        s.learning.selection = selection;
+        let run = |agents| ppl_files_asked(&s, agents, 1, Protocol::VersusBest, 4);
+        let (calls, archive, _) = run(LocalAgents::new(s.robots, s.agent_config()));
+        let what = |t: &str| format!("{}, {t}", selection.name());
+        let threads = ThreadAgents::new(s.robots, s.agent_config()).unwrap();
+        let (c, a, _) = ppl_files_asked(&s, threads, 1, Protocol::VersusBest, 4);
+        assert!(c == calls && a == archive, "{}", what("threads"));
+        let dir = tempfile::tempdir().unwrap();
+        let procs = processes(&s, dir.path());
+        let (c, a, procs) = ppl_files_asked(&s, procs, 1, Protocol::VersusBest, 4);
+        assert!(c == calls && a == archive, "{}", what("processes"));
+        assert!(procs.restarts().is_empty());
+        files.push(calls);
+    }
+    // The two rules choose differently (so each rule's scores were used).
+    assert_ne!(files[0], files[1]);
 }
 
 /// Process agents that SIGKILL one agent just before a given step's
@@ -334,6 +374,9 @@ impl AgentMemory for KillBefore {
     }
     fn set_weights(&mut self, slices: &[Vec<f64>]) -> swarm_ppl_shared::Result<()> {
         self.inner.set_weights(slices)
+    }
+    fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) -> swarm_ppl_shared::Result<()> {
+        self.inner.set_extra(slices)
     }
     fn checkpoint(&mut self) -> swarm_ppl_shared::Result<()> {
         self.inner.checkpoint()

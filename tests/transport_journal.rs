@@ -172,6 +172,9 @@ impl<A: Agents> AgentMemory for KillAt<A> {
     fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
         self.inner.set_weights(slices)
     }
+    fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) -> Result<()> {
+        self.inner.set_extra(slices)
+    }
     fn checkpoint(&mut self) -> Result<()> {
         self.inner.checkpoint()
     }

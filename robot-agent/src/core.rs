@@ -29,6 +29,9 @@ pub struct AgentState {
     pub archive: Vec<Mu>,
     /// The agent's weight slice w_a.
     pub weights: Vec<f64>,
+    /// Its slices of a selection rule's extra vectors (DESIGN §13; empty
+    /// under PPL's rule, and then absent from the encoding's meaning).
+    pub extra: Vec<Vec<f64>>,
     /// The candidates ended and not yet archived or discarded, with their
     /// μ's: a snapshot taken within a self-training phase restores them,
     /// so the phase's choice can still be archived after a crash.
@@ -63,6 +66,7 @@ pub struct AgentCore {
     table: StateTable,
     archive: Vec<Mu>,
     weights: Vec<f64>,
+    extra: Vec<Vec<f64>>,
     lanes: Vec<Lane>,
     active: usize,
     pending: Vec<(CandidateId, Mu)>,
@@ -86,6 +90,7 @@ impl AgentCore {
             table: StateTable::new(SENSORS + MOTORS, config.epsilon),
             archive: Vec::new(),
             weights: Vec::new(),
+            extra: Vec::new(),
             lanes: Vec::new(),
             active: 0,
             pending: Vec::new(),
@@ -213,10 +218,17 @@ impl AgentCore {
         out
     }
 
-    /// Scores of a μ under the current weights and archive.
+    /// Scores of a μ under the current weights, extra vectors and archive.
     pub fn score(&self, mu: &Mu) -> AgentScores {
+        let sq_norm = if self.extra.is_empty() {
+            0.0
+        } else {
+            mu.entries.iter().map(|&(_, v)| v * v).sum()
+        };
         AgentScores {
             j: mu.dot(&self.weights),
+            extra: self.extra.iter().map(|v| mu.dot(v)).collect(),
+            sq_norm,
             e_min: novelty_min(mu, &self.archive),
             e_knn: novelty_knn(mu, &self.archive, self.config.knn as usize),
             entropy: mu.entropy(),
@@ -248,6 +260,11 @@ impl AgentCore {
         self.weights = w;
     }
 
+    /// Install this agent's slices of the extra vectors (DESIGN §13).
+    pub fn set_extra(&mut self, vectors: Vec<Vec<f64>>) {
+        self.extra = vectors;
+    }
+
     /// Archived μ's.
     pub fn archived(&self) -> &[Mu] {
         &self.archive
@@ -260,6 +277,7 @@ impl AgentCore {
             table: self.table.clone(),
             archive: self.archive.clone(),
             weights: self.weights.clone(),
+            extra: self.extra.clone(),
             pending: self.pending.clone(),
         }
     }
@@ -281,6 +299,7 @@ impl AgentCore {
         self.table = state.table;
         self.archive = state.archive;
         self.weights = state.weights;
+        self.extra = state.extra;
         self.pending = state.pending;
         self.active = 0;
         self.unsettled_lanes = 0..0;

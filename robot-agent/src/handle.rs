@@ -69,6 +69,10 @@ impl AgentServer {
                 self.core.set_weights(weights);
                 Ok(ToOrchestrator::Ack)
             }
+            ToAgent::SetExtra { vectors } => {
+                self.core.set_extra(vectors);
+                Ok(ToOrchestrator::Ack)
+            }
             ToAgent::Checkpoint => Ok(ToOrchestrator::Snapshot {
                 snapshot: Box::new(self.core.state().to_snapshot()?),
             }),

@@ -111,6 +111,10 @@ impl AgentMemory for Corridor {
         self.agent.set_weights(slices[0].clone());
         Ok(())
     }
+    fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) -> Result<()> {
+        self.agent.set_extra(slices[0].clone());
+        Ok(())
+    }
 }
 
 fn spec(algorithm: Algorithm, seed: u64) -> RunSpec {

@@ -65,6 +65,21 @@ impl Demonstration {
         mean(self.scores.iter().map(|s| s.entropy))
     }
 
+    /// Σ_a ⟨v_a, μ_a⟩ of extra vector `k` (the interleaved ⟨v, μ⟩, DESIGN
+    /// §13); 0 when the agents hold no such vector.
+    pub fn extra(&self, k: usize) -> f64 {
+        self.scores
+            .iter()
+            .map(|s| s.extra.get(k).copied().unwrap_or(0.0))
+            .sum()
+    }
+
+    /// Σ_a ‖μ_a‖² (‖μ‖² of the interleaved μ), reported while extra vectors
+    /// are installed.
+    pub fn sq_norm(&self) -> f64 {
+        self.scores.iter().map(|s| s.sq_norm).sum()
+    }
+
     /// Total states over robots.
     pub fn states(&self) -> u64 {
         self.scores.iter().map(|s| u64::from(s.states)).sum()
@@ -95,6 +110,12 @@ pub trait AgentMemory {
     /// Install a new model: robot a gets the weight slice `slices[a]`.
     fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()>;
 
+    /// Install a selection rule's extra vectors (DESIGN §13): robot a gets
+    /// `slices[a]`, one slice per vector, and from then on scores each
+    /// candidate under each ([`AgentScores::extra`]) and reports ‖μ_a‖².
+    /// Empty slices: none (PPL's rule).
+    fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) -> Result<()>;
+
     /// A checkpoint after an expert call: agents snapshot their state so a
     /// crashed agent can be restored to it. Default: nothing to do.
     fn checkpoint(&mut self) -> Result<()> {
@@ -112,6 +133,9 @@ impl<M: AgentMemory + ?Sized> AgentMemory for Box<M> {
     }
     fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
         (**self).set_weights(slices)
+    }
+    fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) -> Result<()> {
+        (**self).set_extra(slices)
     }
     fn checkpoint(&mut self) -> Result<()> {
         (**self).checkpoint()

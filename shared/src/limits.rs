@@ -330,6 +330,11 @@ pub mod learning {
     pub const ALPHA_FACTOR: Real = Real::closed(1.0, 1e3, "");
     /// α's p.
     pub const ALPHA_P: Real = Real::open_low(0.0, 1e3, "");
+    /// K, the ensemble selection's rankers (DESIGN §13): at least two for
+    /// a standard deviation; each is one warm refit per call.
+    pub const ENSEMBLE_K: Count = Count::new(2, 64);
+    /// κ, the weight of the ensemble's standard deviation.
+    pub const ENSEMBLE_KAPPA: Real = Real::closed(0.0, 1e3, "");
 
     /// `[learning.es]`.
     pub mod es {

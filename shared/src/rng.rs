@@ -25,6 +25,9 @@ pub enum Role {
     /// The scripted expert's noise (DESIGN §6), index = the noise model,
     /// so each model draws from its own stream.
     Noise,
+    /// The ensemble selection's bootstrap resamples (DESIGN §13), index =
+    /// the ensemble member.
+    Selection,
 }
 
 /// SplitMix64 finaliser: a bijective mix of 64 bits.
@@ -120,8 +123,9 @@ mod tests {
             Role::Ties,
             Role::Sweep,
             Role::Noise,
+            Role::Selection,
         ];
         let numbers: Vec<u64> = roles.iter().map(|&r| r as u64).collect();
-        assert_eq!(numbers, [1, 2, 3, 4, 5, 6]);
+        assert_eq!(numbers, [1, 2, 3, 4, 5, 6, 7]);
     }
 }

@@ -60,6 +60,9 @@ fn requests() -> Vec<ToAgent> {
         ToAgent::SetWeights {
             weights: vec![1.0, -2.0, 3.5],
         },
+        ToAgent::SetExtra {
+            vectors: vec![vec![1.0, -2.0], vec![3.5]],
+        },
         ToAgent::Restore {
             snapshot: Box::new(AgentSnapshot {
                 state: vec![1, 2, 3, 4],

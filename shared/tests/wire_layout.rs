@@ -73,6 +73,9 @@ fn requests() -> Vec<ToAgent> {
             }),
         },
         ToAgent::Stop,
+        ToAgent::SetExtra {
+            vectors: vec![vec![0.5, -1.0], vec![]],
+        },
     ]
 }
 
@@ -89,6 +92,8 @@ fn replies() -> Vec<ToOrchestrator> {
         ToOrchestrator::Scores {
             scores: vec![AgentScores {
                 j: 1.5,
+                extra: vec![0.5],
+                sq_norm: 0.625,
                 e_min: f64::INFINITY,
                 e_knn: 0.25,
                 entropy: 2.0,
@@ -224,6 +229,7 @@ fn request_slot(r: &ToAgent) -> usize {
         ToAgent::Checkpoint => 6,
         ToAgent::Restore { .. } => 7,
         ToAgent::Stop => 8,
+        ToAgent::SetExtra { .. } => 9,
     }
 }
 
@@ -245,7 +251,7 @@ fn reply_slot(r: &ToOrchestrator) -> usize {
 #[test]
 fn every_variant_is_in_the_fixture() {
     let slots: Vec<usize> = requests().iter().map(request_slot).collect();
-    assert_eq!(slots, (0..9).collect::<Vec<_>>());
+    assert_eq!(slots, (0..10).collect::<Vec<_>>());
     let slots: Vec<usize> = replies().iter().map(reply_slot).collect();
     assert_eq!(slots, (0..9).collect::<Vec<_>>());
 }

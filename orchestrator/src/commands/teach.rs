@@ -30,7 +30,7 @@ pub struct TeachArgs {
     /// same command with the same --out resumes an interrupted session.
     #[arg(long, default_value = "results/teach")]
     pub out: PathBuf,
-    /// all-pairs or insertion (default: the scenario's expert.protocol).
+    /// all-pairs, insertion or versus-best (default: the scenario's expert.protocol).
     #[arg(long)]
     pub protocol: Option<String>,
     /// Where the page is served: loopback only unless told otherwise.
@@ -55,7 +55,9 @@ pub fn execute(args: &TeachArgs, shutdown: &Shutdown) -> Result<()> {
     let protocol = match args.protocol.as_deref() {
         None => None,
         Some(name) => Some(Protocol::parse(name).ok_or_else(|| {
-            anyhow::anyhow!("unknown --protocol {name:?}; accepted: all-pairs, insertion")
+            anyhow::anyhow!(
+                "unknown --protocol {name:?}; accepted: all-pairs, insertion, versus-best"
+            )
         })?),
     };
     let plan = SessionPlan {

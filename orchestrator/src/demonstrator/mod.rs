@@ -203,7 +203,10 @@ impl<A: Agents, W: StepWorld> WorldDemonstrator<A, W> {
             out.push(Demonstration {
                 id: lanes[lane].0,
                 episode: first_episode + lane as u64,
-                scores: scores.iter().map(|per_agent| per_agent[lane]).collect(),
+                scores: scores
+                    .iter()
+                    .map(|per_agent| per_agent[lane].clone())
+                    .collect(),
                 outcome: self.world.outcome(lane),
             });
         }

@@ -19,6 +19,9 @@ pub struct HumanAnswerer {
     replay: VecDeque<LoggedAnswer>,
     replayed_lines: usize,
     protocol: &'static str,
+    /// The selection rule in force (`learning.selection`), shown beside
+    /// the protocol.
+    selection: &'static str,
     shutdown: Shutdown,
 }
 
@@ -38,8 +41,15 @@ impl HumanAnswerer {
             replay: logged.into(),
             replayed_lines: 0,
             protocol,
+            selection: swarm_ppl_shared::ppl::Selection::default().name(),
             shutdown,
         }
+    }
+
+    /// Name `selection` as the rule in force on the page (default: PPL's).
+    pub fn with_selection(mut self, selection: &'static str) -> HumanAnswerer {
+        self.selection = selection;
+        self
     }
 
     fn replay_logged(&mut self, q: &Question<'_>, logged: LoggedAnswer) -> Result<Answer> {
@@ -94,6 +104,7 @@ impl Answerer for HumanAnswerer {
             "question": q.index,
             "alpha": q.alpha,
             "protocol": self.protocol,
+            "selection": self.selection,
             "new": new,
             "other": other,
         });

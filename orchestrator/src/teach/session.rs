@@ -115,7 +115,8 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
         logged,
         protocol.name(),
         shutdown.clone(),
-    );
+    )
+    .with_selection(scenario.learning.selection.name());
     let mut teacher = Teacher::new(protocol, Box::new(answerer));
     let req = RunRequest {
         loaded: &loaded,

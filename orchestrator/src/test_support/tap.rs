@@ -90,6 +90,9 @@ impl<A: Agents + ?Sized> AgentMemory for Tap<'_, A> {
     fn set_weights(&mut self, slices: &[Vec<f64>]) -> Result<()> {
         self.inner.set_weights(slices)
     }
+    fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) -> Result<()> {
+        self.inner.set_extra(slices)
+    }
     fn checkpoint(&mut self) -> Result<()> {
         self.inner.checkpoint()
     }

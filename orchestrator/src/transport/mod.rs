@@ -258,4 +258,10 @@ impl AgentMemory for LocalAgents {
         }
         Ok(())
     }
+    fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) -> Result<()> {
+        for (core, v) in self.cores.iter_mut().zip(slices) {
+            core.set_extra(v.clone());
+        }
+        Ok(())
+    }
 }

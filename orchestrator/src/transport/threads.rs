@@ -385,6 +385,22 @@ impl AgentMemory for ThreadAgents {
         }
         Ok(())
     }
+    fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) -> Result<()> {
+        if slices.len() != self.mailboxes.len() {
+            return Err(Error::input(format!(
+                "set_extra: {} slices for {} agents",
+                slices.len(),
+                self.mailboxes.len()
+            )));
+        }
+        let replies = self.control(|agent| ToAgent::SetExtra {
+            vectors: slices[agent].clone(),
+        })?;
+        for (agent, r) in replies.into_iter().enumerate() {
+            replies::ack(agent, "set_extra", r)?;
+        }
+        Ok(())
+    }
 }
 
 impl Drop for ThreadAgents {

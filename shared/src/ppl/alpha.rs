@@ -57,9 +57,7 @@ mod tests {
         let last = if previous { Greater } else { Less };
         let first = if all { Greater } else { Less };
         assert!(!all || previous);
-        Verdict {
-            against: vec![first, last],
-        }
+        Verdict::all(vec![first, last])
     }
 
     #[test]

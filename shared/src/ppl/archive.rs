@@ -61,20 +61,43 @@ impl teacher::Showable for Archived {
 /// The expert's verdicts on a new policy against the archive.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Verdict {
-    /// `compare(new, archived[i])` for every archived i.
+    /// `compare(new, archived[i])` for every archived i (`Equal` when not
+    /// asked).
     pub against: Vec<Ordering>,
+    /// Under versus-best, the one archived policy asked about: the best so
+    /// far (`None` for the protocols that ask more).
+    pub versus: Option<usize>,
 }
 
 impl Verdict {
+    /// A verdict from comparisons with every archived policy.
+    pub fn all(against: Vec<Ordering>) -> Verdict {
+        Verdict {
+            against,
+            versus: None,
+        }
+    }
+
     /// The expert prefers the new policy to every archived one. False on an
     /// empty archive (there is nothing to beat); no run asks then: α is
     /// updated only after selections made with two or more policies shown.
+    /// Under versus-best: it beats the best so far, the only one asked,
+    /// which by the expert's order beats the rest (DESIGN §13 "versus-best").
     pub fn beats_all(&self) -> bool {
+        if let Some(best) = self.versus {
+            return self.against[best] == Ordering::Greater;
+        }
         !self.against.is_empty() && self.against.iter().all(|&o| o == Ordering::Greater)
     }
 
     /// The expert prefers the new policy to the one shown just before.
+    /// Under versus-best: it beats the best so far, as
+    /// [`Verdict::beats_all`] (the previous one was not asked unless it is
+    /// the best).
     pub fn beats_previous(&self) -> bool {
+        if self.versus.is_some() {
+            return self.beats_all();
+        }
         self.against.last() == Some(&Ordering::Greater)
     }
 }
@@ -109,13 +132,12 @@ impl<T: Shown> Archive<T> {
 
     /// The expert ranks `outcome` against every archived policy.
     pub fn judge(&self, expert: &Expert, outcome: &Outcome) -> Verdict {
-        Verdict {
-            against: self
-                .items
+        Verdict::all(
+            self.items
                 .iter()
                 .map(|a| expert.compare(outcome, a.outcome()))
                 .collect(),
-        }
+        )
     }
 
     /// Add a shown policy.
@@ -267,9 +289,7 @@ mod tests {
     #[test]
     fn verdicts() {
         use Ordering::{Equal, Greater, Less};
-        let v = |against: &[Ordering]| Verdict {
-            against: against.to_vec(),
-        };
+        let v = |against: &[Ordering]| Verdict::all(against.to_vec());
         assert!(!v(&[]).beats_all() && !v(&[]).beats_previous());
         assert!(v(&[Greater, Greater]).beats_all());
         assert!(!v(&[Greater, Equal]).beats_all() && !v(&[Greater, Equal]).beats_previous());

@@ -156,6 +156,12 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         self.demo.demonstrate(thetas)
     }
 
+    /// Install a selection rule's extra vectors on the agents (see
+    /// [`crate::demonstrator::AgentMemory::set_extra`]).
+    pub fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) -> Result<()> {
+        self.demo.memory().set_extra(slices)
+    }
+
     /// End a phase: the agents forget the candidates not archived.
     pub fn discard_pending(&mut self) -> Result<()> {
         self.demo.memory().discard_pending()
@@ -273,8 +279,10 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
             episode: d.episode,
             outcome: d.outcome,
         };
+        let versus = self.teacher.versus();
         let verdict = Verdict {
             against: self.teacher.judge(self.archive.items(), new, alpha)?,
+            versus,
         };
         let mu = self.demo.memory().archive(d.id)?;
         let item = archived(self.calls() + 1, theta, d, mu);

@@ -5,7 +5,8 @@
 //!   [`RunObserver`], [`RunResult`]);
 //! - [`archive`]: the archive Π_t and the expert's [`Verdict`] on a new
 //!   policy, also used by the 2-D RiverSwim; the concatenation of μ's;
-//! - `alpha`: the α_t schedule;
+//! - `alpha`: the α_t schedule; [`selection`]: which candidate a PPL call
+//!   shows;
 //! - [`learner`]: the toolkit the algorithms are written with (demonstrate,
 //!   evolve, show, records); [`fitness`]: the criteria the ES maximises;
 //! - [`algorithms`]: one file per algorithm behind one dispatch, [`run`]
@@ -21,9 +22,11 @@ pub mod fitness;
 pub mod learner;
 pub mod params;
 pub mod record;
+pub mod selection;
 
 pub use algorithms::{run, run_with};
 pub use alpha::AlphaSchedule;
 pub use archive::{Archive, Archived, Shown, Verdict};
 pub use params::{Algorithm, AlphaRule, CConvention, PplParams};
 pub use record::{CallRecord, RunObserver, RunResult, RunSpec};
+pub use selection::Selection;

@@ -1,6 +1,7 @@
 //! The learning parameters of a run (DESIGN §4–§6 defaults), as they appear in
 //! a scenario's `[learning]` table.
 
+use super::selection::Selection;
 use crate::es::EsParams;
 pub use crate::rank::CConvention;
 use serde::{Deserialize, Serialize};
@@ -128,6 +129,16 @@ pub struct PplParams {
     /// from written files at its default, so they read as before.
     #[serde(skip_serializing_if = "is_default_interior_after")]
     pub rank_interior_after: usize,
+    /// Which candidate a PPL call shows (DESIGN §13: PPL's J_t + α·E_t).
+    /// Absent from written files at its default, as the next two.
+    #[serde(skip_serializing_if = "Selection::is_default")]
+    pub selection: Selection,
+    /// K, the ensemble's rankers (`selection = "ensemble"`; DESIGN §13: 5).
+    #[serde(skip_serializing_if = "super::selection::is_default_k")]
+    pub ensemble_k: usize,
+    /// κ, the weight of the ensemble's sd (DESIGN §13: 1).
+    #[serde(skip_serializing_if = "super::selection::is_default_kappa")]
+    pub ensemble_kappa: f64,
 }
 
 fn is_default_interior_after(v: &usize) -> bool {
@@ -152,6 +163,9 @@ impl Default for PplParams {
             knn: 5,
             es: EsParams::default(),
             rank_interior_after: crate::rank::DEFAULT_INTERIOR_AFTER,
+            selection: Selection::Ppl,
+            ensemble_k: super::selection::DEFAULT_ENSEMBLE_K,
+            ensemble_kappa: super::selection::DEFAULT_ENSEMBLE_KAPPA,
         }
     }
 }

@@ -130,7 +130,7 @@ impl RobotScenario {
     /// one reported). The section checks after it take the fields whose
     /// path or bound depend on others: a wall's points, the IR headings,
     /// the goal, the start poses, the expert's ties and noise parameter.
-    pub(super) fn scalars(&self) -> [Scalar; 24] {
+    pub(super) fn scalars(&self) -> [Scalar; 26] {
         use limits::{arena, learning, robot, starts, tiles};
         use Scalar::{Count as C, Real as R};
         let (a, r, l) = (&self.arena, &self.robot, &self.learning);
@@ -171,6 +171,12 @@ impl RobotScenario {
                 "learning.rank_interior_after",
                 learning::RANK_INTERIOR_AFTER,
                 l.rank_interior_after,
+            ),
+            C("learning.ensemble_k", learning::ENSEMBLE_K, l.ensemble_k),
+            R(
+                "learning.ensemble_kappa",
+                learning::ENSEMBLE_KAPPA,
+                l.ensemble_kappa,
             ),
             C("learning.es.lambda", learning::es::LAMBDA, l.es.lambda),
             R("learning.es.sigma0", learning::es::SIGMA0, l.es.sigma0),

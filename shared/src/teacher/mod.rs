@@ -10,8 +10,9 @@
 //!   `teach`).
 //! - the **protocol** ([`Protocol`]) decides which comparisons a call asks
 //!   and which preference pairs the answers give the RankSVM: every archived
-//!   demonstration (all-pairs), or a binary insertion into the archive's
-//!   current order (insertion). It works with any answerer.
+//!   demonstration (all-pairs), a binary insertion into the archive's
+//!   current order (insertion), or the best so far alone (versus-best,
+//!   APRIL's). It works with any answerer.
 //!
 //! The loop holds a [`Teacher`] (protocol + answerer) and never knows which
 //! kind of answerer it has.
@@ -20,7 +21,7 @@
 //! give no pair. Insertion: the answers given still bound the new
 //! demonstration (pairs with the tiers they separate it from), but it stays
 //! out of the order — it is never a parent and later calls give no pair
-//! with it.
+//! with it. Versus-best: the one question gives no pair and the best stays.
 
 mod answer;
 mod insertion;
@@ -133,6 +134,7 @@ impl Teacher {
         let (against, asked) = match self.protocol {
             Protocol::AllPairs => self.all_pairs(archive, Asking { new, alpha })?,
             Protocol::Insertion => self.insertion(archive, Asking { new, alpha })?,
+            Protocol::VersusBest => self.versus_best(archive, Asking { new, alpha })?,
         };
         self.relations.push(against.clone());
         self.asked
@@ -189,6 +191,32 @@ impl Teacher {
         Ok((against, archive.len()))
     }
 
+    /// One question: `call.new` against [`Teacher::best`]; every other
+    /// archived demonstration stays `Equal` (not asked). Nothing to ask on
+    /// an empty archive.
+    fn versus_best(&mut self, archive: &[impl Showable], call: Asking<'_>) -> Result<Placed> {
+        let mut against = vec![Ordering::Equal; archive.len()];
+        let Some(best) = self.best() else {
+            return Ok((against, 0));
+        };
+        against[best] = match self.ask(call, 0, archive[best].shown())? {
+            Answer::Better => Ordering::Greater,
+            Answer::Worse => Ordering::Less,
+            Answer::Same | Answer::Skip => Ordering::Equal,
+        };
+        Ok((against, 1))
+    }
+
+    /// The archived demonstration a call's only question is put against
+    /// under versus-best (the best so far, before the call); `None` for the
+    /// other protocols, which ask more than one.
+    pub fn versus(&self) -> Option<usize> {
+        match self.protocol {
+            Protocol::VersusBest => self.best(),
+            Protocol::AllPairs | Protocol::Insertion => None,
+        }
+    }
+
     fn insertion(&mut self, archive: &[impl Showable], call: Asking<'_>) -> Result<Placed> {
         let (mut lo, mut hi) = (0, self.ranking.tiers());
         let mut asked = 0;
@@ -215,11 +243,15 @@ impl Teacher {
 
     /// The archive's best demonstration by the expert (the parent of the
     /// next self-training phase). All-pairs: the first one no later
-    /// demonstration beat (ties keep the earlier). Insertion: the earliest
-    /// of the best tier; the first shown when nothing is ranked.
+    /// demonstration beat (ties keep the earlier). Versus-best: the same
+    /// rule, which there reads as the champion — each call's only answer
+    /// is against the best, and the new one takes its place when it is
+    /// answered better (a noisy "better" too: the latest answer wins, no
+    /// earlier one is revisited; DESIGN §13 "versus-best"). Insertion: the
+    /// earliest of the best tier; the first shown when nothing is ranked.
     pub fn best(&self) -> Option<usize> {
         match self.protocol {
-            Protocol::AllPairs => {
+            Protocol::AllPairs | Protocol::VersusBest => {
                 let mut best: Option<usize> = None;
                 for (i, row) in self.relations.iter().enumerate() {
                     best = match best {

@@ -17,9 +17,15 @@ pub enum Protocol {
     /// order (⌈log₂(tiers + 1)⌉ comparisons at most); every pair the order
     /// then implies goes to the RankSVM. Meant for a person.
     Insertion,
+    /// APRIL's (DESIGN §13 "versus-best"): the new demonstration against the
+    /// best so far only — one comparison per call after the first; the
+    /// answer is one more pair for the RankSVM, every earlier one kept. The
+    /// best so far is the champion: the new one takes its place when it is
+    /// answered better, whatever earlier answers said.
+    VersusBest,
 }
 
-crate::named_enum! { Protocol: AllPairs = "all-pairs", Insertion = "insertion" }
+crate::named_enum! { Protocol: AllPairs = "all-pairs", Insertion = "insertion", VersusBest = "versus-best" }
 
 /// How Expert-Only spends its expert calls (DESIGN §6 "Expert-Only's
 /// counting"); the other algorithms show one policy per call whatever it

@@ -221,3 +221,67 @@ fn counting_names_round_trip_and_the_default_is_per_candidate() {
     let json = serde_json::to_string(&per_iteration).unwrap();
     assert!(json.contains(r#""counting":"per-iteration""#), "{json}");
 }
+
+#[test]
+fn versus_best_asks_one_question_against_the_champion() {
+    let d = distances(30, 7);
+    let outcomes: Vec<Outcome> = d.iter().copied().map(reach).collect();
+    let mut teacher = Teacher::scripted(EXACT, Protocol::VersusBest);
+    let mut archive: Vec<Item> = Vec::new();
+    let mut champion: Option<usize> = None;
+    for (i, &o) in outcomes.iter().enumerate() {
+        assert_eq!(teacher.versus(), champion, "call {}", i + 1);
+        let new = item(i + 1, o);
+        let v = teacher.judge(&archive, new.shown(), None).unwrap();
+        // Every archived one but the champion is not asked.
+        for (k, &o) in v.iter().enumerate() {
+            if Some(k) != champion {
+                assert_eq!(o, Ordering::Equal, "call {} vs {}", i + 1, k + 1);
+            }
+        }
+        champion = match champion {
+            None => Some(i),
+            Some(b) => {
+                // Closer is better: the asked pair is the true one.
+                assert_eq!(v[b], d[b].partial_cmp(&d[i]).unwrap());
+                if v[b] == Ordering::Greater {
+                    Some(i)
+                } else {
+                    Some(b)
+                }
+            }
+        };
+        assert_eq!(teacher.best(), champion);
+        archive.push(new);
+    }
+    let mut expected = vec![0];
+    expected.extend(std::iter::repeat_n(1, outcomes.len() - 1));
+    assert_eq!(teacher.asked(), expected.as_slice());
+    // The champion is the closest of all (the exact expert is transitive).
+    let closest = (0..d.len())
+        .min_by(|&a, &b| d[a].partial_cmp(&d[b]).unwrap())
+        .unwrap();
+    assert_eq!(d[teacher.best().unwrap()], d[closest]);
+}
+
+#[test]
+fn versus_best_keeps_the_champion_on_same_and_skip() {
+    let answers = vec![Answer::Same, Answer::Skip, Answer::Better, Answer::Worse];
+    let mut teacher = Teacher::new(Protocol::VersusBest, Box::new(Listed(answers, vec![])));
+    let outcomes: Vec<Outcome> = (0..5).map(|i| reach(f64::from(i))).collect();
+    let (verdicts, _) = feed(&mut teacher, &outcomes);
+    assert_eq!(teacher.asked(), &[0, 1, 1, 1, 1]);
+    assert_eq!(verdicts[1], vec![Ordering::Equal]);
+    assert_eq!(verdicts[2], vec![Ordering::Equal; 2]);
+    assert_eq!(verdicts[3][0], Ordering::Greater);
+    assert_eq!(
+        verdicts[4],
+        vec![
+            Ordering::Equal,
+            Ordering::Equal,
+            Ordering::Equal,
+            Ordering::Less
+        ]
+    );
+    assert_eq!(teacher.best(), Some(3));
+}

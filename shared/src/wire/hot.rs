@@ -88,7 +88,7 @@ macro_rules! hot_batch {
 hot_batch!(
     /// Sensors of every lane of one agent for one step (orchestrator → agent).
     SensorBatch,
-    "swarm_ppl::wire::SensorBatch/v4",
+    "swarm_ppl::wire::SensorBatch/v5",
     sensors: SENSORS,
     "The IR readings, lane-major (8 per lane).",
     readings,
@@ -99,7 +99,7 @@ hot_batch!(
     /// Motors of every lane of one agent for one step (agent → orchestrator);
     /// its `flags` are always 0 (none defined yet).
     MotorBatch,
-    "swarm_ppl::wire::MotorBatch/v4",
+    "swarm_ppl::wire::MotorBatch/v5",
     motors: MOTORS,
     "The two outputs per lane, lane-major.",
     outputs,

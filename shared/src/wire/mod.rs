@@ -34,7 +34,7 @@ use serde::{Deserialize, Serialize};
 /// `shared/tests/wire_layout.rs` pins every message's encoding and every hot
 /// batch's layout per version, so a change without a bump fails there.
 /// What each version changed: docs/TRANSPORT.md, "Protocol versions".
-pub const PROTOCOL_VERSION: u32 = 4;
+pub const PROTOCOL_VERSION: u32 = 5;
 
 /// Most lanes one hot-path message carries (the payload is fixed-size);
 /// the bound lives in [`crate::limits::WIRE_LANES`].

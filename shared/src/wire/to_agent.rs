@@ -88,6 +88,12 @@ pub enum ToAgent {
     },
     /// Exit cleanly. No reply.
     Stop,
+    /// Install this agent's slices of the extra vectors a selection rule
+    /// scores candidates with (DESIGN §13; empty: none). Reply: `Ack`.
+    SetExtra {
+        /// One slice per vector, in the learner's order.
+        vectors: Vec<Vec<f64>>,
+    },
 }
 
 impl ToAgent {
@@ -100,6 +106,7 @@ impl ToAgent {
             ToAgent::Archive { .. } => "archive",
             ToAgent::DiscardPending => "discard_pending",
             ToAgent::SetWeights { .. } => "set_weights",
+            ToAgent::SetExtra { .. } => "set_extra",
             ToAgent::Checkpoint => "checkpoint",
             ToAgent::Restore { .. } => "restore",
             ToAgent::Stop => "stop",

@@ -6,10 +6,17 @@ use serde::{Deserialize, Serialize};
 
 /// What one robot's agent says of one candidate it ran (the loop reads it
 /// as `demonstrator::AgentScores`, this type).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AgentScores {
     /// J_a = ⟨w_a, μ_a⟩ under the agent's current weight slice.
     pub j: f64,
+    /// ⟨v_a, μ_a⟩ for each extra vector slice v_a the learner installed
+    /// (`ToAgent::SetExtra`; DESIGN §13): the rankers of a selection rule
+    /// other than PPL's. Empty when none is installed.
+    pub extra: Vec<f64>,
+    /// ‖μ_a‖², which AEUS needs (DESIGN §13); 0 when no extra vector is
+    /// installed, so PPL's scores cost nothing more.
+    pub sq_norm: f64,
     /// E_a = min over the agent's archive of Δ(μ_a, μ_u); +∞ when empty.
     pub e_min: f64,
     /// Mean Δ to the k nearest archived μ's (Novelty-Search); +∞ when empty.

@@ -75,6 +75,7 @@ function show(p) {
   $("qnum").textContent = p.question + 1;
   $("alpha").textContent = p.alpha == null ? "–" : Number(p.alpha).toPrecision(4);
   $("protocol").textContent = p.protocol;
+  $("selection").textContent = p.selection || "ppl";
   $("new-call").textContent = p.new.call;
   $("other-call").textContent = p.other.call;
   $("new-desc").textContent = p.new.describe + (p.new.replay_matches ? "" : " (replay differs!)");

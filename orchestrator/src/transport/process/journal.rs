@@ -51,6 +51,8 @@ pub enum Entry {
     Discard,
     /// `set_weights`: one slice per agent.
     SetWeights(Vec<Vec<f64>>),
+    /// `set_extra`: one list of slices per agent.
+    SetExtra(Vec<Vec<Vec<f64>>>),
 }
 
 /// What to send one agent to replay one entry.
@@ -186,6 +188,17 @@ impl Journal {
         self.push(Entry::SetWeights(slices.to_vec()), bytes);
     }
 
+    /// Journal a `set_extra`.
+    pub fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) {
+        let bytes = slices
+            .iter()
+            .flatten()
+            .map(|v| 24 + 8 * v.len())
+            .sum::<usize>()
+            + 24 * slices.len();
+        self.push(Entry::SetExtra(slices.to_vec()), bytes);
+    }
+
     /// The requests that replay the journal to agent `agent`, in order.
     pub fn replay(&self, agent: usize) -> impl Iterator<Item = Replay<'_>> + '_ {
         self.entries.iter().map(move |e| match e {
@@ -212,6 +225,9 @@ impl Journal {
             Entry::Discard => Replay::Control(ToAgent::DiscardPending),
             Entry::SetWeights(slices) => Replay::Control(ToAgent::SetWeights {
                 weights: slices[agent].clone(),
+            }),
+            Entry::SetExtra(slices) => Replay::Control(ToAgent::SetExtra {
+                vectors: slices[agent].clone(),
             }),
         })
     }

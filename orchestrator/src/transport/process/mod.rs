@@ -489,6 +489,24 @@ impl AgentMemory for ProcessAgents {
         self.journal.set_weights(slices);
         Ok(())
     }
+    fn set_extra(&mut self, slices: &[Vec<Vec<f64>>]) -> Result<()> {
+        let _in_use = domain::enter()?;
+        if slices.len() != self.peers.len() {
+            return Err(Error::input(format!(
+                "set_extra: {} slices for {} agents",
+                slices.len(),
+                self.peers.len()
+            )));
+        }
+        let replies = self.control_round(&|agent| ToAgent::SetExtra {
+            vectors: slices[agent].clone(),
+        })?;
+        for (agent, r) in replies.into_iter().enumerate() {
+            replies::ack(agent, "set_extra", r)?;
+        }
+        self.journal.set_extra(slices);
+        Ok(())
+    }
     /// Snapshot every agent; the snapshots become the base of the replay
     /// and the journal restarts. A snapshot holds the agent's whole state
     /// between episodes, pending candidates included, so it is a base

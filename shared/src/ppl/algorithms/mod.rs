@@ -6,6 +6,7 @@
 pub mod expert_only;
 pub mod novelty;
 pub mod ppl;
+mod select;
 
 use super::learner::Learner;
 use super::params::Algorithm;
@@ -34,6 +35,23 @@ pub fn run_with<D: Demonstrator>(
     teacher: &mut Teacher,
     observer: &mut dyn RunObserver,
 ) -> Result<RunResult> {
+    let selects = !spec.params.selection.is_default();
+    if selects && (!spec.algorithm.is_ppl() || spec.algorithm.learns_on_theta()) {
+        return Err(crate::Error::input(format!(
+            "learning.selection = {:?} chooses among candidates by rankers on μ; {} {}",
+            spec.params.selection.name(),
+            spec.algorithm.name(),
+            if spec.algorithm.is_ppl() {
+                "learns J_t on θ"
+            } else {
+                "has no ranker"
+            }
+        ))
+        .with_hint(
+            "use it with ppl-bvr, ppl-noinit or ppl-bvr-no-exploration, \
+             or leave learning.selection at \"ppl\" (DESIGN §13)",
+        ));
+    }
     let mut learner = Learner::new(demo, spec.clone(), teacher, observer);
     match spec.algorithm {
         Algorithm::ExpertOnly => expert_only::run(&mut learner)?,

@@ -7,12 +7,16 @@
 //! - **PPL w/o init**: PPL_BvR from two uniformly random policies.
 //! - **PPL_BvR / PPL_param without exploration** (paper Fig. 4 right): the
 //!   same with α ≡ 0, so F = J_t (DESIGN §6).
+//!
+//! `learning.selection` swaps F for another rule (DESIGN §13, `select`):
+//! APRIL's AEUS or an ensemble's mean + κ·sd; the rest is the same.
 
 use super::super::alpha::AlphaSchedule;
 use super::super::archive::{interleave, weight_slices, Archived, Verdict};
 use super::super::fitness;
 use super::super::learner::{Held, Learned, Learner};
 use super::super::params::Algorithm;
+use super::select::Rule;
 use crate::bvr::Mu;
 use crate::demonstrator::{Demonstration, Demonstrator};
 use crate::es::Es;
@@ -29,6 +33,8 @@ struct Preferences {
     rank: RankParams,
     /// PPL_param: J_t is learned on θ, not on the robots' μ's.
     on_theta: bool,
+    /// The selection rule when it is not PPL's (DESIGN §13).
+    rule: Option<Rule>,
 }
 
 impl Preferences {
@@ -68,6 +74,7 @@ impl Preferences {
     ) -> Result<Learned> {
         let t0 = Instant::now();
         let feature = self.feature(&item.theta, &item.mu);
+        let from = self.problem.pairs.len();
         self.problem.push_ranked(feature, |k| verdict.against[k]);
         let (model, fit_at_pass_limit) =
             match fit_within_limit(&self.problem, &self.rank, self.model.as_ref())? {
@@ -77,6 +84,9 @@ impl Preferences {
         if !self.on_theta {
             let slices = weight_slices(&model.w, demo.robots());
             demo.memory().set_weights(&slices)?;
+        }
+        if let Some(rule) = &mut self.rule {
+            rule.learn(&self.problem, from, &self.rank)?;
         }
         let fit_objective = Some(model.objective);
         self.model = Some(model);
@@ -105,6 +115,12 @@ pub fn run<D: Demonstrator>(l: &mut Learner<'_, D>) -> Result<()> {
             ..RankParams::default()
         },
         on_theta: l.spec().algorithm.learns_on_theta(),
+        rule: Rule::new(
+            params.selection,
+            params.ensemble_k,
+            params.ensemble_kappa,
+            l.spec().seed,
+        ),
     };
     initialise(l, &mut prefs)?;
     while l.has_calls_left() {
@@ -163,13 +179,19 @@ fn initialise<D: Demonstrator>(l: &mut Learner<'_, D>, prefs: &mut Preferences) 
 /// One PPL iteration: self-train from the archive's best, show, learn, α.
 fn iterate<D: Demonstrator>(l: &mut Learner<'_, D>, prefs: &mut Preferences) -> Result<()> {
     let best = l.best().expect("PPL starts with two shown policies");
-    let parent = &l.archive().items()[best];
-    // An archived μ has E_t = −1 (Prop. 1: Δ(μ, μ) = −1).
-    let parent = Held::archived(parent, prefs.j_archived(parent) - prefs.alpha.alpha);
+    let parent = l.archive().items()[best].clone();
     let generations = l.spec().params.generations;
-    let chosen = {
+    let chosen = if let Some(rule) = &mut prefs.rule {
+        let slices = rule.extra_vectors(&parent, prefs.model.as_ref(), l.robots());
+        l.set_extra(&slices)?;
+        let rule: &Rule = rule;
+        let start = Held::archived(&parent, rule.score_archived(&interleave(&parent.mu)));
+        l.evolve(start, generations, &|_, d| rule.score(d))?
+    } else {
+        // An archived μ has E_t = −1 (Prop. 1: Δ(μ, μ) = −1).
+        let start = Held::archived(&parent, prefs.j_archived(&parent) - prefs.alpha.alpha);
         let p: &Preferences = prefs;
-        l.evolve(parent, generations, &|theta, d| {
+        l.evolve(start, generations, &|theta, d| {
             fitness::ppl(p.j(theta, d), p.alpha.alpha, d)
         })?
     };
