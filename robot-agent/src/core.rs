@@ -317,6 +317,7 @@ mod tests {
             table: StateTable::new(10, 0.45),
             archive: vec![Mu::from_dense(&[0.25, 0.0, 0.75])],
             weights: vec![1.5, -2.0],
+            extra: vec![vec![0.5], vec![]],
             pending: vec![(7, Mu::from_dense(&[0.0, 1.0]))],
         };
         let back = AgentState::from_snapshot(&state.to_snapshot().unwrap()).unwrap();

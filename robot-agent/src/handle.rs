@@ -226,6 +226,7 @@ mod tests {
             table: swarm_ppl_shared::bvr::StateTable::new(3, 0.45),
             archive: Vec::new(),
             weights: Vec::new(),
+            extra: Vec::new(),
             pending: Vec::new(),
         };
         let snapshot = Box::new(other.to_snapshot().unwrap());

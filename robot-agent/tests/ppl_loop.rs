@@ -79,7 +79,7 @@ impl Demonstrator for Corridor {
             .map(|l| Demonstration {
                 id: lanes[l].0,
                 episode: lanes[l].0,
-                scores: vec![scores[l]],
+                scores: vec![scores[l].clone()],
                 outcome: Outcome::Reach {
                     arrival: arrival[l],
                     min_distance: if arrival[l].is_some() { 0.0 } else { min_d[l] },
