@@ -29,6 +29,9 @@ pub struct AgentState {
     pub archive: Vec<Mu>,
     /// The agent's weight slice w_a.
     pub weights: Vec<f64>,
+    /// Its slices of a selection rule's extra vectors (DESIGN §13; empty
+    /// under PPL's rule, and then absent from the encoding's meaning).
+    pub extra: Vec<Vec<f64>>,
     /// The candidates ended and not yet archived or discarded, with their
     /// μ's: a snapshot taken within a self-training phase restores them,
     /// so the phase's choice can still be archived after a crash.
@@ -63,6 +66,7 @@ pub struct AgentCore {
     table: StateTable,
     archive: Vec<Mu>,
     weights: Vec<f64>,
+    extra: Vec<Vec<f64>>,
     lanes: Vec<Lane>,
     active: usize,
     pending: Vec<(CandidateId, Mu)>,
@@ -106,6 +110,7 @@ impl AgentCore {
             table: StateTable::new(SENSORS + MOTORS, config.epsilon),
             archive: Vec::new(),
             weights: Vec::new(),
+            extra: Vec::new(),
             lanes: Vec::new(),
             active: 0,
             pending: Vec::new(),
@@ -234,10 +239,17 @@ impl AgentCore {
         out
     }
 
-    /// Scores of a μ under the current weights and archive.
+    /// Scores of a μ under the current weights, extra vectors and archive.
     pub fn score(&self, mu: &Mu) -> AgentScores {
+        let sq_norm = if self.extra.is_empty() {
+            0.0
+        } else {
+            mu.entries.iter().map(|&(_, v)| v * v).sum()
+        };
         AgentScores {
             j: mu.dot(&self.weights),
+            extra: self.extra.iter().map(|v| mu.dot(v)).collect(),
+            sq_norm,
             e_min: novelty_min(mu, &self.archive),
             e_knn: novelty_knn(mu, &self.archive, self.config.knn as usize),
             entropy: mu.entropy(),
@@ -285,6 +297,11 @@ impl AgentCore {
         self.weights_of_call = Some(self.archive.len());
     }
 
+    /// Install this agent's slices of the extra vectors (DESIGN §13).
+    pub fn set_extra(&mut self, vectors: Vec<Vec<f64>>) {
+        self.extra = vectors;
+    }
+
     /// Archived μ's.
     pub fn archived(&self) -> &[Mu] {
         &self.archive
@@ -297,6 +314,7 @@ impl AgentCore {
             table: self.table.clone(),
             archive: self.archive.clone(),
             weights: self.weights.clone(),
+            extra: self.extra.clone(),
             pending: self.pending.clone(),
         }
     }
@@ -318,6 +336,7 @@ impl AgentCore {
         self.table = state.table;
         self.archive = state.archive;
         self.weights = state.weights;
+        self.extra = state.extra;
         self.pending = state.pending;
         // Weights arrive once per call, after its μ is archived, and the
         // agents are checkpointed after that: weights in a snapshot are
@@ -339,6 +358,7 @@ mod tests {
             table: StateTable::new(10, 0.45),
             archive: vec![Mu::from_dense(&[0.25, 0.0, 0.75])],
             weights: vec![1.5, -2.0],
+            extra: vec![vec![0.5], vec![]],
             pending: vec![(7, Mu::from_dense(&[0.0, 1.0]))],
         };
         let back = AgentState::from_snapshot(&state.to_snapshot().unwrap()).unwrap();

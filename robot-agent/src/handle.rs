@@ -69,6 +69,10 @@ impl AgentServer {
                 self.core.set_weights(weights);
                 Ok(ToOrchestrator::Ack)
             }
+            ToAgent::SetExtra { vectors } => {
+                self.core.set_extra(vectors);
+                Ok(ToOrchestrator::Ack)
+            }
             ToAgent::Checkpoint => Ok(ToOrchestrator::Snapshot {
                 snapshot: Box::new(self.core.state().to_snapshot()?),
             }),
@@ -222,6 +226,7 @@ mod tests {
             table: swarm_ppl_shared::bvr::StateTable::new(3, 0.45),
             archive: Vec::new(),
             weights: Vec::new(),
+            extra: Vec::new(),
             pending: Vec::new(),
         };
         let snapshot = Box::new(other.to_snapshot().unwrap());

@@ -33,13 +33,15 @@ pub fn better_means(task: Task) -> &'static str {
 }
 
 /// The run's settings as the page shows them, in one place: scenario, task,
-/// robots, protocol, what "better" means, and where the results go.
+/// robots, protocol, the selection rule (`learning.selection`), what
+/// "better" means, and where the results go.
 pub fn settings(scenario: &RobotScenario, protocol: Protocol, results: &std::path::Path) -> Value {
     json!({
         "scenario": scenario.name,
         "task": scenario.task.name(),
         "robots": scenario.robots,
         "protocol": protocol.name(),
+        "selection": scenario.learning.selection.name(),
         "better": better_means(scenario.task),
         "results": results.display().to_string(),
     })

@@ -47,7 +47,7 @@ async function poll() {
 }
 
 // The run's settings, shown in one place (#settings): one row per entry.
-const SETTINGS = [["scenario", "scenario"], ["task", "task"], ["robots", "robots"], ["protocol", "protocol"], ["results in", "results"]];
+const SETTINGS = [["scenario", "scenario"], ["task", "task"], ["robots", "robots"], ["protocol", "protocol"], ["selection", "selection"], ["results in", "results"]];
 
 function showSettings(st) {
   if (settings && JSON.stringify(settings) === JSON.stringify(st)) return;
