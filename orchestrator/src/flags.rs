@@ -72,6 +72,18 @@ pub struct RobotRunFlags {
     pub sets: SetFlags,
 }
 
+/// What a reader of results (`plot`, `export`, `render --run`) does with
+/// unfinished or damaged runs (`results/select.rs`).
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+pub struct ReadFlags {
+    /// Leave out runs that are unfinished (`run-XXX.partial/`, or no
+    /// `summary.json`) or damaged (files, seed or index unlike their
+    /// sweep's), naming each on stderr, instead of refusing them: e.g. to
+    /// plot a sweep while it runs.
+    #[arg(long)]
+    pub skip_unfinished: bool,
+}
+
 /// `--set KEY=VALUE`, repeatable: scenario overrides (`run`, `sweep`,
 /// `scenario check`).
 #[derive(Debug, Clone, Default, clap::Args)]

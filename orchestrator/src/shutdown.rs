@@ -12,8 +12,11 @@
 //!   agents, no results being written — exit 130 on the first signal.
 //! - **A second signal** always ends the process at once: the live runs'
 //!   agent processes are killed and their iceoryx2 domains removed
-//!   ([`crate::transport::process::domain::force_teardown`]) before it exits
-//!   130, instead of waiting ~50 s for a 64-robot expert call to finish.
+//!   ([`crate::transport::process::domain::force_teardown`]; the agents it
+//!   kills are not reported as deaths nor respawned), the output locks
+//!   released and their files removed
+//!   ([`crate::results::lock::release_all`]) before it exits 130, instead
+//!   of waiting ~50 s for a 64-robot expert call to finish.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -116,6 +119,14 @@ impl Shutdown {
 /// End the process now, exit 130, leaving no agent or shared memory behind.
 fn force_exit() -> ! {
     let killed = crate::transport::process::domain::force_teardown();
-    tracing::warn!(agents_killed = killed, "stopping at once");
+    // exit runs no destructors: the output locks are released here, their
+    // files removed (a process killed harder leaves them, unlocked: the
+    // next command takes them over, `results/lock.rs`).
+    let locks = crate::results::lock::release_all();
+    tracing::warn!(
+        agents_killed = killed,
+        locks_released = locks,
+        "stopping at once"
+    );
     std::process::exit(i32::from(crate::EXIT_INTERRUPTED))
 }

@@ -204,6 +204,12 @@ fn a_second_ctrl_c_ends_a_run_at_once_leaving_no_agent_or_shared_memory() {
     let stderr = stderr_of(&mut child);
     assert_eq!(status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("stopping at once"), "{stderr}");
+    // Issue 27: the agents the shutdown killed are not reported as deaths
+    // (was: "agent died: respawning it"), and the output lock is released
+    // with its file (was: left behind, `process::exit` runs no destructor).
+    assert!(!stderr.contains("respawning"), "{stderr}");
+    let lock = dir.path().join("out").join(".swarm-ppl.lock");
+    assert!(!lock.exists(), "{} left: {stderr}", lock.display());
     let gone = wait_for(ENDED_WITHIN, || agents.iter().all(|&a| !running(a)));
     assert!(gone, "agents {agents:?} still running");
     let left: Vec<_> = std::fs::read_dir(&ipc)

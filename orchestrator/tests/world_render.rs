@@ -23,6 +23,7 @@ fn args(file: Option<PathBuf>, run: Option<PathBuf>, output: PathBuf) -> RenderA
         gif: false,
         lane: None,
         frames: None,
+        read: Default::default(),
     }
 }
 

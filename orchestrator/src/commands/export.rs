@@ -2,8 +2,10 @@
 //! (any level of the layout) as one long, tidy CSV
 //! ([`crate::results::export`]); `-o -` writes to stdout.
 
+use crate::flags::ReadFlags;
 use crate::results::export::{export_csv, Labelled};
-use crate::results::find_runs;
+use crate::results::select::skipped_note;
+use crate::results::{find_runs, Unfinished};
 use anyhow::Result;
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -18,17 +20,26 @@ pub struct ExportArgs {
     /// The CSV to write (`-`: stdout).
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
+    /// Unfinished or damaged runs.
+    #[command(flatten)]
+    pub read: ReadFlags,
 }
 
 /// Execute `export`.
 pub fn execute(args: &ExportArgs) -> Result<()> {
     let mut runs = Vec::new();
+    let mut skipped = Vec::new();
     for dir in &args.dirs {
         let experiment = crate::results::layout::dir_label(dir);
-        runs.extend(find_runs(dir)?.into_iter().map(|run| Labelled {
+        let found = find_runs(dir, Unfinished::skip_if(args.read.skip_unfinished))?;
+        skipped.extend(found.skipped);
+        runs.extend(found.runs.into_iter().map(|run| Labelled {
             experiment: experiment.clone(),
             run,
         }));
+    }
+    if let Some(note) = skipped_note(&skipped) {
+        eprintln!("{note}");
     }
     let bytes = export_csv(&runs)?;
     if args.output.as_os_str() == "-" {

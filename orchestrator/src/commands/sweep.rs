@@ -58,13 +58,25 @@ pub struct SweepArgs {
 /// machines.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Spread {
-    /// Runs at once (default: the number of online cores).
-    #[arg(long)]
+    /// Runs at once, 1 or more (default: the number of online cores).
+    #[arg(long, value_parser = parse_jobs)]
     pub jobs: Option<usize>,
     /// Make only shard I of N of the (algorithm, run) pairs (docs/CLUSTER.md);
     /// shards may share --out or each have their own (then `merge`).
     #[arg(long, value_name = "I/N")]
     pub shard: Option<Shard>,
+}
+
+/// `--jobs N`: a whole number of runs at once, 1 or more (was: 0 taken
+/// silently as 1).
+fn parse_jobs(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(0) | Err(_) => Err(format!(
+            "{text:?}: accepted a whole number of runs at once, 1 or more (default: the \
+             number of online cores)"
+        )),
+        Ok(n) => Ok(n),
+    }
 }
 
 /// What a sweep started again does with the runs already in its directory.

@@ -63,6 +63,26 @@ fn place(path: &Path, bytes: &[u8], how: Place) -> Result<bool> {
 
 /// Create `dir` (and parents), with an error naming it and saying what to do.
 pub fn create_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| swarm_ppl_shared::Error::io(dir, e))?;
+    make_dir(dir)?;
     Ok(())
+}
+
+/// [`create_dir`] with the error typed: a file in the way is named (where
+/// `create_dir_all` says only "File exists (os error 17)").
+pub(super) fn make_dir(dir: &Path) -> Result<(), swarm_ppl_shared::Error> {
+    if let Some(file) = dir.ancestors().find(|p| p.is_file()) {
+        let what = if file == dir {
+            format!("{}: a file, not a directory", dir.display())
+        } else {
+            format!(
+                "{}: {} is a file, not a directory",
+                dir.display(),
+                file.display()
+            )
+        };
+        return Err(swarm_ppl_shared::Error::input(what).with_hint(
+            "give --out a directory (a new one, or a results directory), or move the file away",
+        ));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| swarm_ppl_shared::Error::io(dir, e))
 }

@@ -45,9 +45,15 @@ pub fn export_csv(runs: &[Labelled]) -> Result<Vec<u8>> {
     out.write_record(&header)?;
     for r in runs {
         let (scenario, seed) = match kind {
-            RunKind::Robot => {
+            // Published copies keep only calls.csv and summary.json: the
+            // seed and the scenario's name are in both.
+            RunKind::Robot if RunInfo::path(&r.run.dir).is_file() => {
                 let info = RunInfo::read(&r.run.dir)?;
                 (info.scenario_name, info.seed)
+            }
+            RunKind::Robot => {
+                let summary = super::RunSummary::read(&r.run.dir)?;
+                (summary.scenario_name.unwrap_or_default(), summary.seed)
             }
             RunKind::RiverSwim => {
                 let alg_dir = if r.run.calls.ends_with("calls.csv") {

@@ -49,11 +49,16 @@ pub enum Need {
     Calls,
 }
 
-/// Why a run directory is not a whole finished run.
+/// Why a run directory is not a whole finished run of its sweep (the one
+/// rule every reader and the resume apply: `select.rs`).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Damage {
-    /// `run-XXX/` without `summary.json` (a sweep renames a run into place
-    /// only after writing it, so it was removed).
+    /// `run-XXX.partial/`: a sweep is making it, or was stopped before it
+    /// finished.
+    Partial,
+    /// `run-XXX/` without `summary.json`: a `run` still going or stopped,
+    /// or a sweep's run whose `summary.json` was removed (a sweep renames a
+    /// run into place only after writing it).
     NoSummary,
     /// `summary.json` cannot be read.
     Summary(String),
@@ -71,6 +76,25 @@ pub enum Damage {
         recorded: FileCheck,
         /// As found.
         found: FileCheck,
+    },
+    /// The run's seed is not the one its sweep's seed and index give
+    /// (`Manifest::run_seed`): a copy of another run, or of another sweep.
+    Seed {
+        /// The seed its `summary.json` records.
+        found: u64,
+        /// The seed run `index` of the sweep has.
+        expected: u64,
+        /// Its index (`run-XXX`).
+        index: usize,
+        /// The sweep's seed (`ALG/sweep.json`).
+        sweep_seed: u64,
+    },
+    /// `run-XXX` with XXX at or past the runs its `ALG/sweep.json` records.
+    BeyondRuns {
+        /// Its index.
+        index: usize,
+        /// The runs recorded.
+        runs: usize,
     },
     /// Another number of rows than expert calls.
     Rows {
@@ -96,7 +120,8 @@ impl BrokenRun {
     /// The file that is wrong.
     pub fn file(&self) -> &'static str {
         match &self.damage {
-            Damage::NoSummary | Damage::Summary(_) => "summary.json",
+            Damage::Partial | Damage::BeyondRuns { .. } => "",
+            Damage::NoSummary | Damage::Summary(_) | Damage::Seed { .. } => "summary.json",
             Damage::Missing(f) | Damage::Unreadable(f, _) | Damage::Unrecorded(f) => f,
             Damage::Changed { file, .. } | Damage::Rows { file, .. } => file,
         }
@@ -112,7 +137,28 @@ impl std::fmt::Display for BrokenRun {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let file = self.dir.join(self.file());
         let file = file.display();
+        let dir = self.dir.display();
         match &self.damage {
+            Damage::Partial => write!(
+                f,
+                "{dir} is unfinished: a sweep is making it, or was stopped before it finished"
+            ),
+            Damage::Seed {
+                found,
+                expected,
+                index,
+                sweep_seed,
+            } => write!(
+                f,
+                "{file} records seed {found}, but run {index} of its sweep (sweep.json: seed \
+                 {sweep_seed}) has seed {expected}: the directory holds a copy of another run"
+            ),
+            Damage::BeyondRuns { index, runs } => write!(
+                f,
+                "{dir} is run {index}, beyond the {runs} runs its sweep.json records \
+                 (run-000 to run-{:03})",
+                runs.saturating_sub(1)
+            ),
             Damage::NoSummary => write!(
                 f,
                 "{file} is missing: the run directory {} is unfinished or damaged",
@@ -142,8 +188,14 @@ impl std::fmt::Display for BrokenRun {
     }
 }
 
-/// The hint of a reader refusing a broken run.
-pub const READER_HINT: &str = "the run's files changed after it finished (truncated, edited or \
+/// The hint of a reader refusing an unfinished or damaged run.
+pub const READER_HINT: &str = "give --skip-unfinished to read only the finished, whole runs \
+     (it names each run it leaves out: e.g. to plot a sweep while it runs); a damaged run is \
+     made again by the same sweep command with --repair (the broken copy is moved aside, not \
+     deleted), or move the run directory away";
+
+/// The hint of a command refusing the one broken run it was given.
+const ONE_RUN_HINT: &str = "the run's files changed after it finished (truncated, edited or \
      partly copied); a sweep makes it again with the same command and --repair (the broken copy \
      is moved aside, not deleted), or move the run directory away";
 
@@ -203,7 +255,7 @@ pub fn check_if_finished(dir: &Path) -> Result<(), Error> {
     }
     verify(dir, Need::Whole)
         .map(drop)
-        .map_err(|broken| broken.into_error(READER_HINT))
+        .map_err(|broken| broken.into_error(ONE_RUN_HINT))
 }
 
 /// Move the broken run `dir` aside to `run-XXX.broken-N/` (the first N

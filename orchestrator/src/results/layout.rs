@@ -2,14 +2,19 @@
 //! `--runs`), `sweep` and the 2-D RiverSwim alike, and found again at any
 //! level: a run directory, an algorithm directory, or an experiment.
 //!
-//! Every finished robot run found is checked first (`integrity.rs`): a
-//! broken one is an error naming it and its file.
+//! Every run found is held to the rule of `select.rs` first (files
+//! against their checksums, seed and index against `ALG/sweep.json`): an
+//! unfinished or damaged one is an error naming it, or left out and named
+//! when the caller skips them (`--skip-unfinished`).
 //!
 //! Older layouts stay readable: a single `run` used to write its files
 //! straight into OUT/ (read as a run), and the 2-D RiverSwim wrote
 //! `ALG/run-XXX.csv` files (read as runs of ALG).
 
-use super::AlgorithmName;
+use super::integrity::{BrokenRun, Damage, Need};
+use super::select::{check_run, Unfinished};
+use super::sweep_manifest::{self, Manifest};
+use super::{AlgorithmName, RunSummary};
 use anyhow::{bail, Result};
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::ppl::Algorithm;
@@ -58,7 +63,7 @@ pub struct FoundRun {
 }
 
 /// Index of a `run-XXX` name (`run-007` → 7), None for anything else
-/// (`run-007.partial` is an unfinished sweep run: not a run).
+/// (`run-007.partial` is an unfinished sweep run: [`partial_index`]).
 fn run_index(name: &str) -> Option<usize> {
     let digits = name.strip_prefix("run-")?;
     (!digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
@@ -66,45 +71,72 @@ fn run_index(name: &str) -> Option<usize> {
         .flatten()
 }
 
-/// The finished run in `dir` itself, if `dir` is one.
-fn as_run(dir: &Path, algorithm: Option<&str>) -> Result<Option<FoundRun>> {
+/// Index of a `run-XXX.partial` name (a sweep's run not finished yet).
+fn partial_index(name: &str) -> Option<usize> {
+    name.strip_suffix(".partial").and_then(run_index)
+}
+
+/// The runs found under a directory, by the rule of `select.rs`.
+#[derive(Debug, Default)]
+pub struct Selection {
+    /// The finished, whole runs, sorted by algorithm, then index.
+    pub runs: Vec<FoundRun>,
+    /// The unfinished or damaged runs left out (only with
+    /// [`Unfinished::Skip`]; otherwise they are an error).
+    pub skipped: Vec<BrokenRun>,
+}
+
+/// The sweep manifest of the algorithm directory `alg_dir`, if any.
+fn manifest_of(alg_dir: &Path) -> Result<Option<Manifest>> {
+    sweep_manifest::read(&alg_dir.join(sweep_manifest::MANIFEST))
+}
+
+/// The run in `dir` itself, if `dir` is one: a finished one in `Ok`, an
+/// unfinished or damaged one in `Err`. `algorithm` is its directory's
+/// name when known, `manifest` its algorithm's sweep record.
+fn as_run(
+    dir: &Path,
+    algorithm: Option<&str>,
+    manifest: Option<&Manifest>,
+) -> Option<std::result::Result<FoundRun, BrokenRun>> {
     let calls = calls_path(dir);
-    if !calls.is_file() {
-        return Ok(None);
-    }
     let index = dir
         .file_name()
         .and_then(|n| run_index(&n.to_string_lossy()))
         .unwrap_or(0);
-    if super::RunSummary::exists(dir) {
+    if RunSummary::exists(dir) {
         // A robot run, finished (summary.json is written last), checked
-        // against the checksums it records: a broken run is refused, not
-        // averaged in. Published copies keep only calls.csv and
-        // summary.json.
-        let summary = super::integrity::verify(dir, super::integrity::Need::Calls)
-            .map_err(|broken| broken.into_error(super::integrity::READER_HINT))?;
-        let algorithm = match algorithm {
-            Some(a) => a.into(),
-            None => summary.algorithm,
-        };
-        return Ok(Some(FoundRun {
-            algorithm,
-            index,
-            calls,
-            dir: dir.to_path_buf(),
-            kind: RunKind::Robot,
-        }));
+        // against the checksums it records and its sweep: a broken run is
+        // refused, not averaged in. Published copies keep only calls.csv
+        // and summary.json.
+        return Some(
+            check_run(dir, index, Need::Calls, manifest).map(|summary| FoundRun {
+                algorithm: match algorithm {
+                    Some(a) => a.into(),
+                    None => summary.algorithm,
+                },
+                index,
+                calls,
+                dir: dir.to_path_buf(),
+                kind: RunKind::Robot,
+            }),
+        );
     }
     if super::RunInfo::path(dir).is_file() {
-        // A robot run still going, or stopped: not finished.
-        return Ok(None);
+        // A robot run still going, or stopped, or its summary removed.
+        return Some(Err(BrokenRun {
+            dir: dir.to_path_buf(),
+            damage: Damage::NoSummary,
+        }));
     }
-    let algorithm = match algorithm {
-        Some(a) => a.into(),
-        None => parent_name(dir).as_str().into(),
-    };
-    Ok(Some(FoundRun {
-        algorithm,
+    if !calls.is_file() {
+        return None;
+    }
+    Some(Ok(FoundRun {
+        algorithm: match algorithm {
+            Some(a) => a.into(),
+            None => parent_name(dir).as_str().into(),
+        },
         index,
         calls,
         dir: dir.to_path_buf(),
@@ -127,8 +159,10 @@ fn dir_name(dir: &Path) -> String {
         .unwrap_or_else(|| dir.display().to_string())
 }
 
-/// The finished runs directly under an algorithm directory `dir`.
-fn runs_of_algorithm(dir: &Path, algorithm: &str) -> Result<Vec<FoundRun>> {
+/// The runs directly under an algorithm directory `dir`: finished ones
+/// into `found.runs`, unfinished or damaged ones into `found.skipped`.
+fn runs_of_algorithm(dir: &Path, algorithm: &str, found: &mut Selection) -> Result<()> {
+    let manifest = manifest_of(dir)?;
     let mut runs = Vec::new();
     for entry in std::fs::read_dir(dir).map_err(|e| swarm_ppl_shared::Error::io(dir, e))? {
         let path = entry?.path();
@@ -137,9 +171,21 @@ fn runs_of_algorithm(dir: &Path, algorithm: &str) -> Result<Vec<FoundRun>> {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         if path.is_dir() && run_index(&name).is_some() {
-            if let Some(run) = as_run(&path, Some(algorithm))? {
-                runs.push(run);
+            match as_run(&path, Some(algorithm), manifest.as_ref()) {
+                Some(Ok(run)) => runs.push(run),
+                Some(Err(broken)) => found.skipped.push(broken),
+                // Neither a robot run nor a RiverSwim one: not what a
+                // run directory holds.
+                None => found.skipped.push(BrokenRun {
+                    dir: path,
+                    damage: Damage::NoSummary,
+                }),
             }
+        } else if path.is_dir() && partial_index(&name).is_some() {
+            found.skipped.push(BrokenRun {
+                dir: path,
+                damage: Damage::Partial,
+            });
         } else if path.is_file() {
             // The 2-D RiverSwim's old layout: ALG/run-XXX.csv.
             if let Some(index) = name.strip_suffix(".csv").and_then(run_index) {
@@ -154,44 +200,72 @@ fn runs_of_algorithm(dir: &Path, algorithm: &str) -> Result<Vec<FoundRun>> {
         }
     }
     runs.sort_by_key(|r| r.index);
-    Ok(runs)
+    found.runs.extend(runs);
+    Ok(())
 }
 
-/// Every finished run under `dir`, whatever level `dir` is: one run, one
-/// algorithm's runs, or an experiment of several algorithms. Runs come
-/// sorted by algorithm, then index. An error names the directory and the
-/// layout it looked for when nothing is found.
-pub fn find_runs(dir: &Path) -> Result<Vec<FoundRun>> {
+/// Every run under `dir`, whatever level `dir` is: one run, one
+/// algorithm's runs, or an experiment of several algorithms; runs come
+/// sorted by algorithm, then index. Unfinished or damaged runs (the rule
+/// of `select.rs`) are an error naming each, unless `unfinished` skips
+/// them ([`Selection::skipped`]). An error names the directory and the
+/// layout it looked for when no finished run is found.
+pub fn find_runs(dir: &Path, unfinished: Unfinished) -> Result<Selection> {
     if !dir.is_dir() {
         bail!(
             "{}: not a directory (give a results directory: OUT, OUT/ALG or OUT/ALG/run-XXX)",
             dir.display()
         );
     }
-    if let Some(run) = as_run(dir, None)? {
-        return Ok(vec![run]);
-    }
-    let mut runs = runs_of_algorithm(dir, &dir_name(dir))?;
-    if runs.is_empty() {
-        let mut algs: Vec<PathBuf> = std::fs::read_dir(dir)
-            .map_err(|e| swarm_ppl_shared::Error::io(dir, e))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.is_dir())
-            .collect();
-        algs.sort();
-        for alg in algs {
-            runs.extend(runs_of_algorithm(&alg, &dir_name(&alg))?);
+    let mut found = Selection::default();
+    let lone = dir.file_name().map(|n| n.to_string_lossy().into_owned());
+    let lone_manifest = match lone.as_deref().and_then(run_index) {
+        Some(_) => dir.parent().map(manifest_of).transpose()?.flatten(),
+        None => None,
+    };
+    if lone.as_deref().and_then(partial_index).is_some() {
+        found.skipped.push(BrokenRun {
+            dir: dir.to_path_buf(),
+            damage: Damage::Partial,
+        });
+    } else {
+        match as_run(dir, None, lone_manifest.as_ref()) {
+            Some(Ok(run)) => found.runs.push(run),
+            Some(Err(broken)) => found.skipped.push(broken),
+            None => {
+                runs_of_algorithm(dir, &dir_name(dir), &mut found)?;
+                if found.runs.is_empty() && found.skipped.is_empty() {
+                    let mut algs: Vec<PathBuf> = std::fs::read_dir(dir)
+                        .map_err(|e| swarm_ppl_shared::Error::io(dir, e))?
+                        .filter_map(|e| e.ok().map(|e| e.path()))
+                        .filter(|p| p.is_dir())
+                        .collect();
+                    algs.sort();
+                    for alg in algs {
+                        runs_of_algorithm(&alg, &dir_name(&alg), &mut found)?;
+                    }
+                }
+            }
         }
     }
-    if runs.is_empty() {
+    if !found.skipped.is_empty() && unfinished == Unfinished::Refuse {
+        return Err(super::select::refusal(&found.skipped).into());
+    }
+    if found.runs.is_empty() {
         bail!(
             "{}: no finished runs found (looked for OUT/ALG/run-XXX/calls.csv with its \
-             summary.json, at this level and the two below)",
-            dir.display()
+             summary.json, at this level and the two below{})",
+            dir.display(),
+            match found.skipped.len() {
+                0 => String::new(),
+                n => format!("; {n} unfinished or damaged left out"),
+            }
         );
     }
-    runs.sort_by(|a, b| (&a.algorithm, a.index).cmp(&(&b.algorithm, b.index)));
-    Ok(runs)
+    found
+        .runs
+        .sort_by(|a, b| (&a.algorithm, a.index).cmp(&(&b.algorithm, b.index)));
+    Ok(found)
 }
 
 #[cfg(test)]
@@ -221,7 +295,7 @@ mod tests {
         }
         // Old layout next to the new one.
         std::fs::write(out.path().join("novelty/run-001.csv"), header).unwrap();
-        let all = find_runs(out.path()).unwrap();
+        let all = find_runs(out.path(), Unfinished::Refuse).unwrap().runs;
         let names: Vec<(&str, usize)> = all
             .iter()
             .map(|r| (r.algorithm.as_str(), r.index))
@@ -235,13 +309,26 @@ mod tests {
                 ("ppl-bvr", 1)
             ]
         );
-        assert_eq!(find_runs(&out.path().join("ppl-bvr")).unwrap().len(), 2);
-        let one = find_runs(&run_dir(out.path(), Algorithm::PplBvr, 1)).unwrap();
+        assert_eq!(
+            find_runs(&out.path().join("ppl-bvr"), Unfinished::Refuse)
+                .unwrap()
+                .runs
+                .len(),
+            2
+        );
+        let one = find_runs(
+            &run_dir(out.path(), Algorithm::PplBvr, 1),
+            Unfinished::Refuse,
+        )
+        .unwrap()
+        .runs;
         assert_eq!(one.len(), 1);
         assert_eq!((one[0].algorithm.as_str(), one[0].index), ("ppl-bvr", 1));
         assert_eq!(one[0].kind, RunKind::RiverSwim);
         let empty = tempfile::tempdir().unwrap();
-        let e = find_runs(empty.path()).unwrap_err().to_string();
+        let e = find_runs(empty.path(), Unfinished::Refuse)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no finished runs"), "{e}");
     }
 }

@@ -102,6 +102,49 @@ pub struct OutputLock {
     file: File,
     path: PathBuf,
     mode: Mode,
+    /// Its entry in [`HELD`].
+    id: u64,
+}
+
+/// Every lock this process holds (a second handle on each lock file, which
+/// shares its `flock`), so that a process ending at once without running
+/// destructors (a second Ctrl-C, `shutdown.rs`) still releases them and
+/// removes their files: [`release_all`].
+static HELD: std::sync::Mutex<Vec<(u64, PathBuf, File, Mode)>> = std::sync::Mutex::new(Vec::new());
+
+/// Ids of [`HELD`]'s entries.
+static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+fn held() -> std::sync::MutexGuard<'static, Vec<(u64, PathBuf, File, Mode)>> {
+    HELD.lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Release every lock this process holds, removing each file no one else
+/// holds, as dropping them would: for a process about to end without
+/// dropping them (`std::process::exit` on a second Ctrl-C). Returns how
+/// many were held.
+pub fn release_all() -> usize {
+    let all = std::mem::take(&mut *held());
+    for (_, path, file, mode) in &all {
+        release(path, file, *mode);
+    }
+    all.len()
+}
+
+/// Unlock `file`, the lock file at `path`, removing it when no one else
+/// holds it (shared: last one out).
+fn release(path: &Path, file: &File, mode: Mode) {
+    if mode == Mode::Shared {
+        let _ = file.unlock();
+        if file.try_lock().is_err() {
+            return;
+        }
+    }
+    if names(path, file) {
+        let _ = std::fs::remove_file(path);
+    }
+    let _ = file.unlock();
 }
 
 impl OutputLock {
@@ -132,6 +175,9 @@ impl OutputLock {
         if let Some(name) = self.path.file_name() {
             self.path = dir.join(name);
         }
+        if let Some(entry) = held().iter_mut().find(|e| e.0 == self.id) {
+            entry.1 = self.path.clone();
+        }
     }
 
     /// The lock file.
@@ -142,7 +188,7 @@ impl OutputLock {
     /// Lock `path`, the lock of `what` (named in messages).
     fn acquire(what: &Path, path: &Path, mode: Mode) -> Result<Self, Error> {
         if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+            super::atomic::make_dir(dir)?;
         }
         loop {
             // Append: shared holders each add their line; an exclusive
@@ -165,12 +211,16 @@ impl OutputLock {
             if !names(path, &file) {
                 continue; // its last holder removed it meanwhile: lock the new one
             }
+            let second = file.try_clone().map_err(|e| Error::io(path, e))?;
+            let id = NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let mut lock = OutputLock {
                 file,
                 path: path.to_path_buf(),
                 mode,
+                id,
             };
             lock.record().map_err(|e| Error::io(path, e))?;
+            held().push((id, path.to_path_buf(), second, mode));
             return Ok(lock);
         }
     }
@@ -188,18 +238,8 @@ impl OutputLock {
 
 impl Drop for OutputLock {
     fn drop(&mut self) {
-        if self.mode == Mode::Shared {
-            // Last one out removes the file: exclusive only if no other
-            // shard holds it still.
-            let _ = self.file.unlock();
-            if self.file.try_lock().is_err() {
-                return;
-            }
-        }
-        if names(&self.path, &self.file) {
-            let _ = std::fs::remove_file(&self.path);
-        }
-        let _ = self.file.unlock();
+        held().retain(|e| e.0 != self.id);
+        release(&self.path, &self.file, self.mode);
     }
 }
 

@@ -42,6 +42,7 @@ mod run_info;
 mod run_summary;
 mod run_writer;
 mod schema;
+pub mod select;
 pub mod sweep_manifest;
 
 pub use algorithm_name::AlgorithmName;
@@ -50,7 +51,7 @@ pub use atomic::{create_atomic, create_dir, write_atomic};
 pub use calls::{read_calls, read_timing, CallRecord, TimingRecord};
 pub use file_check::FileCheck;
 pub use integrity::{verify, BrokenRun, Need};
-pub use layout::{find_runs, run_dir, FoundRun, RunKind};
+pub use layout::{find_runs, run_dir, FoundRun, RunKind, Selection};
 pub use lock::OutputLock;
 pub use provenance::Provenance;
 pub use riverswim::{
@@ -60,4 +61,5 @@ pub use run_info::{RunInfo, TelemetryEntry};
 pub use run_summary::RunSummary;
 pub use run_writer::RunFiles;
 pub use schema::SCHEMA_VERSION;
+pub use select::Unfinished;
 pub use swarm_ppl_shared::ppl::Archived;

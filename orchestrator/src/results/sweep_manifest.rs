@@ -27,10 +27,21 @@ pub struct Manifest {
     pub queries: usize,
     /// The sweep seed run seeds derive from.
     pub seed: u64,
-    /// Runs asked for by the latest command (informational).
+    /// The most runs any command asked for here: runs `0..runs` are the
+    /// sweep's, each with the seed [`Manifest::run_seed`] gives it.
     pub runs: usize,
     /// The scenario as parsed (comments and layout of the TOML do not count).
     pub scenario: serde_json::Value,
+}
+
+impl Manifest {
+    /// The seed of run `index` of this sweep: the one function a sweep
+    /// makes its runs with and every reader checks them against
+    /// ([`swarm_ppl_shared::rng::run_seed`] of the recorded seed and run
+    /// count).
+    pub fn run_seed(&self, index: usize) -> u64 {
+        swarm_ppl_shared::rng::run_seed(self.seed, index, self.runs)
+    }
 }
 
 /// File name of the manifest inside `DIR/ALG/`.
@@ -126,16 +137,17 @@ pub fn read(path: &Path) -> Result<Option<Manifest>> {
 /// system, from several hosts): the file is created exclusively, whole
 /// (written aside, then hard-linked into place, which fails if it exists),
 /// and whoever loses the race compares against the winner's. It is never
-/// replaced except to raise the informational run count, by a rename of a
-/// file whose compared fields are the same.
-pub fn check_or_write(dir: &Path, wanted: &Manifest) -> Result<()> {
+/// replaced except to raise the run count, by a rename of a file whose
+/// compared fields are the same. Returns the manifest in effect (the run
+/// count the larger of the two).
+pub fn check_or_write(dir: &Path, wanted: &Manifest) -> Result<Manifest> {
     let path = dir.join(MANIFEST);
     super::create_dir(dir)?;
     let bytes = serde_json::to_string_pretty(wanted)?;
     loop {
         let Some(found) = read(&path)? else {
             if super::create_atomic(&path, bytes.as_bytes())? {
-                return Ok(());
+                return Ok(wanted.clone());
             }
             continue; // another shard created it first: compare with theirs
         };
@@ -165,8 +177,9 @@ pub fn check_or_write(dir: &Path, wanted: &Manifest) -> Result<()> {
         }
         if found.runs < wanted.runs {
             super::write_atomic(&path, bytes.as_bytes())?;
+            return Ok(wanted.clone());
         }
-        return Ok(());
+        return Ok(found);
     }
 }
 

@@ -17,15 +17,20 @@
 //! sweep alone, the shards of one sweep together (the lock shared), each
 //! run written under its own lock, so a second identical sweep is refused
 //! instead of interleaving its files. A finished run is checked against
-//! the checksums of its `summary.json` before it is skipped; a broken one
-//! (or a `run-XXX/` without `summary.json`) stops the resume, naming it,
-//! unless the request repairs: then it is moved aside to
-//! `run-XXX.broken-N/` and made again.
+//! the rule of `results/select.rs` before it is skipped — its files against
+//! the checksums of its `summary.json`, its seed against the one
+//! [`Manifest::run_seed`] gives its index (the seed it is made with), its
+//! index within the recorded runs. A broken one (or a `run-XXX/` without
+//! `summary.json`, or a copy of another run, or a run past the recorded
+//! runs) stops the resume, naming it, unless the request repairs: then it
+//! is moved aside to `run-XXX.broken-N/` and made again (a run past the
+//! recorded runs is only moved aside).
 
 use super::shard::Shard;
-use super::{run_one, run_seed, LoadedScenario, RunRequest};
+use super::{run_one, LoadedScenario, RunRequest};
 use crate::progress::Progress;
-use crate::results::integrity::{set_aside, verify, BrokenRun, Need};
+use crate::results::integrity::{set_aside, BrokenRun, Damage, Need};
+use crate::results::select::check_run;
 use crate::results::sweep_manifest::{check_or_write, Manifest};
 use crate::results::{create_dir, run_dir, OutputLock};
 use crate::shutdown::Shutdown;
@@ -33,6 +38,7 @@ use crate::telemetry::TelemetryFlags;
 use crate::transport::process::online_cores;
 use crate::transport::TransportKind;
 use anyhow::{Context, Result};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use swarm_ppl_shared::ppl::Algorithm;
 
@@ -49,7 +55,8 @@ pub struct SweepRequest<'a> {
     /// Expert calls per run.
     pub queries: usize,
     /// The sweep's seed: run r's derives from it and r alone
-    /// ([`run_seed`]), so adding runs extends the same experiment.
+    /// ([`Manifest::run_seed`]), so adding runs extends the same
+    /// experiment.
     pub seed: u64,
     /// The share of the pairs to make (`None`: all of them, owning the
     /// directory alone).
@@ -109,6 +116,10 @@ struct Job {
     algorithm: Algorithm,
     index: usize,
     dir: PathBuf,
+    /// Its seed ([`Manifest::run_seed`]).
+    seed: u64,
+    /// The sweep's record of its algorithm, to check a run found in place.
+    manifest: Manifest,
 }
 
 /// The jobs left to make and what was found already made.
@@ -116,6 +127,8 @@ struct Plan {
     jobs: Vec<Job>,
     skipped: usize,
     broken: Vec<BrokenRun>,
+    /// Runs past the recorded run count, to move aside when repairing.
+    strays: Vec<PathBuf>,
 }
 
 /// Make the sweep `req` asks for.
@@ -125,17 +138,32 @@ pub fn sweep(req: &SweepRequest<'_>, shutdown: &Shutdown) -> Result<SweepOutcome
         Some(_) => OutputLock::shared(&req.out),
         None => OutputLock::exclusive(&req.out),
     }?; // held to the end
-    write_manifests(req)?;
+    let manifests = write_manifests(req)?;
     let shard = req.shard.unwrap_or(Shard::WHOLE);
     let Plan {
         jobs,
         skipped,
         broken,
-    } = plan(req, shard);
+        strays,
+    } = plan(req, shard, &manifests)?;
     if !broken.is_empty() {
         return Err(broken_runs(&broken).into());
     }
+    for stray in strays {
+        let _lock = OutputLock::run(&stray)?;
+        if stray.exists() {
+            let to = set_aside(&stray)?;
+            tracing::warn!(
+                run = %stray.display(),
+                moved_to = %to.display(),
+                "repairing: a run beyond the sweep's runs moved aside"
+            );
+        }
+    }
     let total = jobs.len();
+    if req.jobs == Some(0) {
+        anyhow::bail!("--jobs 0: accepted 1 or more runs at once (default: the online cores)");
+    }
     let workers = req.jobs.unwrap_or_else(online_cores).clamp(1, total.max(1));
     tracing::info!(total, skipped, workers, shard = %shard, "sweep starting");
     if skipped > 0 {
@@ -165,9 +193,11 @@ pub fn sweep(req: &SweepRequest<'_>, shutdown: &Shutdown) -> Result<SweepOutcome
     })
 }
 
-/// Check each algorithm's `sweep.json` against this request, or write it.
-fn write_manifests(req: &SweepRequest<'_>) -> Result<()> {
+/// Check each algorithm's `sweep.json` against this request, or write it;
+/// the manifests in effect, by algorithm.
+fn write_manifests(req: &SweepRequest<'_>) -> Result<HashMap<Algorithm, Manifest>> {
     let scenario = serde_json::to_value(&req.loaded.scenario)?;
+    let mut out = HashMap::new();
     for &algorithm in &req.algorithms {
         let manifest = Manifest {
             algorithm: algorithm.into(),
@@ -176,25 +206,36 @@ fn write_manifests(req: &SweepRequest<'_>) -> Result<()> {
             runs: req.runs,
             scenario: scenario.clone(),
         };
-        check_or_write(&req.out.join(algorithm.name()), &manifest)?;
+        out.insert(
+            algorithm,
+            check_or_write(&req.out.join(algorithm.name()), &manifest)?,
+        );
     }
-    Ok(())
+    Ok(out)
 }
 
-/// The pairs of `shard` still to make: finished runs that verify are
-/// skipped, broken ones listed (or, when repairing, made again).
-fn plan(req: &SweepRequest<'_>, shard: Shard) -> Plan {
+/// The pairs of `shard` still to make: finished runs that pass the rule of
+/// `results/select.rs` (files, seed, index) are skipped, the others listed
+/// (or, when repairing, made again); runs past the recorded run count are
+/// listed too (or, when repairing, moved aside).
+fn plan(
+    req: &SweepRequest<'_>,
+    shard: Shard,
+    manifests: &HashMap<Algorithm, Manifest>,
+) -> Result<Plan> {
     let mut plan = Plan {
         jobs: Vec::new(),
         skipped: 0,
         broken: Vec::new(),
+        strays: Vec::new(),
     };
     for &algorithm in &req.algorithms {
+        let manifest = &manifests[&algorithm];
         // Another shard's pairs (and their `.partial` directories) are not ours.
         for index in (0..req.runs).filter(|&r| shard.owns(&req.algorithms, algorithm, r)) {
             let dir = run_dir(&req.out, algorithm, index);
             if dir.exists() {
-                match verify(&dir, req.finished.need()) {
+                match check_run(&dir, index, req.finished.need(), Some(manifest)) {
                     Ok(_) => {
                         plan.skipped += 1;
                         continue;
@@ -207,10 +248,50 @@ fn plan(req: &SweepRequest<'_>, shard: Shard) -> Plan {
                 algorithm,
                 index,
                 dir,
+                seed: manifest.run_seed(index),
+                manifest: manifest.clone(),
             });
         }
+        for (index, dir) in runs_beyond(&req.out.join(algorithm.name()), manifest.runs)? {
+            if req.finished.repairs() {
+                plan.strays.push(dir);
+            } else {
+                plan.broken.push(BrokenRun {
+                    dir,
+                    damage: Damage::BeyondRuns {
+                        index,
+                        runs: manifest.runs,
+                    },
+                });
+            }
+        }
     }
-    plan
+    Ok(plan)
+}
+
+/// The `run-XXX/` directories in `alg_dir` with XXX at or past `runs`.
+fn runs_beyond(alg_dir: &Path, runs: usize) -> Result<Vec<(usize, PathBuf)>> {
+    let mut out = Vec::new();
+    let entries = match std::fs::read_dir(alg_dir) {
+        Ok(entries) => entries,
+        Err(e) => return Err(swarm_ppl_shared::Error::io(alg_dir, e).into()),
+    };
+    for entry in entries {
+        let path = entry
+            .map_err(|e| swarm_ppl_shared::Error::io(alg_dir, e))?
+            .path();
+        let index = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .and_then(|n| n.strip_prefix("run-"))
+            .filter(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit()))
+            .and_then(|d| d.parse::<usize>().ok());
+        if let Some(index) = index.filter(|&i| i >= runs && path.is_dir()) {
+            out.push((index, path));
+        }
+    }
+    out.sort();
+    Ok(out)
 }
 
 /// The error a resume that found broken runs stops with, naming them all.
@@ -239,7 +320,7 @@ fn make(req: &SweepRequest<'_>, job: &Job, progress: &Progress, stop: &Shutdown)
     let run = RunRequest {
         loaded: req.loaded,
         algorithm: job.algorithm,
-        seed: run_seed(req.seed, job.index, req.runs),
+        seed: job.seed,
         queries: req.queries,
         dir: partial(&job.dir),
         transport: req.transport,
@@ -276,7 +357,7 @@ fn partial(dir: &Path) -> PathBuf {
 fn claim(job: &Job, finished: Finished) -> Result<Option<OutputLock>> {
     let lock = OutputLock::run(&job.dir)?;
     if job.dir.exists() {
-        match verify(&job.dir, finished.need()) {
+        match check_run(&job.dir, job.index, finished.need(), Some(&job.manifest)) {
             Ok(_) => return Ok(None),
             Err(broken) if finished.repairs() => {
                 let to = set_aside(&job.dir)?;

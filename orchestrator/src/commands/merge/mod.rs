@@ -20,6 +20,7 @@ mod problem;
 pub use problem::{MergeError, Problem};
 
 use crate::results::integrity::{verify, Need};
+use crate::results::select::check_run;
 use crate::results::sweep_manifest::{self, Difference, Manifest, MANIFEST};
 use crate::results::OutputLock;
 use anyhow::{Context, Result};
@@ -118,9 +119,16 @@ fn scan(dir: &Path, problems: &mut Vec<Problem>) -> Result<BTreeMap<String, Foun
         for (run_name, path) in runs {
             let (run, partial) = run_index(&run_name).expect("filtered above");
             // A finished run is renamed into place after its summary.json;
-            // a broken one (files unlike its checksums) is not copied.
+            // a broken one (files unlike its checksums, or a seed unlike
+            // the one the sweep gives its index) is not copied. Runs past
+            // the sweep's count are reported below, with every shard's.
             if !partial && path.join("summary.json").is_file() {
-                if let Err(broken) = verify(&path, Need::Whole) {
+                let checked = if run < found.manifest.runs {
+                    check_run(&path, run, Need::Whole, Some(&found.manifest)).map(drop)
+                } else {
+                    verify(&path, Need::Whole).map(drop)
+                };
+                if let Err(broken) = checked {
                     problems.push(Problem::Broken {
                         algorithm: name.clone(),
                         run,

@@ -1,17 +1,20 @@
 //! `swarm-ppl plot DIR… -o curves.svg|png`: mean ± sd of the best true
 //! return so far vs expert calls, one line per algorithm (several
 //! directories overlaid, labelled by directory), and α_t; plus
-//! `summary.csv` (in DIR, or beside the picture for several directories).
+//! `summary.csv` beside the picture (`summary_path`: never into an input
+//! the picture is not in).
 //! DIR is any level of the results layout: a run, an algorithm, an
 //! experiment. The drawing is `draw.rs`.
 
 pub mod draw;
 pub mod stats;
 
+use crate::flags::ReadFlags;
 use crate::plotting::{ensure_font, format_of, ImageFormat};
+use crate::results::integrity::BrokenRun;
 use crate::results::layout::dir_label;
 use crate::results::{
-    find_runs, read_calls, read_riverswim_calls, FoundRun, RunInfo, RunKind, RunSummary,
+    find_runs, read_calls, read_riverswim_calls, FoundRun, RunInfo, RunKind, RunSummary, Unfinished,
 };
 use anyhow::Result;
 use draw::{Picture, Seen};
@@ -30,23 +33,37 @@ pub struct PlotArgs {
     /// The picture to write (.svg or .png).
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
+    /// Unfinished or damaged runs.
+    #[command(flatten)]
+    pub read: ReadFlags,
 }
 
 /// Every finished run of every algorithm under `dir` (any level), by
-/// algorithm.
+/// algorithm; an unfinished or damaged run is an error.
 pub fn read_sweep(dir: &Path) -> Result<BTreeMap<String, Vec<Trace>>> {
-    read_labelled(dir, None, &mut Seen::default())
+    read_labelled(
+        dir,
+        None,
+        &mut Seen::default(),
+        Unfinished::Refuse,
+        &mut Vec::new(),
+    )
 }
 
 /// The runs under `dir` by series label: the algorithm, prefixed with
-/// `prefix: ` when given; notes scenarios and task in `seen`.
+/// `prefix: ` when given; notes scenarios and task in `seen`, and the runs
+/// left out in `skipped`.
 fn read_labelled(
     dir: &Path,
     prefix: Option<&str>,
     seen: &mut Seen,
+    unfinished: Unfinished,
+    skipped: &mut Vec<BrokenRun>,
 ) -> Result<BTreeMap<String, Vec<Trace>>> {
     let mut out: BTreeMap<String, Vec<Trace>> = BTreeMap::new();
-    for run in find_runs(dir)? {
+    let found = find_runs(dir, unfinished)?;
+    skipped.extend(found.skipped);
+    for run in found.runs {
         let trace = read_run(&run, seen)?;
         seen.algorithms.insert(run.algorithm.to_string());
         let label = match prefix {
@@ -59,13 +76,27 @@ fn read_labelled(
 }
 
 /// Several directories, overlaid: series labelled by directory when there
-/// are more than one.
-pub fn read_dirs(dirs: &[PathBuf]) -> Result<(BTreeMap<String, Vec<Trace>>, Seen)> {
+/// are more than one. Runs left out (only with [`Unfinished::Skip`]) are
+/// named on stderr.
+pub fn read_dirs(
+    dirs: &[PathBuf],
+    unfinished: Unfinished,
+) -> Result<(BTreeMap<String, Vec<Trace>>, Seen)> {
     let mut seen = Seen::default();
     let mut all = BTreeMap::new();
+    let mut skipped = Vec::new();
     for dir in dirs {
         let prefix = (dirs.len() > 1).then(|| dir_label(dir));
-        all.extend(read_labelled(dir, prefix.as_deref(), &mut seen)?);
+        all.extend(read_labelled(
+            dir,
+            prefix.as_deref(),
+            &mut seen,
+            unfinished,
+            &mut skipped,
+        )?);
+    }
+    if let Some(note) = crate::results::select::skipped_note(&skipped) {
+        eprintln!("{note}");
     }
     Ok((all, seen))
 }
@@ -143,11 +174,8 @@ fn read_riverswim_run(path: &Path) -> Result<Trace> {
 
 /// Execute `plot`.
 pub fn execute(args: &PlotArgs) -> Result<()> {
-    let (sweep, seen) = read_dirs(&args.dirs)?;
-    let summary_path = match args.dirs.as_slice() {
-        [one] => one.join("summary.csv"),
-        _ => args.output.with_extension("summary.csv"),
-    };
+    let (sweep, seen) = read_dirs(&args.dirs, Unfinished::skip_if(args.read.skip_unfinished))?;
+    let summary_path = summary_path(&args.dirs, &args.output);
     crate::results::write_atomic(&summary_path, summary_csv(&sweep).as_bytes())?;
     let picture = Picture::new(&sweep, &seen, ensure_font());
     match format_of(&args.output)? {
@@ -160,6 +188,27 @@ pub fn execute(args: &PlotArgs) -> Result<()> {
     }
     crate::stdout::line(serde_json::json!({ "plot": args.output, "summary_csv": summary_path }))?;
     Ok(())
+}
+
+/// Where `summary.csv` goes: beside the picture, never into an input it
+/// was not asked to write into (a results directory may be read-only) —
+/// `DIR/summary.csv` when the picture is in the one directory plotted
+/// (`plot D -o D/curves.png`, as the published results are), else
+/// `PICTURE.summary.csv` (`/tmp/x.png` → `/tmp/x.summary.csv`).
+fn summary_path(dirs: &[PathBuf], output: &Path) -> PathBuf {
+    let parent = |p: &Path| {
+        p.parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+            .canonicalize()
+            .ok()
+    };
+    match dirs {
+        [one] if one.canonicalize().ok().is_some() && one.canonicalize().ok() == parent(output) => {
+            one.join("summary.csv")
+        }
+        _ => output.with_extension("summary.csv"),
+    }
 }
 
 /// Check-points k of "return after k calls".

@@ -75,13 +75,22 @@ pub struct RenderArgs {
     /// Width of the picture in pixels (default 800, 480 for a GIF).
     #[arg(long)]
     pub width: Option<u32>,
+    /// With --run of an algorithm or experiment directory: its unfinished
+    /// or damaged runs.
+    #[command(flatten)]
+    pub read: crate::flags::ReadFlags,
 }
 
 /// `render`: draw the picture.
 pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     check_output(&args)?;
     // A run's own scenario is what produced its archive: it wins over FILE.
-    let run_dir = args.run.as_deref().map(resolve_run).transpose()?;
+    let unfinished = crate::results::Unfinished::skip_if(args.read.skip_unfinished);
+    let run_dir = args
+        .run
+        .as_deref()
+        .map(|dir| resolve_run(dir, unfinished))
+        .transpose()?;
     let (scenario, origin) = match (&run_dir, &args.file) {
         (Some(dir), file) => {
             let info = RunInfo::read(dir)?;
@@ -193,14 +202,21 @@ enum Pick {
 }
 
 /// The run directory `dir` stands for: itself, or the first run under an
-/// algorithm or experiment directory (noted on stderr).
-fn resolve_run(dir: &Path) -> anyhow::Result<PathBuf> {
+/// algorithm or experiment directory (noted on stderr), whose runs are
+/// held to the rule of `results/select.rs`.
+fn resolve_run(dir: &Path, unfinished: crate::results::Unfinished) -> anyhow::Result<PathBuf> {
     if RunInfo::path(dir).is_file() {
-        // A run directory itself (perhaps still running): checked when finished.
+        // A run directory itself, named on purpose: drawn while it runs
+        // (its archive so far), checked when finished.
         crate::results::integrity::check_if_finished(dir)?;
         return Ok(dir.to_path_buf());
     }
-    let runs: Vec<_> = crate::results::find_runs(dir)?
+    let found = crate::results::find_runs(dir, unfinished)?;
+    if let Some(note) = crate::results::select::skipped_note(&found.skipped) {
+        eprintln!("{note}");
+    }
+    let runs: Vec<_> = found
+        .runs
         .into_iter()
         .filter(|r| r.kind == crate::results::RunKind::Robot)
         .collect();

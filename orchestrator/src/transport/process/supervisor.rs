@@ -147,6 +147,13 @@ impl ProcessAgents {
         let p = &mut self.peers[agent];
         let old_pid = p.pid;
         let reason = p.death.take().unwrap_or_else(|| "stopped".to_string());
+        if super::domain::tearing_down() {
+            // A second Ctrl-C killed it (`domain::force_teardown`): not a
+            // death to report or recover from.
+            return Err(Error::interrupted(format!(
+                "agent {agent} (pid {old_pid}) stopped by the shutdown"
+            )));
+        }
         tracing::warn!(agent, pid = old_pid, %reason, "agent died: respawning it");
         if self.journal.overflowed() {
             // Only an episode larger than the whole journal gets here: the
