@@ -366,7 +366,7 @@ mod tests {
             std::fs::create_dir_all(&run).unwrap();
             std::fs::write(run.join("calls.csv"), format!("{alg} {r}\n")).unwrap();
             std::fs::write(run.join("archive.jsonl"), "").unwrap();
-            finished_summary(&run);
+            finished_summary(&run, manifest.run_seed(r));
         }
         for &r in partial {
             std::fs::create_dir_all(alg_dir.join(format!("run-{r:03}.partial"))).unwrap();
@@ -374,13 +374,13 @@ mod tests {
     }
 
     /// A summary.json that records the run's files as they are (no calls:
-    /// calls.csv's one line is its "header").
-    fn finished_summary(run: &Path) {
+    /// calls.csv's one line is its "header") and the seed `seed`.
+    fn finished_summary(run: &Path, seed: u64) {
         crate::results::RunSummary {
             schema_version: crate::results::SCHEMA_VERSION,
             algorithm: "fake".into(),
             scenario_name: None,
-            seed: 1,
+            seed,
             expert_calls: 0,
             expert_calls_to_goal: None,
             final_best_return: None,
