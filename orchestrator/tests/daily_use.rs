@@ -76,10 +76,12 @@ fn plot_render_and_export_read_every_level() {
         ok(&["plot", dir.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
         let text = std::fs::read_to_string(&svg).unwrap();
         assert!(text.contains("<svg"), "{}", svg.display());
-        assert!(dir.join("summary.csv").is_file());
+        // Beside the picture, not into the input (issue 27).
+        assert!(svg.with_extension("summary.csv").is_file());
+        assert!(!dir.join("summary.csv").exists());
     }
     // A run-level summary: one run, budget 3, no empty check-point columns.
-    let summary = std::fs::read_to_string(run.join("summary.csv")).unwrap();
+    let summary = std::fs::read_to_string(tmp.path().join("p2.summary.csv")).unwrap();
     let header = summary.lines().next().unwrap();
     assert!(
         header.contains("budget_calls,return_at_budget_mean"),

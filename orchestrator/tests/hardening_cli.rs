@@ -167,6 +167,9 @@ fn resuming_after_a_killed_sweep_prints_no_iceoryx2_warnings() {
             "--runs",
             "2",
         ])
+        // Processes, whatever `auto` would pick on this machine: the probe
+        // is about the agents' iceoryx2 domains.
+        .args(["--transport", "processes"])
         .args(["--queries", "3", "--jobs", "2", "--no-telemetry", "--out"])
         .arg(out)
         .env("SWARM_PPL_IPC_DIR", &ipc)

@@ -70,3 +70,23 @@ fn a_file_that_does_not_parse_is_listed_with_why() {
         "{broken}"
     );
 }
+
+#[test]
+fn a_scenario_named_by_its_embedded_name_is_not_taken_for_the_log_file() {
+    // Before: the global `--log-file` flag's clap id was `file`, the same
+    // as `scenario check FILE`'s, so `scenario check maze` opened `maze`
+    // in the working directory as its log file (an empty file), and every
+    // later `maze` in that directory read the empty file as the scenario.
+    let dir = tempfile::tempdir().unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
+        .args(["scenario", "check", "maze"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert!(
+        left.is_empty(),
+        "files left in the working directory: {left:?}"
+    );
+}

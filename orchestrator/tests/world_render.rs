@@ -70,7 +70,7 @@ fn maze_paths_are_drawn() {
 }
 
 #[test]
-fn a_run_replays_its_best_three_policies() {
+fn a_run_of_two_robots_replays_its_best_policy() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("run");
     std::fs::create_dir(&run).unwrap();
@@ -104,8 +104,9 @@ fn a_run_replays_its_best_three_policies() {
     .unwrap();
     let out = dir.path().join("run.svg");
     render(args(None, Some(run.clone()), out.clone())).unwrap();
-    // 3 policies × 2 robots.
-    assert_eq!(polylines(&out), polylines(&plain) + 6);
+    // With several robots only the best policy is replayed (three
+    // policies' six overlapping paths cluttered it, issue 26): 1 × 2 robots.
+    assert_eq!(polylines(&out), polylines(&plain) + 2);
     // A malformed archive line is an error naming the file and line.
     std::fs::write(run.join("archive.jsonl"), "{\"call\": 1}\n").unwrap();
     let e = render(args(None, Some(run), out)).unwrap_err();

@@ -33,18 +33,21 @@ pub struct Cli {
     pub command: Option<Command>,
 }
 
-/// Where log lines go and how many: every command takes these.
+/// Where log lines go and how many: every command takes these. Their
+/// clap ids are spelled out: a global flag whose id equals a
+/// subcommand's argument (`file`, `format`) takes that argument's value
+/// (`scenario check FILE` opened FILE as the log file).
 #[derive(Debug, Clone, clap::Args)]
 pub struct LogFlags {
     /// Log format on stderr (or in --log-file).
-    #[arg(long = "log-format", value_enum, default_value_t = LogFormat::Pretty, global = true)]
+    #[arg(id = "log_format", long = "log-format", value_enum, default_value_t = LogFormat::Pretty, global = true)]
     pub format: LogFormat,
     /// Write logs to this file instead of stderr.
-    #[arg(long = "log-file", global = true)]
+    #[arg(id = "log_file", long = "log-file", global = true)]
     pub file: Option<PathBuf>,
     /// More log lines: -v one per expert call (the default off a
     /// terminal), -vv debug. RUST_LOG, when set, decides instead.
-    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    #[arg(id = "log_verbose", short, long, action = clap::ArgAction::Count, global = true)]
     pub verbose: u8,
 }
 

@@ -94,6 +94,20 @@ fn manifest_of(alg_dir: &Path) -> Result<Option<Manifest>> {
 /// The run in `dir` itself, if `dir` is one: a finished one in `Ok`, an
 /// unfinished or damaged one in `Err`. `algorithm` is its directory's
 /// name when known, `manifest` its algorithm's sweep record.
+/// True if `dir` holds run directories (`run-XXX/`, `run-XXX.partial/`)
+/// or the old RiverSwim files (`run-XXX.csv`): an algorithm directory,
+/// never a run.
+fn holds_runs(dir: &Path) -> bool {
+    std::fs::read_dir(dir).is_ok_and(|entries| {
+        entries.filter_map(|e| e.ok()).any(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            run_index(&name).is_some()
+                || partial_index(&name).is_some()
+                || name.strip_suffix(".csv").and_then(run_index).is_some()
+        })
+    })
+}
+
 fn as_run(
     dir: &Path,
     algorithm: Option<&str>,
@@ -104,6 +118,11 @@ fn as_run(
         .file_name()
         .and_then(|n| run_index(&n.to_string_lossy()))
         .unwrap_or(0);
+    if holds_runs(dir) {
+        // An algorithm directory (the 2-D RiverSwim's has a summary.json of
+        // its own, the experiment's): its runs are below it.
+        return None;
+    }
     if RunSummary::exists(dir) {
         // A robot run, finished (summary.json is written last), checked
         // against the checksums it records and its sweep: a broken run is

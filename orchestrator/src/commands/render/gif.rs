@@ -28,15 +28,23 @@ const FRAME_MS: u32 = 80;
 /// `render --help`'s `--frames` says so.
 pub const HOLD_FRAMES: usize = 20;
 
+/// What a GIF holds: its frames (the hold included) and the episode's steps.
+pub(super) struct Made {
+    /// Frames written, the held last ones included.
+    pub frames: usize,
+    /// Steps of the replayed episode.
+    pub steps: usize,
+}
+
 /// Write `scene` animated to `output`: lane `lane` only (1-based) or all,
-/// in `frames` frames.
+/// in `frames` frames. The caller prints the result (one line per command).
 pub(super) fn write(
     output: &Path,
     width: u32,
     scene: &Scene,
     lane: Option<usize>,
     frames: usize,
-) -> Result<()> {
+) -> Result<Made> {
     if !(2..=MAX_FRAMES).contains(&frames) {
         bail!("--frames {frames}: a replay has 2 to {MAX_FRAMES} frames");
     }
@@ -71,10 +79,10 @@ pub(super) fn write(
     }
     // Dropping the backend writes the GIF's trailer.
     drop(root);
-    crate::stdout::line(
-        serde_json::json!({ "gif": output, "frames": shown.len() + HOLD_FRAMES, "steps": steps }),
-    )?;
-    Ok(())
+    Ok(Made {
+        frames: shown.len() + HOLD_FRAMES,
+        steps,
+    })
 }
 
 /// `scene` with only trajectory track `lane` (1-based), references kept.

@@ -164,29 +164,35 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
             reference: false,
         });
     }
-    if args.gif {
-        gif::write(
+    let gif = if args.gif {
+        Some(gif::write(
             &args.output,
             args.width.unwrap_or(gif::DEFAULT_WIDTH),
             &scene,
             args.lane,
             args.frames.unwrap_or(gif::DEFAULT_FRAMES),
-        )?;
+        )?)
     } else {
         draw_to(&args.output, args.width.unwrap_or(800), &scene)?;
-    }
-    print_result(&args.output, &scene)
+        None
+    };
+    print_result(&args.output, &scene, gif.as_ref())
 }
 
 /// What `render` made: the picture and what it draws (one JSON line for a
 /// script, a few lines for a person).
-fn print_result(output: &Path, scene: &Scene) -> anyhow::Result<()> {
+fn print_result(output: &Path, scene: &Scene, gif: Option<&gif::Made>) -> anyhow::Result<()> {
     let labels: Vec<&str> = scene.tracks.iter().map(|t| t.label.as_str()).collect();
-    let json = serde_json::json!({
+    let mut json = serde_json::json!({
         "picture": output,
         "scenario": scene.scenario.name,
         "tracks": labels,
     });
+    if let Some(made) = gif {
+        json["gif"] = serde_json::json!(output);
+        json["frames"] = serde_json::json!(made.frames);
+        json["steps"] = serde_json::json!(made.steps);
+    }
     crate::stdout::line(crate::stdout::result(&json, || {
         let mut text = format!("render: {} (arena of {})", output.display(), scene.title);
         for label in &labels {

@@ -211,7 +211,10 @@ async function answer(a) {
       notice("");
     } else {
       notice(j.error || r.statusText);
+      // The refused comparison is no longer this page's to answer: the
+      // next poll shows what is pending now.
       current = null;
+      $("question").dataset.id = "";
     }
   } catch (e) {
     message("could not reach teach: the answer was not saved");
