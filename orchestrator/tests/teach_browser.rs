@@ -566,17 +566,16 @@ async fn a_second_tab_is_told_and_the_message_stays(c: &Client, teach: &Teach, e
         .unwrap();
     // The next comparison, not the refused one still drawn.
     let t0 = Instant::now();
-    let next = loop {
-        let next = pending(c).await;
-        if next.id != page.id {
-            break next;
+    loop {
+        if pending(c).await.id != page.id {
+            break;
         }
         assert!(
             t0.elapsed() < LIMIT,
             "the refused comparison stayed pending"
         );
         tokio::time::sleep(Duration::from_millis(40)).await;
-    };
+    }
     tokio::time::sleep(Duration::from_millis(1500)).await;
     assert_eq!(
         notice().await,
