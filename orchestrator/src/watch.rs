@@ -337,7 +337,7 @@ fn numbers_text(view: &View) -> Vec<Line<'static>> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use ratatui::backend::TestBackend;
     use swarm_ppl_shared::telemetry::Pose;
@@ -374,7 +374,9 @@ mod tests {
         }
     }
 
-    fn info() -> TelemetryInfo {
+    /// A run's telemetry.json as a test needs it: a domain that does not
+    /// exist, the run at `run_dir` (also `commands::watch`'s tests).
+    pub(crate) fn info_at(run_dir: &str) -> TelemetryInfo {
         TelemetryInfo {
             domain: "sp1t2n0".into(),
             prefix: "sp1t2n0_".into(),
@@ -384,9 +386,13 @@ mod tests {
             events_service: String::new(),
             pose_every: 0,
             min_interval_ms: 10,
-            run_dir: "/results/live".into(),
+            run_dir: run_dir.into(),
             layouts: Vec::new(),
         }
+    }
+
+    fn info() -> TelemetryInfo {
+        info_at("/results/live")
     }
 
     #[test]

@@ -110,18 +110,7 @@ mod tests {
     use super::*;
 
     fn running(run_dir: &str) -> TelemetryInfo {
-        TelemetryInfo {
-            domain: "sp1t2n0".into(),
-            prefix: "sp1t2n0_".into(),
-            root: "/nonexistent/sp1t2n0".into(),
-            calls_service: String::new(),
-            poses_service: String::new(),
-            events_service: String::new(),
-            pose_every: 0,
-            min_interval_ms: 10,
-            run_dir: run_dir.into(),
-            layouts: Vec::new(),
-        }
+        crate::watch::tests::info_at(run_dir)
     }
 
     #[test]
