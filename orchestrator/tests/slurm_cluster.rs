@@ -320,6 +320,11 @@ fn files(root: &Path) -> BTreeMap<String, Vec<u8>> {
                 walk(root, &path, into);
             } else {
                 let rel = path.strip_prefix(root).unwrap().display().to_string();
+                // Logs are not results (docs/RESULTS-FORMAT.md): a sweep
+                // whose `auto` transport chose local writes no agent logs.
+                if rel.contains("/agent-logs/") || rel.ends_with("/orchestrator.log") {
+                    continue;
+                }
                 into.insert(rel, std::fs::read(&path).unwrap());
             }
         }
@@ -357,8 +362,8 @@ fn assert_same_sweep(walk: &Walk, merged: &Path, whole: &Path) {
     );
     assert_eq!(
         m.len(),
-        2 * (1 + RUNS * 8),
-        "sweep.json + 6 files and 2 agent logs a run"
+        2 * (1 + RUNS * 6),
+        "sweep.json + 6 files a run (logs left out)"
     );
     let mut bytes_same = 0;
     for (rel, bytes) in &m {
@@ -596,12 +601,13 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
     let checked = shared.join("maze-checked");
     assert_same_sweep(&walk, &checked, &whole);
     assert_own_ipc_dirs(&checked);
-    // `plot DIR` writes DIR/summary.csv (point 9, documented).
+    // `plot DIR -o PICTURE` writes its summary beside the picture, not
+    // into DIR (issue 27; docs/CLUSTER.md point 9).
     walk.run(PLOT, None);
     assert!(shared.join("maze-curves.svg").is_file());
     assert!(
-        maze.join("summary.csv").is_file(),
-        "plot writes DIR/summary.csv"
+        shared.join("maze-curves.summary.csv").is_file(),
+        "plot writes PICTURE.summary.csv beside the picture"
     );
 
     // Shard 1 again, as a job of its own: it finds its runs done.
