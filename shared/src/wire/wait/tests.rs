@@ -190,7 +190,11 @@ fn a_slow_yield_parks_an_observing_wait_at_once() {
     // (Fast yields polling on is not asserted: on a loaded machine a real
     // yield may lose a slice, which is the case below.)
     assert!(!p.slow_yield());
-    // Yields that return a slice later: parks at the next clock read.
+    // Yields that return a slice later: parks at the next clock read, not
+    // at the budget's end (a budget no test thread outlives, so a test
+    // descheduled on a loaded machine cannot end the wait by the budget:
+    // CI once saw `p.pause()` false after the 20 ms budget).
+    p.budget = Duration::from_secs(3600);
     p.clock = Some(Instant::now() - SLOW_YIELD);
     let mut polls = 0;
     while p.pause() {
@@ -198,7 +202,6 @@ fn a_slow_yield_parks_an_observing_wait_at_once() {
         assert!(polls < YIELD_POLLS_PER_CLOCK, "still polling");
     }
     assert!(p.slow_yield());
-    assert!(p.elapsed() < policy.busy_budget);
     // Resumed after parking, the wait parks again within a few polls.
     let o = Observed::new(&policy);
     let mut again = o.resumed(&policy, Phase::Step, &p);
@@ -213,9 +216,10 @@ fn a_slow_yield_parks_an_observing_wait_at_once() {
         (WaitPolicy::observing(3, 2), Phase::Idle),
     ] {
         let mut p = Poller::new(&policy, phase);
+        p.budget = Duration::from_secs(3600);
         p.clock = Some(Instant::now() - SLOW_YIELD);
         for _ in 0..YIELD_POLLS_PER_CLOCK * 2 {
-            assert!(p.pause());
+            assert!(p.pause(), "{policy:?} {phase:?} stopped at a slow yield");
         }
         assert!(p.slow_yield());
     }
