@@ -31,6 +31,7 @@ fn write_run(dir: &Path, best: &[f64], goal: Option<usize>) {
         rank_fits_at_pass_limit: 0,
         stopped_early: None,
         noise: None,
+        questions_per_call: None,
         files: orchestrator::results::integrity::checks(dir).unwrap(),
     }
     .write(dir)

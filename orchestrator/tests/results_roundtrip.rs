@@ -32,6 +32,7 @@ fn summary(best: Option<f64>) -> RunSummary {
         rank_fits_at_pass_limit: 1,
         stopped_early: Some("the ES diverged".into()),
         noise: None,
+        questions_per_call: None,
         files: Default::default(),
     }
 }
@@ -170,6 +171,38 @@ fn calls_csv_spells_floats_as_display_and_missing_values_as_empty_cells() {
         s = 0.1 + 0.2
     );
     assert_eq!(text, want);
+}
+
+/// The questions asked per call (issue 28) round-trip; a summary.json
+/// written before they were recorded reads with them absent, and one
+/// without them is written without the key (so such a file stays as it
+/// was).
+#[test]
+fn run_summary_keeps_its_questions_and_an_older_file_reads_without_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let asked = RunSummary {
+        questions_per_call: Some(vec![0, 1, 1]),
+        ..summary(Some(1.0))
+    };
+    asked.write(dir.path()).unwrap();
+    assert_eq!(RunSummary::read(dir.path()).unwrap(), asked);
+    let path = RunSummary::path(dir.path());
+    let mut old: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    assert_eq!(old["questions_per_call"], serde_json::json!([0, 1, 1]));
+    assert!(old
+        .as_object_mut()
+        .unwrap()
+        .remove("questions_per_call")
+        .is_some());
+    std::fs::write(&path, old.to_string()).unwrap();
+    assert_eq!(
+        RunSummary::read(dir.path()).unwrap().questions_per_call,
+        None
+    );
+    summary(None).write(dir.path()).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(!text.contains("questions_per_call"), "{text}");
 }
 
 #[test]

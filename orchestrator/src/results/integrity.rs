@@ -298,6 +298,7 @@ mod tests {
             rank_fits_at_pass_limit: 0,
             stopped_early: None,
             noise: None,
+            questions_per_call: None,
             files,
         }
     }

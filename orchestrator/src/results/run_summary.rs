@@ -50,6 +50,15 @@ pub struct RunSummary {
     /// honest expert and a person, so their files are as before.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub noise: Option<NoiseCounts>,
+    /// Questions the expert was asked at each call, in call order (entry
+    /// k is call k + 1): the teacher's count, [`Teacher::asked`]. Absent in
+    /// runs made before it was recorded (those plot against calls only).
+    /// Here and not in `calls.csv`, whose bytes the published results and
+    /// the golden files pin.
+    ///
+    /// [`Teacher::asked`]: swarm_ppl_shared::teacher::Teacher::asked
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub questions_per_call: Option<Vec<usize>>,
     /// Size, lines and SHA-256 of each deterministic file (`calls.csv`,
     /// `archive.jsonl`), checked by every reader (`integrity.rs`); absent
     /// before schema 3.

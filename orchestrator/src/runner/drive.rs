@@ -93,6 +93,7 @@ pub(super) fn drive<A: Agents>(
     let result = result?;
     let mut summary = summarize(req, &result, started.elapsed().as_secs_f64());
     summary.noise = teacher.noise_counts();
+    summary.questions_per_call = Some(teacher.asked().to_vec());
     if let Some(why) = &result.stopped_early {
         tracing::warn!(
             calls = summary.expert_calls,
@@ -168,6 +169,7 @@ fn summarize(req: &RunRequest<'_>, result: &RunResult, wall: f64) -> RunSummary 
             .count(),
         stopped_early: result.stopped_early.clone(),
         noise: None,               // the teacher's, filled by `drive`
+        questions_per_call: None,  // the teacher's, filled by `drive`
         files: Default::default(), // filled by `RunFiles::finish`
     }
 }
