@@ -6,8 +6,14 @@ use std::path::Path;
 use std::process::Command;
 
 /// A finished robot run as `run` writes it (calls.csv as its bytes, so the
-/// test also pins the column order plot reads).
+/// test also pins the column order plot reads), made before questions per
+/// call were recorded.
 fn write_run(dir: &Path, best: &[f64], goal: Option<usize>) {
+    write_run_asked(dir, best, goal, None);
+}
+
+/// [`write_run`] recording `questions` asked per call.
+fn write_run_asked(dir: &Path, best: &[f64], goal: Option<usize>, questions: Option<Vec<usize>>) {
     std::fs::create_dir_all(dir).unwrap();
     let mut csv = String::from(
         "call,true_return,best_so_far,alpha,sigma,bvr_states,robot_steps,fit_objective,pairs\n",
@@ -31,22 +37,28 @@ fn write_run(dir: &Path, best: &[f64], goal: Option<usize>) {
         rank_fits_at_pass_limit: 0,
         stopped_early: None,
         noise: None,
-        questions_per_call: None,
+        questions_per_call: questions,
         files: orchestrator::results::integrity::checks(dir).unwrap(),
     }
     .write(dir)
     .unwrap();
 }
 
-/// `swarm-ppl plot DIR -o DIR/NAME`, which must succeed.
-fn plot(d: &Path, name: &str) {
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
+/// `swarm-ppl plot DIR -o DIR/NAME EXTRA…`.
+fn plot_with(d: &Path, name: &str, extra: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
         .arg("plot")
         .arg(d)
         .arg("-o")
         .arg(d.join(name))
+        .args(extra)
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+/// `swarm-ppl plot DIR -o DIR/NAME`, which must succeed.
+fn plot(d: &Path, name: &str) {
+    let out = plot_with(d, name, &[]);
     assert!(
         out.status.success(),
         "{}",
@@ -141,4 +153,71 @@ fn published_results_read_back_to_their_summary_csv() {
         checked += 1;
     }
     assert!(checked >= 2, "docs/results has its experiments");
+}
+
+/// `--x questions` draws runs against the questions they record
+/// (summary.json's `questions_per_call`); summary.csv still counts calls.
+/// A run without them (every published result, made before issue 28) is
+/// refused, naming its summary.json and what to do; by calls it still
+/// plots.
+#[test]
+fn plot_against_questions_draws_runs_that_record_them_and_refuses_the_others() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path().join("new");
+    let best = [0.0, 1.0, 2.0, 3.0];
+    write_run_asked(
+        &d.join("ppl-bvr/run-000"),
+        &best,
+        None,
+        Some(vec![0, 1, 1, 1]),
+    );
+    write_run_asked(
+        &d.join("expert-only/run-000"),
+        &best,
+        None,
+        Some(vec![0, 1, 2, 3]),
+    );
+    plot(&d, "calls.svg");
+    let by_calls = std::fs::read_to_string(d.join("summary.csv")).unwrap();
+    std::fs::remove_file(d.join("summary.csv")).unwrap();
+    let o = plot_with(&d, "questions.svg", &["--x", "questions"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::metadata(d.join("questions.svg")).unwrap().len() > 1000);
+    assert_eq!(
+        std::fs::read_to_string(d.join("summary.csv")).unwrap(),
+        by_calls
+    );
+
+    let old = tmp.path().join("old");
+    write_run(&old.join("ppl-bvr/run-000"), &best, None);
+    let published = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/results/maze");
+    for dir in [old.clone(), published] {
+        let o = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
+            .arg("plot")
+            .arg(&dir)
+            .args(["--x", "questions", "-o"])
+            .arg(tmp.path().join("refused.svg"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1), "{}: refused", dir.display());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("summary.json") && err.contains("--x questions"),
+            "{err}"
+        );
+        assert!(!tmp.path().join("refused.svg").exists());
+    }
+    let err = String::from_utf8_lossy(&plot_with(&old, "x.svg", &["--x", "questions"]).stderr)
+        .to_string();
+    assert!(
+        err.contains(
+            &old.join("ppl-bvr/run-000/summary.json")
+                .display()
+                .to_string()
+        ),
+        "{err}"
+    );
+    plot(&old, "calls.svg");
+    let o = plot_with(&old, "x.svg", &["--x", "answers"]);
+    assert_eq!(o.status.code(), Some(2), "an unknown axis is a usage error");
 }

@@ -1,8 +1,8 @@
 //! The picture `plot` draws: best true return so far (mean ± sd) over
-//! expert calls and α_t, one colour per algorithm fixed across pictures
-//! ([`algorithm_color`]), several directories told apart by dashes; the
-//! title names scenario, algorithms and runs, the y axis its unit, and the
-//! call axis has integer ticks.
+//! expert calls (or questions asked in all, [`XAxis`]) and α_t, one colour
+//! per algorithm fixed across pictures ([`algorithm_color`]), several
+//! directories told apart by dashes; the title names scenario, algorithms
+//! and runs, the y axis its unit, and the x axis has integer ticks.
 
 use super::stats::{mean_sd, mean_sd_kept, stopped_early, Trace};
 use crate::plotting::{algorithm_color, legend_number, plot_err};
@@ -10,6 +10,37 @@ use anyhow::Result;
 use plotters::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
 use swarm_ppl_shared::scenario::Task;
+
+/// What the picture's x axis counts (`plot --x`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum XAxis {
+    /// Expert calls, from 1 (the default).
+    #[default]
+    Calls,
+    /// Questions asked in all, from 0 (each run's summary.json
+    /// `questions_per_call`, summed).
+    Questions,
+}
+
+swarm_ppl_shared::named_enum! { XAxis: Calls = "calls", Questions = "questions" }
+
+impl XAxis {
+    /// The x of a trace's entry 0: call 1, or 0 questions asked.
+    fn first(self) -> i32 {
+        match self {
+            XAxis::Calls => 1,
+            XAxis::Questions => 0,
+        }
+    }
+}
+
+/// What the x axis of `axis` is called.
+pub fn x_desc(axis: XAxis) -> &'static str {
+    match axis {
+        XAxis::Calls => "expert calls",
+        XAxis::Questions => "questions asked (cumulative)",
+    }
+}
 
 /// What the runs read said about themselves (for the title and unit).
 #[derive(Debug, Clone, Default)]
@@ -70,12 +101,14 @@ pub struct Picture {
     series: Vec<Series>,
     title: String,
     unit: &'static str,
+    axis: XAxis,
     text: bool,
 }
 
 impl Picture {
-    /// The picture of `sweep` (series by label); `text` when a font exists.
-    pub fn new(sweep: &BTreeMap<String, Vec<Trace>>, seen: &Seen, text: bool) -> Self {
+    /// The picture of `sweep` (series by label, each trace's entry k at x
+    /// `axis.first() + k`); `text` when a font exists.
+    pub fn new(sweep: &BTreeMap<String, Vec<Trace>>, seen: &Seen, axis: XAxis, text: bool) -> Self {
         let dirs: Vec<&str> = {
             let mut d: Vec<&str> = Vec::new();
             for label in sweep.keys() {
@@ -128,6 +161,7 @@ impl Picture {
                 algorithms.join(", ")
             ),
             unit: return_unit(seen),
+            axis,
             text,
         }
     }
@@ -145,13 +179,15 @@ impl Picture {
             root
         };
         let (top, bottom) = root.split_vertically(480);
-        let calls = self
+        let first = self.axis.first();
+        let len = self
             .series
             .iter()
             .map(|c| c.best.len())
             .max()
             .unwrap_or(1)
             .max(2) as i32;
+        let xs = first..first + len - 1;
         let (lo, hi) = self
             .series
             .iter()
@@ -167,20 +203,25 @@ impl Picture {
         };
         let pad = 0.05 * (hi - lo);
         let best_desc = format!("best true return so far ({})", self.unit);
-        let mut chart = self.chart(&top, "mean ± sd over runs", calls, (lo - pad)..(hi + pad))?;
+        let mut chart = self.chart(
+            &top,
+            "mean ± sd over runs",
+            xs.clone(),
+            (lo - pad)..(hi + pad),
+        )?;
         self.mesh(&mut chart, &best_desc)?;
         for s in &self.series {
             let band: Vec<(i32, f64)> = s
                 .best
                 .iter()
                 .enumerate()
-                .map(|(k, &(m, sd))| (k as i32 + 1, m + sd))
+                .map(|(k, &(m, sd))| (k as i32 + first, m + sd))
                 .chain(
                     s.best
                         .iter()
                         .enumerate()
                         .rev()
-                        .map(|(k, &(m, sd))| (k as i32 + 1, m - sd)),
+                        .map(|(k, &(m, sd))| (k as i32 + first, m - sd)),
                 )
                 .filter(|p| p.1.is_finite())
                 .collect();
@@ -192,7 +233,7 @@ impl Picture {
                 .iter()
                 .enumerate()
                 .filter(|(_, p)| p.0.is_finite())
-                .map(|(k, &(m, _))| (k as i32 + 1, m))
+                .map(|(k, &(m, _))| (k as i32 + first, m))
                 .collect();
             self.line(&mut chart, s, points, true)?;
         }
@@ -205,7 +246,7 @@ impl Picture {
                         .iter()
                         .map(|s| s.best.as_slice())
                         .collect::<Vec<_>>(),
-                    calls,
+                    len,
                     ((lo - pad), (hi + pad)),
                 ))
                 .background_style(WHITE.mix(0.8))
@@ -222,7 +263,7 @@ impl Picture {
             .map(|p| p.0)
             .fold(0.0f64, f64::max)
             .max(1.0);
-        let mut chart = self.chart(&bottom, "α_t (mean over runs)", calls, 0f64..amax * 1.05)?;
+        let mut chart = self.chart(&bottom, "α_t (mean over runs)", xs, 0f64..amax * 1.05)?;
         self.mesh(&mut chart, "α (dimensionless)")?;
         for s in &self.series {
             let pts: Vec<(i32, f64)> = s
@@ -230,7 +271,7 @@ impl Picture {
                 .iter()
                 .enumerate()
                 .filter(|(_, p)| p.0.is_finite())
-                .map(|(k, p)| (k as i32 + 1, p.0))
+                .map(|(k, p)| (k as i32 + first, p.0))
                 .collect();
             if !pts.is_empty() {
                 self.line(&mut chart, s, pts, false)?;
@@ -244,7 +285,7 @@ impl Picture {
         &self,
         area: &'b DrawingArea<DB, plotters::coord::Shift>,
         caption: &str,
-        calls: i32,
+        x: std::ops::Range<i32>,
         y: std::ops::Range<f64>,
     ) -> Result<Chart<'b, DB>> {
         let mut builder = ChartBuilder::on(area);
@@ -255,7 +296,7 @@ impl Picture {
                 .x_label_area_size(40)
                 .y_label_area_size(70);
         }
-        builder.build_cartesian_2d(1..calls, y).map_err(plot_err)
+        builder.build_cartesian_2d(x, y).map_err(plot_err)
     }
 
     fn mesh<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>, y_desc: &str) -> Result<()> {
@@ -263,8 +304,9 @@ impl Picture {
         let y_label = |y: &f64| legend_number(*y, 3);
         let mut mesh = chart.configure_mesh();
         if self.text {
-            // An i32 call axis: plotters puts its ticks on whole calls.
-            mesh.x_desc("expert calls")
+            // An i32 x axis: plotters puts its ticks on whole calls
+            // (questions).
+            mesh.x_desc(x_desc(self.axis))
                 .y_desc(y_desc)
                 .y_label_formatter(&y_label);
         } else {
@@ -320,10 +362,11 @@ type Chart<'b, DB> = ChartContext<
 /// curve it can avoid (it hid Expert-Only's after call 430 of the full
 /// maze sweep, always at the lower right). The legend is taken to span
 /// 40 % of the width and 24 px per series of the chart's ≈ 420 px height.
-/// On a tie: lower right, upper right, upper left, lower left.
+/// On a tie: lower right, upper right, upper left, lower left. `len`:
+/// the entries of the longest curve (calls, or questions + 1).
 fn legend_corner(
     series: &[&[(f64, f64)]],
-    calls: i32,
+    len: i32,
     (y_lo, y_hi): (f64, f64),
 ) -> SeriesLabelPosition {
     let w = 0.4;
@@ -339,7 +382,7 @@ fn legend_corner(
         (SeriesLabelPosition::LowerLeft, (0.0, w), (0.0, h)),
     ];
     let span = (y_hi - y_lo).max(1e-12);
-    let x_span = f64::from((calls - 1).max(1));
+    let x_span = f64::from((len - 1).max(1));
     let points: Vec<(f64, f64)> = series
         .iter()
         .flat_map(|s| {

@@ -1,8 +1,9 @@
 //! `swarm-ppl plot DIR… -o curves.svg|png`: mean ± sd of the best true
-//! return so far vs expert calls, one line per algorithm (several
-//! directories overlaid, labelled by directory), and α_t; plus
-//! `summary.csv` beside the picture (`summary_path`: never into an input
-//! the picture is not in).
+//! return so far vs expert calls (or, with `--x questions`, vs questions
+//! asked in all), one line per algorithm (several directories overlaid,
+//! labelled by directory), and α_t; plus `summary.csv` beside the picture
+//! (`summary_path`: never into an input the picture is not in), by calls
+//! whatever the axis.
 //! DIR is any level of the results layout: a run, an algorithm, an
 //! experiment. The drawing is `draw.rs`.
 
@@ -17,11 +18,13 @@ use crate::results::{
     find_runs, read_calls, read_riverswim_calls, FoundRun, RunInfo, RunKind, RunSummary, Unfinished,
 };
 use anyhow::Result;
+pub use draw::XAxis;
 use draw::{Picture, Seen};
 use plotters::prelude::*;
-use stats::{calls_to_level, mean_and_sd, mean_sd_kept, Trace};
+use stats::{calls_to_level, mean_and_sd, mean_sd_kept, on_questions, Trace};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use swarm_ppl_shared::{Error, ErrorKind};
 
 /// Arguments of `plot`.
 #[derive(Debug, Clone, clap::Args)]
@@ -33,6 +36,11 @@ pub struct PlotArgs {
     /// The picture to write (.svg or .png).
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
+    /// The x axis: expert calls, or questions asked in all (recorded in
+    /// each run's summary.json since issue 28; a run without them is
+    /// refused, named). summary.csv counts calls either way.
+    #[arg(long = "x", value_enum, default_value_t = XAxis::Calls)]
+    pub x: XAxis,
     /// Unfinished or damaged runs.
     #[command(flatten)]
     pub read: ReadFlags,
@@ -151,13 +159,17 @@ fn experiment_name(run: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// A robot run: its calls.csv, and its calls to goal from summary.json.
+/// A robot run: its calls.csv, and its calls to goal and questions from
+/// summary.json.
 fn read_robot_run(dir: &Path) -> Result<Trace> {
     let calls = read_calls(&dir.join("calls.csv"))?;
+    let summary = RunSummary::read(dir)?;
     Ok(Trace {
         best: calls.iter().map(|c| c.best_so_far).collect(),
         alpha: calls.iter().map(|c| c.alpha.unwrap_or(f64::NAN)).collect(),
-        calls_to_goal: RunSummary::read(dir)?.expert_calls_to_goal,
+        calls_to_goal: summary.expert_calls_to_goal,
+        questions: summary.questions_per_call,
+        source: RunSummary::path(dir),
     })
 }
 
@@ -169,15 +181,76 @@ fn read_riverswim_run(path: &Path) -> Result<Trace> {
         best: calls.iter().map(|c| c.best_so_far).collect(),
         alpha: calls.iter().map(|c| c.alpha.unwrap_or(f64::NAN)).collect(),
         calls_to_goal: calls.iter().find(|c| c.optimal_a).map(|c| c.call),
+        questions: None,
+        source: path.to_path_buf(),
     })
+}
+
+/// `sweep` against questions asked (`--x questions`): each run's curves
+/// put on the cumulative count of the questions its summary.json records
+/// ([`on_questions`]). A run that records none (made before they were
+/// recorded; a 2-D RiverSwim run) is refused, named, with what to do
+/// ([`ErrorKind::Input`]); one whose count of calls differs from its
+/// calls.csv is damaged ([`ErrorKind::Corrupt`]).
+pub fn against_questions(
+    sweep: &BTreeMap<String, Vec<Trace>>,
+) -> Result<BTreeMap<String, Vec<Trace>>> {
+    let mut out = BTreeMap::new();
+    for (label, runs) in sweep {
+        let mut moved = Vec::with_capacity(runs.len());
+        for t in runs {
+            let Some(asked) = &t.questions else {
+                return Err(Error::input(format!(
+                    "{}: the run records no questions asked per call (summary.json's \
+                     questions_per_call: runs made before swarm-ppl recorded them, and 2-D \
+                     RiverSwim runs, have none)",
+                    t.source.display()
+                ))
+                .with_hint(
+                    "plot it against expert calls (leave out --x questions), or make the run \
+                     again with this swarm-ppl",
+                )
+                .into());
+            };
+            if asked.len() != t.best.len() {
+                return Err(Error::new(
+                    ErrorKind::Corrupt,
+                    format!(
+                        "{}: questions_per_call has {} calls but the run's calls.csv {}",
+                        t.source.display(),
+                        asked.len(),
+                        t.best.len()
+                    ),
+                )
+                .with_hint("the run is damaged: make it again")
+                .into());
+            }
+            moved.push(Trace {
+                best: on_questions(&t.best, asked),
+                alpha: on_questions(&t.alpha, asked),
+                ..t.clone()
+            });
+        }
+        out.insert(label.clone(), moved);
+    }
+    Ok(out)
 }
 
 /// Execute `plot`.
 pub fn execute(args: &PlotArgs) -> Result<()> {
     let (sweep, seen) = read_dirs(&args.dirs, Unfinished::skip_if(args.read.skip_unfinished))?;
+    let drawn = match args.x {
+        XAxis::Calls => None,
+        XAxis::Questions => Some(against_questions(&sweep)?),
+    };
     let summary_path = summary_path(&args.dirs, &args.output);
     crate::results::write_atomic(&summary_path, summary_csv(&sweep).as_bytes())?;
-    let picture = Picture::new(&sweep, &seen, ensure_font());
+    let picture = Picture::new(
+        drawn.as_ref().unwrap_or(&sweep),
+        &seen,
+        args.x,
+        ensure_font(),
+    );
     match format_of(&args.output)? {
         ImageFormat::Svg => {
             picture.draw(SVGBackend::new(&args.output, (1000, 800)).into_drawing_area())?
@@ -190,11 +263,12 @@ pub fn execute(args: &PlotArgs) -> Result<()> {
     crate::stdout::line(crate::stdout::result(&json, || {
         let runs: usize = sweep.values().map(Vec::len).sum();
         format!(
-            "plot: {} ({} series, {runs} runs: best true return so far vs expert calls, and α)\n  \
+            "plot: {} ({} series, {runs} runs: best true return so far vs {}, and α)\n  \
              table: {} (per series: calls to goal, return after k calls, speed-up vs expert-only)\n\
              next: open {} in a browser or image viewer",
             args.output.display(),
             sweep.len(),
+            draw::x_desc(args.x),
             summary_path.display(),
             args.output.display(),
         )
@@ -332,12 +406,71 @@ mod tests {
     }
 
     #[test]
+    fn a_curve_moves_onto_the_questions_asked() {
+        // versus-best: 0, 1, 1 questions; call t's value from t − 1 on.
+        assert_eq!(
+            stats::on_questions(&[1.0, 2.0, 3.0], &[0, 1, 1]),
+            [1.0, 2.0, 3.0]
+        );
+        // all-pairs: 0, 1, 2; call 3's value once its 2 questions are asked.
+        assert_eq!(
+            stats::on_questions(&[1.0, 2.0, 3.0], &[0, 1, 2]),
+            [1.0, 2.0, 2.0, 3.0]
+        );
+        // A first call that asks (Expert-Only per iteration): nothing before.
+        let v = stats::on_questions(&[5.0, 6.0], &[2, 1]);
+        assert!(v[0].is_nan() && v[1].is_nan(), "{v:?}");
+        assert_eq!(v[2..], [5.0, 6.0]);
+        // A call that asks nothing: the later value holds at its q.
+        assert_eq!(
+            stats::on_questions(&[1.0, 4.0, 5.0], &[0, 0, 1]),
+            [4.0, 5.0]
+        );
+    }
+
+    fn kind(e: &anyhow::Error) -> ErrorKind {
+        e.downcast_ref::<Error>().expect("a swarm-ppl error").kind()
+    }
+
+    #[test]
+    fn a_run_without_question_counts_is_refused_naming_it() {
+        let trace = |questions: Option<Vec<usize>>| Trace {
+            best: vec![1.0, 2.0],
+            alpha: vec![f64::NAN; 2],
+            questions,
+            source: PathBuf::from("old/ppl-bvr/run-000/summary.json"),
+            ..Trace::default()
+        };
+        let sweep = |t: Trace| BTreeMap::from([("ppl-bvr".to_string(), vec![t])]);
+        let moved = against_questions(&sweep(trace(Some(vec![0, 1])))).unwrap();
+        assert_eq!(moved["ppl-bvr"][0].best, [1.0, 2.0]);
+        let e = against_questions(&sweep(trace(None))).unwrap_err();
+        assert_eq!(kind(&e), ErrorKind::Input);
+        assert!(
+            e.to_string().contains("old/ppl-bvr/run-000/summary.json"),
+            "{e}"
+        );
+        let e = against_questions(&sweep(trace(Some(vec![0])))).unwrap_err();
+        assert_eq!(kind(&e), ErrorKind::Corrupt);
+    }
+
+    #[test]
+    fn the_command_line_spells_each_axis_by_its_name() {
+        use clap::ValueEnum;
+        let clap: Vec<String> = XAxis::value_variants()
+            .iter()
+            .map(|v| v.to_possible_value().unwrap().get_name().to_string())
+            .collect();
+        assert_eq!(clap, XAxis::ALL.map(|x| x.name().to_string()));
+    }
+
+    #[test]
     fn speedup_is_ratio_of_calls_to_the_same_level() {
         let mut sweep = BTreeMap::new();
         let t = |best: Vec<f64>| Trace {
             alpha: vec![f64::NAN; best.len()],
             best,
-            calls_to_goal: None,
+            ..Trace::default()
         };
         sweep.insert(
             "expert-only".to_string(),

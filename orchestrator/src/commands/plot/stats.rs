@@ -2,6 +2,8 @@
 //! (`mod.rs`) and its picture (`draw.rs`): a run's trace and the
 //! mean ± sd across runs.
 
+use std::path::PathBuf;
+
 /// One run's trace, as read from its calls.csv.
 #[derive(Debug, Clone, Default)]
 pub struct Trace {
@@ -11,6 +13,13 @@ pub struct Trace {
     pub alpha: Vec<f64>,
     /// First call whose policy reached the goal (from summary.json).
     pub calls_to_goal: Option<usize>,
+    /// Questions asked at each call (summary.json's `questions_per_call`;
+    /// None for runs made before they were recorded, and the 2-D RiverSwim).
+    pub questions: Option<Vec<usize>>,
+    /// The file that records (or would record) the run's questions, named
+    /// when they are missing: its summary.json, or a 2-D RiverSwim run's
+    /// file.
+    pub source: PathBuf,
 }
 
 /// Mean and sample standard deviation of `v` (NaN, NaN when empty).
@@ -64,6 +73,32 @@ fn mean_sd_of<'s>(
 pub fn stopped_early(series: &[&[f64]]) -> usize {
     let len = series.iter().map(|s| s.len()).max().unwrap_or(0);
     series.iter().filter(|s| s.len() < len).count()
+}
+
+/// `values` (one per call) against questions asked, `asked[k]` at call
+/// k + 1: entry q is the value of the last call all of whose questions
+/// were asked once q questions had been asked in all (a call's value is
+/// known when its questions are answered), up to the run's total; NaN
+/// before the first call's questions are all asked (Expert-Only counted
+/// per iteration asks λ − 1 at its first call). Calls that ask nothing
+/// share their predecessor's q, and the later value holds.
+pub fn on_questions(values: &[f64], asked: &[usize]) -> Vec<f64> {
+    let total: usize = asked.iter().sum();
+    let mut at: Vec<Option<f64>> = vec![None; total + 1];
+    let mut q = 0;
+    for (&v, &a) in values.iter().zip(asked) {
+        q += a;
+        at[q] = Some(v);
+    }
+    let mut held = f64::NAN;
+    at.into_iter()
+        .map(|v| {
+            if let Some(v) = v {
+                held = v;
+            }
+            held
+        })
+        .collect()
 }
 
 /// First call (1-based) at which a mean curve reaches `level`.
