@@ -147,19 +147,31 @@ impl From<AlphaRuleArg> for AlphaRule {
     }
 }
 
+/// A clap value parser for one of `all` (the variants of a
+/// `named_enum!`, spelled by their names), whose error lists the accepted
+/// names: `unknown WHAT "x"; accepted: a, b, c`.
+pub fn one_of<T>(
+    what: &'static str,
+    all: &'static [T],
+) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static
+where
+    T: Copy + std::fmt::Display + Send + Sync + 'static,
+{
+    move |s: &str| {
+        all.iter()
+            .copied()
+            .find(|v| v.to_string() == s)
+            .ok_or_else(|| {
+                let names: Vec<String> = all.iter().map(ToString::to_string).collect();
+                format!("unknown {what} {s:?}; accepted: {}", names.join(", "))
+            })
+    }
+}
+
 /// Parse an algorithm name (a clap value parser), with the accepted names
 /// in the error.
 pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
-    Algorithm::parse(s).ok_or_else(|| {
-        format!(
-            "unknown algorithm {s:?}; accepted: {}",
-            Algorithm::ALL
-                .iter()
-                .map(|a| a.name())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    })
+    one_of("algorithm", &Algorithm::ALL)(s)
 }
 
 /// A clap value parser for a count of `what` (at least 1) that says what is
@@ -205,6 +217,19 @@ mod tests {
             .iter()
             .map(|v| v.to_possible_value().unwrap().get_name().to_string())
             .collect()
+    }
+
+    #[test]
+    fn a_name_says_what_it_accepts() {
+        assert_eq!(
+            super::parse_algorithm("novelty"),
+            Ok(super::Algorithm::Novelty)
+        );
+        let e = super::parse_algorithm("ppl").unwrap_err();
+        assert!(
+            e.starts_with("unknown algorithm \"ppl\"; accepted: ppl-bvr, ppl-param,"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -109,6 +109,27 @@ fn run_info_keeps_its_protocol_and_an_older_file_reads_as_all_pairs() {
     );
 }
 
+/// The selection rule a run used is read from `parameters` (where a
+/// `teach --selection` is too): left out there at its default; unknown
+/// for a file without `parameters`.
+#[test]
+fn run_info_says_the_selection_its_parameters_record() {
+    use swarm_ppl_shared::ppl::Selection;
+    let with = |parameters: serde_json::Value| RunInfo {
+        parameters: Some(parameters),
+        ..info()
+    };
+    let aeus = with(serde_json::json!({ "learning": { "selection": "aeus" } }));
+    assert_eq!(aeus.selection(), Some(Selection::Aeus));
+    let default = with(serde_json::json!({ "learning": { "epsilon": 0.45 } }));
+    assert_eq!(default.selection(), Some(Selection::Ppl));
+    assert_eq!(
+        info().selection(),
+        None,
+        "no parameters: the scenario text says"
+    );
+}
+
 #[test]
 fn run_summary_round_trips_with_and_without_a_best_return() {
     let dir = tempfile::tempdir().unwrap();

@@ -192,6 +192,73 @@ fn answers_of_another_run_are_refused() {
     );
 }
 
+/// `teach ARGS`, run to its end (a refusal comes before any page is
+/// served): its exit code and stderr.
+fn teach_refused(
+    sc: &std::path::Path,
+    out: &std::path::Path,
+    extra: &[&str],
+) -> (Option<i32>, String) {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
+        .arg("teach")
+        .arg(sc)
+        .args(["--seed", "2", "--queries", "4", "--transport", "local"])
+        .args(["--listen", "127.0.0.1:0", "--out"])
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap();
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// `--selection` is checked as `--protocol` is: an unknown name is a usage
+/// error listing the accepted ones; the rule is part of the run the
+/// answers belong to, so a session resumed with another one is refused,
+/// naming the selection, as another protocol is.
+#[test]
+fn a_selection_is_checked_and_kept_like_a_protocol() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenario(tmp.path(), "maze.toml", 100, "versus-best");
+    let out = tmp.path().join("teach");
+    let (code, err) = teach_refused(&sc, &out, &["--selection", "greedy"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("unknown selection \"greedy\"; accepted: ppl, aeus, ensemble"),
+        "{err}"
+    );
+    let (code, err) = teach_refused(&sc, &out, &["--protocol", "pairs"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("unknown protocol \"pairs\"; accepted: all-pairs, insertion, versus-best"),
+        "{err}"
+    );
+    {
+        let t = Teach::start_with(
+            &sc,
+            2,
+            4,
+            &out,
+            &["--selection", "aeus"],
+            std::process::Stdio::inherit(),
+        );
+        let id = pending_id(&t);
+        let body = format!("{{\"id\":{id},\"answer\":\"same\"}}");
+        let (status, _) = post(&t, Some(&t.token), "application/json", &body);
+        assert_eq!(status, 200);
+    }
+    for other in [&["--selection", "ensemble"][..], &[]] {
+        let (code, err) = teach_refused(&sc, &out, other);
+        assert_eq!(code, Some(1), "{other:?}: {err}");
+        assert!(
+            err.contains("answers.jsonl") && err.contains("its selection differs"),
+            "{other:?}: {err}"
+        );
+    }
+}
+
 /// `teach` waiting for an answer, sent `signal`: it ends cleanly with exit
 /// 130 (README's "stopped by Ctrl-C or SIGTERM"), saying once how to
 /// resume; the run has no end marker and its log only the header.

@@ -2,13 +2,13 @@
 //! a browser; `swarm-ppl teach --review DIR` shows a finished run.
 
 use crate::flags::DEFAULT_ROBOT_QUERIES;
-use crate::flags::{parse_algorithm, AgentFlags};
+use crate::flags::{one_of, parse_algorithm, AgentFlags};
 use crate::shutdown::Shutdown;
 use crate::teach::session::{review, teach, SessionPlan};
 use anyhow::{bail, Result};
 use std::net::SocketAddr;
 use std::path::PathBuf;
-use swarm_ppl_shared::ppl::Algorithm;
+use swarm_ppl_shared::ppl::{Algorithm, Selection};
 use swarm_ppl_shared::teacher::Protocol;
 
 /// Arguments of `teach`.
@@ -31,8 +31,12 @@ pub struct TeachArgs {
     #[arg(long, default_value = "results/teach")]
     pub out: PathBuf,
     /// all-pairs, insertion or versus-best (default: the scenario's expert.protocol).
-    #[arg(long)]
-    pub protocol: Option<String>,
+    #[arg(long, value_parser = one_of("protocol", &Protocol::ALL))]
+    pub protocol: Option<Protocol>,
+    /// Which demonstration the learner shows: ppl, aeus or ensemble
+    /// (default: the scenario's learning.selection; DESIGN §13).
+    #[arg(long, value_parser = one_of("selection", &Selection::ALL))]
+    pub selection: Option<Selection>,
     /// Where the page is served: loopback only unless told otherwise.
     #[arg(long, default_value = "127.0.0.1:7878")]
     pub listen: SocketAddr,
@@ -52,21 +56,14 @@ pub fn execute(args: &TeachArgs, shutdown: &Shutdown) -> Result<()> {
     let Some(scenario) = args.scenario.clone() else {
         bail!("teach needs a scenario file (or --review DIR for a finished run)");
     };
-    let protocol = match args.protocol.as_deref() {
-        None => None,
-        Some(name) => Some(Protocol::parse(name).ok_or_else(|| {
-            anyhow::anyhow!(
-                "unknown --protocol {name:?}; accepted: all-pairs, insertion, versus-best"
-            )
-        })?),
-    };
     let plan = SessionPlan {
         scenario,
         algorithm: args.algorithm,
         seed: args.seed,
         queries: args.queries,
         out: args.out.clone(),
-        protocol,
+        protocol: args.protocol,
+        selection: args.selection,
         listen: args.listen,
         agents: args.agents.clone(),
     };

@@ -6,6 +6,7 @@ use super::AlgorithmName;
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+use swarm_ppl_shared::ppl::Selection;
 use swarm_ppl_shared::teacher::Protocol;
 
 /// A run's `run.json`.
@@ -102,6 +103,19 @@ impl RunInfo {
         self.parameters = Some(parameters);
         self.provenance = Some(provenance);
         self
+    }
+
+    /// The selection rule the run used (DESIGN §13): `learning.selection`
+    /// of `parameters`, the default where that leaves it out, which also
+    /// holds a `teach --selection` the scenario text does not; None when
+    /// the file predates `parameters` (its scenario text says it) or names
+    /// a rule this build does not know.
+    pub fn selection(&self) -> Option<Selection> {
+        let parameters = self.parameters.as_ref()?;
+        match parameters.get("learning").and_then(|l| l.get("selection")) {
+            None => Some(Selection::default()),
+            Some(name) => name.as_str().and_then(Selection::parse),
+        }
     }
 
     /// `DIR/run.json`.

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
+use swarm_ppl_shared::ppl::Selection;
 use swarm_ppl_shared::teacher::Answer;
 
 /// What fixes the questions a run asks: answers given to one run cannot be
@@ -23,10 +24,26 @@ pub struct RunIdentity {
     pub algorithm: crate::results::AlgorithmName,
     /// Protocol name.
     pub protocol: String,
+    /// Selection rule name (`learning.selection` or `teach --selection`);
+    /// absent in logs made before it was recorded, which were all `ppl`,
+    /// and not written when `ppl`, so those logs' header is as it was.
+    #[serde(
+        default = "default_selection",
+        skip_serializing_if = "is_default_selection"
+    )]
+    pub selection: String,
     /// Robots per episode.
     pub robots: usize,
     /// The scenario's TOML text.
     pub scenario: String,
+}
+
+fn default_selection() -> String {
+    Selection::default().name().to_string()
+}
+
+fn is_default_selection(name: &str) -> bool {
+    name == Selection::default().name()
 }
 
 /// One answer: which question it answers and what it says.
@@ -169,6 +186,7 @@ fn check_identity(path: &Path, found: &RunIdentity, wanted: &RunIdentity) -> Res
         ("seed", found.seed != wanted.seed),
         ("algorithm", found.algorithm != wanted.algorithm),
         ("protocol", found.protocol != wanted.protocol),
+        ("selection", found.selection != wanted.selection),
         ("robots", found.robots != wanted.robots),
         ("scenario", found.scenario != wanted.scenario),
     ];
@@ -180,4 +198,49 @@ fn check_identity(path: &Path, found: &RunIdentity, wanted: &RunIdentity) -> Res
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn identity(selection: &str) -> RunIdentity {
+        RunIdentity {
+            seed: 1,
+            algorithm: "ppl-bvr".into(),
+            protocol: "versus-best".to_string(),
+            selection: selection.to_string(),
+            robots: 1,
+            scenario: "name = \"x\"\n".to_string(),
+        }
+    }
+
+    #[test]
+    fn a_session_with_another_selection_is_refused_and_an_older_log_reads_as_ppl() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (mut log, given) = AnswerLog::open(tmp.path(), &identity("aeus")).unwrap();
+        assert!(given.is_empty());
+        let answer = LoggedAnswer {
+            call: 2,
+            question: 0,
+            other: 1,
+            answer: Answer::Better,
+        };
+        log.append(&answer).unwrap();
+        drop(log);
+        let e = AnswerLog::open(tmp.path(), &identity("ensemble")).unwrap_err();
+        assert!(e.to_string().contains("its selection differs"), "{e}");
+        let (_, given) = AnswerLog::open(tmp.path(), &identity("aeus")).unwrap();
+        assert_eq!(given, [answer]);
+
+        // A log of before selections: its header has no such key, and
+        // reads as the default; a default one is written the same way.
+        let old = tempfile::tempdir().unwrap();
+        drop(AnswerLog::open(old.path(), &identity("ppl")).unwrap());
+        let text = std::fs::read_to_string(old.path().join(ANSWERS_FILE)).unwrap();
+        assert!(!text.contains("selection"), "{text}");
+        drop(AnswerLog::open(old.path(), &identity("ppl")).unwrap());
+        let e = AnswerLog::open(old.path(), &identity("aeus")).unwrap_err();
+        assert!(e.to_string().contains("its selection differs"), "{e}");
+    }
 }

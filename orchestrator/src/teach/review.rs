@@ -43,6 +43,10 @@ pub fn reviewed_run(dir: &Path) -> Result<ReviewedRun> {
     if info.robots != scenario.robots {
         scenario = scenario.with_robots(info.robots, &origin)?;
     }
+    // The page shows the rule in force, also one `teach --selection` chose.
+    if let Some(selection) = info.selection() {
+        scenario.learning.selection = selection;
+    }
     Ok(ReviewedRun {
         seed: info.seed,
         protocol: info.protocol,

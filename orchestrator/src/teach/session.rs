@@ -15,7 +15,7 @@ use std::io::Write;
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use swarm_ppl_shared::ppl::Algorithm;
+use swarm_ppl_shared::ppl::{Algorithm, Selection};
 use swarm_ppl_shared::teacher::{Counting, ExpertSettings, Protocol, Teacher};
 
 /// What a teach session runs.
@@ -33,6 +33,8 @@ pub struct SessionPlan {
     pub out: PathBuf,
     /// The protocol, when not the scenario's.
     pub protocol: Option<Protocol>,
+    /// The selection rule, when not the scenario's.
+    pub selection: Option<Selection>,
     /// Where the page is served.
     pub listen: SocketAddr,
     /// Where the agents run.
@@ -77,6 +79,9 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
     if let Some(p) = plan.protocol {
         loaded.scenario.expert.protocol = p;
     }
+    if let Some(s) = plan.selection {
+        loaded.scenario.learning.selection = s;
+    }
     let scenario = loaded.scenario.clone();
     let protocol = scenario.expert.protocol;
     refuse_per_iteration(&scenario.expert, plan)?;
@@ -94,6 +99,7 @@ pub fn teach(plan: &SessionPlan, shutdown: &Shutdown) -> Result<()> {
         seed: plan.seed,
         algorithm: plan.algorithm.into(),
         protocol: protocol.name().to_string(),
+        selection: scenario.learning.selection.name().to_string(),
         robots: scenario.robots,
         scenario: loaded.text.clone(),
     };

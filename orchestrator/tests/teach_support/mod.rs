@@ -72,7 +72,7 @@ impl Teach {
     /// `swarm-ppl teach SCENARIO --seed S --queries Q --transport local
     /// --listen 127.0.0.1:0 --out OUT`, waiting for its URL.
     pub fn start(scenario: &Path, seed: u64, queries: usize, out: &Path) -> Teach {
-        Self::start_with_stderr(scenario, seed, queries, out, Stdio::inherit())
+        Self::start_with(scenario, seed, queries, out, &[], Stdio::inherit())
     }
 
     /// [`Teach::start`] with its stderr sent to `stderr` (a file, to read
@@ -84,6 +84,19 @@ impl Teach {
         out: &Path,
         stderr: impl Into<Stdio>,
     ) -> Teach {
+        Self::start_with(scenario, seed, queries, out, &[], stderr)
+    }
+
+    /// [`Teach::start`] with `extra` flags (`--protocol P`, `--selection
+    /// S`, …) and its stderr sent to `stderr`.
+    pub fn start_with(
+        scenario: &Path,
+        seed: u64,
+        queries: usize,
+        out: &Path,
+        extra: &[&str],
+        stderr: impl Into<Stdio>,
+    ) -> Teach {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"));
         cmd.arg("teach")
             .arg(scenario)
@@ -93,6 +106,7 @@ impl Teach {
                 "--queries",
                 &queries.to_string(),
             ])
+            .args(extra)
             .args(["--transport", "local", "--listen", "127.0.0.1:0", "--out"])
             .arg(out)
             // Its own iceoryx2 directory (the telemetry feed's domain).
