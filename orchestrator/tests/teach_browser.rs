@@ -2,7 +2,9 @@
 //! WebDriver by fantoccini) answers the teach page as the scripted expert
 //! would — reading each comparison's outcomes from the page, deciding in
 //! the test, answering by keyboard or click — and the taught run must be
-//! byte-identical to the scripted run with the same seed and protocol.
+//! byte-identical to the scripted run with the same seed and protocol
+//! (insertion; and versus-best with the aeus rule, chosen by `teach`'s
+//! flags against `run --set`).
 //! What a person sees is checked on the way: the α each comparison is
 //! labelled with (the same in teaching and review, equal to calls.csv),
 //! "finished" after the last answer, the shortcuts after the speed control
@@ -23,7 +25,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::expert::{Expert, Outcome};
 use swarm_ppl_shared::scenario::Task;
-use teach_support::{assert_same_run, http, scenario, scripted_run, Teach};
+use teach_support::{assert_same_run, http, scenario, scripted_run, scripted_run_with, Teach};
 
 const CHROMEDRIVER: &str = "chromedriver";
 const CHROMIUM: &str = "/usr/bin/chromium";
@@ -402,6 +404,62 @@ async fn a_browser_teaching_as_the_scripted_expert_gives_the_scripted_run() {
     c.goto(&review.url).await.unwrap();
     let seen = review_alphas(&c).await;
     assert_eq!(seen, done.alphas, "review shows the α teaching showed");
+    let _ = c.close().await;
+}
+
+/// APRIL's setting taught in a browser (DESIGN §13): `teach --protocol
+/// versus-best --selection aeus` on a scenario that says neither, the page
+/// naming both, one question per call after the first, answered as the
+/// scripted expert; the files are those of `swarm-ppl run` with the same
+/// seed and `--set expert.protocol=versus-best --set
+/// learning.selection=aeus`, and both runs record the same questions.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_browser_teaching_versus_best_gives_the_scripted_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenario(tmp.path(), "maze.toml", 150, "all-pairs");
+    let (seed, queries) = (4, 6);
+    let scripted = tmp.path().join("scripted");
+    let sets = [
+        "--set",
+        "expert.protocol=versus-best",
+        "--set",
+        "learning.selection=aeus",
+    ];
+    scripted_run_with(&sc, seed, queries, &scripted, &sets);
+    let driver = Driver::start();
+    let c = driver.browser().await;
+    let out = tmp.path().join("taught");
+    let flags = ["--protocol", "versus-best", "--selection", "aeus"];
+    let mut teach = Teach::start_with(&sc, seed, queries, &out, &flags, Stdio::inherit());
+    open(&c, &teach).await;
+    pending(&c).await;
+    let shown: (String, String) = js(
+        &c,
+        "return [document.getElementById('setting-protocol').textContent, \
+                 document.getElementById('setting-selection').textContent]",
+    )
+    .await;
+    assert_eq!(
+        shown,
+        ("versus-best".into(), "aeus".into()),
+        "the page names the flags' values"
+    );
+    let done = answer_as(&c, &mut teach, expert_of(Task::Maze), None).await;
+    wait_status(&c, "finished").await;
+    assert!(teach.wait(LIMIT), "teach failed");
+    assert_eq!(
+        done.given,
+        queries - 1,
+        "one question per call after the first"
+    );
+    assert_same_run(&out, &scripted);
+    let questions = |dir: &Path| {
+        orchestrator::results::RunSummary::read(dir)
+            .unwrap()
+            .questions_per_call
+    };
+    assert_eq!(questions(&out), Some(vec![0, 1, 1, 1, 1, 1]));
+    assert_eq!(questions(&out), questions(&scripted));
     let _ = c.close().await;
 }
 

@@ -37,6 +37,11 @@ pub fn scenario(dir: &Path, name: &str, horizon: u32, protocol: &str) -> PathBuf
 /// run directory (`OUT/ppl-bvr/run-000/` of the one results layout) moved
 /// to `out`, where `teach --out` writes its run.
 pub fn scripted_run(scenario: &Path, seed: u64, queries: usize, out: &Path) {
+    scripted_run_with(scenario, seed, queries, out, &[]);
+}
+
+/// [`scripted_run`] with `extra` flags (`--set KEY=VALUE`, …).
+pub fn scripted_run_with(scenario: &Path, seed: u64, queries: usize, out: &Path, extra: &[&str]) {
     let base = out.with_extension("layout");
     let o = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
         .arg("run")
@@ -47,6 +52,7 @@ pub fn scripted_run(scenario: &Path, seed: u64, queries: usize, out: &Path) {
             "--queries",
             &queries.to_string(),
         ])
+        .args(extra)
         .args(["--transport", "local", "--out"])
         .arg(&base)
         .env("RUST_LOG", "warn")
