@@ -37,6 +37,11 @@ pub fn scenario(dir: &Path, name: &str, horizon: u32, protocol: &str) -> PathBuf
 /// run directory (`OUT/ppl-bvr/run-000/` of the one results layout) moved
 /// to `out`, where `teach --out` writes its run.
 pub fn scripted_run(scenario: &Path, seed: u64, queries: usize, out: &Path) {
+    scripted_run_with(scenario, seed, queries, out, &[]);
+}
+
+/// [`scripted_run`] with `extra` flags (`--set KEY=VALUE`, …).
+pub fn scripted_run_with(scenario: &Path, seed: u64, queries: usize, out: &Path, extra: &[&str]) {
     let base = out.with_extension("layout");
     let o = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"))
         .arg("run")
@@ -47,6 +52,7 @@ pub fn scripted_run(scenario: &Path, seed: u64, queries: usize, out: &Path) {
             "--queries",
             &queries.to_string(),
         ])
+        .args(extra)
         .args(["--transport", "local", "--out"])
         .arg(&base)
         .env("RUST_LOG", "warn")
@@ -72,7 +78,7 @@ impl Teach {
     /// `swarm-ppl teach SCENARIO --seed S --queries Q --transport local
     /// --listen 127.0.0.1:0 --out OUT`, waiting for its URL.
     pub fn start(scenario: &Path, seed: u64, queries: usize, out: &Path) -> Teach {
-        Self::start_with_stderr(scenario, seed, queries, out, Stdio::inherit())
+        Self::start_with(scenario, seed, queries, out, &[], Stdio::inherit())
     }
 
     /// [`Teach::start`] with its stderr sent to `stderr` (a file, to read
@@ -84,6 +90,19 @@ impl Teach {
         out: &Path,
         stderr: impl Into<Stdio>,
     ) -> Teach {
+        Self::start_with(scenario, seed, queries, out, &[], stderr)
+    }
+
+    /// [`Teach::start`] with `extra` flags (`--protocol P`, `--selection
+    /// S`, …) and its stderr sent to `stderr`.
+    pub fn start_with(
+        scenario: &Path,
+        seed: u64,
+        queries: usize,
+        out: &Path,
+        extra: &[&str],
+        stderr: impl Into<Stdio>,
+    ) -> Teach {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_swarm-ppl"));
         cmd.arg("teach")
             .arg(scenario)
@@ -93,6 +112,7 @@ impl Teach {
                 "--queries",
                 &queries.to_string(),
             ])
+            .args(extra)
             .args(["--transport", "local", "--listen", "127.0.0.1:0", "--out"])
             .arg(out)
             // Its own iceoryx2 directory (the telemetry feed's domain).
