@@ -577,8 +577,23 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
     walk.run(START_NOW, None);
     let done = watch(&walk, &job, Duration::from_secs(90), all_done);
     for (i, t) in &done {
-        assert_eq!(t.state, "COMPLETED", "task {i}: {t:?}");
-        assert_eq!(t.exit_code, "0:0", "task {i}: {t:?}");
+        // A task that failed says why in its own log (swarm-ppl's error).
+        let log = checkout.join(format!("slurm-sweep-{job}_{i}.log"));
+        let said = || std::fs::read_to_string(&log).unwrap_or_default();
+        assert_eq!(
+            t.state,
+            "COMPLETED",
+            "task {i}: {t:?}; {}:\n{}",
+            log.display(),
+            said()
+        );
+        assert_eq!(
+            t.exit_code,
+            "0:0",
+            "task {i}: {t:?}; {}:\n{}",
+            log.display(),
+            said()
+        );
     }
     assert_eq!(done["1"].restarts, "1", "task 1 ran twice");
     let log = checkout.join(format!("slurm-sweep-{job}_1.log"));

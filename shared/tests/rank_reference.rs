@@ -580,3 +580,126 @@ fn pass_limit_is_an_error_for_fit_and_a_best_effort_model_within_limit() {
         Fitted::PassLimit { error, .. } => panic!("{error}"),
     }
 }
+
+/// Two problems found by `reports_its_own_objective_and_gap` (a CI run,
+/// 2026-12-24), small and well scaled (11 pairs, norms 1.4–3.1), each of
+/// which the fit reported as not converged after its interior-point
+/// attempt: in the first the polish had certified the gap in the very
+/// certificate after which that method became due, and the point kept was
+/// the polished one, within the tolerance ("gap 1.3e-15" against 1e-9 ×
+/// 1.97); in the second (one more feature of item 1) the method did not
+/// certify and the fit ended there, at a relative gap of 1.3e-4, where
+/// coordinate descent goes on now.
+#[test]
+fn well_scaled_fits_the_interior_method_did_not_certify_are_converged() {
+    for (features, pairs) in [first_case(), second_case()] {
+        let problem = RankProblem {
+            features: features.into_iter().map(Mu::from_entries).collect(),
+            pairs,
+            dims: 6,
+            queries: 1,
+        };
+        let params = params(CConvention::Sum, 0.5495564919414876);
+        let model = fit(&problem, &params, None).expect("certified");
+        assert!(model.gap <= params.tolerance * model.objective);
+    }
+}
+
+type Case = (Vec<Vec<(u32, f64)>>, Vec<(usize, usize)>);
+
+fn first_case() -> Case {
+    let features: Vec<Vec<(u32, f64)>> = vec![
+        vec![(1, -1.5371077639829989)],
+        vec![
+            (1, 1.3024079230970624),
+            (3, 1.4802896622671147),
+            (4, 0.21601024172193878),
+        ],
+        vec![
+            (1, 0.6689385674387414),
+            (2, -0.32242046876321295),
+            (3, -1.0055456588957783),
+            (4, -1.3653852953977321),
+            (5, 0.43835523230282347),
+        ],
+        vec![(0, -0.5115494726398181), (5, 1.3486051198343114)],
+        vec![
+            (0, 1.221869542079737),
+            (1, 1.9648746329057933),
+            (2, -0.22691703488994386),
+            (3, -0.8483284415512389),
+            (4, 1.1547668685117716),
+            (5, -1.3911204578051695),
+        ],
+        vec![
+            (0, 1.3197993044545573),
+            (1, 1.3304006115559173),
+            (3, -0.7052521898006381),
+            (4, 0.5650966620900328),
+            (5, -1.972328943249992),
+        ],
+    ];
+    let pairs = vec![
+        (1, 0),
+        (2, 0),
+        (1, 3),
+        (2, 3),
+        (4, 0),
+        (4, 1),
+        (4, 2),
+        (4, 3),
+        (1, 5),
+        (2, 5),
+        (4, 5),
+    ];
+    (features, pairs)
+}
+
+fn second_case() -> Case {
+    let features: Vec<Vec<(u32, f64)>> = vec![
+        vec![(1, -1.5371077639829989)],
+        vec![
+            (0, 0.34436461135747537),
+            (1, 1.3024079230970624),
+            (3, 1.4802896622671147),
+            (4, 0.21601024172193878),
+        ],
+        vec![
+            (1, 0.6689385674387414),
+            (2, -0.32242046876321295),
+            (3, -1.0055456588957783),
+            (4, -1.3653852953977321),
+            (5, 0.43835523230282347),
+        ],
+        vec![(0, -0.5115494726398181), (5, 1.3486051198343114)],
+        vec![
+            (0, 1.221869542079737),
+            (1, 1.9648746329057933),
+            (2, -0.22691703488994386),
+            (3, -0.8483284415512389),
+            (4, 1.1547668685117716),
+            (5, -1.3911204578051695),
+        ],
+        vec![
+            (0, 1.3197993044545573),
+            (1, 1.3304006115559173),
+            (3, -0.7052521898006381),
+            (4, 0.5650966620900328),
+            (5, -1.972328943249992),
+        ],
+    ];
+    let pairs = vec![
+        (1, 0),
+        (2, 0),
+        (1, 3),
+        (2, 3),
+        (4, 0),
+        (4, 1),
+        (4, 2),
+        (4, 3),
+        (1, 5),
+        (2, 5),
+        (4, 5),
+    ];
+    (features, pairs)
+}

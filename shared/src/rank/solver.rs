@@ -34,6 +34,13 @@ use rand::SeedableRng;
 /// bench's archives of 100 and 316 policies).
 pub const MAX_EPOCHS: usize = 100_000;
 
+/// Items whose norms span at most this ratio are well scaled: their Gram
+/// matrix's condition (≤ its square, 1e16) is within f64's, so
+/// coordinate descent can still certify a fit the interior-point method
+/// did not. Past it (PPL_param's runaway archives) a fit that method did
+/// not certify ends at once.
+const WELL_SCALED_SPAN: f64 = 1e8;
+
 /// Seed of the stream that shuffles the pairs each pass (DESIGN §11: all
 /// randomness from seeded ChaCha). The optimum does not depend on it; only
 /// the path to it does, so it is fixed rather than taken from a run seed.
@@ -262,9 +269,18 @@ impl<'a> Dcd<'a> {
                 if self.interior(&mut hard, tolerance, cancel)? {
                     break;
                 }
-                // More passes would not certify what the interior-point
-                // method could not (see `Dcd::interior`).
-                return Some((epochs, false));
+                let (low, high) = self.norm_span();
+                if !(high <= low * WELL_SCALED_SPAN) {
+                    // Out of f64's reach (PPL_param's runaway θ: norms
+                    // spanning 1e18–1e66): no number of passes certifies
+                    // what the interior-point method could not.
+                    return Some((epochs, false));
+                }
+                // A well-scaled problem the interior-point method did not
+                // certify (`rank_reference`'s proptest found one: 11
+                // pairs, norms 1.4–3.1): coordinate descent goes on from
+                // the best point it kept, to the pass limit, as it did
+                // before the method existed.
             }
         }
         Some((epochs, true))
@@ -367,14 +383,18 @@ impl<'a> Dcd<'a> {
         };
     }
 
-    fn not_converged(&self, tolerance: f64, epochs: usize) -> Error {
-        let cert = self.certificate;
-        let norms = self
-            .features
+    /// The smallest and largest norm of the items that are not zero.
+    fn norm_span(&self) -> (f64, f64) {
+        self.features
             .iter()
             .map(|f| f.entries.iter().map(|&(_, v)| v * v).sum::<f64>().sqrt())
-            .filter(|&n| n > 0.0);
-        let (low, high) = norms.fold((f64::INFINITY, 0.0f64), |(l, h), n| (l.min(n), h.max(n)));
+            .filter(|&n| n > 0.0)
+            .fold((f64::INFINITY, 0.0f64), |(l, h), n| (l.min(n), h.max(n)))
+    }
+
+    fn not_converged(&self, tolerance: f64, epochs: usize) -> Error {
+        let cert = self.certificate;
+        let (low, high) = self.norm_span();
         Error::new(
             ErrorKind::Numeric,
             format!(

@@ -136,7 +136,10 @@ impl Dcd<'_> {
                 }
                 self.alpha = best.1;
                 self.certify();
-                Some(false)
+                // The start may be certified already: the polish of the
+                // certificate that made this method due can reach the
+                // tolerance (found by `rank_reference`'s proptest).
+                Some(self.certificate.within(tolerance))
             }
         }
     }
