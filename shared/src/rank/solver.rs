@@ -270,7 +270,9 @@ impl<'a> Dcd<'a> {
                     break;
                 }
                 let (low, high) = self.norm_span();
-                if !(high <= low * WELL_SCALED_SPAN) {
+                // Written so that a NaN norm counts as not well scaled.
+                let well_scaled = high <= low * WELL_SCALED_SPAN;
+                if !well_scaled {
                     // Out of f64's reach (PPL_param's runaway θ: norms
                     // spanning 1e18–1e66): no number of passes certifies
                     // what the interior-point method could not.
