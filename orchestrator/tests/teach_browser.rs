@@ -196,10 +196,7 @@ async fn answer_as(
             if matches!(key, Key::Left) {
                 done.left_after_speed += 1;
             }
-            let keys = KeyActions::new("keyboard".into())
-                .then(KeyAction::Down { value: key.into() })
-                .then(KeyAction::Up { value: key.into() });
-            c.perform_actions(keys).await.unwrap();
+            press(c, key).await;
         }
         // Wait for the acknowledgement (the answer is on disk by then).
         let t1 = Instant::now();
@@ -223,6 +220,14 @@ async fn answer_as(
         last = page.id;
         done.given += 1;
     }
+}
+
+/// Press and release `key` on the page, as a person at the keyboard does.
+async fn press(c: &Client, key: Key) {
+    let keys = KeyActions::new("keyboard".into())
+        .then(KeyAction::Down { value: key.into() })
+        .then(KeyAction::Up { value: key.into() });
+    c.perform_actions(keys).await.unwrap();
 }
 
 /// Choose a speed in the drop-down (which leaves it focused, as a mouse
@@ -491,14 +496,7 @@ async fn review_alphas(c: &Client) -> BTreeMap<usize, String> {
             previous.as_ref().is_none_or(|a| *a == page.alpha),
             "call {call}"
         );
-        let keys = KeyActions::new("keyboard".into())
-            .then(KeyAction::Down {
-                value: Key::Right.into(),
-            })
-            .then(KeyAction::Up {
-                value: Key::Right.into(),
-            });
-        c.perform_actions(keys).await.unwrap();
+        press(c, Key::Right).await;
     }
     alphas
 }
@@ -597,14 +595,7 @@ async fn a_second_tab_is_told_and_the_message_stays(c: &Client, teach: &Teach, e
         body.to_string().as_bytes(),
     );
     assert_eq!(status, 200, "{said}");
-    let keys = KeyActions::new("keyboard".into())
-        .then(KeyAction::Down {
-            value: Key::Left.into(),
-        })
-        .then(KeyAction::Up {
-            value: Key::Left.into(),
-        });
-    c.perform_actions(keys).await.unwrap();
+    press(c, Key::Left).await;
     let notice = || js::<String>(c, "return document.getElementById('notice').textContent");
     let t0 = Instant::now();
     let refused = loop {
