@@ -10,10 +10,13 @@ questions per call (over every call of every run), the mean questions
 asked by call 20 and by the last call, and the mean wall time per call.
 A run made before `questions_per_call` was recorded is refused, named.
 """
-import json
+import glob
+import os
 import statistics
 import sys
 from pathlib import Path
+
+from published import runs as published_runs
 
 
 def main(dirs):
@@ -22,13 +25,13 @@ def main(dirs):
     print("| cell | algorithm | runs | questions per call | asked by call 20 | asked in all | wall per call (s) |")
     print("|---|---|---|---|---|---|---|")
     for cell in map(Path, dirs):
-        for alg in sorted(p for p in cell.iterdir() if p.is_dir()):
-            runs = []
-            for run in sorted(alg.glob("run-[0-9][0-9][0-9]")):
-                s = json.loads((run / "summary.json").read_text())
+        # As the other tables: a cell's algorithm directories, so that a
+        # glob that also names the pictures beside the cells reads the cells.
+        for alg in sorted(Path(a) for a in glob.glob(os.path.join(cell, "*/"))):
+            runs = [s for s, _ in published_runs(str(alg))]
+            for s in runs:
                 if s.get("questions_per_call") is None:
-                    sys.exit(f"{run}/summary.json: no questions_per_call (made before it was recorded)")
-                runs.append(s)
+                    sys.exit(f"{alg}: run seed {s['seed']}: no questions_per_call (made before it was recorded)")
             if not runs:
                 continue
             per_call = [q for s in runs for q in s["questions_per_call"]]

@@ -579,20 +579,12 @@ fn docs_cluster_walk_through_on_slurm_merges_into_the_unsharded_sweep() {
     for (i, t) in &done {
         // A task that failed says why in its own log (swarm-ppl's error).
         let log = checkout.join(format!("slurm-sweep-{job}_{i}.log"));
-        let said = || std::fs::read_to_string(&log).unwrap_or_default();
         assert_eq!(
-            t.state,
-            "COMPLETED",
+            (t.state.as_str(), t.exit_code.as_str()),
+            ("COMPLETED", "0:0"),
             "task {i}: {t:?}; {}:\n{}",
             log.display(),
-            said()
-        );
-        assert_eq!(
-            t.exit_code,
-            "0:0",
-            "task {i}: {t:?}; {}:\n{}",
-            log.display(),
-            said()
+            std::fs::read_to_string(&log).unwrap_or_default()
         );
     }
     assert_eq!(done["1"].restarts, "1", "task 1 ran twice");
