@@ -4,8 +4,8 @@
 //! file's header says which run and call). A noisy teacher's archives must
 //! certify, quickly in work (passes), at an objective no worse than dlib's
 //! `svm_rank_trainer`; PPL_param's archives under the unbounded ES (θ
-//! norms spanning 18–65 orders of magnitude) cannot be certified in f64,
-//! and the fit must say so at once with a w no worse than w = 0. Times are
+//! norms spanning 18–65 orders of magnitude) must certify too, within an
+//! exact bound of the optimum (DESIGN §4, *Out of f64's reach*). Times are
 //! measured by `cargo bench -p swarm-ppl-shared --bench rank` and reported
 //! in docs/PERFORMANCE.md, not asserted here.
 
@@ -13,7 +13,6 @@ use std::path::PathBuf;
 use swarm_ppl_shared::rank::{
     fit_within_limit, objective, svmlight, CConvention, Fitted, RankParams, RankProblem,
 };
-use swarm_ppl_shared::ErrorKind;
 
 fn fixture(name: &str) -> RankProblem {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -98,34 +97,45 @@ fn a_warm_start_from_the_fit_before_certifies_the_grown_archive() {
     assert!((warm.objective - cold.objective).abs() <= tolerance);
 }
 
+/// A lower bound on (P)'s optimum for each PPL_param fixture: the dual
+/// Σα − ½‖Σα_p d_p‖² at the α of a certified fit, evaluated in exact
+/// rational arithmetic from the file's decimal values (weak duality makes
+/// any α in the box a lower bound; the script is in docs/PERFORMANCE.md,
+/// "RankSVM on the stalled fixtures"). dlib's `svm_rank_trainer` reached
+/// 45.0536 on the maze fixture in 56.7 s and did not finish the two-robot
+/// one in 15 minutes; w = 0 gives the number of pairs, 52 and 72.
+const EXACT_LOWER_BOUND: [(&str, f64); 2] = [
+    ("maze-ppl-param-call53.dat", 0.023_193_187_932),
+    ("two-robot-ppl-param-call26.dat", 0.020_970_663_357_1),
+];
+
 #[test]
-fn ppl_params_runaway_archives_end_at_once_with_no_worse_than_w_zero() {
-    for name in [
-        "maze-ppl-param-call53.dat",
-        "two-robot-ppl-param-call26.dat",
-    ] {
+fn ppl_params_runaway_archives_certify_within_an_exact_bound_of_the_optimum() {
+    for (name, bound) in EXACT_LOWER_BOUND {
         let problem = fixture(name);
-        let pairs = problem.pairs.len() as f64;
-        match fit_within_limit(&problem, &params(), None).unwrap() {
-            Fitted::Converged(model) => panic!("{name} certified: {model:?}"),
-            Fitted::PassLimit { model, error } => {
-                assert_eq!(error.kind(), ErrorKind::Numeric);
-                assert!(error.message().contains("norms span"), "{error}");
-                assert!(
-                    error.hint().unwrap_or_default().contains("theta_box"),
-                    "{error}"
-                );
-                assert!(
-                    model.iterations <= MOST_PASSES,
-                    "{name}: {}",
-                    model.iterations
-                );
-                assert!(
-                    model.objective <= pairs,
-                    "{name}: {} is worse than w = 0's {pairs}",
-                    model.objective
-                );
-            }
-        }
+        let model = match fit_within_limit(&problem, &params(), None).unwrap() {
+            Fitted::Converged(model) => model,
+            Fitted::PassLimit { error, .. } => panic!("{name}: {error}"),
+        };
+        assert!(
+            model.iterations <= MOST_PASSES,
+            "{name}: {} passes",
+            model.iterations
+        );
+        // Items whose norms span 7.8 to 2e66: every long pair's margin is
+        // far above 1 (its hinge exactly 0), so (P)'s objective at w,
+        // recomputed, is the fit's.
+        let recomputed = objective(&problem, &model.w, model.c_effective);
+        assert!(
+            (recomputed - model.objective).abs() <= 1e-9 * recomputed,
+            "{name}: {recomputed} against {}",
+            model.objective
+        );
+        assert!(
+            model.objective <= bound * (1.0 + 1e-6),
+            "{name}: {} against the optimum's lower bound {bound}",
+            model.objective
+        );
+        assert!(model.objective >= bound * (1.0 - 1e-6), "{name}");
     }
 }

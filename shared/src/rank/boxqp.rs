@@ -1,6 +1,6 @@
 //! A small dense box-constrained convex QP, the polishing step's
 //! subproblem: minimise φ(x) = ½(x−x₀)ᵀQ(x−x₀) + g₀ᵀ(x−x₀) over
-//! 0 ≤ x ≤ upper, Q symmetric positive *semi*-definite.
+//! 0 ≤ x ≤ upper (one bound per unknown), Q symmetric positive *semi*-definite.
 //!
 //! A primal active-set method (Nocedal & Wright §16.5) adapted to a
 //! singular Q: each round takes the Newton step on the open unknowns
@@ -55,15 +55,20 @@ pub(super) fn solve(
     q: &[f64],
     x0: &[f64],
     g0: &[f64],
-    upper: f64,
+    upper: &[f64],
 ) -> (Vec<f64>, bool) {
     let n = x0.len();
     debug_assert_eq!(q.len(), n * n);
+    debug_assert_eq!(upper.len(), n);
     let tol = settings.gradient_tolerance;
     // Rounding of a step that lands on a bound.
-    let slack = 1e-12 * upper;
+    let slack = |i: usize| 1e-12 * upper[i];
     let mut x = x0.to_vec();
-    let mut status: Vec<Status> = x.iter().map(|&v| Status::of(v, upper)).collect();
+    let mut status: Vec<Status> = x
+        .iter()
+        .zip(upper)
+        .map(|(&v, &u)| Status::of(v, u))
+        .collect();
     let gradient = |x: &[f64]| -> Vec<f64> {
         (0..n)
             .map(|i| {
@@ -94,17 +99,17 @@ pub(super) fn solve(
             let mut crossed = false;
             for (&i, s) in chosen.iter().zip(&step) {
                 let v = x[i] + s;
-                if v < -slack {
+                if v < -slack(i) {
                     (x[i], status[i], crossed) = (0.0, Status::Lower, true);
-                } else if v > upper + slack {
-                    (x[i], status[i], crossed) = (upper, Status::Upper, true);
+                } else if v > upper[i] + slack(i) {
+                    (x[i], status[i], crossed) = (upper[i], Status::Upper, true);
                 }
             }
             if crossed {
                 continue;
             }
             for (&i, s) in chosen.iter().zip(&step) {
-                x[i] = (x[i] + s).clamp(0.0, upper);
+                x[i] = (x[i] + s).clamp(0.0, upper[i]);
             }
             // A gradient left on the dependent unknowns: follow the
             // zero-curvature direction d (d_u = −g_u, d_c = A_cc⁻¹ A_cu g_u).
@@ -149,7 +154,7 @@ pub(super) fn solve(
 /// Move x along the descent direction d (gradient g there) to the line's
 /// minimum or the first bound, whichever is nearer; a bound reached fixes
 /// its unknown.
-fn follow(x: &mut [f64], status: &mut [Status], d: &[f64], g: &[f64], q: &[f64], upper: f64) {
+fn follow(x: &mut [f64], status: &mut [Status], d: &[f64], g: &[f64], q: &[f64], upper: &[f64]) {
     let n = x.len();
     let slope: f64 = d.iter().zip(g).map(|(a, b)| a * b).sum();
     let curvature: f64 = (0..n)
@@ -166,7 +171,7 @@ fn follow(x: &mut [f64], status: &mut [Status], d: &[f64], g: &[f64], q: &[f64],
         let room = if d[i] < 0.0 {
             x[i] / -d[i]
         } else if d[i] > 0.0 {
-            (upper - x[i]) / d[i]
+            (upper[i] - x[i]) / d[i]
         } else {
             continue;
         };
@@ -179,13 +184,13 @@ fn follow(x: &mut [f64], status: &mut [Status], d: &[f64], g: &[f64], q: &[f64],
         return;
     }
     for i in 0..n {
-        x[i] = (x[i] + t * d[i]).clamp(0.0, upper);
+        x[i] = (x[i] + t * d[i]).clamp(0.0, upper[i]);
     }
     if let Some(i) = blocking {
         if d[i] < 0.0 {
             (x[i], status[i]) = (0.0, Status::Lower);
         } else {
-            (x[i], status[i]) = (upper, Status::Upper);
+            (x[i], status[i]) = (upper[i], Status::Upper);
         }
     }
 }
@@ -220,7 +225,7 @@ mod tests {
         // gradient at x0 of ½(d·x)² − Σx: d·(d·x0) − 1
         let dx0 = d[0] * x0[0] + d[1] * x0[1];
         let g0 = [d[0] * dx0 - 1.0, d[1] * dx0 - 1.0];
-        let (x, settled) = solve(&SETTINGS, &q, &x0, &g0, 10.0);
+        let (x, settled) = solve(&SETTINGS, &q, &x0, &g0, &[10.0; 2]);
         assert!(settled);
         // Optimum: all mass on the unknown with the smaller d (x₁ = 1/d₁²).
         assert!(x[1].abs() < 1e-12, "{x:?}");
@@ -236,7 +241,7 @@ mod tests {
             .collect();
         for g0 in [[-1.0, -1.0, -1.0], [0.5, -2.0, 0.1], [-0.3, 0.4, -3.0]] {
             let x0 = [0.5, 0.5, 0.5];
-            let (x, settled) = solve(&SETTINGS, &q, &x0, &g0, 1.0);
+            let (x, settled) = solve(&SETTINGS, &q, &x0, &g0, &[1.0; 3]);
             assert!(settled);
             let got = phi(&q, &x0, &g0, &x);
             // Brute force over a fine grid of the unit cube.

@@ -35,11 +35,30 @@ use rand::SeedableRng;
 pub const MAX_EPOCHS: usize = 100_000;
 
 /// Items whose norms span at most this ratio are well scaled: their Gram
-/// matrix's condition (≤ its square, 1e16) is within f64's, so
-/// coordinate descent can still certify a fit the interior-point method
-/// did not. Past it (PPL_param's runaway archives) a fit that method did
-/// not certify ends at once.
+/// matrix's condition (≤ its square, 1e16) is within f64's. Past it
+/// (PPL_param's runaway archives) the polish works in units of each pair's
+/// length, where that matrix has a unit diagonal.
 const WELL_SCALED_SPAN: f64 = 1e8;
+
+/// The smallest margin per unit norm a pair is fitted to: pair p's
+/// coordinate steps aim at margin max(1, ‖d_p‖·this) rather than 1. A pair
+/// difference longer than 10¹² (PPL_param's θ after an unbounded ES, norms
+/// up to 2·10⁶⁶) has a margin known only to ‖w‖·‖d_p‖·10⁻¹⁶ in f64, far
+/// more than the 1 the dual asks of it; aiming it at ‖d_p‖·10⁻¹² keeps its
+/// margin out of that rounding (for ‖w‖ up to ~100), and its hinge at
+/// exactly 0. The certificate stays (P)'s own (dual Σα − ½‖w‖²), so what
+/// the higher aim costs, Σα_p(aim_p − 1) ≈ 10⁻¹²·Σα_p‖d_p‖, is inside the
+/// gap it checks; 10⁻¹² keeps it below the 10⁻⁹ tolerance on the fixtures
+/// (10⁻¹⁰ did not: 3·10⁻⁸ on the maze PPL_param fixture).
+/// Every BvR pair (norms ≤ ~10) aims at exactly 1, so those fits keep their
+/// bits (DESIGN §4, *Out of f64's reach*).
+const ROBUST_MARGIN_PER_NORM: f64 = 1e-12;
+
+/// The margin pair difference of squared norm `q` is fitted to
+/// ([`ROBUST_MARGIN_PER_NORM`]).
+fn aim(q: f64) -> f64 {
+    (q.sqrt() * ROBUST_MARGIN_PER_NORM).max(1.0)
+}
 
 /// Seed of the stream that shuffles the pairs each pass (DESIGN §11: all
 /// randomness from seeded ChaCha). The optimum does not depend on it; only
@@ -170,6 +189,12 @@ struct Dcd<'a> {
     c: f64,
     /// Q_pp = ‖d_p‖².
     q_diag: Vec<f64>,
+    /// The margin each pair's steps aim at ([`aim`]).
+    aims: Vec<f64>,
+    /// The items' norms span at most [`WELL_SCALED_SPAN`].
+    well_scaled: bool,
+    /// Each pair's unit for the polish: 1 when `well_scaled`, else ‖d_p‖.
+    unit: Vec<f64>,
     alpha: Vec<f64>,
     /// w = Σ α_p d_p, updated step by step, recomputed after each pass.
     w: Vec<f64>,
@@ -198,11 +223,25 @@ impl<'a> Dcd<'a> {
                 };
             }
         }
+        let q_diag = diagonal(&problem.features, pairs, problem.dims);
+        let (low, high) = norm_span(&problem.features);
+        let well_scaled = high <= low * WELL_SCALED_SPAN;
+        let unit = if well_scaled {
+            vec![1.0; pairs.len()]
+        } else {
+            q_diag
+                .iter()
+                .map(|&q| if q > 0.0 { q.sqrt() } else { 1.0 })
+                .collect()
+        };
         let mut dcd = Dcd {
             features: &problem.features,
             pairs,
             c,
-            q_diag: diagonal(&problem.features, pairs, problem.dims),
+            aims: q_diag.iter().map(|&q| aim(q)).collect(),
+            well_scaled,
+            unit,
+            q_diag,
             alpha,
             w: vec![0.0; problem.dims],
             scores: vec![0.0; problem.features.len()],
@@ -265,24 +304,13 @@ impl<'a> Dcd<'a> {
                 self.polish(polish::MAX_FREE_STALLED);
                 (stall_reference, stalled_for) = (relative_gap, 0);
             }
-            if hard.due(self, epochs) {
-                if self.interior(&mut hard, tolerance, cancel)? {
-                    break;
-                }
-                let (low, high) = self.norm_span();
-                // Written so that a NaN norm counts as not well scaled.
-                let well_scaled = high <= low * WELL_SCALED_SPAN;
-                if !well_scaled {
-                    // Out of f64's reach (PPL_param's runaway θ: norms
-                    // spanning 1e18–1e66): no number of passes certifies
-                    // what the interior-point method could not.
-                    return Some((epochs, false));
-                }
-                // A well-scaled problem the interior-point method did not
-                // certify (`rank_reference`'s proptest found one: 11
-                // pairs, norms 1.4–3.1): coordinate descent goes on from
-                // the best point it kept, to the pass limit, as it did
-                // before the method existed.
+            // The interior-point method, once due. Where it does not certify
+            // (`rank_reference`'s proptest found well-scaled such problems:
+            // 11 pairs, norms 1.4–3.1) coordinate descent goes on from the
+            // best point it kept, to the pass limit, as it did before the
+            // method existed.
+            if hard.due(self, epochs) && self.interior(&mut hard, tolerance, cancel)? {
+                break;
             }
         }
         Some((epochs, true))
@@ -299,7 +327,7 @@ impl<'a> Dcd<'a> {
         (0..self.alpha.len())
             .filter(|&i| {
                 let (p, o) = self.pairs[i];
-                let g = self.scores[p] - self.scores[o] - 1.0;
+                let g = self.scores[p] - self.scores[o] - self.aims[i];
                 let a = self.alpha[i];
                 if a <= 0.0 {
                     g < 0.0
@@ -317,7 +345,7 @@ impl<'a> Dcd<'a> {
         let c = self.c;
         for &i in active {
             let (p, o) = self.pairs[i];
-            let g = self.features[p].dot(&self.w) - self.features[o].dot(&self.w) - 1.0;
+            let g = self.features[p].dot(&self.w) - self.features[o].dot(&self.w) - self.aims[i];
             let a = self.alpha[i];
             let pg = if a <= 0.0 {
                 g.min(0.0)
@@ -385,18 +413,9 @@ impl<'a> Dcd<'a> {
         };
     }
 
-    /// The smallest and largest norm of the items that are not zero.
-    fn norm_span(&self) -> (f64, f64) {
-        self.features
-            .iter()
-            .map(|f| f.entries.iter().map(|&(_, v)| v * v).sum::<f64>().sqrt())
-            .filter(|&n| n > 0.0)
-            .fold((f64::INFINITY, 0.0f64), |(l, h), n| (l.min(n), h.max(n)))
-    }
-
     fn not_converged(&self, tolerance: f64, epochs: usize) -> Error {
         let cert = self.certificate;
-        let (low, high) = self.norm_span();
+        let (low, high) = norm_span(self.features);
         Error::new(
             ErrorKind::Numeric,
             format!(
@@ -412,6 +431,15 @@ impl<'a> Dcd<'a> {
              (for PPL_param: bound θ with learning.es.theta_box)",
         )
     }
+}
+
+/// The smallest and largest norm of the items that are not zero.
+fn norm_span(features: &[Mu]) -> (f64, f64) {
+    features
+        .iter()
+        .map(|f| f.entries.iter().map(|&(_, v)| v * v).sum::<f64>().sqrt())
+        .filter(|&n| n > 0.0)
+        .fold((f64::INFINITY, 0.0f64), |(l, h), n| (l.min(n), h.max(n)))
 }
 
 /// ‖f[p] − f[o]‖² for every pair, as ‖f_p‖² + ‖f_o‖² − 2⟨f_p, f_o⟩ (one

@@ -85,11 +85,10 @@ impl Dcd<'_> {
     /// Solve (P) by the interior-point method, judging each iterate by the
     /// certificate at `tolerance`; certificate up to date at the end.
     /// `None` once `cancel` says stop, else whether the tolerance was
-    /// reached. The method converges on every problem f64 can represent
-    /// (its system stays positive definite), so when it does not certify
-    /// the problem is out of f64's reach — features whose norms span tens
-    /// of orders of magnitude (PPL_param's θ after its ES ran away) — and
-    /// the fit ends with the best w found, not certified.
+    /// reached. Where it does not certify — features whose norms span tens
+    /// of orders of magnitude (PPL_param's θ after its ES ran away), or a
+    /// small well-scaled problem it leaves at a gap above the tolerance —
+    /// the best point found is kept for coordinate descent to go on from.
     pub(super) fn interior(
         &mut self,
         switch: &mut Switch,

@@ -39,6 +39,16 @@ const SETTINGS: BoxQp = BoxQp {
     gradient_tolerance: 1e-10,
 };
 
+/// The settings for a problem whose pairs span many orders of magnitude
+/// (solved in units of each pair's length): its long pairs' margins are
+/// their aims (`solver.rs`'s `aim`) to 10⁻¹² of their length, so their
+/// gradients must be settled well below that.
+const SCALED: BoxQp = BoxQp {
+    rounds: 200,
+    rank_tolerance: 1e-13,
+    gradient_tolerance: 1e-15,
+};
+
 impl Dcd<'_> {
     /// Solve the dual over the pairs with 0 < α < C, the others fixed, if
     /// there are at most `max_free` of them; keep the result if the dual
@@ -52,30 +62,42 @@ impl Dcd<'_> {
         if n == 0 || n > max_free {
             return;
         }
+        // In units of each pair's length (1 for a well-scaled problem, so
+        // its arithmetic is exactly the unscaled one): Q_ab/(u_a·u_b) has a
+        // unit diagonal however many orders of magnitude the pairs span.
+        let unit: Vec<f64> = free.iter().map(|&i| self.unit[i]).collect();
         let mut q = vec![0.0; n * n];
         let mut scratch = vec![0.0; self.w.len()];
         for (a, &i) in free.iter().enumerate() {
             self.scatter(i, 1.0, &mut scratch);
             for (b, &k) in free.iter().enumerate().skip(a) {
-                let v = self.difference_dot(k, &scratch);
+                let v = self.difference_dot(k, &scratch) / (unit[a] * unit[b]);
                 q[a * n + b] = v;
                 q[b * n + a] = v;
             }
             self.scatter(i, -1.0, &mut scratch);
         }
-        // The dual's gradient at the current α: margin − 1.
+        // The dual's gradient at the current α: margin − aim (1 but for
+        // pairs too long for f64 to see a margin of 1).
         let g0: Vec<f64> = free
             .iter()
-            .map(|&i| {
+            .zip(&unit)
+            .map(|(&i, u)| {
                 let (p, o) = self.pairs[i];
-                self.scores[p] - self.scores[o] - 1.0
+                (self.scores[p] - self.scores[o] - self.aims[i]) / u
             })
             .collect();
-        let x0: Vec<f64> = free.iter().map(|&i| self.alpha[i]).collect();
-        let (x, _settled) = boxqp::solve(&SETTINGS, &q, &x0, &g0, c);
+        let x0: Vec<f64> = free
+            .iter()
+            .zip(&unit)
+            .map(|(&i, u)| self.alpha[i] * u)
+            .collect();
+        let upper: Vec<f64> = unit.iter().map(|u| c * u).collect();
+        let settings = if self.well_scaled { SETTINGS } else { SCALED };
+        let (x, _settled) = boxqp::solve(&settings, &q, &x0, &g0, &upper);
         let before = (self.certificate, self.alpha.clone());
-        for (&i, &v) in free.iter().zip(&x) {
-            self.alpha[i] = v;
+        for ((&i, &v), u) in free.iter().zip(&x).zip(&unit) {
+            self.alpha[i] = (v / u).min(c);
         }
         self.certify();
         if self.certificate.dual < before.0.dual {
