@@ -5,9 +5,9 @@
 //! certify, quickly in work (passes), at an objective no worse than dlib's
 //! `svm_rank_trainer`; PPL_param's archives under the unbounded ES (θ
 //! norms spanning 18–65 orders of magnitude) must certify too, within an
-//! exact bound of the optimum (DESIGN §4, *Out of f64's reach*). Times are
-//! measured by `cargo bench -p swarm-ppl-shared --bench rank` and reported
-//! in docs/PERFORMANCE.md, not asserted here.
+//! exact bound of the optimum (DESIGN §4, *Pairs that span many orders
+//! of magnitude*). Times are measured by `cargo bench -p swarm-ppl-shared
+//! --bench rank` and reported in docs/PERFORMANCE.md, not asserted here.
 
 use std::path::PathBuf;
 use swarm_ppl_shared::rank::{
@@ -100,8 +100,8 @@ fn a_warm_start_from_the_fit_before_certifies_the_grown_archive() {
 /// A lower bound on (P)'s optimum for each PPL_param fixture: the dual
 /// Σα − ½‖Σα_p d_p‖² at the α of a certified fit, evaluated in exact
 /// rational arithmetic from the file's decimal values (weak duality makes
-/// any α in the box a lower bound; the script is in docs/PERFORMANCE.md,
-/// "RankSVM on the stalled fixtures"). dlib's `svm_rank_trainer` reached
+/// any α in the box a lower bound; `scripts/exact-certificate.py`, run as
+/// docs/PERFORMANCE.md's "RankSVM on the stalled fixtures" says). dlib's `svm_rank_trainer` reached
 /// 45.0536 on the maze fixture in 56.7 s and did not finish the two-robot
 /// one in 15 minutes; w = 0 gives the number of pairs, 52 and 72.
 const EXACT_LOWER_BOUND: [(&str, f64); 2] = [

@@ -51,7 +51,7 @@ const WELL_SCALED_SPAN: f64 = 1e8;
 /// gap it checks; 10⁻¹² keeps it below the 10⁻⁹ tolerance on the fixtures
 /// (10⁻¹⁰ did not: 3·10⁻⁸ on the maze PPL_param fixture).
 /// Every BvR pair (norms ≤ ~10) aims at exactly 1, so those fits keep their
-/// bits (DESIGN §4, *Out of f64's reach*).
+/// bits (DESIGN §4, *Pairs that span many orders of magnitude*).
 const ROBUST_MARGIN_PER_NORM: f64 = 1e-12;
 
 /// The margin pair difference of squared norm `q` is fitted to
