@@ -662,3 +662,32 @@ fn second_case() -> Case {
     features[1].insert(0, (0, 0.34436461135747537));
     (features, pairs)
 }
+
+/// Items whose squared norms overflow f64 (PPL_param's θ in the last calls
+/// before its ES diverges, |θ| ≈ 10¹⁵⁴): no Gram entry is a number, so the
+/// fit ends at once, flagged, with a finite w no worse than w = 0.
+#[test]
+fn items_whose_squared_norms_overflow_end_the_fit_at_once() {
+    let mut problem = RankProblem::new();
+    let returns: [f64; 4] = [0.3, 1.7, 0.9, 1.1];
+    let points = [
+        [0.1, 0.7, 0.3],
+        [0.9, 0.2, 0.4],
+        [3e160, -1e160, 2e160],
+        [-2e170, 1e170, 4e169],
+    ];
+    for (i, p) in points.iter().enumerate() {
+        problem.push_ranked(Mu::from_dense(p), |k| returns[i].total_cmp(&returns[k]));
+    }
+    let pairs = problem.pairs.len() as f64;
+    match fit_within_limit(&problem, &RankParams::default(), None).unwrap() {
+        Fitted::PassLimit { model, error } => {
+            assert_eq!(error.kind(), ErrorKind::Numeric);
+            assert!(error.message().contains("norms span"), "{error}");
+            assert!(model.iterations <= 1000, "{} passes", model.iterations);
+            assert!(model.w.iter().all(|x| x.is_finite()), "{:?}", model.w);
+            assert!(model.objective <= pairs, "{}", model.objective);
+        }
+        Fitted::Converged(m) => panic!("certified: {m:?}"),
+    }
+}

@@ -177,8 +177,9 @@ impl Certificate {
         (self.primal - self.dual).max(0.0)
     }
 
+    /// An infinite objective certifies nothing (∞ ≤ tolerance·∞ would).
     fn within(&self, tolerance: f64) -> bool {
-        self.gap() <= tolerance * self.primal
+        self.primal.is_finite() && self.gap() <= tolerance * self.primal
     }
 }
 
@@ -195,6 +196,8 @@ struct Dcd<'a> {
     well_scaled: bool,
     /// Each pair's unit for the polish: 1 when `well_scaled`, else ‖d_p‖.
     unit: Vec<f64>,
+    /// Every item's squared norm is a finite f64.
+    representable: bool,
     alpha: Vec<f64>,
     /// w = Σ α_p d_p, updated step by step, recomputed after each pass.
     w: Vec<f64>,
@@ -241,6 +244,7 @@ impl<'a> Dcd<'a> {
             aims: q_diag.iter().map(|&q| aim(q)).collect(),
             well_scaled,
             unit,
+            representable: (high * high).is_finite(),
             q_diag,
             alpha,
             w: vec![0.0; problem.dims],
@@ -309,8 +313,16 @@ impl<'a> Dcd<'a> {
             // 11 pairs, norms 1.4–3.1) coordinate descent goes on from the
             // best point it kept, to the pass limit, as it did before the
             // method existed.
-            if hard.due(self, epochs) && self.interior(&mut hard, tolerance, cancel)? {
-                break;
+            if hard.due(self, epochs) {
+                if self.interior(&mut hard, tolerance, cancel)? {
+                    break;
+                }
+                if !self.representable {
+                    // Squared norms past f64's range (|θ| ≈ 10¹⁵⁴, PPL_param's
+                    // last calls before its ES diverges): no Gram entry is a
+                    // number, so no pass can do better than the point kept.
+                    return Some((epochs, false));
+                }
             }
         }
         Some((epochs, true))
