@@ -11,7 +11,7 @@
 
 use std::path::PathBuf;
 use swarm_ppl_shared::rank::{
-    fit_within_limit, objective, svmlight, CConvention, Fitted, RankParams, RankProblem,
+    fit_within_limit, objective, svmlight, CConvention, Fitted, RankModel, RankParams, RankProblem,
 };
 
 fn fixture(name: &str) -> RankProblem {
@@ -43,27 +43,39 @@ const DLIB: [(&str, f64); 2] = [
     ("maze-mistake0.3-call62.dat", 462.473_867_725_560_5),
 ];
 
+/// The fixture's fit, certified within [`MOST_PASSES`], at an objective
+/// that (P)'s formula recomputes from w — for the PPL_param fixtures that
+/// says every long pair's margin is far above 1 (its hinge exactly 0).
+fn certified(name: &str) -> RankModel {
+    let problem = fixture(name);
+    let model = match fit_within_limit(&problem, &params(), None).unwrap() {
+        Fitted::Converged(model) => model,
+        Fitted::PassLimit { error, .. } => panic!("{name}: {error}"),
+    };
+    assert!(
+        model.iterations <= MOST_PASSES,
+        "{name}: {} passes",
+        model.iterations
+    );
+    assert!(
+        model.gap <= 1e-9 * model.objective,
+        "{name}: gap {} of {}",
+        model.gap,
+        model.objective
+    );
+    let recomputed = objective(&problem, &model.w, model.c_effective);
+    assert!(
+        (recomputed - model.objective).abs() <= 1e-9 * recomputed,
+        "{name}: {recomputed} against {}",
+        model.objective
+    );
+    model
+}
+
 #[test]
 fn a_noisy_teachers_archives_certify_below_dlibs_objective() {
     for (name, dlib) in DLIB {
-        let problem = fixture(name);
-        let model = match fit_within_limit(&problem, &params(), None).unwrap() {
-            Fitted::Converged(model) => model,
-            Fitted::PassLimit { error, .. } => panic!("{name}: {error}"),
-        };
-        assert!(
-            model.iterations <= MOST_PASSES,
-            "{name}: {} passes",
-            model.iterations
-        );
-        assert!(
-            model.gap <= 1e-9 * model.objective,
-            "{name}: gap {} of {}",
-            model.gap,
-            model.objective
-        );
-        let recomputed = objective(&problem, &model.w, model.c_effective);
-        assert!((recomputed - model.objective).abs() <= 1e-9 * recomputed);
+        let model = certified(name);
         assert!(
             model.objective <= dlib * (1.0 + 1e-6),
             "{name}: {} against dlib's {dlib}",
@@ -112,25 +124,7 @@ const EXACT_LOWER_BOUND: [(&str, f64); 2] = [
 #[test]
 fn ppl_params_runaway_archives_certify_within_an_exact_bound_of_the_optimum() {
     for (name, bound) in EXACT_LOWER_BOUND {
-        let problem = fixture(name);
-        let model = match fit_within_limit(&problem, &params(), None).unwrap() {
-            Fitted::Converged(model) => model,
-            Fitted::PassLimit { error, .. } => panic!("{name}: {error}"),
-        };
-        assert!(
-            model.iterations <= MOST_PASSES,
-            "{name}: {} passes",
-            model.iterations
-        );
-        // Items whose norms span 7.8 to 2e66: every long pair's margin is
-        // far above 1 (its hinge exactly 0), so (P)'s objective at w,
-        // recomputed, is the fit's.
-        let recomputed = objective(&problem, &model.w, model.c_effective);
-        assert!(
-            (recomputed - model.objective).abs() <= 1e-9 * recomputed,
-            "{name}: {recomputed} against {}",
-            model.objective
-        );
+        let model = certified(name);
         assert!(
             model.objective <= bound * (1.0 + 1e-6),
             "{name}: {} against the optimum's lower bound {bound}",
