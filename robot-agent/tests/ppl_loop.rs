@@ -214,8 +214,10 @@ fn alpha_follows_the_beats_all_rule() {
 }
 
 /// PPL_param's J_t(θ) = ⟨w, θ⟩ is unbounded: its ES grows σ by 1.5 at
-/// every success, θ with it, until F overflows. The run then ends early
-/// and cleanly, keeping every call made; it does not panic.
+/// every success, θ with it, until a candidate's ‖θ‖² overflows f64 (which
+/// comes before F's: J_t is θ's dot with w). The run then ends early and
+/// cleanly, keeping every call made and saying why; it does not panic, and
+/// shows no policy whose ‖θ‖² is not a number.
 #[test]
 fn a_diverging_ppl_param_run_stops_early_and_keeps_its_calls() {
     let mut demo = Corridor::new();
@@ -229,6 +231,7 @@ fn a_diverging_ppl_param_run_stops_early_and_keeps_its_calls() {
         .stopped_early
         .expect("θ overflows within 80 × 60 iterations");
     assert!(why.contains("diverged"), "{why}");
+    assert!(why.contains("‖θ‖² overflows f64"), "{why}");
     assert!(result.records.len() < 30);
     assert_eq!(result.archive.len(), result.records.len());
     assert!(result.records.iter().all(|r| r.best_so_far.is_finite()));

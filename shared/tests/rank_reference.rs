@@ -691,3 +691,32 @@ fn items_whose_squared_norms_overflow_end_the_fit_at_once() {
         Fitted::Converged(m) => panic!("certified: {m:?}"),
     }
 }
+
+/// An item of norm 10¹⁵⁰ ranked between two of norm ~1, along no axis:
+/// its margins need its score to 10⁻¹⁵⁰ of its size, which f64 has not.
+/// The fit ends within a stall of its interior-point attempt (not after
+/// 100 000 passes), flagged, with a finite w no worse than w = 0.
+#[test]
+fn a_huge_item_ranked_between_small_ones_ends_the_fit_soon() {
+    let mut problem = RankProblem::new();
+    let returns: [f64; 4] = [3.0, 2.0, 1.0, 0.0];
+    let points = [
+        [1.0, 0.2, -0.3],
+        [0.6e150, 0.8e150, 0.3e150],
+        [-0.4, 1.0, 0.5],
+        [0.7e140, -0.2e140, 0.9e140],
+    ];
+    for (i, p) in points.iter().enumerate() {
+        problem.push_ranked(Mu::from_dense(p), |k| returns[i].total_cmp(&returns[k]));
+    }
+    let pairs = problem.pairs.len() as f64;
+    match fit_within_limit(&problem, &RankParams::default(), None).unwrap() {
+        Fitted::PassLimit { model, error } => {
+            assert_eq!(error.kind(), ErrorKind::Numeric);
+            assert!(model.iterations <= 2000, "{} passes", model.iterations);
+            assert!(model.w.iter().all(|x| x.is_finite()), "{:?}", model.w);
+            assert!(model.objective <= pairs, "{}", model.objective);
+        }
+        Fitted::Converged(m) => panic!("certified: {m:?}"),
+    }
+}

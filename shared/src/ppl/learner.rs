@@ -207,6 +207,16 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         let mut last_best: Option<Held> = None;
         for _ in 0..generations.max(1) {
             let thetas = es.offspring(&parent.theta, &mut self.rng_es);
+            // Past |θ| ≈ 10¹⁵⁴ a candidate's ‖θ‖² overflows f64: PPL_param
+            // could not put it into the RankSVM's Gram matrix (DESIGN §4,
+            // §5), and no policy of the study gets near it otherwise.
+            if let Some(bad) = thetas
+                .iter()
+                .position(|t| !t.iter().map(|x| x * x).sum::<f64>().is_finite())
+            {
+                let what = "‖θ‖² overflows f64".to_string();
+                return Err(self.diverge(&thetas[bad], what, es.sigma));
+            }
             let demos = self.demo.demonstrate(&thetas)?;
             let values: Vec<f64> = thetas
                 .iter()
@@ -214,7 +224,8 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
                 .map(|(t, d)| fitness(t, d))
                 .collect();
             if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
-                return Err(self.diverge(&thetas[bad], values[bad], es.sigma));
+                let what = format!("F is {}", values[bad]);
+                return Err(self.diverge(&thetas[bad], what, es.sigma));
             }
             let k = argmax_ties(&values, &mut self.rng_ties).expect("λ ≥ 1, F finite");
             let best = Held {
@@ -236,16 +247,20 @@ impl<'a, D: Demonstrator> Learner<'a, D> {
         })
     }
 
-    fn diverge(&mut self, theta: &[f64], value: f64, sigma: f64) -> Error {
+    /// Stop the run: the candidate `theta`'s `what` (its F is not finite,
+    /// or its ‖θ‖² overflows) says the ES has left f64's range.
+    fn diverge(&mut self, theta: &[f64], what: String, sigma: f64) -> Error {
         let max_theta = theta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let why = format!(
-            "the self-training ES diverged before expert call {}: a candidate's F is {value} \
+            "the self-training ES diverged before expert call {}: a candidate's {what} \
              (max |θ| = {max_theta:e}, σ = {sigma:e})",
             self.calls() + 1,
         );
         self.diverged = Some(why.clone());
-        Error::new(ErrorKind::Numeric, why)
-            .with_hint("F = J_t + α·E_t overflowed; under PPL_param J_t(θ) = ⟨w, θ⟩ is unbounded")
+        Error::new(ErrorKind::Numeric, why).with_hint(
+            "F = J_t + α·E_t or θ overflowed; under PPL_param J_t(θ) = ⟨w, θ⟩ is unbounded \
+             (learning.es.theta_box bounds θ)",
+        )
     }
 
     /// Which of one call's `candidates` the expert puts first (see

@@ -271,6 +271,10 @@ impl<'a> Dcd<'a> {
         let (mut stall_reference, mut stalled_for) = (f64::INFINITY, 0);
         // When to hand the fit to the interior-point method (once).
         let mut hard = interior::Switch::after(params.interior_after);
+        // A badly scaled fit's relative gap at its last stall, and the
+        // point the interior-point attempt kept (see below).
+        let mut gap_at_last_stall = f64::INFINITY;
+        let mut kept: Option<(Certificate, Vec<f64>)> = None;
         while !self.certificate.within(tolerance) {
             if epochs >= max_passes {
                 return Some((epochs, false));
@@ -307,6 +311,34 @@ impl<'a> Dcd<'a> {
             } else if stalled_for >= polish::STALL {
                 self.polish(polish::MAX_FREE_STALLED);
                 (stall_reference, stalled_for) = (relative_gap, 0);
+                if hard.tried() && !self.well_scaled {
+                    // Badly scaled, past the interior-point attempt: a stall
+                    // that did not halve the gap of the stall before is one
+                    // no pass will end — an item of norm 10¹⁵⁰ ranked
+                    // between two of norm 1 needs a score known to 10⁻¹⁵⁰
+                    // of its size, which f64 has not. (The PPL_param
+                    // fixtures, which f64 can fit, certify under this rule.)
+                    let gap = self.certificate.gap() / self.certificate.primal;
+                    if self.certificate.within(tolerance) {
+                        break;
+                    }
+                    // Written so that a NaN gap counts as no progress.
+                    let halved = gap < 0.5 * gap_at_last_stall;
+                    if !halved {
+                        // End on the best point by (P)'s objective: the one
+                        // the interior-point attempt kept (no worse than
+                        // w = 0) or where coordinate descent is now.
+                        if let Some((cert, alpha)) = kept.take() {
+                            let no_worse = self.certificate.primal <= cert.primal;
+                            if !no_worse {
+                                self.alpha = alpha;
+                                self.certify();
+                            }
+                        }
+                        return Some((epochs, false));
+                    }
+                    gap_at_last_stall = gap;
+                }
             }
             // The interior-point method, once due. Where it does not certify
             // (`rank_reference`'s proptest found well-scaled such problems:
@@ -317,6 +349,7 @@ impl<'a> Dcd<'a> {
                 if self.interior(&mut hard, tolerance, cancel)? {
                     break;
                 }
+                kept = Some((self.certificate, self.alpha.clone()));
                 if !self.representable {
                     // Squared norms past f64's range (|θ| ≈ 10¹⁵⁴, PPL_param's
                     // last calls before its ES diverges): no Gram entry is a

@@ -64,6 +64,11 @@ impl Switch {
             .sum::<f64>();
     }
 
+    /// Whether the interior-point method has had its attempt.
+    pub(super) fn tried(&self) -> bool {
+        self.tried
+    }
+
     /// Whether the interior-point method should take over now.
     pub(super) fn due(&mut self, dcd: &Dcd<'_>, epochs: usize) -> bool {
         if self.tried || epochs < self.after {
