@@ -60,6 +60,16 @@ fn aim(q: f64) -> f64 {
     (q.sqrt() * ROBUST_MARGIN_PER_NORM).max(1.0)
 }
 
+/// The dual must rise by this fraction between two stalls of a badly
+/// scaled fit for the fit to go on (see `Dcd::run`).
+const STALL_PROGRESS: f64 = 1e-9;
+
+/// What a badly scaled fit's first stall is compared with.
+const NO_STALL: Certificate = Certificate {
+    primal: f64::INFINITY,
+    dual: f64::NEG_INFINITY,
+};
+
 /// Seed of the stream that shuffles the pairs each pass (DESIGN §11: all
 /// randomness from seeded ChaCha). The optimum does not depend on it; only
 /// the path to it does, so it is fixed rather than taken from a run seed.
@@ -271,10 +281,12 @@ impl<'a> Dcd<'a> {
         let (mut stall_reference, mut stalled_for) = (f64::INFINITY, 0);
         // When to hand the fit to the interior-point method (once).
         let mut hard = interior::Switch::after(params.interior_after);
-        // A badly scaled fit's relative gap at its last stall, and the
+        // A badly scaled fit's certificate at its last stall, and the
         // point the interior-point attempt kept (see below).
-        let mut gap_at_last_stall = f64::INFINITY;
+        let mut last_stall = NO_STALL;
         let mut kept: Option<(Certificate, Vec<f64>)> = None;
+        // A warm-started badly scaled fit may start again cold, once.
+        let mut cold_retry = self.alpha.iter().any(|&a| a > 0.0);
         while !self.certificate.within(tolerance) {
             if epochs >= max_passes {
                 return Some((epochs, false));
@@ -313,18 +325,38 @@ impl<'a> Dcd<'a> {
                 (stall_reference, stalled_for) = (relative_gap, 0);
                 if hard.tried() && !self.well_scaled {
                     // Badly scaled, past the interior-point attempt: a stall
-                    // that did not halve the gap of the stall before is one
-                    // no pass will end — an item of norm 10¹⁵⁰ ranked
-                    // between two of norm 1 needs a score known to 10⁻¹⁵⁰
-                    // of its size, which f64 has not. (The PPL_param
-                    // fixtures, which f64 can fit, certify under this rule.)
-                    let gap = self.certificate.gap() / self.certificate.primal;
+                    // that neither halved the objective nor raised the dual
+                    // since the stall before is one no pass will end — an
+                    // item of norm 10¹⁵⁰ ranked between two of norm 1 needs
+                    // a score known to 10⁻¹⁵⁰ of its size, which f64 has
+                    // not. (A maze PPL_param run's call 89, norms 6.5 to
+                    // 1.9·10¹³², drops its objective from 10¹²⁸ to 4.23
+                    // over a few thousand passes and certifies.)
                     if self.certificate.within(tolerance) {
                         break;
                     }
-                    // Written so that a NaN gap counts as no progress.
-                    let halved = gap < 0.5 * gap_at_last_stall;
-                    if !halved {
+                    let now = self.certificate;
+                    // Written so that NaN counts as no progress.
+                    let moving = now.primal < 0.5 * last_stall.primal
+                        || now.dual > last_stall.dual + STALL_PROGRESS * now.dual.abs();
+                    if !moving && cold_retry {
+                        // A warm start can leave coordinate descent in a
+                        // stall the cold start does not have (the same run's
+                        // call 9: warm, it stalled; cold it certifies in 52
+                        // passes): once, start again from α = 0, keeping
+                        // what the attempt so far found.
+                        cold_retry = false;
+                        if kept.as_ref().is_none_or(|k| now.primal < k.0.primal) {
+                            kept = Some((now, self.alpha.clone()));
+                        }
+                        self.alpha.iter_mut().for_each(|a| *a = 0.0);
+                        self.certify();
+                        (stall_reference, stalled_for) = (f64::INFINITY, 0);
+                        last_stall = NO_STALL;
+                        next_polish = polish::BELOW;
+                        continue;
+                    }
+                    if !moving {
                         // End on the best point by (P)'s objective: the one
                         // the interior-point attempt kept (no worse than
                         // w = 0) or where coordinate descent is now.
@@ -337,7 +369,7 @@ impl<'a> Dcd<'a> {
                         }
                         return Some((epochs, false));
                     }
-                    gap_at_last_stall = gap;
+                    last_stall = now;
                 }
             }
             // The interior-point method, once due. Where it does not certify
