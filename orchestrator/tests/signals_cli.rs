@@ -198,7 +198,11 @@ fn a_second_ctrl_c_ends_a_run_at_once_leaving_no_agent_or_shared_memory() {
     std::thread::sleep(Duration::from_millis(1500));
     assert!(child.try_wait().unwrap().is_none(), "the run ended early");
     signal(&child, libc::SIGINT);
-    std::thread::sleep(Duration::from_millis(200));
+    // Soon after the first, so the run is still finishing its current step
+    // of work: with 200 ms, a loaded machine (two sweeps beside the tests)
+    // once saw the run end on the first Ctrl-C before the second came.
+    // Two signals this far apart are two deliveries, not one coalesced.
+    std::thread::sleep(Duration::from_millis(30));
     signal(&child, libc::SIGINT);
     let status = ended(&mut child, "run after a second Ctrl-C");
     let stderr = stderr_of(&mut child);
