@@ -62,7 +62,14 @@ fn aim(q: f64) -> f64 {
 
 /// The dual must rise by this fraction between two stalls of a badly
 /// scaled fit for the fit to go on (see `Dcd::run`).
-const STALL_PROGRESS: f64 = 1e-9;
+const STALL_PROGRESS: f64 = 1e-6;
+
+/// Most passes of coordinate descent a badly scaled fit gets after its
+/// interior-point attempt (or its cold restart): the fits f64 can do take
+/// ≤ 160 in all (the PPL_param fixtures 93 and 73, a re-made run's
+/// call-89 archive 153); one it cannot crept on for 100 000 passes, 58 s
+/// a fit at 341 pairs, with its dual still rising by 10⁻⁹ a stall.
+const BADLY_SCALED_PASSES: usize = 1000;
 
 /// What a badly scaled fit's first stall is compared with.
 const NO_STALL: Certificate = Certificate {
@@ -287,8 +294,14 @@ impl<'a> Dcd<'a> {
         let mut kept: Option<(Certificate, Vec<f64>)> = None;
         // A warm-started badly scaled fit may start again cold, once.
         let mut cold_retry = self.alpha.iter().any(|&a| a > 0.0);
+        // Passes when the interior-point attempt ended (badly scaled fits).
+        let mut interior_ended: Option<usize> = None;
         while !self.certificate.within(tolerance) {
             if epochs >= max_passes {
+                return Some((epochs, false));
+            }
+            if interior_ended.is_some_and(|at| epochs >= at + BADLY_SCALED_PASSES) {
+                self.end_on_best(kept.take());
                 return Some((epochs, false));
             }
             let mut active = self.working_set();
@@ -354,19 +367,11 @@ impl<'a> Dcd<'a> {
                         (stall_reference, stalled_for) = (f64::INFINITY, 0);
                         last_stall = NO_STALL;
                         next_polish = polish::BELOW;
+                        interior_ended = Some(epochs);
                         continue;
                     }
                     if !moving {
-                        // End on the best point by (P)'s objective: the one
-                        // the interior-point attempt kept (no worse than
-                        // w = 0) or where coordinate descent is now.
-                        if let Some((cert, alpha)) = kept.take() {
-                            let no_worse = self.certificate.primal <= cert.primal;
-                            if !no_worse {
-                                self.alpha = alpha;
-                                self.certify();
-                            }
-                        }
+                        self.end_on_best(kept.take());
                         return Some((epochs, false));
                     }
                     last_stall = now;
@@ -382,6 +387,9 @@ impl<'a> Dcd<'a> {
                     break;
                 }
                 kept = Some((self.certificate, self.alpha.clone()));
+                if !self.well_scaled {
+                    interior_ended = Some(epochs);
+                }
                 if !self.representable {
                     // Squared norms past f64's range (|θ| ≈ 10¹⁵⁴, PPL_param's
                     // last calls before its ES diverges): no Gram entry is a
@@ -391,6 +399,19 @@ impl<'a> Dcd<'a> {
             }
         }
         Some((epochs, true))
+    }
+
+    /// End a fit that will not certify on the better by (P)'s objective of
+    /// where coordinate descent is and `kept` (what the interior-point
+    /// attempt kept, itself no worse than w = 0).
+    fn end_on_best(&mut self, kept: Option<(Certificate, Vec<f64>)>) {
+        if let Some((cert, alpha)) = kept {
+            let no_worse = self.certificate.primal <= cert.primal;
+            if !no_worse {
+                self.alpha = alpha;
+                self.certify();
+            }
+        }
     }
 
     /// The pairs that can move, from the exact gradients of the last
