@@ -44,7 +44,7 @@ const SETTINGS: BoxQp = BoxQp {
 /// their aims (`solver.rs`'s `aim`) to 10⁻¹² of their length, so their
 /// gradients must be settled well below that.
 const SCALED: BoxQp = BoxQp {
-    rounds: 200,
+    rounds: 40,
     rank_tolerance: 1e-13,
     gradient_tolerance: 1e-15,
 };
@@ -59,7 +59,16 @@ impl Dcd<'_> {
             .filter(|&i| self.alpha[i] > 0.0 && self.alpha[i] < c)
             .collect();
         let n = free.len();
-        if n == 0 || n > max_free {
+        // A badly scaled problem's free set is polished on schedule only:
+        // in its units the dense solve settles far slower (up to 40 rounds
+        // of |F|³/3 each), and a two-robot PPL_param archive of ~900 free
+        // pairs spent 20–28 s a fit there, every call.
+        let most = if self.well_scaled {
+            max_free
+        } else {
+            max_free.min(MAX_FREE)
+        };
+        if n == 0 || n > most {
             return;
         }
         // In units of each pair's length (1 for a well-scaled problem, so
