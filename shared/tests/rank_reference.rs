@@ -543,17 +543,13 @@ fn near_duplicate_policies_in_an_archive_converge() {
 /// iterate, dual feasible and finite, with the gap it reached.
 #[test]
 fn pass_limit_is_an_error_for_fit_and_a_best_effort_model_within_limit() {
-    let mut problem = RankProblem::new();
-    let returns: [f64; 4] = [0.3, 1.7, 0.9, 1.1];
     let points = [
         [0.1, 0.7, 0.3],
         [0.9, 0.2, 0.4],
         [0.35, 0.65, 0.15],
         [0.2, 0.3, 0.8],
     ];
-    for (i, p) in points.iter().enumerate() {
-        problem.push_ranked(Mu::from_dense(p), |k| returns[i].total_cmp(&returns[k]));
-    }
+    let problem = ranked(&points, &[0.3, 1.7, 0.9, 1.1]);
     let params = RankParams {
         max_passes: 1,
         ..RankParams::default()
@@ -663,60 +659,57 @@ fn second_case() -> Case {
     (features, pairs)
 }
 
+/// One ranking of `points` by `returns` (higher preferred).
+fn ranked(points: &[[f64; 3]], returns: &[f64]) -> RankProblem {
+    let mut problem = RankProblem::new();
+    for (i, p) in points.iter().enumerate() {
+        problem.push_ranked(Mu::from_dense(p), |k| returns[i].total_cmp(&returns[k]));
+    }
+    problem
+}
+
+/// The fit of `problem` is flagged within `most` passes, with a finite w
+/// no worse than w = 0 (objective = pairs); its error is returned.
+fn flagged_soon(problem: &RankProblem, most: usize) -> swarm_ppl_shared::Error {
+    let pairs = problem.pairs.len() as f64;
+    match fit_within_limit(problem, &RankParams::default(), None).unwrap() {
+        Fitted::PassLimit { model, error } => {
+            assert_eq!(error.kind(), ErrorKind::Numeric);
+            assert!(model.iterations <= most, "{} passes", model.iterations);
+            assert!(model.w.iter().all(|x| x.is_finite()), "{:?}", model.w);
+            assert!(model.objective <= pairs, "{}", model.objective);
+            error
+        }
+        Fitted::Converged(m) => panic!("certified: {m:?}"),
+    }
+}
+
 /// Items whose squared norms overflow f64 (PPL_param's θ in the last calls
 /// before its ES diverges, |θ| ≈ 10¹⁵⁴): no Gram entry is a number, so the
 /// fit ends at once, flagged, with a finite w no worse than w = 0.
 #[test]
 fn items_whose_squared_norms_overflow_end_the_fit_at_once() {
-    let mut problem = RankProblem::new();
-    let returns: [f64; 4] = [0.3, 1.7, 0.9, 1.1];
     let points = [
         [0.1, 0.7, 0.3],
         [0.9, 0.2, 0.4],
         [3e160, -1e160, 2e160],
         [-2e170, 1e170, 4e169],
     ];
-    for (i, p) in points.iter().enumerate() {
-        problem.push_ranked(Mu::from_dense(p), |k| returns[i].total_cmp(&returns[k]));
-    }
-    let pairs = problem.pairs.len() as f64;
-    match fit_within_limit(&problem, &RankParams::default(), None).unwrap() {
-        Fitted::PassLimit { model, error } => {
-            assert_eq!(error.kind(), ErrorKind::Numeric);
-            assert!(error.message().contains("norms span"), "{error}");
-            assert!(model.iterations <= 1000, "{} passes", model.iterations);
-            assert!(model.w.iter().all(|x| x.is_finite()), "{:?}", model.w);
-            assert!(model.objective <= pairs, "{}", model.objective);
-        }
-        Fitted::Converged(m) => panic!("certified: {m:?}"),
-    }
+    let error = flagged_soon(&ranked(&points, &[0.3, 1.7, 0.9, 1.1]), 1000);
+    assert!(error.message().contains("norms span"), "{error}");
 }
 
 /// An item of norm 10¹⁵⁰ ranked between two of norm ~1, along no axis:
 /// its margins need its score to 10⁻¹⁵⁰ of its size, which f64 has not.
-/// The fit ends within a stall of its interior-point attempt (not after
-/// 100 000 passes), flagged, with a finite w no worse than w = 0.
+/// The fit ends soon after its interior-point attempt (not after 100 000
+/// passes), flagged, with a finite w no worse than w = 0.
 #[test]
 fn a_huge_item_ranked_between_small_ones_ends_the_fit_soon() {
-    let mut problem = RankProblem::new();
-    let returns: [f64; 4] = [3.0, 2.0, 1.0, 0.0];
     let points = [
         [1.0, 0.2, -0.3],
         [0.6e150, 0.8e150, 0.3e150],
         [-0.4, 1.0, 0.5],
         [0.7e140, -0.2e140, 0.9e140],
     ];
-    for (i, p) in points.iter().enumerate() {
-        problem.push_ranked(Mu::from_dense(p), |k| returns[i].total_cmp(&returns[k]));
-    }
-    let pairs = problem.pairs.len() as f64;
-    match fit_within_limit(&problem, &RankParams::default(), None).unwrap() {
-        Fitted::PassLimit { model, error } => {
-            assert_eq!(error.kind(), ErrorKind::Numeric);
-            assert!(model.iterations <= 2000, "{} passes", model.iterations);
-            assert!(model.w.iter().all(|x| x.is_finite()), "{:?}", model.w);
-            assert!(model.objective <= pairs, "{}", model.objective);
-        }
-        Fitted::Converged(m) => panic!("certified: {m:?}"),
-    }
+    flagged_soon(&ranked(&points, &[3.0, 2.0, 1.0, 0.0]), 2000);
 }
