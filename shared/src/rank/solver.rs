@@ -21,6 +21,7 @@
 
 mod interior;
 mod polish;
+mod scaled;
 
 use super::{effective_c, RankModel, RankParams, RankProblem};
 use crate::bvr::Mu;
@@ -28,54 +29,12 @@ use crate::rng::Rng;
 use crate::{Error, ErrorKind, Result};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
+use scaled::{aim, norm_span, Rescue, Stall, WELL_SCALED_SPAN};
 
 /// Passes before [`fit`] gives up. PPL-sized problems (DESIGN §4: ≤ 1000
 /// dims, ≤ ~50k pairs) take 5–150 passes to the default tolerance (the
 /// bench's archives of 100 and 316 policies).
 pub const MAX_EPOCHS: usize = 100_000;
-
-/// Items whose norms span at most this ratio are well scaled: their Gram
-/// matrix's condition (≤ its square, 1e16) is within f64's. Past it
-/// (PPL_param's runaway archives) the polish works in units of each pair's
-/// length, where that matrix has a unit diagonal.
-const WELL_SCALED_SPAN: f64 = 1e8;
-
-/// The smallest margin per unit norm a pair is fitted to: pair p's
-/// coordinate steps aim at margin max(1, ‖d_p‖·this) rather than 1. A pair
-/// difference longer than 10¹² (PPL_param's θ after an unbounded ES, norms
-/// up to 2·10⁶⁶) has a margin known only to ‖w‖·‖d_p‖·10⁻¹⁶ in f64, far
-/// more than the 1 the dual asks of it; aiming it at ‖d_p‖·10⁻¹² keeps its
-/// margin out of that rounding (for ‖w‖ up to ~100), and its hinge at
-/// exactly 0. The certificate stays (P)'s own (dual Σα − ½‖w‖²), so what
-/// the higher aim costs, Σα_p(aim_p − 1) ≈ 10⁻¹²·Σα_p‖d_p‖, is inside the
-/// gap it checks; 10⁻¹² keeps it below the 10⁻⁹ tolerance on the fixtures
-/// (10⁻¹⁰ did not: 3·10⁻⁸ on the maze PPL_param fixture).
-/// Every BvR pair (norms ≤ ~10) aims at exactly 1, so those fits keep their
-/// bits (DESIGN §4, *Pairs that span many orders of magnitude*).
-const ROBUST_MARGIN_PER_NORM: f64 = 1e-12;
-
-/// The margin pair difference of squared norm `q` is fitted to
-/// ([`ROBUST_MARGIN_PER_NORM`]).
-fn aim(q: f64) -> f64 {
-    (q.sqrt() * ROBUST_MARGIN_PER_NORM).max(1.0)
-}
-
-/// The dual must rise by this fraction between two stalls of a badly
-/// scaled fit for the fit to go on (see `Dcd::run`).
-const STALL_PROGRESS: f64 = 1e-6;
-
-/// Most passes of coordinate descent a badly scaled fit gets after its
-/// interior-point attempt (or its cold restart): the fits f64 can do take
-/// ≤ 160 in all (the PPL_param fixtures 93 and 73, a re-made run's
-/// call-89 archive 153); one it cannot crept on for 100 000 passes, 58 s
-/// a fit at 341 pairs, with its dual still rising by 10⁻⁹ a stall.
-const BADLY_SCALED_PASSES: usize = 1000;
-
-/// What a badly scaled fit's first stall is compared with.
-const NO_STALL: Certificate = Certificate {
-    primal: f64::INFINITY,
-    dual: f64::NEG_INFINITY,
-};
 
 /// Seed of the stream that shuffles the pairs each pass (DESIGN §11: all
 /// randomness from seeded ChaCha). The optimum does not depend on it; only
@@ -288,20 +247,14 @@ impl<'a> Dcd<'a> {
         let (mut stall_reference, mut stalled_for) = (f64::INFINITY, 0);
         // When to hand the fit to the interior-point method (once).
         let mut hard = interior::Switch::after(params.interior_after);
-        // A badly scaled fit's certificate at its last stall, and the
-        // point the interior-point attempt kept (see below).
-        let mut last_stall = NO_STALL;
-        let mut kept: Option<(Certificate, Vec<f64>)> = None;
-        // A warm-started badly scaled fit may start again cold, once.
-        let mut cold_retry = self.alpha.iter().any(|&a| a > 0.0);
-        // Passes when the interior-point attempt ended (badly scaled fits).
-        let mut interior_ended: Option<usize> = None;
+        // What a badly scaled fit does past its interior-point attempt.
+        let mut rescue = Rescue::new(self.alpha.iter().any(|&a| a > 0.0));
         while !self.certificate.within(tolerance) {
             if epochs >= max_passes {
                 return Some((epochs, false));
             }
-            if interior_ended.is_some_and(|at| epochs >= at + BADLY_SCALED_PASSES) {
-                self.end_on_best(kept.take());
+            if rescue.out_of_passes(epochs) {
+                rescue.give_up(self);
                 return Some((epochs, false));
             }
             let mut active = self.working_set();
@@ -337,44 +290,19 @@ impl<'a> Dcd<'a> {
                 self.polish(polish::MAX_FREE_STALLED);
                 (stall_reference, stalled_for) = (relative_gap, 0);
                 if hard.tried() && !self.well_scaled {
-                    // Badly scaled, past the interior-point attempt: a stall
-                    // that neither halved the objective nor raised the dual
-                    // since the stall before is one no pass will end — an
-                    // item of norm 10¹⁵⁰ ranked between two of norm 1 needs
-                    // a score known to 10⁻¹⁵⁰ of its size, which f64 has
-                    // not. (A maze PPL_param run's call 89, norms 6.5 to
-                    // 1.9·10¹³², drops its objective from 10¹²⁸ to 4.23
-                    // over a few thousand passes and certifies.)
-                    if self.certificate.within(tolerance) {
-                        break;
-                    }
-                    let now = self.certificate;
-                    // Written so that NaN counts as no progress.
-                    let moving = now.primal < 0.5 * last_stall.primal
-                        || now.dual > last_stall.dual + STALL_PROGRESS * now.dual.abs();
-                    if !moving && cold_retry {
-                        // A warm start can leave coordinate descent in a
-                        // stall the cold start does not have (the same run's
-                        // call 9: warm, it stalled; cold it certifies in 52
-                        // passes): once, start again from α = 0, keeping
-                        // what the attempt so far found.
-                        cold_retry = false;
-                        if kept.as_ref().is_none_or(|k| now.primal < k.0.primal) {
-                            kept = Some((now, self.alpha.clone()));
+                    match rescue.at_stall(self, tolerance, epochs) {
+                        Stall::Certified => break,
+                        Stall::Moving => {}
+                        Stall::Restarted => {
+                            (stall_reference, stalled_for) = (f64::INFINITY, 0);
+                            next_polish = polish::BELOW;
+                            continue;
                         }
-                        self.alpha.iter_mut().for_each(|a| *a = 0.0);
-                        self.certify();
-                        (stall_reference, stalled_for) = (f64::INFINITY, 0);
-                        last_stall = NO_STALL;
-                        next_polish = polish::BELOW;
-                        interior_ended = Some(epochs);
-                        continue;
+                        Stall::Stuck => {
+                            rescue.give_up(self);
+                            return Some((epochs, false));
+                        }
                     }
-                    if !moving {
-                        self.end_on_best(kept.take());
-                        return Some((epochs, false));
-                    }
-                    last_stall = now;
                 }
             }
             // The interior-point method, once due. Where it does not certify
@@ -386,10 +314,7 @@ impl<'a> Dcd<'a> {
                 if self.interior(&mut hard, tolerance, cancel)? {
                     break;
                 }
-                kept = Some((self.certificate, self.alpha.clone()));
-                if !self.well_scaled {
-                    interior_ended = Some(epochs);
-                }
+                rescue.after_interior(self, epochs);
                 if !self.representable {
                     // Squared norms past f64's range (|θ| ≈ 10¹⁵⁴, PPL_param's
                     // last calls before its ES diverges): no Gram entry is a
@@ -399,19 +324,6 @@ impl<'a> Dcd<'a> {
             }
         }
         Some((epochs, true))
-    }
-
-    /// End a fit that will not certify on the better by (P)'s objective of
-    /// where coordinate descent is and `kept` (what the interior-point
-    /// attempt kept, itself no worse than w = 0).
-    fn end_on_best(&mut self, kept: Option<(Certificate, Vec<f64>)>) {
-        if let Some((cert, alpha)) = kept {
-            let no_worse = self.certificate.primal <= cert.primal;
-            if !no_worse {
-                self.alpha = alpha;
-                self.certify();
-            }
-        }
     }
 
     /// The pairs that can move, from the exact gradients of the last
@@ -529,15 +441,6 @@ impl<'a> Dcd<'a> {
              (for PPL_param: bound θ with learning.es.theta_box)",
         )
     }
-}
-
-/// The smallest and largest norm of the items that are not zero.
-fn norm_span(features: &[Mu]) -> (f64, f64) {
-    features
-        .iter()
-        .map(|f| f.entries.iter().map(|&(_, v)| v * v).sum::<f64>().sqrt())
-        .filter(|&n| n > 0.0)
-        .fold((f64::INFINITY, 0.0f64), |(l, h), n| (l.min(n), h.max(n)))
 }
 
 /// ‖f[p] − f[o]‖² for every pair, as ‖f_p‖² + ‖f_o‖² − 2⟨f_p, f_o⟩ (one
