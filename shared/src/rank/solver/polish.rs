@@ -41,7 +41,7 @@ const SETTINGS: BoxQp = BoxQp {
 
 /// The settings for a problem whose pairs span many orders of magnitude
 /// (solved in units of each pair's length): its long pairs' margins are
-/// their aims (`solver.rs`'s `aim`) to 10⁻¹² of their length, so their
+/// their aims (`scaled::aim`) to 10⁻¹² of their length, so their
 /// gradients must be settled well below that.
 const SCALED: BoxQp = BoxQp {
     rounds: 40,
