@@ -18,9 +18,13 @@
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
+mod observed;
 mod slice;
 pub mod stats;
 
+pub use observed::Observed;
+#[cfg(test)]
+use observed::{FIRST_PROBE_AFTER, LAST_PROBE_AFTER, PROBE_MISSES, WINDOW_WAITS};
 pub use slice::{current_slice, request_short_slice, reset_slice_in_child, WAITER_SLICE};
 
 /// Shortest budget before a busy waiter may park (DESIGN §10: "as a fallback
@@ -179,11 +183,6 @@ pub const BLOCK_SPIN: Duration = SPIN_THEN_BLOCK_BUDGET;
 /// costs less than polling.
 pub const LONG_WAIT: Duration = Duration::from_millis(1);
 
-/// Long waits in a window that move a yielding waiter to blocking, as soon
-/// as they are reached (a quarter: a few stray descheduled waits are not
-/// load).
-const LONG_TO_BLOCK: u32 = 16;
-
 /// A few `sched_yield()`s (between two clock reads) that took this long
 /// handed the core to another task for a whole scheduler slice: an
 /// unloaded yield returns within a microsecond, and none of a run's own
@@ -192,12 +191,6 @@ const LONG_TO_BLOCK: u32 = 16;
 /// on would lose a slice per yield while the reply may have come long ago;
 /// an observing waiter parks at once instead ([`Poller::pause`]).
 pub const SLOW_YIELD: Duration = LONG_WAIT;
-
-/// Waits of a window with a slow yield ([`SLOW_YIELD`]) that move a
-/// yielding waiter to blocking: each cost at least a slice, so four are
-/// proof enough (against [`LONG_TO_BLOCK`] long waits, which may be a
-/// slow peer).
-const SLOW_TO_BLOCK: u32 = 4;
 
 /// Polls between two clock reads while spinning (a `spin_loop` is a few ns).
 const SPIN_POLLS_PER_CLOCK: u32 = 64;
@@ -214,287 +207,6 @@ pub const SPIN_BEFORE_YIELD: Duration = Duration::from_micros(50);
 /// a read every 4 polls such a wait never saw its own clock (issue 27: the
 /// waits of the collapsed runs measured 0 µs and never escalated).
 const YIELD_POLLS_PER_CLOCK: u32 = 1;
-
-/// Waits in one observation window.
-const WINDOW_WAITS: u32 = 64;
-
-/// Waits of a window (of [`WINDOW_WAITS`]) that may outlast the spin before
-/// a spinning waiter switches to yielding: replies that keep missing the
-/// spin budget mean the peer is not running on a core of its own.
-const MISSES_TO_YIELD: u32 = 8;
-
-/// Misses that end a probe at once: a probe is a yielding waiter trying
-/// whether spinning pays again, and every miss costs a whole spin budget
-/// (50 µs, several world steps), so it gives up on the fourth one (not the
-/// first: a stray descheduling of the peer is not load).
-const PROBE_MISSES: u32 = 4;
-
-/// Windows a yielding waiter first stays so before it probes spinning again
-/// (the load may have gone).
-const FIRST_PROBE_AFTER: u32 = 4;
-
-/// Longest wait between two probes, in windows: each failed probe doubles
-/// the wait up to this, so a machine that stays loaded pays for a probe
-/// about once every 256 × 64 waits (a few tenths of a second of stepping),
-/// and one whose load went is back to spinning within that.
-const LAST_PROBE_AFTER: u32 = 256;
-
-/// What one waiter learned from its recent waits, for a policy with
-/// [`WaitPolicy::observe`]: whether replies arrive within the spin budget.
-/// Spinning waiters whose replies keep missing it switch to `sched_yield()`;
-/// yielding ones probe spinning again, less often after each failed probe.
-///
-/// Measured (docs/TRANSPORT.md): a probe that spun a whole window whatever
-/// its misses, every 4 windows, cost half the throughput of pure yielding
-/// with 2 agents + the orchestrator on 2 cores; hence the early end and the
-/// back-off.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Observed {
-    mode: PollMode,
-    waits: u32,
-    misses: u32,
-    yield_windows: u32,
-    /// Windows to yield before the next probe.
-    probe_after: u32,
-    /// The current spin is a probe (ends at [`PROBE_MISSES`]).
-    probing: bool,
-    /// Long waits ([`LONG_WAIT`]) in this window.
-    long: u32,
-    /// Waits with a slow yield ([`SLOW_YIELD`]) in this window.
-    slow: u32,
-    /// Windows spent blocking since the last switch.
-    block_windows: u32,
-    /// Windows to block before the next yield probe.
-    yield_after: u32,
-    /// The current yielding is a probe out of blocking (ends at
-    /// [`PROBE_MISSES`] long waits).
-    probing_yield: bool,
-    switches: u32,
-}
-
-impl Observed {
-    /// Start where `policy` says.
-    pub fn new(policy: &WaitPolicy) -> Self {
-        Observed {
-            mode: policy.poll,
-            waits: 0,
-            misses: 0,
-            yield_windows: 0,
-            probe_after: FIRST_PROBE_AFTER,
-            probing: false,
-            long: 0,
-            slow: 0,
-            block_windows: 0,
-            yield_after: FIRST_PROBE_AFTER,
-            probing_yield: false,
-            switches: 0,
-        }
-    }
-
-    /// The poll mode the next wait uses.
-    pub fn mode(&self) -> PollMode {
-        self.mode
-    }
-
-    /// Times the mode changed so far.
-    pub fn switches(&self) -> u32 {
-        self.switches
-    }
-
-    /// May this waiter park during its next wait? When it blocks, and
-    /// when a wait of this window had a slow yield (it then parks as soon
-    /// as a yield is slow again). A peer is asked to notify its replies
-    /// only then (the orchestrator's `WAKE_ME`): a notification costs a
-    /// system call that a polling waiter does not need.
-    pub fn may_park(&self) -> bool {
-        self.mode == PollMode::Block || self.slow > 0
-    }
-
-    /// A wait in `phase` under `policy`, in the observed mode.
-    pub fn poller(&self, policy: &WaitPolicy, phase: Phase) -> Poller {
-        let mode = if policy.observe {
-            self.mode
-        } else {
-            policy.poll
-        };
-        Poller::with_mode(policy, phase, mode)
-    }
-
-    /// The same wait resumed after it parked (`before` its poller until
-    /// then): a new poller that keeps what the wait saw (a slow yield: it
-    /// parks again after a few polls rather than polling a budget).
-    pub fn resumed(&self, policy: &WaitPolicy, phase: Phase, before: &Poller) -> Poller {
-        let mut p = self.poller(policy, phase);
-        p.slow_yield = before.slow_yield;
-        p
-    }
-
-    /// Learn from a finished wait of [`Phase::Step`] that did not park
-    /// (others are ignored: a control reply may take long for reasons of
-    /// its own).
-    pub fn record(&mut self, policy: &WaitPolicy, phase: Phase, wait: &Poller) {
-        self.learn(
-            policy,
-            phase,
-            wait.outlasted_spin(),
-            wait.elapsed(),
-            wait.slow_yield(),
-            false,
-        );
-    }
-
-    /// Learn from a finished wait of [`Phase::Step`] that parked on the
-    /// Event: it outlasted any spin, and took `elapsed` in all; `wait` is
-    /// its poller (what it saw before it parked).
-    pub fn record_parked(
-        &mut self,
-        policy: &WaitPolicy,
-        phase: Phase,
-        elapsed: Duration,
-        wait: &Poller,
-    ) {
-        self.learn(policy, phase, true, elapsed, wait.slow_yield(), true);
-    }
-
-    /// Learn from a finished wait whose last poller is `wait`: `parked` is
-    /// the time spent before and in parking when it parked (its pollers
-    /// were replaced after each park), `None` when it did not.
-    pub fn record_wait(
-        &mut self,
-        policy: &WaitPolicy,
-        phase: Phase,
-        wait: &Poller,
-        parked: Option<Duration>,
-    ) {
-        match parked {
-            None => self.record(policy, phase, wait),
-            Some(p) => self.record_parked(policy, phase, p + wait.elapsed(), wait),
-        }
-    }
-
-    fn learn(
-        &mut self,
-        policy: &WaitPolicy,
-        phase: Phase,
-        outlasted_spin: bool,
-        elapsed: Duration,
-        slow_yield: bool,
-        parked: bool,
-    ) {
-        if phase != Phase::Step {
-            return;
-        }
-        let mode = if policy.observe {
-            self.mode
-        } else {
-            policy.poll
-        };
-        stats::count(mode, elapsed, parked, slow_yield);
-        if !policy.observe {
-            return;
-        }
-        self.waits += 1;
-        if elapsed >= LONG_WAIT {
-            self.long += 1;
-        }
-        if slow_yield {
-            self.slow += 1;
-        }
-        match self.mode {
-            PollMode::Spin if outlasted_spin => {
-                self.misses += 1;
-                if self.probing && self.misses >= PROBE_MISSES {
-                    // The probe failed: back to yielding, probe later.
-                    self.probe_after = (self.probe_after * 2).min(LAST_PROBE_AFTER);
-                    self.switch(PollMode::Yield);
-                    return;
-                }
-            }
-            PollMode::Yield if self.probing_yield && self.long >= PROBE_MISSES => {
-                // Yielding still loses whole slices: block again, probe later.
-                self.yield_after = (self.yield_after * 2).min(LAST_PROBE_AFTER);
-                self.switch(PollMode::Block);
-                return;
-            }
-            PollMode::Yield if self.slow >= SLOW_TO_BLOCK && !self.probing_yield => {
-                // Yields hand the core away for whole slices: block now.
-                self.switch(PollMode::Block);
-                return;
-            }
-            PollMode::Yield if self.long >= LONG_TO_BLOCK => {
-                // Enough long waits for the window's verdict: each one more
-                // costs a scheduler slice, so block now, not at its end.
-                self.switch(PollMode::Block);
-                return;
-            }
-            _ => {}
-        }
-        if self.waits < WINDOW_WAITS {
-            return;
-        }
-        let next = match self.mode {
-            PollMode::Spin if self.misses >= MISSES_TO_YIELD => PollMode::Yield,
-            PollMode::Spin => {
-                // A probe that held a whole window: spinning pays again.
-                self.probing = false;
-                self.probe_after = FIRST_PROBE_AFTER;
-                PollMode::Spin
-            }
-            PollMode::Yield => {
-                if self.probing_yield {
-                    // A yield probe that held a window: yielding pays again.
-                    self.probing_yield = false;
-                    self.yield_after = FIRST_PROBE_AFTER;
-                }
-                if time_to_probe(&mut self.yield_windows, self.probe_after) {
-                    self.probing = true;
-                    PollMode::Spin
-                } else {
-                    PollMode::Yield
-                }
-            }
-            PollMode::Block => {
-                if time_to_probe(&mut self.block_windows, self.yield_after) {
-                    self.probing_yield = true;
-                    PollMode::Yield
-                } else {
-                    PollMode::Block
-                }
-            }
-        };
-        if next != self.mode {
-            self.switch(next);
-        }
-        self.waits = 0;
-        self.misses = 0;
-        self.long = 0;
-        self.slow = 0;
-    }
-
-    fn switch(&mut self, mode: PollMode) {
-        if mode != PollMode::Spin {
-            self.probing = false;
-        }
-        if mode != PollMode::Yield {
-            self.probing_yield = false;
-        }
-        self.mode = mode;
-        self.switches += 1;
-        self.yield_windows = 0;
-        self.block_windows = 0;
-        self.waits = 0;
-        self.misses = 0;
-        self.long = 0;
-        self.slow = 0;
-    }
-}
-
-/// One more window held in a slower mode (yield, block): whether it is
-/// time to probe the next faster one, `after` windows in.
-fn time_to_probe(windows: &mut u32, after: u32) -> bool {
-    *windows += 1;
-    *windows >= after
-}
 
 /// One wait: pause between polls until the budget is spent.
 #[derive(Debug, Clone)]
