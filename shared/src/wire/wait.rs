@@ -24,7 +24,9 @@ pub mod stats;
 
 pub use observed::Observed;
 #[cfg(test)]
-use observed::{FIRST_PROBE_AFTER, LAST_PROBE_AFTER, PROBE_MISSES, WINDOW_WAITS};
+use observed::{
+    FIRST_PROBE_AFTER, LAST_PROBE_AFTER, LONG_TO_BLOCK, PROBE_MISSES, SLOW_TO_BLOCK, WINDOW_WAITS,
+};
 pub use slice::{current_slice, request_short_slice, reset_slice_in_child, WAITER_SLICE};
 
 /// Shortest budget before a busy waiter may park (DESIGN §10: "as a fallback

@@ -298,4 +298,3 @@ fn time_to_probe(windows: &mut u32, after: u32) -> bool {
     *windows += 1;
     *windows >= after
 }
-
