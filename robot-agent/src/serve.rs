@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use swarm_ppl_shared::wire::hot::{SensorBatch, WAKE_ME};
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::{FailureKind, ToOrchestrator};
-use swarm_ppl_shared::wire::wait::{Observed, Phase, WaitPolicy};
+use swarm_ppl_shared::wire::wait::{affinity, Observed, Phase, PollMode, WaitPolicy};
 use swarm_ppl_shared::wire::{decode_frame, encode_frame, Envelope, PROTOCOL_VERSION};
 
 /// Polls between two checks of the parent and of the shutdown flag.
@@ -175,10 +175,32 @@ impl Agent<'_> {
                 // Inside an episode the next message is a sensor batch.
                 self.observed
                     .record_wait(&self.policy, Phase::Step, &poller, parked);
+                self.notice_gathering();
             }
             if let Flow::Stop = flow {
                 return Ok(());
             }
+        }
+    }
+
+    /// Held on one core by the orchestrator (it gathers its run there when
+    /// CPU hogs take every core, `orchestrator/src/transport/process/gather.rs`),
+    /// this agent yields and never blocks.
+    fn notice_gathering(&mut self) {
+        if self.observed.mode() == PollMode::Block {
+            self.observed.yield_if_on_one_cpu(&self.policy);
+            if self.observed.gathered() {
+                tracing::debug!("gathered on one core: yielding");
+            }
+        }
+    }
+
+    /// A new episode batch: the orchestrator gives the run its cores back
+    /// at the start of a batch once the hogs are gone, and this agent may
+    /// block again.
+    fn notice_scattering(&mut self) {
+        if self.observed.gathered() && !affinity::on_one_cpu() {
+            self.observed.set_gathered(false);
         }
     }
 
@@ -310,6 +332,9 @@ impl Agent<'_> {
                     ToAgent::Begin { .. } => Phase::Busy,
                     _ => Phase::Idle,
                 };
+                if self.phase == Phase::Busy {
+                    self.notice_scattering();
+                }
                 match self.server.as_mut() {
                     None => ToOrchestrator::Failed {
                         kind: FailureKind::Protocol,

@@ -6,6 +6,7 @@
 //! `robot-agent` process per robot over iceoryx2). docs/TRANSPORT.md
 //! describes the protocol and what each costs.
 
+mod gather;
 mod kind;
 pub mod process;
 mod replies;

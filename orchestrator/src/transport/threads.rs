@@ -11,7 +11,7 @@ use super::{Agents, LaneGroup};
 use crate::world::groups::MAX_LANE_GROUPS;
 use robot_agent::handle::AgentServer;
 use std::collections::VecDeque;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::{self, JoinHandle, Thread};
 use std::time::{Duration, Instant};
@@ -21,7 +21,9 @@ use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::ToOrchestrator;
-use swarm_ppl_shared::wire::wait::{Observed, Phase, WaitPolicy};
+use super::gather;
+use swarm_ppl_shared::wire::wait::affinity::{set_thread_cpus, thread_cpus, CpuSet};
+use swarm_ppl_shared::wire::wait::{Observed, Phase, PollMode, WaitPolicy};
 use swarm_ppl_shared::{Error, Result};
 
 /// Polls between two checks that the agent threads are still running.
@@ -114,7 +116,13 @@ impl Mailbox {
 struct Shared {
     policy: WaitPolicy,
     orchestrator: Parking,
+    /// The core the driving thread is held on ([`NOT_HELD`]: none); agent
+    /// threads follow it (issue 27's gathering, `gather.rs`).
+    held: AtomicUsize,
 }
+
+/// [`Shared::held`] when the run is not held on one core.
+const NOT_HELD: usize = usize::MAX;
 
 /// The agents as threads.
 #[derive(Debug)]
@@ -125,6 +133,8 @@ pub struct ThreadAgents {
     /// Requests posted to every mailbox so far.
     posted: u64,
     observed: Observed,
+    /// The driving thread is held on one core for this run (`gather.rs`).
+    gathered: bool,
     lanes: usize,
     /// Per lane group in flight: its step, the group, and its request's
     /// ordinal.
@@ -146,6 +156,7 @@ impl ThreadAgents {
         let shared = Arc::new(Shared {
             policy,
             orchestrator: Parking::default(),
+            held: AtomicUsize::new(NOT_HELD),
         });
         let mut mailboxes = Vec::with_capacity(count);
         let mut handles = Vec::with_capacity(count);
@@ -165,6 +176,7 @@ impl ThreadAgents {
             shared,
             posted: 0,
             observed: Observed::new(&policy),
+            gathered: false,
             lanes: 0,
             in_flight: Default::default(),
         })
@@ -173,6 +185,32 @@ impl ThreadAgents {
     /// The wait policy of the run.
     pub fn policy(&self) -> &WaitPolicy {
         &self.shared.policy
+    }
+
+    /// After a per-step wait: once the driving thread's waits moved it to
+    /// blocking (CPU hogs on every core), hold it on its core and let the
+    /// agent threads follow, as the process transport does
+    /// (`process/gather.rs`).
+    fn gather_if_blocking(&mut self) {
+        if !self.shared.policy.observe || self.gathered || self.observed.mode() != PollMode::Block
+        {
+            return;
+        }
+        if let Some((cpu, _)) = gather::hold_driving_thread() {
+            self.shared.held.store(cpu, Ordering::SeqCst);
+            self.gathered = true;
+            self.observed.set_gathered(true);
+        }
+    }
+
+    /// Give the run its cores back: the agent threads follow at their
+    /// next wait.
+    fn scatter(&mut self) {
+        if std::mem::take(&mut self.gathered) {
+            self.shared.held.store(NOT_HELD, Ordering::SeqCst);
+            gather::release_driving_thread();
+            self.observed.set_gathered(false);
+        }
     }
 
     fn post(&self, agent: usize, request: Request) {
@@ -272,6 +310,9 @@ impl Agents for ThreadAgents {
 
     fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()> {
         let starts = replies::lane_starts(lanes)?;
+        if self.gathered && gather::unloaded() {
+            self.scatter();
+        }
         let replies = self.control(|_| ToAgent::Begin {
             lanes: starts.clone(),
         })?;
@@ -322,6 +363,7 @@ impl Agents for ThreadAgents {
         };
         let m = group.agent_motors(self.mailboxes.len(), motors)?;
         self.await_all(ordinal, Phase::Step)?;
+        self.gather_if_blocking();
         for (agent, out) in motors.chunks_exact_mut(m.max(1)).enumerate() {
             match self.next_reply(agent)? {
                 Reply::Motors(b) if b.step == step && b.group == group.index => {
@@ -405,6 +447,7 @@ impl AgentMemory for ThreadAgents {
 
 impl Drop for ThreadAgents {
     fn drop(&mut self) {
+        self.scatter();
         self.post_all(|_| Request::Control(ToAgent::Stop));
         for h in self.handles.iter_mut().filter_map(Option::take) {
             let _ = h.join();
@@ -421,6 +464,8 @@ fn serve(agent: usize, config: AgentConfig, mb: &Arc<Mailbox>, shared: &Shared) 
     let mut phase = Phase::Idle;
     let policy = shared.policy;
     let mut observed = Observed::new(&policy);
+    // This thread's CPUs while it follows a held driving thread.
+    let mut own_cpus: Option<CpuSet> = None;
     loop {
         let mut poller = observed.poller(&policy, phase);
         // Time spent before and in parking, when this wait parked.
@@ -446,6 +491,7 @@ fn serve(agent: usize, config: AgentConfig, mb: &Arc<Mailbox>, shared: &Shared) 
             phase
         };
         observed.record_wait(&policy, waited, &poller, parked);
+        follow_the_driving_thread(&shared.held, &mut observed, &mut own_cpus);
         seen += 1;
         let Some(request) = lock(&mb.inbox).pop_front() else {
             continue;
@@ -482,5 +528,30 @@ fn failed(e: Error) -> ToOrchestrator {
     ToOrchestrator::Failed {
         kind: e.kind().into(),
         message: e.message().to_string(),
+    }
+}
+
+/// An agent thread follows the driving thread (issue 27's gathering): once
+/// its own waits moved it to blocking while the driving thread is held on
+/// a core, it holds itself there and yields; when the driving thread is
+/// given its cores back, it takes its own back (`own`: its CPUs before).
+fn follow_the_driving_thread(
+    held: &AtomicUsize,
+    observed: &mut Observed,
+    own: &mut Option<CpuSet>,
+) {
+    let cpu = held.load(Ordering::Relaxed);
+    if cpu != NOT_HELD && own.is_none() && observed.mode() == PollMode::Block {
+        if let Ok(before) = thread_cpus(0) {
+            if set_thread_cpus(0, &CpuSet::one(cpu)).is_ok() {
+                *own = Some(before);
+                observed.set_gathered(true);
+            }
+        }
+    } else if cpu == NOT_HELD {
+        if let Some(before) = own.take() {
+            let _ = set_thread_cpus(0, &before);
+            observed.set_gathered(false);
+        }
     }
 }

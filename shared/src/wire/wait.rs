@@ -18,6 +18,7 @@
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
+pub mod affinity;
 mod observed;
 mod slice;
 pub mod stats;
@@ -225,7 +226,8 @@ pub struct Poller {
     /// Yields between two clock reads took [`SLOW_YIELD`] or longer.
     slow_yield: bool,
     /// Park at a slow yield rather than poll on (observing policies in a
-    /// busy phase: the peer notifies a parked waiter).
+    /// busy phase: the peer notifies a parked waiter), unless gathered on
+    /// one core ([`Observed::set_gathered`]).
     park_at_slow_yield: bool,
 }
 

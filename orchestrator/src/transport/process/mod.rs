@@ -22,6 +22,7 @@
 
 pub mod domain;
 mod exchange;
+mod gather;
 pub mod journal;
 pub mod options;
 mod peer;
@@ -111,6 +112,8 @@ pub struct ProcessAgents {
     config: AgentConfig,
     policy: WaitPolicy,
     observed: Observed,
+    /// Held on one core because CPU hogs hold every core (`gather.rs`).
+    gathered: Option<gather::Gathered>,
     options: ProcessOptions,
     bin: PathBuf,
     journal: Journal,
@@ -175,6 +178,7 @@ impl ProcessAgents {
             config: agent_config,
             policy,
             observed: Observed::new(&policy),
+            gathered: None,
             journal: Journal::new(journal_limit),
             journal_limit,
             options,
@@ -316,6 +320,9 @@ impl ProcessAgents {
     }
 
     fn shutdown(&mut self) {
+        // The driving thread goes on (the bench's next column, the run's
+        // next phase) with its cores.
+        self.scatter();
         for agent in 0..self.peers.len() {
             let alive = self.peers[agent]
                 .child
@@ -354,6 +361,7 @@ impl Agents for ProcessAgents {
             )));
         }
         let starts = replies::lane_starts(lanes)?;
+        self.scatter_if_unloaded();
         self.checkpoint_if_needed(lanes.len())?;
         let replies = self.control_round(&|_| ToAgent::Begin {
             lanes: starts.clone(),
@@ -423,7 +431,10 @@ impl Agents for ProcessAgents {
             match self.wait(Phase::Step, Scope::All, |peers| {
                 peers.iter().all(|p| p.hot[g].answered())
             }) {
-                Ok(()) => break,
+                Ok(()) => {
+                    self.gather_if_blocking();
+                    break;
+                }
                 Err(Fault::Died(a)) => self.recover(a)?,
                 Err(Fault::Fatal(e)) => return Err(e),
             }

@@ -72,6 +72,9 @@ pub struct Observed {
     /// The current yielding is a probe out of blocking (ends at
     /// [`PROBE_MISSES`] long waits).
     probing_yield: bool,
+    /// The run's waiters are held on one core ([`Observed::set_gathered`]):
+    /// yield, never block or spin.
+    gathered: bool,
     switches: u32,
 }
 
@@ -90,8 +93,47 @@ impl Observed {
             block_windows: 0,
             yield_after: FIRST_PROBE_AFTER,
             probing_yield: false,
+            gathered: false,
             switches: 0,
         }
+    }
+
+    /// The run's waiters are now held on one core (`true`), or free to
+    /// run on their cores again (`false`). Held on one core a waiter
+    /// yields and never blocks or spins: a yield there hands the core to
+    /// another waiter of the run within a microsecond; a park could leave
+    /// the core idle, and an idle core pulls a CPU-bound neighbour onto it
+    /// (docs/TRANSPORT.md, "Issue 27: gathering on one core"). Nor does a
+    /// wait park at a slow yield ([`Poller::pause`]), though such a
+    /// neighbour then shares the core: parked, the run's processes would
+    /// show the kernel's load balancer a core as loaded as the others, and
+    /// the neighbour stayed (measured: a hog kept the core for whole bench
+    /// columns); runnable, they make it the busiest core, and the balancer
+    /// moves the neighbour, the one task there it may move. A blocking
+    /// waiter gathered yields at once. Only the long budget's fallback
+    /// park is left, as for any wait.
+    pub fn set_gathered(&mut self, gathered: bool) {
+        self.gathered = gathered;
+        if gathered && self.mode != PollMode::Yield {
+            self.switch(PollMode::Yield);
+        }
+    }
+
+    /// After a wait of a waiter that may be held on one core without
+    /// having gathered itself (an agent, gathered by its orchestrator; any
+    /// waiter started under `taskset -c N`): once it has moved to
+    /// blocking, look whether it is on one CPU, and yield instead if it
+    /// is ([`Observed::set_gathered`]). One system call, and only in
+    /// blocking mode: never on the polling path of an unloaded run.
+    pub fn yield_if_on_one_cpu(&mut self, policy: &WaitPolicy) {
+        if policy.observe && self.mode == PollMode::Block && super::affinity::on_one_cpu() {
+            self.set_gathered(true);
+        }
+    }
+
+    /// Is this waiter held on one core with its run ([`Observed::set_gathered`])?
+    pub fn gathered(&self) -> bool {
+        self.gathered
     }
 
     /// The poll mode the next wait uses.
@@ -109,8 +151,10 @@ impl Observed {
     /// as a yield is slow again). A peer is asked to notify its replies
     /// only then (the orchestrator's `WAKE_ME`): a notification costs a
     /// system call that a polling waiter does not need.
+    /// Never while gathered: a gathered waiter does not park at a slow
+    /// yield ([`Observed::set_gathered`]).
     pub fn may_park(&self) -> bool {
-        self.mode == PollMode::Block || self.slow > 0
+        !self.gathered && (self.mode == PollMode::Block || self.slow > 0)
     }
 
     /// A wait in `phase` under `policy`, in the observed mode.
@@ -120,7 +164,11 @@ impl Observed {
         } else {
             policy.poll
         };
-        Poller::with_mode(policy, phase, mode)
+        let mut p = Poller::with_mode(policy, phase, mode);
+        if self.gathered {
+            p.park_at_slow_yield = false;
+        }
+        p
     }
 
     /// The same wait resumed after it parked (`before` its poller until
@@ -213,6 +261,8 @@ impl Observed {
                     return;
                 }
             }
+            // Gathered on one core, a waiter never blocks (set_gathered).
+            PollMode::Yield if self.gathered => {}
             PollMode::Yield if self.probing_yield && self.long >= PROBE_MISSES => {
                 // Yielding still loses whole slices: block again, probe later.
                 self.yield_after = (self.yield_after * 2).min(LAST_PROBE_AFTER);
@@ -249,7 +299,11 @@ impl Observed {
                     self.probing_yield = false;
                     self.yield_after = FIRST_PROBE_AFTER;
                 }
-                if time_to_probe(&mut self.yield_windows, self.probe_after) {
+                if self.gathered {
+                    // One core for the run: a spinning waiter would only
+                    // keep its peer from running.
+                    PollMode::Yield
+                } else if time_to_probe(&mut self.yield_windows, self.probe_after) {
                     self.probing = true;
                     PollMode::Spin
                 } else {

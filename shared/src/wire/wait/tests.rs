@@ -274,3 +274,58 @@ fn a_wait_whose_first_yield_lost_a_slice_is_seen_as_slow() {
     assert!(p.slow_yield());
     assert!(p.elapsed() >= SLOW_YIELD);
 }
+
+#[test]
+fn a_gathered_waiter_yields_and_never_blocks_or_spins() {
+    // Issue 27: held on one core with its run, a waiter that blocked
+    // would leave the core idle and pull a CPU hog onto it; one that spun
+    // would keep its peer from running. It yields, whatever its waits see.
+    let policy = WaitPolicy::observing(3, 2);
+    let mut o = Observed::new(&policy);
+    let mut slow = instant(o.poller(&policy, Phase::Step));
+    slow.slow_yield = true;
+    for _ in 0..SLOW_TO_BLOCK {
+        o.record_parked(&policy, Phase::Step, Duration::from_micros(900), &slow);
+    }
+    assert_eq!(o.mode(), PollMode::Block);
+    // Gathered while blocking: yields at once.
+    o.set_gathered(true);
+    assert!(o.gathered());
+    assert_eq!(o.mode(), PollMode::Yield);
+    // Slow yields and long waits by the window: still yielding, and never
+    // a spin probe (it would come after FIRST_PROBE_AFTER windows).
+    for _ in 0..WINDOW_WAITS * FIRST_PROBE_AFTER * 4 {
+        o.record_parked(&policy, Phase::Step, Duration::from_millis(2), &slow);
+        assert_eq!(o.mode(), PollMode::Yield);
+    }
+    // Nor does a wait park at a slow yield, so no wake-ups are asked for.
+    o.record_parked(&policy, Phase::Step, Duration::from_millis(2), &slow);
+    assert!(!o.may_park());
+    assert!(!o.poller(&policy, Phase::Step).park_at_slow_yield);
+    // Scattered again: the slow yields move it to blocking as before.
+    o.set_gathered(false);
+    for _ in 0..SLOW_TO_BLOCK {
+        o.record_parked(&policy, Phase::Step, Duration::from_micros(900), &slow);
+    }
+    assert_eq!(o.mode(), PollMode::Block);
+}
+
+#[test]
+fn a_cpu_set_round_trips_through_the_kernel() {
+    use super::affinity::{current_cpu, on_one_cpu, set_thread_cpus, thread_cpus, CpuSet};
+    // On a thread of its own, so the test harness's threads keep theirs.
+    std::thread::spawn(|| {
+        let all = thread_cpus(0).unwrap();
+        let cpu = current_cpu().unwrap();
+        assert!(all.cpus().any(|c| c == cpu));
+        set_thread_cpus(0, &CpuSet::one(cpu)).unwrap();
+        assert_eq!(thread_cpus(0).unwrap(), CpuSet::one(cpu));
+        assert!(on_one_cpu());
+        assert_eq!(current_cpu(), Some(cpu));
+        set_thread_cpus(0, &all).unwrap();
+        assert_eq!(thread_cpus(0).unwrap(), all);
+        assert_eq!(on_one_cpu(), all.count() == 1);
+    })
+    .join()
+    .unwrap();
+}
