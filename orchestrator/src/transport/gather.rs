@@ -4,8 +4,8 @@
 //! agents; the bench drives several transports from one thread, which is
 //! given its cores back when the last of them lets go.
 
-use super::process::{online_cores, other_running_tasks};
 use std::cell::RefCell;
+use std::time::{Duration, Instant};
 use swarm_ppl_shared::wire::wait::affinity::{current_cpu, set_thread_cpus, thread_cpus, CpuSet};
 
 /// The driving thread, while held on one core.
@@ -63,8 +63,73 @@ pub(crate) fn release_driving_thread() {
     });
 }
 
-/// Do the machine's other running tasks leave a core free beside the
-/// driving thread's? Then a gathered run may spread out again.
-pub(crate) fn unloaded() -> bool {
-    other_running_tasks() + 1 < online_cores()
+/// Shortest time a held run watches the other cores before it may judge
+/// them idle: `/proc/stat` counts in clock ticks (10 ms), and a bench batch
+/// lasts ≈ 20 ms.
+const IDLE_WATCH_SPAN: Duration = Duration::from_millis(200);
+
+/// A core idle this share of the watched time is wasted by holding the run
+/// on one: give the run its cores back.
+const IDLE_SHARE: f64 = 0.25;
+
+/// What tells a held run that a core sits idle beside it: the hogs that
+/// made it gather are gone (or never were on that core), or other runs
+/// are held on the same core (a sweep's jobs). Read at the start of each
+/// episode batch; `/proc/stat`, where the idle time of each CPU is.
+#[derive(Debug)]
+pub(crate) struct IdleWatch {
+    at: Instant,
+    idle: Vec<(usize, u64)>,
+}
+
+impl IdleWatch {
+    /// Start watching now.
+    pub(crate) fn start() -> Self {
+        IdleWatch {
+            at: Instant::now(),
+            idle: idle_ticks(),
+        }
+    }
+
+    /// Did a CPU other than `held` sit idle for [`IDLE_SHARE`] of the time
+    /// since the watch (re)started, [`IDLE_WATCH_SPAN`] at least? The watch
+    /// restarts each time it can judge.
+    pub(crate) fn core_idle_beside(&mut self, held: usize) -> bool {
+        let span = self.at.elapsed();
+        if span < IDLE_WATCH_SPAN {
+            return false;
+        }
+        let now = idle_ticks();
+        // SAFETY: sysconf has no preconditions.
+        let hz = unsafe { libc::sysconf(libc::_SC_CLK_TCK) }.max(1) as f64;
+        let idle = now.iter().any(|&(cpu, ticks)| {
+            let before = self.idle.iter().find(|&&(c, _)| c == cpu).map(|&(_, t)| t);
+            cpu != held
+                && before.is_some_and(|b| {
+                    (ticks.saturating_sub(b)) as f64 / hz >= IDLE_SHARE * span.as_secs_f64()
+                })
+        });
+        *self = IdleWatch {
+            at: Instant::now(),
+            idle: now,
+        };
+        idle
+    }
+}
+
+/// Idle time of each CPU so far (idle + iowait, in clock ticks), from
+/// `/proc/stat`; empty where it cannot be read (the run then stays held
+/// until its agents are dropped).
+fn idle_ticks() -> Vec<(usize, u64)> {
+    let Ok(text) = std::fs::read_to_string("/proc/stat") else {
+        return Vec::new();
+    };
+    text.lines()
+        .filter_map(|line| {
+            let mut f = line.split_whitespace();
+            let cpu = f.next()?.strip_prefix("cpu")?.parse().ok()?;
+            let v: Vec<u64> = f.take(5).filter_map(|x| x.parse().ok()).collect();
+            Some((cpu, *v.get(3)? + *v.get(4)?))
+        })
+        .collect()
 }

@@ -133,8 +133,9 @@ pub struct ThreadAgents {
     /// Requests posted to every mailbox so far.
     posted: u64,
     observed: Observed,
-    /// The driving thread is held on one core for this run (`gather.rs`).
-    gathered: bool,
+    /// The driving thread is held on one core for this run (`gather.rs`),
+    /// and whether another core sits idle meanwhile.
+    gathered: Option<(usize, gather::IdleWatch)>,
     lanes: usize,
     /// Per lane group in flight: its step, the group, and its request's
     /// ordinal.
@@ -176,7 +177,7 @@ impl ThreadAgents {
             shared,
             posted: 0,
             observed: Observed::new(&policy),
-            gathered: false,
+            gathered: None,
             lanes: 0,
             in_flight: Default::default(),
         })
@@ -192,13 +193,15 @@ impl ThreadAgents {
     /// agent threads follow, as the process transport does
     /// (`process/gather.rs`).
     fn gather_if_blocking(&mut self) {
-        if !self.shared.policy.observe || self.gathered || self.observed.mode() != PollMode::Block
+        if !self.shared.policy.observe
+            || self.gathered.is_some()
+            || self.observed.mode() != PollMode::Block
         {
             return;
         }
         if let Some((cpu, _)) = gather::hold_driving_thread() {
             self.shared.held.store(cpu, Ordering::SeqCst);
-            self.gathered = true;
+            self.gathered = Some((cpu, gather::IdleWatch::start()));
             self.observed.set_gathered(true);
         }
     }
@@ -206,7 +209,7 @@ impl ThreadAgents {
     /// Give the run its cores back: the agent threads follow at their
     /// next wait.
     fn scatter(&mut self) {
-        if std::mem::take(&mut self.gathered) {
+        if self.gathered.take().is_some() {
             self.shared.held.store(NOT_HELD, Ordering::SeqCst);
             gather::release_driving_thread();
             self.observed.set_gathered(false);
@@ -310,7 +313,11 @@ impl Agents for ThreadAgents {
 
     fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()> {
         let starts = replies::lane_starts(lanes)?;
-        if self.gathered && gather::unloaded() {
+        let idle = self
+            .gathered
+            .as_mut()
+            .is_some_and(|(cpu, watch)| watch.core_idle_beside(*cpu));
+        if idle {
             self.scatter();
         }
         let replies = self.control(|_| ToAgent::Begin {

@@ -9,16 +9,17 @@
 //! its driving thread and every thread of every agent on the core it runs
 //! on, and all of them yield there: a yield hands the core to another
 //! process of the run within a microsecond, and the load balancer moves the
-//! hogs, which it may move, to the other cores. The agents notice it in
+//! hogs, which it may move, to the other cores (when it does; docs/TRANSPORT.md
+//! measures how often on this machine). The agents notice it in
 //! their own waits and yield too (`robot-agent/src/serve.rs`).
 //!
 //! The run stays held between its episode batches: the driving thread
-//! goes on computing there (the ES, a RankSVM fit), so the core never goes
-//! idle and no balancer pulls a hog back onto it — measured: gathering
-//! anew at each batch left a hog on the core for ≈ 150 ms of each
-//! (docs/TRANSPORT.md). The cores are given back at the start of a batch
-//! once the machine's other running tasks leave a core free
-//! ([`other_running_tasks`]), and when the agents are dropped.
+//! goes on computing there (the ES, a RankSVM fit), so the core does not go
+//! idle and pull a hog back onto it (measured: gathering anew at each
+//! batch left a hog on the core for ≈ 150 ms of each). The cores are given
+//! back at the start of a batch once another core sat idle for a quarter
+//! of the time since the last look (`IdleWatch`: the hogs are gone, or
+//! other runs were held on the same core), and when the agents are dropped.
 //!
 //! What is held is the driving thread (a thread's affinity is its own, so
 //! the process's other threads — telemetry, the control plane — are not),
@@ -29,7 +30,7 @@
 //! the same gathered or not (`transport_equivalence`, `golden_runs`).
 
 use super::ProcessAgents;
-use crate::transport::gather::{hold_driving_thread, release_driving_thread, unloaded};
+use crate::transport::gather::{hold_driving_thread, release_driving_thread, IdleWatch};
 use swarm_ppl_shared::wire::wait::affinity::{set_thread_cpus, threads_of, CpuSet};
 use swarm_ppl_shared::wire::wait::PollMode;
 
@@ -40,6 +41,8 @@ pub(super) struct Gathered {
     pub(super) cpu: usize,
     /// The driving thread's CPUs before it was held.
     before: CpuSet,
+    /// Whether another core sits idle meanwhile.
+    watch: IdleWatch,
 }
 
 impl ProcessAgents {
@@ -61,15 +64,22 @@ impl ProcessAgents {
             hold(pid, &one);
         }
         tracing::debug!(cpu, "CPU hogs on every core: the run gathered on one");
-        self.gathered = Some(Gathered { cpu, before });
+        self.gathered = Some(Gathered {
+            cpu,
+            before,
+            watch: IdleWatch::start(),
+        });
         self.observed.set_gathered(true);
     }
 
     /// At the start of an episode batch: give the run its cores back if
-    /// the machine's other running tasks now leave a core free beside the
-    /// driving thread's.
+    /// another core sat idle while it was held.
     pub(super) fn scatter_if_unloaded(&mut self) {
-        if self.gathered.is_some() && unloaded() {
+        let idle = self
+            .gathered
+            .as_mut()
+            .is_some_and(|g| g.watch.core_idle_beside(g.cpu));
+        if idle {
             tracing::debug!("a core is free again: the run scattered");
             self.scatter();
         }
