@@ -3,7 +3,9 @@
 //! the single-thread loop, agent threads, agent processes with 1 and 2 lane
 //! groups — measured side by side, printed as one JSON object per robot
 //! count (a line each, as soon as it is measured). `--load K` keeps K
-//! CPU-bound busy loops running for the duration.
+//! CPU-bound busy loops running for the duration, in the bench's session as
+//! loops started beside it from one shell are (`--load-elsewhere`: each in
+//! a session of its own, as another program's load is).
 
 use crate::bench::transports::{bench_process_options, bench_robots, BenchSpec};
 use crate::shutdown::Shutdown;
@@ -28,6 +30,14 @@ pub struct BenchArgs {
     /// measurement under load of docs/TRANSPORT.md).
     #[arg(long, default_value_t = 0)]
     pub load: usize,
+    /// Start each busy loop in a session of its own, as another program's
+    /// load is (a build in another terminal): with the kernel's autogroup
+    /// (on in most distributions) each is then a scheduler group of its
+    /// own, which the run shares the cores with fairly. By default the
+    /// loops share the bench's session and group, as loops started beside
+    /// the run from one shell do: the harder case (docs/TRANSPORT.md).
+    #[arg(long)]
+    pub load_elsewhere: bool,
     /// Also measure agent processes under each wait strategy (spin, yield,
     /// spin-then-yield, observing, spin-then-block).
     #[arg(long)]
@@ -56,7 +66,7 @@ pub fn execute(args: &BenchArgs, shutdown: &Shutdown) -> Result<()> {
         wait_strategies: args.wait_strategies,
         process: bench_process_options(crate::runner::AS_AGENT_ENV),
     };
-    let load = BusyLoad::start(args.load)?;
+    let load = BusyLoad::start(args.load, args.load_elsewhere)?;
     let stop = || shutdown.is_requested();
     let mut out = std::io::stdout().lock();
     for &n in &args.robots {
@@ -65,6 +75,7 @@ pub fn execute(args: &BenchArgs, shutdown: &Shutdown) -> Result<()> {
         }
         let mut report = bench_robots(&spec, n, &stop);
         report["load"] = serde_json::json!(load.len());
+        report["load_elsewhere"] = serde_json::json!(args.load_elsewhere);
         match writeln!(out, "{report}").and_then(|()| out.flush()) {
             Ok(()) => {}
             // `swarm-ppl bench | head -1`: the reader is gone; so are we.
@@ -94,8 +105,9 @@ pub struct BusyLoad {
 }
 
 impl BusyLoad {
-    /// Start `k` busy loops.
-    pub fn start(k: usize) -> Result<Self> {
+    /// Start `k` busy loops, each in a session of its own if
+    /// `own_sessions` (so an autogroup of its own), else in ours.
+    pub fn start(k: usize, own_sessions: bool) -> Result<Self> {
         let mut load = BusyLoad {
             children: Vec::with_capacity(k),
         };
@@ -105,10 +117,13 @@ impl BusyLoad {
                 .stdin(Stdio::null())
                 .stdout(Stdio::null())
                 .stderr(Stdio::null());
-            // SAFETY: prctl is async-signal-safe; nothing else runs
-            // between fork and exec.
+            // SAFETY: setsid and prctl are async-signal-safe; nothing
+            // else runs between fork and exec.
             unsafe {
-                std::os::unix::process::CommandExt::pre_exec(&mut cmd, || {
+                std::os::unix::process::CommandExt::pre_exec(&mut cmd, move || {
+                    if own_sessions && libc::setsid() < 0 {
+                        return Err(std::io::Error::last_os_error());
+                    }
                     libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
                     Ok(())
                 });
@@ -152,11 +167,16 @@ mod tests {
 
     #[test]
     fn busy_loops_run_until_dropped() {
-        let load = BusyLoad::start(2).unwrap();
+        let load = BusyLoad::start(2, true).unwrap();
         assert_eq!(load.len(), 2);
         let pids = load.pids();
+        // SAFETY: getsid has no preconditions.
+        let ours = unsafe { libc::getsid(0) };
         for &pid in &pids {
             assert!(std::path::Path::new(&format!("/proc/{pid}")).exists());
+            // Each loop leads a session of its own: another program.
+            assert_eq!(unsafe { libc::getsid(pid as i32) }, pid as i32);
+            assert_ne!(pid as i32, ours);
         }
         drop(load);
         for pid in pids {
@@ -165,5 +185,9 @@ mod tests {
             let stat = std::fs::read_to_string(format!("/proc/{pid}/cmdline")).unwrap_or_default();
             assert!(!stat.contains("while :"), "busy loop {pid} still runs");
         }
+        // Without `--load-elsewhere`: in the bench's session.
+        let load = BusyLoad::start(1, false).unwrap();
+        // SAFETY: getsid has no preconditions.
+        assert_eq!(unsafe { libc::getsid(load.pids()[0] as i32) }, ours);
     }
 }
