@@ -102,19 +102,31 @@ impl IdleWatch {
         let now = idle_ticks();
         // SAFETY: sysconf has no preconditions.
         let hz = unsafe { libc::sysconf(libc::_SC_CLK_TCK) }.max(1) as f64;
-        let idle = now.iter().any(|&(cpu, ticks)| {
-            let before = self.idle.iter().find(|&&(c, _)| c == cpu).map(|&(_, t)| t);
-            cpu != held
-                && before.is_some_and(|b| {
-                    (ticks.saturating_sub(b)) as f64 / hz >= IDLE_SHARE * span.as_secs_f64()
-                })
-        });
+        let idle = idle_beside(&self.idle, &now, span, hz, held);
         *self = IdleWatch {
             at: Instant::now(),
             idle: now,
         };
         idle
     }
+}
+
+/// Was a CPU other than `held` idle for [`IDLE_SHARE`] of `span`, from
+/// its idle ticks `before` and `now` at `hz` ticks a second?
+fn idle_beside(
+    before: &[(usize, u64)],
+    now: &[(usize, u64)],
+    span: Duration,
+    hz: f64,
+    held: usize,
+) -> bool {
+    now.iter().any(|&(cpu, ticks)| {
+        let was = before.iter().find(|&&(c, _)| c == cpu).map(|&(_, t)| t);
+        cpu != held
+            && was.is_some_and(|b| {
+                ticks.saturating_sub(b) as f64 / hz >= IDLE_SHARE * span.as_secs_f64()
+            })
+    })
 }
 
 /// Idle time of each CPU so far (idle + iowait, in clock ticks), from
@@ -132,4 +144,53 @@ fn idle_ticks() -> Vec<(usize, u64)> {
             Some((cpu, *v.get(3)? + *v.get(4)?))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_another_core_idle_for_a_quarter_of_the_span_counts() {
+        let span = Duration::from_millis(400);
+        let before = [(0, 1000), (1, 2000)];
+        // 100 ticks a second: a quarter of 400 ms is 10 ticks.
+        assert!(idle_beside(
+            &before,
+            &[(0, 1000), (1, 2010)],
+            span,
+            100.0,
+            0
+        ));
+        assert!(!idle_beside(
+            &before,
+            &[(0, 1000), (1, 2009)],
+            span,
+            100.0,
+            0
+        ));
+        // The held core's own idleness is not a free core.
+        assert!(!idle_beside(
+            &before,
+            &[(0, 1040), (1, 2000)],
+            span,
+            100.0,
+            0
+        ));
+        // A CPU missing from the first reading (hot-plugged) says nothing.
+        assert!(!idle_beside(
+            &before,
+            &[(0, 1000), (1, 2000), (2, 99)],
+            span,
+            100.0,
+            0
+        ));
+    }
+
+    #[test]
+    fn proc_stat_gives_every_online_cpu() {
+        let ticks = idle_ticks();
+        let online = crate::transport::process::online_cores();
+        assert_eq!(ticks.len(), online, "{ticks:?}");
+    }
 }

@@ -6,6 +6,7 @@
 //! Each agent thread serves an [`AgentServer`], exactly like `robot-agent`,
 //! so its numbers are those of [`LocalAgents`](super::LocalAgents).
 
+use super::gather;
 use super::replies;
 use super::{Agents, LaneGroup};
 use crate::world::groups::MAX_LANE_GROUPS;
@@ -21,7 +22,6 @@ use swarm_ppl_shared::wire::hot::{MotorBatch, SensorBatch};
 use swarm_ppl_shared::wire::to_agent::AgentConfig;
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::ToOrchestrator;
-use super::gather;
 use swarm_ppl_shared::wire::wait::affinity::{set_thread_cpus, thread_cpus, CpuSet};
 use swarm_ppl_shared::wire::wait::{Observed, Phase, PollMode, WaitPolicy};
 use swarm_ppl_shared::{Error, Result};
