@@ -4,7 +4,7 @@
 //! The orchestrator's per-step waits tell it when hogs hold the cores: its
 //! observer moves it to blocking after a few yields that each lost a
 //! scheduler slice ([`Observed`](swarm_ppl_shared::wire::wait::Observed)).
-//! Blocking there is SPEC §10's floor (a wake-up per hand-over, 0.06–0.09×
+//! Blocking there is DESIGN §10's floor (a wake-up per hand-over, 0.06–0.09×
 //! the single-thread loop for two robots). Instead, the orchestrator holds
 //! its driving thread and every thread of every agent on the core it runs
 //! on, and all of them yield there: a yield hands the core to another
