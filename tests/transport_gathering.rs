@@ -30,6 +30,23 @@ fn local(w: &Workload) -> Trace {
     run_workload(&mut agents, w, &mut |_, _| {}).unwrap()
 }
 
+/// Run `test` on a thread of its own (the driving thread it holds and
+/// gives back), so the harness's threads keep their cores.
+fn on_a_driving_thread(test: impl FnOnce(CpuSet) + Send + 'static) {
+    std::thread::spawn(move || test(thread_cpus(0).unwrap()))
+        .join()
+        .unwrap();
+}
+
+/// The driving thread has its CPUs of before again.
+fn assert_given_back(mine: CpuSet) {
+    assert_eq!(
+        thread_cpus(0).unwrap(),
+        mine,
+        "the cores were not given back"
+    );
+}
+
 /// Observing, and blocking from the start: the first per-step wait gathers.
 fn blocking_observer() -> WaitPolicy {
     WaitPolicy {
@@ -40,11 +57,9 @@ fn blocking_observer() -> WaitPolicy {
 
 #[test]
 fn a_blocking_run_of_processes_is_held_on_one_core_and_given_its_cores_back() {
-    // A thread of its own drives the run, so the harness's keep theirs.
-    std::thread::spawn(|| {
+    on_a_driving_thread(|mine| {
         let w = workload();
         let expected = local(&w);
-        let mine = thread_cpus(0).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let mut options = process_options(AGENT, dir.path());
         options.wait = Some(blocking_observer());
@@ -74,23 +89,16 @@ fn a_blocking_run_of_processes_is_held_on_one_core_and_given_its_cores_back() {
             procs.root().to_path_buf(),
         );
         drop(procs);
-        assert_eq!(
-            thread_cpus(0).unwrap(),
-            mine,
-            "the cores were not given back"
-        );
+        assert_given_back(mine);
         assert_nothing_left(&pids, &prefix, &root);
-    })
-    .join()
-    .unwrap();
+    });
 }
 
 #[test]
 fn a_blocking_run_of_threads_is_held_on_one_core_and_given_its_cores_back() {
-    std::thread::spawn(|| {
+    on_a_driving_thread(|mine| {
         let w = workload();
         let expected = local(&w);
-        let mine = thread_cpus(0).unwrap();
         let mut threads =
             ThreadAgents::with_policy(w.robots, w.agent_config(), blocking_observer()).unwrap();
         let got = run_workload(&mut threads, &w, &mut |_, _| {}).unwrap();
@@ -101,22 +109,15 @@ fn a_blocking_run_of_threads_is_held_on_one_core_and_given_its_cores_back() {
             "driving thread not held"
         );
         drop(threads);
-        assert_eq!(
-            thread_cpus(0).unwrap(),
-            mine,
-            "the cores were not given back"
-        );
-    })
-    .join()
-    .unwrap();
+        assert_given_back(mine);
+    });
 }
 
 #[test]
 fn two_transports_on_one_thread_share_the_hold_and_the_last_gives_it_back() {
     // The bench drives its process columns from one thread.
-    std::thread::spawn(|| {
+    on_a_driving_thread(|mine| {
         let w = workload();
-        let mine = thread_cpus(0).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let spawn = |sub: &str| {
             let mut options = process_options(AGENT, &dir.path().join(sub));
@@ -140,12 +141,6 @@ fn two_transports_on_one_thread_share_the_hold_and_the_last_gives_it_back() {
             "released too early"
         );
         drop(b);
-        assert_eq!(
-            thread_cpus(0).unwrap(),
-            mine,
-            "the cores were not given back"
-        );
-    })
-    .join()
-    .unwrap();
+        assert_given_back(mine);
+    });
 }
