@@ -181,8 +181,14 @@ fn a_second_ctrl_c_ends_a_run_at_once_leaving_no_agent_or_shared_memory() {
     // current expert call (~50 s at 64 robots) and exited 1.
     let dir = tempfile::tempdir().unwrap();
     let ipc = dir.path().join("ipc");
+    // 1000 ES generations a call (n_g = 5 by default): the step of work
+    // the first Ctrl-C lets finish lasts far longer than any delay
+    // between the two signals on a loaded machine (with n_g = 5 a sweep
+    // beside the tests once let the run end on the first, "interrupted
+    // after expert call 1", before the second came).
     let mut child = swarm_ppl()
-        .args(["run", "two-robot", "--queries", "50", "--out"])
+        .args(["run", "two-robot", "--queries", "50"])
+        .args(["--set", "learning.generations=1000", "--out"])
         .arg(dir.path().join("out"))
         .env("SWARM_PPL_IPC_DIR", &ipc)
         .spawn()
@@ -198,11 +204,8 @@ fn a_second_ctrl_c_ends_a_run_at_once_leaving_no_agent_or_shared_memory() {
     std::thread::sleep(Duration::from_millis(1500));
     assert!(child.try_wait().unwrap().is_none(), "the run ended early");
     signal(&child, libc::SIGINT);
-    // Soon after the first, so the run is still finishing its current step
-    // of work: with 200 ms, a loaded machine (two sweeps beside the tests)
-    // once saw the run end on the first Ctrl-C before the second came.
     // Two signals this far apart are two deliveries, not one coalesced.
-    std::thread::sleep(Duration::from_millis(30));
+    std::thread::sleep(Duration::from_millis(200));
     signal(&child, libc::SIGINT);
     let status = ended(&mut child, "run after a second Ctrl-C");
     let stderr = stderr_of(&mut child);
