@@ -38,7 +38,7 @@ use swarm_ppl_shared::wire::wait::PollMode;
 #[derive(Debug)]
 pub(super) struct Gathered {
     /// The core the run is held on.
-    pub(super) cpu: usize,
+    cpu: usize,
     /// The driving thread's CPUs before it was held.
     before: CpuSet,
     /// Whether another core sits idle meanwhile.
@@ -74,7 +74,7 @@ impl ProcessAgents {
 
     /// At the start of an episode batch: give the run its cores back if
     /// another core sat idle while it was held.
-    pub(super) fn scatter_if_unloaded(&mut self) {
+    pub(super) fn scatter_if_a_core_idles(&mut self) {
         let idle = self
             .gathered
             .as_mut()

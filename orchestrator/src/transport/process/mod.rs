@@ -361,7 +361,7 @@ impl Agents for ProcessAgents {
             )));
         }
         let starts = replies::lane_starts(lanes)?;
-        self.scatter_if_unloaded();
+        self.scatter_if_a_core_idles();
         self.checkpoint_if_needed(lanes.len())?;
         let replies = self.control_round(&|_| ToAgent::Begin {
             lanes: starts.clone(),
