@@ -18,8 +18,39 @@
 //!   ([`crate::results::lock::release_all`]) before it exits 130, instead
 //!   of waiting ~50 s for a 64-robot expert call to finish.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Once};
+
+/// SIGINT and SIGTERM deliveries so far, counted in the signal handler
+/// itself. tokio's signal streams may fold the deliveries made before the
+/// stream is polled again into one notification (its documentation says
+/// so): with the signals thread kept off a core by a loaded machine, a
+/// second Ctrl-C could then read as the first, and the run would finish
+/// its call instead of stopping at once.
+static DELIVERED: AtomicUsize = AtomicUsize::new(0);
+
+/// [`DELIVERED`]'s handlers are registered once per process.
+static COUNTING: Once = Once::new();
+
+/// Count every SIGINT and SIGTERM in [`DELIVERED`], beside tokio's
+/// handlers (the same registry, `signal-hook-registry`, runs both).
+fn count_deliveries() -> std::io::Result<()> {
+    let mut result = Ok(());
+    COUNTING.call_once(|| {
+        for sig in [libc::SIGINT, libc::SIGTERM] {
+            // SAFETY: the action is async-signal-safe (one atomic add).
+            let r = unsafe {
+                signal_hook_registry::register(sig, || {
+                    DELIVERED.fetch_add(1, Ordering::SeqCst);
+                })
+            };
+            if let Err(e) = r {
+                result = Err(e);
+            }
+        }
+    });
+    result
+}
 
 #[derive(Debug, Default)]
 struct Flags {
@@ -91,6 +122,7 @@ impl Shutdown {
                 signal(SignalKind::terminate())?,
             ))
         })?;
+        count_deliveries()?;
         std::thread::Builder::new()
             .name("signals".into())
             .spawn(move || {
@@ -100,7 +132,10 @@ impl Shutdown {
                             _ = int.recv() => {}
                             _ = term.recv() => {}
                         }
-                        if flag.is_requested() || flag.stops_at_once() {
+                        // A second delivery, even one tokio folded into
+                        // the first: stop at once.
+                        let second = DELIVERED.load(Ordering::SeqCst) >= 2;
+                        if flag.is_requested() || flag.stops_at_once() || second {
                             flag.signal();
                             force_exit();
                         }

@@ -175,6 +175,25 @@ fn running(pid: u32) -> bool {
     }
 }
 
+/// Expert calls recorded in any `calls.csv` below `out` (its rows but the
+/// header).
+fn recorded_calls(out: &Path) -> usize {
+    fn walk(dir: &Path, found: &mut usize) {
+        for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, found);
+            } else if p.file_name().is_some_and(|n| n == "calls.csv") {
+                let text = std::fs::read_to_string(&p).unwrap_or_default();
+                *found = (*found).max(text.lines().count().saturating_sub(1));
+            }
+        }
+    }
+    let mut found = 0;
+    walk(out, &mut found);
+    found
+}
+
 #[test]
 fn a_second_ctrl_c_ends_a_run_at_once_leaving_no_agent_or_shared_memory() {
     // Before: the second Ctrl-C was ignored; the run waited for its
@@ -183,9 +202,7 @@ fn a_second_ctrl_c_ends_a_run_at_once_leaving_no_agent_or_shared_memory() {
     let ipc = dir.path().join("ipc");
     // 1000 ES generations a call (n_g = 5 by default): the step of work
     // the first Ctrl-C lets finish lasts far longer than any delay
-    // between the two signals on a loaded machine (with n_g = 5 a sweep
-    // beside the tests once let the run end on the first, "interrupted
-    // after expert call 1", before the second came).
+    // between the two signals on a loaded machine.
     let mut child = swarm_ppl()
         .args(["run", "two-robot", "--queries", "50"])
         .args(["--set", "learning.generations=1000", "--out"])
@@ -200,8 +217,16 @@ fn a_second_ctrl_c_ends_a_run_at_once_leaving_no_agent_or_shared_memory() {
         let _ = child.kill();
         panic!("the agents did not start: {}", stderr_of(&mut child));
     }
-    // Let them register and the run begin its first call.
-    std::thread::sleep(Duration::from_millis(1500));
+    // Once call 1 is recorded, the run self-trains for call 2 (1000 ES
+    // generations): the step of work the first Ctrl-C lets finish. A first
+    // Ctrl-C sent at a fixed time could land at the end of call 1, and the
+    // run ended on it before the second came.
+    let out = dir.path().join("out");
+    let call_one = wait_for(Duration::from_secs(60), || recorded_calls(&out) >= 1);
+    if !call_one {
+        let _ = child.kill();
+        panic!("call 1 never came: {}", stderr_of(&mut child));
+    }
     assert!(child.try_wait().unwrap().is_none(), "the run ended early");
     signal(&child, libc::SIGINT);
     // Two signals this far apart are two deliveries, not one coalesced.
