@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use swarm_ppl_shared::wire::hot::{SensorBatch, WAKE_ME};
 use swarm_ppl_shared::wire::to_agent::ToAgent;
 use swarm_ppl_shared::wire::to_orchestrator::{FailureKind, ToOrchestrator};
-use swarm_ppl_shared::wire::wait::{affinity, Observed, Phase, PollMode, WaitPolicy};
+use swarm_ppl_shared::wire::wait::{affinity, Observed, Phase, WaitPolicy};
 use swarm_ppl_shared::wire::{decode_frame, encode_frame, Envelope, PROTOCOL_VERSION};
 
 /// Polls between two checks of the parent and of the shutdown flag.
@@ -187,11 +187,10 @@ impl Agent<'_> {
     /// CPU hogs take every core, `orchestrator/src/transport/process/gather.rs`),
     /// this agent yields and never blocks.
     fn notice_gathering(&mut self) {
-        if self.observed.mode() == PollMode::Block {
-            self.observed.yield_if_on_one_cpu(&self.policy);
-            if self.observed.gathered() {
-                tracing::debug!("gathered on one core: yielding");
-            }
+        let was = self.observed.gathered();
+        self.observed.yield_if_on_one_cpu(&self.policy);
+        if !was && self.observed.gathered() {
+            tracing::debug!("gathered on one core: yielding");
         }
     }
 

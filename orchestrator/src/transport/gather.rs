@@ -7,6 +7,62 @@
 use std::cell::RefCell;
 use std::time::{Duration, Instant};
 use swarm_ppl_shared::wire::wait::affinity::{current_cpu, set_thread_cpus, thread_cpus, CpuSet};
+use swarm_ppl_shared::wire::wait::{Observed, PollMode, WaitPolicy};
+
+/// One transport's run held on one core: where, the driving thread's CPUs
+/// before, and whether another core sits idle meanwhile. Both transports
+/// keep one while held and move their agents themselves (processes by
+/// pid, threads by following [`Gathered::cpu`]).
+#[derive(Debug)]
+pub(crate) struct Gathered {
+    cpu: usize,
+    before: CpuSet,
+    watch: IdleWatch,
+}
+
+impl Gathered {
+    /// After a per-step wait: hold the driving thread on its core once
+    /// `observed` moved to blocking under an observing `policy`, and tell
+    /// `observed` it is gathered. `None` when it did not move, or when the
+    /// kernel refuses affinity calls (the run then blocks, as before).
+    pub(crate) fn if_blocking(policy: &WaitPolicy, observed: &mut Observed) -> Option<Gathered> {
+        if !policy.observe || observed.mode() != PollMode::Block {
+            return None;
+        }
+        let (cpu, before) = hold_driving_thread()?;
+        tracing::debug!(cpu, "CPU hogs on every core: the run gathered on one");
+        observed.set_gathered(true);
+        Some(Gathered {
+            cpu,
+            before,
+            watch: IdleWatch::start(),
+        })
+    }
+
+    /// The core the run is held on.
+    pub(crate) fn cpu(&self) -> usize {
+        self.cpu
+    }
+
+    /// The CPUs the driving thread had before, which its agents get back.
+    pub(crate) fn before(&self) -> &CpuSet {
+        &self.before
+    }
+
+    /// At the start of an episode batch: did another core sit idle while
+    /// the run was held ([`IdleWatch`])? Then it should scatter.
+    pub(crate) fn core_idle_beside(&mut self) -> bool {
+        self.watch.core_idle_beside(self.cpu)
+    }
+
+    /// Let go of the driving thread (the last user gives it its CPUs
+    /// back), and tell `observed` it is no longer gathered. The agents are
+    /// the caller's to move first.
+    pub(crate) fn release(self, observed: &mut Observed) {
+        release_driving_thread();
+        observed.set_gathered(false);
+    }
+}
 
 /// The driving thread, while held on one core.
 #[derive(Debug)]
@@ -24,7 +80,7 @@ thread_local! {
 
 /// Hold the calling (driving) thread on the core it runs on, or count one
 /// more user if it is held already; the core and the CPUs it had before.
-pub(crate) fn hold_driving_thread() -> Option<(usize, CpuSet)> {
+fn hold_driving_thread() -> Option<(usize, CpuSet)> {
     HELD.with_borrow_mut(|held| {
         if let Some(h) = held {
             h.users += 1;
@@ -48,7 +104,7 @@ pub(crate) fn hold_driving_thread() -> Option<(usize, CpuSet)> {
 
 /// One user of the held driving thread lets go; the last gives the thread
 /// its CPUs back.
-pub(crate) fn release_driving_thread() {
+fn release_driving_thread() {
     HELD.with_borrow_mut(|held| {
         let Some(h) = held else {
             return;
@@ -77,14 +133,14 @@ const IDLE_SHARE: f64 = 0.25;
 /// are held on the same core (a sweep's jobs). Read at the start of each
 /// episode batch; `/proc/stat`, where the idle time of each CPU is.
 #[derive(Debug)]
-pub(crate) struct IdleWatch {
+struct IdleWatch {
     at: Instant,
     idle: Vec<(usize, u64)>,
 }
 
 impl IdleWatch {
     /// Start watching now.
-    pub(crate) fn start() -> Self {
+    fn start() -> Self {
         IdleWatch {
             at: Instant::now(),
             idle: idle_ticks(),
@@ -94,7 +150,7 @@ impl IdleWatch {
     /// Did a CPU other than `held` sit idle for [`IDLE_SHARE`] of the time
     /// since the watch (re)started, [`IDLE_WATCH_SPAN`] at least? The watch
     /// restarts each time it can judge.
-    pub(crate) fn core_idle_beside(&mut self, held: usize) -> bool {
+    fn core_idle_beside(&mut self, held: usize) -> bool {
         let span = self.at.elapsed();
         if span < IDLE_WATCH_SPAN {
             return false;

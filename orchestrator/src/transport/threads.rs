@@ -6,7 +6,7 @@
 //! Each agent thread serves an [`AgentServer`], exactly like `robot-agent`,
 //! so its numbers are those of [`LocalAgents`](super::LocalAgents).
 
-use super::gather;
+use super::gather::Gathered;
 use super::replies;
 use super::{Agents, LaneGroup};
 use crate::world::groups::MAX_LANE_GROUPS;
@@ -133,9 +133,8 @@ pub struct ThreadAgents {
     /// Requests posted to every mailbox so far.
     posted: u64,
     observed: Observed,
-    /// The driving thread is held on one core for this run (`gather.rs`),
-    /// and whether another core sits idle meanwhile.
-    gathered: Option<(usize, gather::IdleWatch)>,
+    /// The driving thread is held on one core for this run (`gather.rs`).
+    gathered: Option<Gathered>,
     lanes: usize,
     /// Per lane group in flight: its step, the group, and its request's
     /// ordinal.
@@ -193,26 +192,21 @@ impl ThreadAgents {
     /// agent threads follow, as the process transport does
     /// (`process/gather.rs`).
     fn gather_if_blocking(&mut self) {
-        if !self.shared.policy.observe
-            || self.gathered.is_some()
-            || self.observed.mode() != PollMode::Block
-        {
+        if self.gathered.is_some() {
             return;
         }
-        if let Some((cpu, _)) = gather::hold_driving_thread() {
-            self.shared.held.store(cpu, Ordering::SeqCst);
-            self.gathered = Some((cpu, gather::IdleWatch::start()));
-            self.observed.set_gathered(true);
+        if let Some(g) = Gathered::if_blocking(&self.shared.policy, &mut self.observed) {
+            self.shared.held.store(g.cpu(), Ordering::SeqCst);
+            self.gathered = Some(g);
         }
     }
 
     /// Give the run its cores back: the agent threads follow at their
     /// next wait.
     fn scatter(&mut self) {
-        if self.gathered.take().is_some() {
+        if let Some(g) = self.gathered.take() {
             self.shared.held.store(NOT_HELD, Ordering::SeqCst);
-            gather::release_driving_thread();
-            self.observed.set_gathered(false);
+            g.release(&mut self.observed);
         }
     }
 
@@ -313,11 +307,11 @@ impl Agents for ThreadAgents {
 
     fn begin(&mut self, lanes: &[(CandidateId, &[f64])]) -> Result<()> {
         let starts = replies::lane_starts(lanes)?;
-        let idle = self
+        if self
             .gathered
             .as_mut()
-            .is_some_and(|(cpu, watch)| watch.core_idle_beside(*cpu));
-        if idle {
+            .is_some_and(Gathered::core_idle_beside)
+        {
             self.scatter();
         }
         let replies = self.control(|_| ToAgent::Begin {

@@ -30,56 +30,35 @@
 //! the same gathered or not (`transport_equivalence`, `golden_runs`).
 
 use super::ProcessAgents;
-use crate::transport::gather::{hold_driving_thread, release_driving_thread, IdleWatch};
+use crate::transport::gather::Gathered;
 use swarm_ppl_shared::wire::wait::affinity::{set_thread_cpus, threads_of, CpuSet};
-use swarm_ppl_shared::wire::wait::PollMode;
-
-/// A run gathered on one core: where, and the CPUs to give back.
-#[derive(Debug)]
-pub(super) struct Gathered {
-    /// The core the run is held on.
-    cpu: usize,
-    /// The driving thread's CPUs before it was held.
-    before: CpuSet,
-    /// Whether another core sits idle meanwhile.
-    watch: IdleWatch,
-}
 
 impl ProcessAgents {
     /// After a per-step wait: gather the run when the orchestrator's waits
-    /// moved it to blocking. A kernel or sandbox that refuses affinity
-    /// calls leaves the run blocking, as before.
+    /// moved it to blocking, moving every thread of every agent to the
+    /// driving thread's core.
     pub(super) fn gather_if_blocking(&mut self) {
-        if !self.policy.observe
-            || self.gathered.is_some()
-            || self.observed.mode() != PollMode::Block
-        {
+        if self.gathered.is_some() {
             return;
         }
-        let Some((cpu, before)) = hold_driving_thread() else {
+        let Some(g) = Gathered::if_blocking(&self.policy, &mut self.observed) else {
             return;
         };
-        let one = CpuSet::one(cpu);
+        let one = CpuSet::one(g.cpu());
         for pid in self.pids() {
             hold(pid, &one);
         }
-        tracing::debug!(cpu, "CPU hogs on every core: the run gathered on one");
-        self.gathered = Some(Gathered {
-            cpu,
-            before,
-            watch: IdleWatch::start(),
-        });
-        self.observed.set_gathered(true);
+        self.gathered = Some(g);
     }
 
     /// At the start of an episode batch: give the run its cores back if
     /// another core sat idle while it was held.
     pub(super) fn scatter_if_a_core_idles(&mut self) {
-        let idle = self
+        if self
             .gathered
             .as_mut()
-            .is_some_and(|g| g.watch.core_idle_beside(g.cpu));
-        if idle {
+            .is_some_and(Gathered::core_idle_beside)
+        {
             tracing::debug!("a core is free again: the run scattered");
             self.scatter();
         }
@@ -93,15 +72,14 @@ impl ProcessAgents {
         // Every agent gets the CPUs it was spawned with (the driving
         // thread's before), also one respawned while the run was held.
         for pid in self.pids() {
-            hold(pid, &g.before);
+            hold(pid, g.before());
         }
-        release_driving_thread();
-        self.observed.set_gathered(false);
+        g.release(&mut self.observed);
     }
 
     /// The core the run is held on now, if it is (for tests and the bench).
     pub fn gathered_on(&self) -> Option<usize> {
-        self.gathered.as_ref().map(|g| g.cpu)
+        self.gathered.as_ref().map(Gathered::cpu)
     }
 }
 

@@ -113,7 +113,7 @@ pub struct ProcessAgents {
     policy: WaitPolicy,
     observed: Observed,
     /// Held on one core because CPU hogs hold every core (`gather.rs`).
-    gathered: Option<gather::Gathered>,
+    gathered: Option<crate::transport::gather::Gathered>,
     options: ProcessOptions,
     bin: PathBuf,
     journal: Journal,
