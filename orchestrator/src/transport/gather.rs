@@ -244,9 +244,15 @@ mod tests {
     }
 
     #[test]
-    fn proc_stat_gives_every_online_cpu() {
+    fn proc_stat_gives_every_cpu_this_thread_may_run_on() {
         let ticks = idle_ticks();
-        let online = crate::transport::process::online_cores();
-        assert_eq!(ticks.len(), online, "{ticks:?}");
+        for cpu in thread_cpus(0).unwrap().cpus() {
+            assert!(ticks.iter().any(|&(c, _)| c == cpu), "cpu {cpu}: {ticks:?}");
+        }
+        // And one line per online CPU (`process::online_cores` counts them
+        // so; called directly here, since `process` imports this module).
+        // SAFETY: sysconf has no preconditions.
+        let online = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_ONLN) };
+        assert_eq!(ticks.len() as i64, online as i64, "{ticks:?}");
     }
 }
